@@ -1,0 +1,37 @@
+// SPDX-License-Identifier: MIT
+// cartpole: the swing-up of Kelly (2017), section 6, solved by direct collocation.
+//
+//   cartpole --integrator radau3 --nodes 30 --solver ipopt --out cartpole.csv --json
+
+#include "cartpole_model.hpp"
+#include "../common/example_cli.hpp"
+
+int main(int argc, char** argv) {
+  CLI::App app{"Cart-pole swing-up (Kelly 2017, section 6) by direct collocation"};
+  examples::CommonOptions options;
+  examples::add_common_options(app, options);
+  cartpole::SwingUpTask task;
+  app.add_option("--duration", task.duration, "swing-up time T [s]")->capture_default_str();
+  app.add_option("--distance", task.distance, "final cart position d [m]")->capture_default_str();
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    return app.exit(e) == 0 ? 0 : examples::kExitBadInput;
+  }
+  return examples::guarded_main([&] {
+    const collo::ButcherTableau tableau = collo::integrator_from_name(options.integrator);
+    const auto problem = cartpole::make_swing_up(tableau, options.nodes, task);
+    const collo::Solution solution = examples::solve_with(problem, options);
+    examples::print_summary(solution, options);
+    if (!solution.success()) {
+      std::cerr << "error: the solver ended with " << solution.solver_status
+                << "; no trajectory written\n";
+      return examples::kExitSolverFailed;
+    }
+    if (!options.out.empty()) {
+      solution.write_csv(options.out, {"q1", "q2", "q1d", "q2d"}, {"u"});
+      if (!options.json) std::printf("trajectory    %s\n", options.out.c_str());
+    }
+    return examples::kExitSolved;
+  });
+}

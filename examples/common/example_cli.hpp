@@ -1,0 +1,125 @@
+// SPDX-License-Identifier: MIT
+#pragma once
+// What every collo example program shares: the --integrator/--nodes/--solver/--out/--json
+// options, solving with the chosen backend, and the printed and JSON summaries.
+//
+// Exit codes: 0 solved; 1 the solver did not reach its optimal status; 2 bad input.
+
+#include <CLI/CLI.hpp>
+#include <collo/collo.hpp>
+#include <cstdio>
+#include <iostream>
+#include <nlohmann/json.hpp>
+#include <string>
+
+#ifdef COLLO_HAS_IPOPT
+#include <collo/solvers/ipopt.hpp>
+#endif
+#ifdef COLLO_HAS_NLOPT
+#include <collo/solvers/nlopt.hpp>
+#endif
+
+namespace examples {
+
+constexpr int kExitSolved = 0;
+constexpr int kExitSolverFailed = 1;
+constexpr int kExitBadInput = 2;
+
+struct CommonOptions {
+  std::string integrator = "radau3";
+  int nodes = 30;
+  std::string solver = "ipopt";
+  std::string out;
+  bool json = false;
+  int print_level = 0;
+  int max_iterations = 3000;
+};
+
+inline void add_common_options(CLI::App& app, CommonOptions& o) {
+  app.add_option("--integrator", o.integrator, "bwe, or radauK for K = 1..20 (radau1 = bwe)")
+      ->capture_default_str();
+  app.add_option("--nodes,-N", o.nodes, "number of mesh intervals N (>= 1)")
+      ->capture_default_str();
+  app.add_option("--solver", o.solver, "ipopt (exact Hessian), ipopt-lbfgs, or nlopt (SLSQP)")
+      ->capture_default_str()
+      ->check(CLI::IsMember({"ipopt", "ipopt-lbfgs", "nlopt"}));
+  app.add_option("--out", o.out, "write the trajectory as CSV to this file");
+  app.add_flag("--json", o.json, "print one line of JSON with the result");
+  app.add_option("--max-iter", o.max_iterations, "solver iteration limit")
+      ->capture_default_str()
+      ->check(CLI::PositiveNumber);
+  app.add_option("--print-level", o.print_level, "solver verbosity (Ipopt print_level 0..12)")
+      ->capture_default_str();
+}
+
+template <class Problem>
+collo::Solution solve_with(const Problem& problem, const CommonOptions& o) {
+  if (o.solver == "ipopt" || o.solver == "ipopt-lbfgs") {
+#ifdef COLLO_HAS_IPOPT
+    collo::IpoptOptions options;
+    options.exact_hessian = o.solver == "ipopt";
+    options.print_level = o.print_level;
+    options.max_iter = o.max_iterations;
+    return collo::solve(problem, options);
+#else
+    throw collo::Error("this build has no Ipopt backend (configure with Ipopt installed)");
+#endif
+  }
+#ifdef COLLO_HAS_NLOPT
+  collo::NloptOptions options;
+  options.max_evaluations = o.max_iterations;
+  return collo::solve(problem, options);
+#else
+  throw collo::Error("this build has no NLopt backend (configure with NLopt installed)");
+#endif
+}
+
+inline nlohmann::json summary_json(const collo::Solution& s, const CommonOptions& o) {
+  nlohmann::json j;
+  j["status"] = s.solver_status;
+  j["collo_status"] = collo::to_string(s.status);
+  j["solver"] = s.solver;
+  j["integrator"] = o.integrator;
+  j["nodes"] = s.intervals;
+  j["iterations"] = s.iterations;
+  j["objective"] = s.objective;
+  j["constraint_violation"] = s.constraint_violation;
+  j["final_time"] = s.final_time();
+  j["solve_seconds"] = s.solve_seconds;
+  j["eval_seconds"] = s.eval_seconds;
+  j["variables"] = s.variables;
+  j["constraints"] = s.constraints;
+  if (!s.message.empty()) j["message"] = s.message;
+  return j;
+}
+
+inline void print_summary(const collo::Solution& s, const CommonOptions& o) {
+  if (o.json) {
+    std::cout << summary_json(s, o).dump() << std::endl;
+    return;
+  }
+  std::printf("status        %s (%s)\n", s.solver_status.c_str(), collo::to_string(s.status));
+  if (!s.message.empty()) std::printf("message       %s\n", s.message.c_str());
+  std::printf("solver        %s, %s, N = %d\n", s.solver.c_str(), o.integrator.c_str(), s.intervals);
+  std::printf("iterations    %d\n", s.iterations);
+  std::printf("objective     %.10g\n", s.objective);
+  std::printf("violation     %.3g\n", s.constraint_violation);
+  std::printf("size          %d variables, %d constraints\n", s.variables, s.constraints);
+  std::printf("time          %.4f s solve, %.4f s in collo evaluations\n", s.solve_seconds,
+              s.eval_seconds);
+}
+
+/// Runs `body` and turns collo::Error and CLI errors into a message and exit code 2.
+template <class Body>
+int guarded_main(Body body) {
+  try {
+    return body();
+  } catch (const collo::Error& e) {
+    std::cerr << "error: " << e.what() << '\n';
+  } catch (const std::invalid_argument& e) {
+    std::cerr << "error: " << e.what() << '\n';
+  }
+  return kExitBadInput;
+}
+
+}  // namespace examples

@@ -1,0 +1,20 @@
+// SPDX-License-Identifier: MIT
+#pragma once
+// collo: header-only direct-collocation trajectory optimisation.
+//
+// This umbrella header includes every public header that needs only Eigen. The solver backends
+// are opt-in: include collo/solvers/ipopt.hpp (target collo::ipopt) or collo/solvers/nlopt.hpp
+// (target collo::nlopt) yourself.
+
+#include "collo/ad/derivatives.hpp"
+#include "collo/ad/jet.hpp"
+#include "collo/costs/control_effort.hpp"
+#include "collo/costs/final_time.hpp"
+#include "collo/error.hpp"
+#include "collo/integrators/integrator.hpp"
+#include "collo/integrators/radau_iia.hpp"
+#include "collo/model/policy.hpp"
+#include "collo/solution.hpp"
+#include "collo/transcription/mesh.hpp"
+#include "collo/transcription/node_range.hpp"
+#include "collo/transcription/problem.hpp"

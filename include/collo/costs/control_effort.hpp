@@ -1,0 +1,52 @@
+// SPDX-License-Identifier: MIT
+#pragma once
+// ControlEffort: the integral of weighted squared controls, int sum_i w_i u_i^2 dt, by the
+// integrator's own quadrature (the dissertation's torque cost, eq. 30, is this with w_i = 1).
+//
+//   problem.add_cost(collo::ControlEffort(1.0));            // the same weight on every control
+//   problem.add_cost(collo::ControlEffort(Eigen::Vector2d(1.0, 0.1)));
+
+#include <Eigen/Core>
+#include <cmath>
+
+#include "collo/error.hpp"
+
+namespace collo {
+
+class ControlEffort {
+ public:
+  explicit ControlEffort(double weight = 1.0) : uniform_(weight) {
+    COLLO_CHECK(std::isfinite(weight) && weight >= 0,
+                "control effort weight is " << weight << " (expected finite and >= 0)");
+  }
+  explicit ControlEffort(Eigen::VectorXd weights) : weights_(std::move(weights)) {
+    for (int i = 0; i < weights_.size(); ++i)
+      COLLO_CHECK(std::isfinite(weights_[i]) && weights_[i] >= 0,
+                  "control effort weight " << i << " is " << weights_[i]
+                                           << " (expected finite and >= 0)");
+  }
+
+  template <class Problem>
+  void attach(Problem& problem) const {
+    constexpr int nu = Problem::nu;
+    static_assert(nu >= 1, "collo: ControlEffort needs a policy with at least one control");
+    Eigen::Matrix<double, nu, 1> w;
+    if (weights_.size() == 0) {
+      w.setConstant(uniform_);
+    } else {
+      COLLO_CHECK_SIZE(weights_.size(), nu, "control effort weights");
+      w = weights_;
+    }
+    problem.add_integral_cost([w](const auto& point) {
+      auto sum = w[0] * point.u[0] * point.u[0];
+      for (int i = 1; i < nu; ++i) sum += w[i] * point.u[i] * point.u[i];
+      return sum;
+    });
+  }
+
+ private:
+  double uniform_ = 1.0;
+  Eigen::VectorXd weights_;
+};
+
+}  // namespace collo

@@ -1,0 +1,183 @@
+// SPDX-License-Identifier: MIT
+#pragma once
+// A family of identical local functions differentiated by forward-mode AD.
+//
+// Each instance reads W variables (some of which may be constants) and produces M outputs:
+//
+//   f(z, parameter, out)     z: Vector<T, W>, parameter: double, out: Vector<T, M>
+//
+// The Jacobian uses Jet<double, W>; the Hessian of the weighted outputs uses the nested
+// Jet<Jet<double, W>, W>. Because W is the width of one instance (one collocation point), not of
+// the whole NLP, the duals stay small; the global arrays are filled by scatter positions that are
+// computed once in structure().
+
+#include <array>
+#include <cmath>
+#include <utility>
+#include <vector>
+
+#include "collo/ad/jet.hpp"
+#include "collo/model/policy.hpp"
+#include "collo/nlp/component.hpp"
+
+namespace collo::nlp {
+
+/// Where one instance takes its inputs: a variable index per slot, or -1 and a constant.
+template <int W>
+struct BlockInputs {
+  std::array<int, W> variable{};
+  std::array<double, W> constant{};
+  double parameter = 0.0;
+};
+
+template <int W, int M, class F>
+class AdBlockSet final : public Component {
+ public:
+  static_assert(W >= 1 && M >= 1, "collo: an AD block needs at least one input and one output");
+
+  /// A constraint family: every instance has the same row bounds.
+  AdBlockSet(F function, const Vector<double, M>& lower, const Vector<double, M>& upper)
+      : function_(std::move(function)), lower_(lower), upper_(upper), cost_(false) {}
+
+  /// A cost family (M must be 1): the outputs are summed into the objective.
+  static AdBlockSet cost(F function) {
+    static_assert(M == 1, "collo: a cost block has exactly one output");
+    AdBlockSet set(std::move(function), Vector<double, M>::Zero(), Vector<double, M>::Zero());
+    set.cost_ = true;
+    return set;
+  }
+
+  void add(const BlockInputs<W>& inputs) { instances_.push_back({inputs, {}, 0, 0, 0}); }
+  int instances() const { return static_cast<int>(instances_.size()); }
+
+  std::unique_ptr<Component> clone() const override {
+    return std::make_unique<AdBlockSet>(*this);
+  }
+  int rows() const override { return cost_ ? 0 : M * instances(); }
+  bool is_cost() const override { return cost_; }
+
+  void row_bounds(double* lower, double* upper) const override {
+    if (cost_) return;
+    for (int k = 0; k < instances(); ++k)
+      for (int m = 0; m < M; ++m) {
+        lower[k * M + m] = lower_[m];
+        upper[k * M + m] = upper_[m];
+      }
+  }
+
+  void structure(int first_row, JacobianPattern& jacobian, HessianPattern& hessian) override {
+    first_row_ = first_row;
+    hessian_positions_.clear();
+    for (int k = 0; k < instances(); ++k) {
+      Instance& in = instances_[k];
+      in.active = 0;
+      for (int s = 0; s < W; ++s)
+        if (in.inputs.variable[s] >= 0) in.active_slots[in.active++] = s;
+      for (int a = 0; a < in.active; ++a)
+        for (int b = a + 1; b < in.active; ++b)
+          COLLO_CHECK(in.inputs.variable[in.active_slots[a]] != in.inputs.variable[in.active_slots[b]],
+                      "internal: a block reads variable " << in.inputs.variable[in.active_slots[a]]
+                                                          << " twice");
+      if (!cost_) {
+        in.jacobian_start = -1;
+        for (int m = 0; m < M; ++m)
+          for (int a = 0; a < in.active; ++a) {
+            const int pos = jacobian.add(first_row + k * M + m, in.inputs.variable[in.active_slots[a]]);
+            if (in.jacobian_start < 0) in.jacobian_start = pos;
+          }
+      }
+      in.hessian_start = static_cast<int>(hessian_positions_.size());
+      for (int a = 0; a < in.active; ++a)
+        for (int b = 0; b <= a; ++b)
+          hessian_positions_.push_back(hessian.position(in.inputs.variable[in.active_slots[a]],
+                                                        in.inputs.variable[in.active_slots[b]]));
+    }
+  }
+
+  void values(const double* x, double* g) const override {
+    Vector<double, M> out;
+    for (int k = 0; k < instances(); ++k) {
+      const Instance& in = instances_[k];
+      Vector<double, W> z;
+      for (int s = 0; s < W; ++s)
+        z[s] = in.inputs.variable[s] >= 0 ? x[in.inputs.variable[s]] : in.inputs.constant[s];
+      function_(z, in.inputs.parameter, out);
+      if (cost_)
+        *g += out[0];
+      else
+        for (int m = 0; m < M; ++m) g[first_row_ + k * M + m] = out[m];
+    }
+  }
+
+  void first_derivatives(const double* x, double* values) const override {
+    using J = Jet<double, W>;
+    Vector<J, W> z;
+    Vector<J, M> out;
+    for (int k = 0; k < instances(); ++k) {
+      const Instance& in = instances_[k];
+      for (int s = 0; s < W; ++s)
+        z[s] = J(in.inputs.variable[s] >= 0 ? x[in.inputs.variable[s]] : in.inputs.constant[s], s);
+      function_(z, in.inputs.parameter, out);
+      if (cost_) {
+        for (int a = 0; a < in.active; ++a)
+          values[in.inputs.variable[in.active_slots[a]]] += out[0].v[in.active_slots[a]];
+      } else {
+        double* dst = values + in.jacobian_start;
+        for (int m = 0; m < M; ++m)
+          for (int a = 0; a < in.active; ++a) *dst++ = out[m].v[in.active_slots[a]];
+      }
+    }
+  }
+
+  void add_hessian(const double* x, double sigma, const double* lambda,
+                   double* hessian_values) const override {
+    using J1 = Jet<double, W>;
+    using J2 = Jet<J1, W>;
+    Vector<J2, W> z;
+    Vector<J2, M> out;
+    for (int k = 0; k < instances(); ++k) {
+      const Instance& in = instances_[k];
+      std::array<double, M> weight;
+      bool any = false;
+      for (int m = 0; m < M; ++m) {
+        weight[m] = cost_ ? sigma : lambda[first_row_ + k * M + m];
+        any = any || weight[m] != 0.0;
+      }
+      if (!any) continue;
+      for (int s = 0; s < W; ++s) {
+        const double value =
+            in.inputs.variable[s] >= 0 ? x[in.inputs.variable[s]] : in.inputs.constant[s];
+        z[s] = J2(J1(value, s), s);
+      }
+      function_(z, in.inputs.parameter, out);
+      const int* pos = hessian_positions_.data() + in.hessian_start;
+      for (int a = 0; a < in.active; ++a)
+        for (int b = 0; b <= a; ++b) {
+          double h = 0.0;
+          for (int m = 0; m < M; ++m)
+            h += weight[m] * out[m].v[in.active_slots[a]].v[in.active_slots[b]];
+          hessian_values[*pos++] += h;
+        }
+    }
+  }
+
+  const F& function() const { return function_; }
+
+ private:
+  struct Instance {
+    BlockInputs<W> inputs;
+    std::array<int, W> active_slots;
+    int active;
+    int jacobian_start;
+    int hessian_start;
+  };
+
+  F function_;
+  Vector<double, M> lower_, upper_;
+  bool cost_;
+  int first_row_ = 0;
+  std::vector<Instance> instances_;
+  std::vector<int> hessian_positions_;
+};
+
+}  // namespace collo::nlp

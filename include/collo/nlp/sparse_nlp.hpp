@@ -1,0 +1,137 @@
+// SPDX-License-Identifier: MIT
+#pragma once
+// A sparse nonlinear program assembled from components:
+//
+//   minimise f(x)  subject to  g_l <= g(x) <= g_u,  x_l <= x <= x_u
+//
+// with a triplet Jacobian of g and a lower-triangle triplet Hessian of the Lagrangian
+// sigma f + lambda^T g, both patterns fixed by finalize(). Solver adapters (collo/solvers/) only
+// delegate to this class. It records the time spent in each kind of evaluation.
+
+#include <Eigen/Core>
+#include <algorithm>
+#include <chrono>
+#include <memory>
+#include <vector>
+
+#include "collo/nlp/component.hpp"
+
+namespace collo::nlp {
+
+/// Time spent in, and number of calls of, each evaluation callback.
+struct EvaluationStats {
+  double objective_seconds = 0, gradient_seconds = 0, constraints_seconds = 0,
+         jacobian_seconds = 0, hessian_seconds = 0;
+  long objective_calls = 0, gradient_calls = 0, constraints_calls = 0, jacobian_calls = 0,
+       hessian_calls = 0;
+  double total_seconds() const {
+    return objective_seconds + gradient_seconds + constraints_seconds + jacobian_seconds +
+           hessian_seconds;
+  }
+};
+
+class SparseNlp {
+ public:
+  explicit SparseNlp(int variables)
+      : lower_(Eigen::VectorXd::Constant(variables, -kInfinity)),
+        upper_(Eigen::VectorXd::Constant(variables, kInfinity)),
+        guess_(Eigen::VectorXd::Zero(variables)) {}
+
+  static constexpr double kInfinity = 1e20;  // Ipopt's default "no bound" threshold
+
+  int variables() const { return static_cast<int>(lower_.size()); }
+  int constraints() const { return static_cast<int>(g_lower_.size()); }
+  Eigen::VectorXd& variable_lower() { return lower_; }
+  Eigen::VectorXd& variable_upper() { return upper_; }
+  Eigen::VectorXd& initial_guess() { return guess_; }
+  const Eigen::VectorXd& variable_lower() const { return lower_; }
+  const Eigen::VectorXd& variable_upper() const { return upper_; }
+  const Eigen::VectorXd& initial_guess() const { return guess_; }
+  const Eigen::VectorXd& constraint_lower() const { return g_lower_; }
+  const Eigen::VectorXd& constraint_upper() const { return g_upper_; }
+
+  void add(std::unique_ptr<Component> component) {
+    COLLO_CHECK(!finalized_, "internal: component added after finalize()");
+    components_.push_back(std::move(component));
+  }
+
+  /// Builds the row layout and the derivative patterns. Call once, after every add().
+  void finalize() {
+    COLLO_CHECK(!finalized_, "internal: finalize() called twice");
+    int row = 0;
+    for (auto& c : components_) {
+      first_rows_.push_back(row);
+      c->structure(row, jacobian_, hessian_);
+      row += c->rows();
+    }
+    g_lower_.resize(row);
+    g_upper_.resize(row);
+    for (std::size_t i = 0; i < components_.size(); ++i)
+      components_[i]->row_bounds(g_lower_.data() + first_rows_[i],
+                                 g_upper_.data() + first_rows_[i]);
+    finalized_ = true;
+  }
+  bool finalized() const { return finalized_; }
+
+  const JacobianPattern& jacobian_pattern() const { return jacobian_; }
+  const HessianPattern& hessian_pattern() const { return hessian_; }
+
+  double objective(const double* x) const {
+    Timer t(stats_.objective_seconds, stats_.objective_calls);
+    double f = 0;
+    for (const auto& c : components_)
+      if (c->is_cost()) c->values(x, &f);
+    return f;
+  }
+
+  void gradient(const double* x, double* grad) const {
+    Timer t(stats_.gradient_seconds, stats_.gradient_calls);
+    std::fill(grad, grad + variables(), 0.0);
+    for (const auto& c : components_)
+      if (c->is_cost()) c->first_derivatives(x, grad);
+  }
+
+  void constraint_values(const double* x, double* g) const {
+    Timer t(stats_.constraints_seconds, stats_.constraints_calls);
+    for (const auto& c : components_)
+      if (!c->is_cost()) c->values(x, g);
+  }
+
+  void jacobian_values(const double* x, double* values) const {
+    Timer t(stats_.jacobian_seconds, stats_.jacobian_calls);
+    for (const auto& c : components_)
+      if (!c->is_cost()) c->first_derivatives(x, values);
+  }
+
+  void hessian_values(const double* x, double sigma, const double* lambda, double* values) const {
+    Timer t(stats_.hessian_seconds, stats_.hessian_calls);
+    std::fill(values, values + hessian_.size(), 0.0);
+    for (const auto& c : components_) c->add_hessian(x, sigma, lambda, values);
+  }
+
+  const EvaluationStats& stats() const { return stats_; }
+  void reset_stats() const { stats_ = {}; }
+
+ private:
+  struct Timer {
+    Timer(double& seconds, long& calls)
+        : seconds_(seconds), start_(std::chrono::steady_clock::now()) {
+      ++calls;
+    }
+    ~Timer() {
+      seconds_ += std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count();
+    }
+    double& seconds_;
+    std::chrono::steady_clock::time_point start_;
+  };
+
+  Eigen::VectorXd lower_, upper_, guess_, g_lower_, g_upper_;
+  std::vector<std::unique_ptr<Component>> components_;
+  std::vector<int> first_rows_;
+  JacobianPattern jacobian_;
+  HessianPattern hessian_;
+  bool finalized_ = false;
+  mutable EvaluationStats stats_;
+};
+
+}  // namespace collo::nlp

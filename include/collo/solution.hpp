@@ -1,0 +1,157 @@
+// SPDX-License-Identifier: MIT
+#pragma once
+// The result of a solve: the solver's own status (never a silent success), counts, timings, and
+// every trajectory on the collocation grid.
+//
+//   collo::Solution s = collo::solve(problem, collo::IpoptOptions{});
+//   if (!s.success()) throw std::runtime_error("solve failed: " + s.solver_status);
+//   s.write_csv("out/traj.csv");  // atomic: written to a temporary name, then renamed
+//
+// Rows of the trajectory matrices are points k = 0 .. N*K (see transcription/layout.hpp).
+// WARNINGS
+// 1. Radau IIA has no collocation point at an interval's start, so the stage variables (controls,
+//    accelerations, forces) do not exist at t = 0; row 0 of `u` and `stage` repeats row 1 (the
+//    first collocation point) so that a controller has a command at t = 0.
+
+#include <Eigen/Core>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <limits>
+#include <string>
+#include <vector>
+
+#include "collo/error.hpp"
+#include "collo/nlp/sparse_nlp.hpp"
+
+namespace collo {
+
+enum class SolveStatus {
+  success,          ///< converged to the requested tolerance
+  acceptable,       ///< converged to the solver's "acceptable" tolerance only
+  infeasible,       ///< the solver found (or ended at) an infeasible point
+  iteration_limit,  ///< stopped at the iteration or evaluation limit
+  time_limit,       ///< stopped at the time limit
+  numerical_error,  ///< failed: restoration failure, tiny steps, invalid numbers, divergence
+  invalid_problem,  ///< the solver rejected the problem or an option
+  error,            ///< anything else (exceptions, memory)
+};
+
+inline const char* to_string(SolveStatus s) {
+  switch (s) {
+    case SolveStatus::success: return "success";
+    case SolveStatus::acceptable: return "acceptable";
+    case SolveStatus::infeasible: return "infeasible";
+    case SolveStatus::iteration_limit: return "iteration_limit";
+    case SolveStatus::time_limit: return "time_limit";
+    case SolveStatus::numerical_error: return "numerical_error";
+    case SolveStatus::invalid_problem: return "invalid_problem";
+    case SolveStatus::error: return "error";
+  }
+  return "error";
+}
+
+/// What a solver adapter returns about the NLP itself.
+struct NlpResult {
+  SolveStatus status = SolveStatus::error;
+  std::string solver;         ///< "ipopt", "nlopt-slsqp", ...
+  std::string solver_status;  ///< the solver's own name, e.g. "Solve_Succeeded"
+  std::string message;        ///< extra detail on a failure (empty otherwise)
+  int iterations = 0;
+  double objective = std::numeric_limits<double>::quiet_NaN();
+  double solve_seconds = 0;
+  Eigen::VectorXd primal;
+  Eigen::VectorXd constraint_multipliers;
+};
+
+/// Largest violation of the constraint rows and variable bounds at x (0 if feasible).
+inline double constraint_violation(const nlp::SparseNlp& nlp, const Eigen::VectorXd& x) {
+  double worst = 0;
+  Eigen::VectorXd g(nlp.constraints());
+  nlp.constraint_values(x.data(), g.data());
+  for (int i = 0; i < g.size(); ++i)
+    worst = std::max({worst, nlp.constraint_lower()[i] - g[i], g[i] - nlp.constraint_upper()[i]});
+  for (int i = 0; i < x.size(); ++i)
+    worst = std::max({worst, nlp.variable_lower()[i] - x[i], x[i] - nlp.variable_upper()[i]});
+  if (!std::isfinite(worst)) return std::numeric_limits<double>::infinity();
+  return worst;
+}
+
+struct Solution {
+  SolveStatus status = SolveStatus::error;
+  std::string solver;
+  std::string solver_status;  ///< the solver's own status name
+  std::string message;        ///< extra detail on a failure (empty otherwise)
+  int iterations = 0;
+  double objective = std::numeric_limits<double>::quiet_NaN();
+  double constraint_violation = std::numeric_limits<double>::quiet_NaN();
+  double solve_seconds = 0;  ///< wall time of the whole solver call
+  double eval_seconds = 0;   ///< part of it spent in collo's callbacks
+  nlp::EvaluationStats evaluations;
+  int variables = 0;
+  int constraints = 0;
+
+  int intervals = 0;  ///< N
+  int stages = 0;     ///< K
+  int nq = 0;         ///< second-order policies: coordinates (0 for first order)
+  int nu = 0, nf = 0;
+  Eigen::VectorXd t;          ///< time of every point [s] (dim N*K+1)
+  Eigen::MatrixXd x;          ///< states, one row per point (dim N*K+1 x nx)
+  Eigen::MatrixXd stage;      ///< stage variables w (see PointLayout), row 0 repeats row 1
+  Eigen::MatrixXd u;          ///< controls, row 0 repeats row 1
+  std::vector<int> node;      ///< dissertation node number of each point
+  Eigen::VectorXd primal;     ///< the raw NLP vector, for warm starts
+
+  bool success() const { return status == SolveStatus::success; }
+  double final_time() const { return t.size() ? t[t.size() - 1] : 0.0; }
+
+  /// Second-order parts (empty for a first-order policy).
+  Eigen::MatrixXd q() const { return x.leftCols(nq); }
+  Eigen::MatrixXd qd() const { return x.middleCols(nq, nq); }
+  Eigen::MatrixXd qdd() const { return nq ? Eigen::MatrixXd(stage.leftCols(nq)) : Eigen::MatrixXd(); }
+  Eigen::MatrixXd forces() const { return stage.middleCols(stage.cols() - nf, nf); }
+
+  /// Writes t, node, x, u (and qdd, f for second-order policies) with a header row. Column names
+  /// default to x0.., u0..; pass state_names/control_names to name them. Atomic.
+  void write_csv(const std::string& path, const std::vector<std::string>& state_names = {},
+                 const std::vector<std::string>& control_names = {}) const {
+    COLLO_CHECK(state_names.empty() || static_cast<int>(state_names.size()) == x.cols(),
+                "state_names has size " << state_names.size() << " (expected " << x.cols() << ")");
+    COLLO_CHECK(control_names.empty() || static_cast<int>(control_names.size()) == u.cols(),
+                "control_names has size " << control_names.size() << " (expected " << u.cols()
+                                          << ")");
+    const std::string tmp = path + ".tmp";
+    {
+      std::ofstream out(tmp);
+      COLLO_CHECK(out.good(), "cannot open '" << tmp << "' for writing");
+      out.precision(17);
+      out << "t,node";
+      for (int i = 0; i < x.cols(); ++i)
+        out << ',' << (state_names.empty() ? "x" + std::to_string(i) : state_names[i]);
+      for (int i = 0; i < u.cols(); ++i)
+        out << ',' << (control_names.empty() ? "u" + std::to_string(i) : control_names[i]);
+      for (int i = 0; i < (nq ? nq : 0); ++i) out << ",qdd" << i;
+      for (int i = 0; i < nf; ++i) out << ",f" << i;
+      out << '\n';
+      const Eigen::MatrixXd accel = qdd(), f = forces();
+      for (int k = 0; k < t.size(); ++k) {
+        out << t[k] << ',' << node[k];
+        for (int i = 0; i < x.cols(); ++i) out << ',' << x(k, i);
+        for (int i = 0; i < u.cols(); ++i) out << ',' << u(k, i);
+        for (int i = 0; i < accel.cols(); ++i) out << ',' << accel(k, i);
+        for (int i = 0; i < f.cols(); ++i) out << ',' << f(k, i);
+        out << '\n';
+      }
+      out.flush();
+      COLLO_CHECK(out.good(), "failed writing '" << tmp << "'");
+    }
+    std::error_code ec;
+    std::filesystem::rename(tmp, path, ec);
+    if (ec) {
+      std::filesystem::remove(tmp);
+      COLLO_CHECK(false, "cannot rename '" << tmp << "' to '" << path << "': " << ec.message());
+    }
+  }
+};
+
+}  // namespace collo

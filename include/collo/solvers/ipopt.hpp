@@ -1,0 +1,222 @@
+// SPDX-License-Identifier: MIT
+#pragma once
+// The Ipopt backend: an Ipopt::TNLP that only delegates to collo's SparseNlp.
+//
+//   #include <collo/solvers/ipopt.hpp>     // link collo::ipopt
+//   collo::IpoptOptions options;
+//   options.exact_hessian = false;         // L-BFGS instead of the AD Hessian
+//   collo::Solution s = collo::solve(problem, options);
+//
+// The Solution carries Ipopt's own status name (Solve_Succeeded, Infeasible_Problem_Detected,
+// ...) and collo's SolveStatus for it; only Solve_Succeeded maps to SolveStatus::success.
+//
+// WARNINGS
+// 1. This header needs Ipopt: it is not included by collo/collo.hpp.
+
+#include <IpIpoptApplication.hpp>
+#include <IpSolveStatistics.hpp>
+#include <IpTNLP.hpp>
+#include <chrono>
+#include <cstring>
+#include <exception>
+
+#include "collo/nlp/sparse_nlp.hpp"
+#include "collo/solution.hpp"
+#include "collo/solvers/ipopt_options.hpp"
+
+namespace collo {
+namespace detail {
+
+inline const char* ipopt_status_name(Ipopt::ApplicationReturnStatus s) {
+  using namespace Ipopt;
+  switch (s) {
+    case Solve_Succeeded: return "Solve_Succeeded";
+    case Solved_To_Acceptable_Level: return "Solved_To_Acceptable_Level";
+    case Infeasible_Problem_Detected: return "Infeasible_Problem_Detected";
+    case Search_Direction_Becomes_Too_Small: return "Search_Direction_Becomes_Too_Small";
+    case Diverging_Iterates: return "Diverging_Iterates";
+    case User_Requested_Stop: return "User_Requested_Stop";
+    case Feasible_Point_Found: return "Feasible_Point_Found";
+    case Maximum_Iterations_Exceeded: return "Maximum_Iterations_Exceeded";
+    case Restoration_Failed: return "Restoration_Failed";
+    case Error_In_Step_Computation: return "Error_In_Step_Computation";
+    case Maximum_CpuTime_Exceeded: return "Maximum_CpuTime_Exceeded";
+    case Not_Enough_Degrees_Of_Freedom: return "Not_Enough_Degrees_Of_Freedom";
+    case Invalid_Problem_Definition: return "Invalid_Problem_Definition";
+    case Invalid_Option: return "Invalid_Option";
+    case Invalid_Number_Detected: return "Invalid_Number_Detected";
+    case Unrecoverable_Exception: return "Unrecoverable_Exception";
+    case NonIpopt_Exception_Thrown: return "NonIpopt_Exception_Thrown";
+    case Insufficient_Memory: return "Insufficient_Memory";
+    case Internal_Error: return "Internal_Error";
+  }
+  return "Unknown_Ipopt_Status";
+}
+
+inline SolveStatus ipopt_status(Ipopt::ApplicationReturnStatus s) {
+  using namespace Ipopt;
+  switch (s) {
+    case Solve_Succeeded: return SolveStatus::success;
+    case Solved_To_Acceptable_Level: return SolveStatus::acceptable;
+    case Infeasible_Problem_Detected: return SolveStatus::infeasible;
+    case Maximum_Iterations_Exceeded: return SolveStatus::iteration_limit;
+    case Maximum_CpuTime_Exceeded: return SolveStatus::time_limit;
+    case Search_Direction_Becomes_Too_Small:
+    case Diverging_Iterates:
+    case Restoration_Failed:
+    case Error_In_Step_Computation:
+    case Invalid_Number_Detected: return SolveStatus::numerical_error;
+    case Not_Enough_Degrees_Of_Freedom:
+    case Invalid_Problem_Definition:
+    case Invalid_Option: return SolveStatus::invalid_problem;
+    default: return SolveStatus::error;
+  }
+}
+
+class IpoptAdapter final : public Ipopt::TNLP {
+ public:
+  explicit IpoptAdapter(const nlp::SparseNlp& nlp) : nlp_(nlp) {}
+
+  bool get_nlp_info(Ipopt::Index& n, Ipopt::Index& m, Ipopt::Index& nnz_jac,
+                    Ipopt::Index& nnz_hess, IndexStyleEnum& style) override {
+    n = nlp_.variables();
+    m = nlp_.constraints();
+    nnz_jac = nlp_.jacobian_pattern().size();
+    nnz_hess = nlp_.hessian_pattern().size();
+    style = C_STYLE;
+    return true;
+  }
+  bool get_bounds_info(Ipopt::Index n, Ipopt::Number* xl, Ipopt::Number* xu, Ipopt::Index m,
+                       Ipopt::Number* gl, Ipopt::Number* gu) override {
+    std::memcpy(xl, nlp_.variable_lower().data(), sizeof(double) * n);
+    std::memcpy(xu, nlp_.variable_upper().data(), sizeof(double) * n);
+    std::memcpy(gl, nlp_.constraint_lower().data(), sizeof(double) * m);
+    std::memcpy(gu, nlp_.constraint_upper().data(), sizeof(double) * m);
+    return true;
+  }
+  bool get_starting_point(Ipopt::Index n, bool init_x, Ipopt::Number* x, bool init_z,
+                          Ipopt::Number*, Ipopt::Number*, Ipopt::Index, bool init_lambda,
+                          Ipopt::Number*) override {
+    if (init_z || init_lambda) return false;  // collo warm-starts primal variables only
+    if (init_x) std::memcpy(x, nlp_.initial_guess().data(), sizeof(double) * n);
+    return true;
+  }
+  bool eval_f(Ipopt::Index, const Ipopt::Number* x, bool, Ipopt::Number& f) override {
+    f = nlp_.objective(x);
+    return std::isfinite(f);
+  }
+  bool eval_grad_f(Ipopt::Index, const Ipopt::Number* x, bool, Ipopt::Number* grad) override {
+    nlp_.gradient(x, grad);
+    return true;
+  }
+  bool eval_g(Ipopt::Index, const Ipopt::Number* x, bool, Ipopt::Index, Ipopt::Number* g) override {
+    nlp_.constraint_values(x, g);
+    return true;
+  }
+  bool eval_jac_g(Ipopt::Index, const Ipopt::Number* x, bool, Ipopt::Index, Ipopt::Index,
+                  Ipopt::Index* rows, Ipopt::Index* cols, Ipopt::Number* values) override {
+    if (values == nullptr) {
+      const auto& p = nlp_.jacobian_pattern();
+      std::copy(p.rows.begin(), p.rows.end(), rows);
+      std::copy(p.cols.begin(), p.cols.end(), cols);
+    } else {
+      nlp_.jacobian_values(x, values);
+    }
+    return true;
+  }
+  bool eval_h(Ipopt::Index, const Ipopt::Number* x, bool, Ipopt::Number sigma, Ipopt::Index,
+              const Ipopt::Number* lambda, bool, Ipopt::Index, Ipopt::Index* rows,
+              Ipopt::Index* cols, Ipopt::Number* values) override {
+    if (values == nullptr) {
+      const auto& p = nlp_.hessian_pattern();
+      std::copy(p.rows.begin(), p.rows.end(), rows);
+      std::copy(p.cols.begin(), p.cols.end(), cols);
+    } else {
+      nlp_.hessian_values(x, sigma, lambda, values);
+    }
+    return true;
+  }
+  void finalize_solution(Ipopt::SolverReturn, Ipopt::Index n, const Ipopt::Number* x,
+                         const Ipopt::Number*, const Ipopt::Number*, Ipopt::Index m,
+                         const Ipopt::Number*, const Ipopt::Number* lambda, Ipopt::Number obj,
+                         const Ipopt::IpoptData*, Ipopt::IpoptCalculatedQuantities*) override {
+    primal = Eigen::Map<const Eigen::VectorXd>(x, n);
+    multipliers = Eigen::Map<const Eigen::VectorXd>(lambda, m);
+    objective = obj;
+  }
+
+  Eigen::VectorXd primal, multipliers;
+  double objective = std::numeric_limits<double>::quiet_NaN();
+
+ private:
+  const nlp::SparseNlp& nlp_;
+};
+
+}  // namespace detail
+
+/// Solves a finalised SparseNlp with Ipopt.
+inline NlpResult solve_nlp(const nlp::SparseNlp& nlp, const IpoptOptions& options) {
+  COLLO_CHECK(nlp.finalized(), "internal: solve_nlp needs a finalised NLP");
+  NlpResult result;
+  result.solver = options.exact_hessian ? "ipopt" : "ipopt-lbfgs";
+  Ipopt::SmartPtr<Ipopt::IpoptApplication> app = IpoptApplicationFactory();
+  app->RethrowNonIpoptException(false);
+  bool ok = true;
+  auto set_option = [&](const std::string& name, auto value) {
+    bool accepted;
+    if constexpr (std::is_same_v<decltype(value), std::string>)
+      accepted = app->Options()->SetStringValue(name, value);
+    else if constexpr (std::is_same_v<decltype(value), int>)
+      accepted = app->Options()->SetIntegerValue(name, value);
+    else
+      accepted = app->Options()->SetNumericValue(name, value);
+    if (!accepted) {
+      ok = false;
+      result.solver_status = "Invalid_Option";
+      result.status = SolveStatus::invalid_problem;
+      result.message = "Ipopt rejected option '" + name + "'";
+    }
+  };
+  set_option("print_level", options.print_level);
+  set_option("tol", options.tol);
+  set_option("max_iter", options.max_iter);
+  set_option("max_cpu_time", options.max_cpu_time);
+  set_option("linear_solver", options.linear_solver);
+  set_option("hessian_approximation",
+             std::string(options.exact_hessian ? "exact" : "limited-memory"));
+  if (options.print_level == 0) set_option("sb", std::string("yes"));  // no banner
+  for (const auto& [k, v] : options.string_options) set_option(k, v);
+  for (const auto& [k, v] : options.integer_options) set_option(k, v);
+  for (const auto& [k, v] : options.numeric_options) set_option(k, v);
+  if (!ok) return result;
+
+  const auto start = std::chrono::steady_clock::now();
+  Ipopt::ApplicationReturnStatus status = app->Initialize();
+  if (status != Ipopt::Solve_Succeeded) {
+    result.solver_status = detail::ipopt_status_name(status);
+    result.status = detail::ipopt_status(status);
+    result.message = "Ipopt failed to initialise";
+    return result;
+  }
+  Ipopt::SmartPtr<detail::IpoptAdapter> adapter = new detail::IpoptAdapter(nlp);
+  status = app->OptimizeTNLP(Ipopt::SmartPtr<Ipopt::TNLP>(GetRawPtr(adapter)));
+  result.solve_seconds =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  result.solver_status = detail::ipopt_status_name(status);
+  result.status = detail::ipopt_status(status);
+  if (Ipopt::IsValid(app->Statistics())) result.iterations = app->Statistics()->IterationCount();
+  result.primal = adapter->primal;
+  result.constraint_multipliers = adapter->multipliers;
+  result.objective = adapter->objective;
+  return result;
+}
+
+/// Transcribes and solves an optimal control problem with Ipopt.
+template <class Problem>
+Solution solve(const Problem& problem, const IpoptOptions& options) {
+  const nlp::SparseNlp nlp = problem.transcribe();
+  const NlpResult result = solve_nlp(nlp, options);
+  return problem.make_solution(nlp, result);
+}
+
+}  // namespace collo

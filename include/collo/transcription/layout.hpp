@@ -1,0 +1,36 @@
+// SPDX-License-Identifier: MIT
+#pragma once
+// Where every decision variable of a transcribed problem lives in the NLP vector.
+//
+// Points are numbered k = 0 .. N*K: k = 0 is the start of the first interval, and k = n*K + p
+// (p = 1..K) is collocation point p of interval n; because Radau IIA has c_K = 1, the last point
+// of an interval is the first of the next, so it is stored once. In the dissertation's notation
+// point n*K + p is [n+1, p]; "node" m (m = 1..N) is the set of points of interval m-1 and node 0
+// is point 0. The NLP vector is
+//
+//   [x_0] [x_1 w_1] [x_2 w_2] ... [x_{NK} w_{NK}] [time variables]
+//
+// interleaved per point, so the Jacobian is banded before any reordering.
+
+#include "collo/error.hpp"
+
+namespace collo {
+
+struct VariableLayout {
+  int nx = 0;          ///< states per point
+  int nw = 0;          ///< stage variables per collocation point
+  int stages = 1;      ///< K
+  int intervals = 1;   ///< N
+  int time_count = 0;  ///< time decision variables (0, N or 1)
+
+  int points() const { return intervals * stages + 1; }
+  int point(int interval, int p) const { return interval * stages + p; }
+  int state(int point, int i) const { return point == 0 ? i : nx + (point - 1) * (nx + nw) + i; }
+  int stage(int point, int i) const { return nx + (point - 1) * (nx + nw) + nx + i; }
+  int time(int index) const { return nx + (points() - 1) * (nx + nw) + index; }
+  int variables() const { return nx + (points() - 1) * (nx + nw) + time_count; }
+  /// The node (dissertation numbering) a point belongs to.
+  int node_of(int point) const { return point == 0 ? 0 : (point - 1) / stages + 1; }
+};
+
+}  // namespace collo

@@ -1,0 +1,131 @@
+// SPDX-License-Identifier: MIT
+#pragma once
+// How one collocation point of a policy is laid out as decision variables.
+//
+// Every point holds the state x; every collocation (stage) point also holds the stage variables
+// w. The integration defects are written once against this layout (see defects.hpp):
+//
+//   kind          x            w                     dynamics residual at a stage point
+//   first order   x (nx)       [xdot (nx), u (nu)]   xdot - f(x, u)                  (nx rows)
+//   second order  [q, qd]      [qdd (nq), u, f]      r(q, qd, qdd, u, f)             (nq rows)
+//
+// The derivative of each state component is one variable of the same point (first order: xdot_i;
+// second order: qd_i for q_i and qdd_i for qd_i), so the defects are bilinear in the step and
+// those variables, and their derivatives are exact and cheap.
+//
+// Path constraints and integrand costs receive a Point<T> view with named parts: `x`, `u`, and,
+// for second-order policies, `q`, `qd`, `qdd`, `f`.
+
+#include <Eigen/Core>
+#include <limits>
+
+#include "collo/model/policy.hpp"
+
+namespace collo {
+
+/// Which block of a point a variable lives in.
+enum class PointBlock { state, stage };
+
+template <class Policy>
+struct PointLayout;
+
+template <FirstOrderPolicy P>
+struct PointLayout<P> {
+  static constexpr bool second_order = false;
+  static constexpr int nx = P::nx;
+  static constexpr int nu = P::nu;
+  static constexpr int nf = 0;
+  static constexpr int nw = P::nx + P::nu;
+  static constexpr int nr = P::nx;
+  static constexpr int u_offset = P::nx;  // in w
+  static constexpr int f_offset = nw;     // in w (empty)
+
+  struct Source {
+    PointBlock block;
+    int offset;
+  };
+  static constexpr Source derivative_of_state(int i) { return {PointBlock::stage, i}; }
+
+  template <class T>
+  struct Point {
+    Vector<T, nx> x;
+    Vector<T, nu> u;
+  };
+
+  template <class T, class Z>
+  static Point<T> unpack(const Z& z) {
+    Point<T> p;
+    p.x = z.template head<nx>();
+    p.u = z.template segment<nu>(nx + u_offset);
+    return p;
+  }
+
+  /// z = [x, w] (nx + nw); r (nr).
+  /// poison: fill the policy's output with NaN first, so unwritten entries show (probe only).
+  template <class T, class Z, class R>
+  static void residual(const P& policy, const Z& z, R& r, bool poison = false) {
+    Vector<T, nx> x = z.template head<nx>();
+    Vector<T, nu> u = z.template segment<nu>(nx + u_offset);
+    Vector<T, nx> xdot;
+    if (poison) xdot.setConstant(T(std::numeric_limits<double>::quiet_NaN()));
+    policy.dynamics(x, u, xdot);
+    r = z.template segment<nx>(nx) - xdot;
+  }
+};
+
+template <SecondOrderPolicy P>
+  requires(!FirstOrderPolicy<P>)
+struct PointLayout<P> {
+  static constexpr bool second_order = true;
+  static constexpr int nq = P::nq;
+  static constexpr int nx = 2 * P::nq;
+  static constexpr int nu = P::nu;
+  static constexpr int nf = P::nf;
+  static constexpr int nw = P::nq + P::nu + P::nf;
+  static constexpr int nr = P::nq;
+  static constexpr int u_offset = P::nq;         // in w
+  static constexpr int f_offset = P::nq + P::nu;  // in w
+
+  struct Source {
+    PointBlock block;
+    int offset;
+  };
+  static constexpr Source derivative_of_state(int i) {
+    return i < nq ? Source{PointBlock::state, nq + i} : Source{PointBlock::stage, i - nq};
+  }
+
+  template <class T>
+  struct Point {
+    Vector<T, nx> x;
+    Vector<T, nq> q, qd, qdd;
+    Vector<T, nu> u;
+    Vector<T, nf> f;
+  };
+
+  template <class T, class Z>
+  static Point<T> unpack(const Z& z) {
+    Point<T> p;
+    p.x = z.template head<nx>();
+    p.q = z.template head<nq>();
+    p.qd = z.template segment<nq>(nq);
+    p.qdd = z.template segment<nq>(nx);
+    p.u = z.template segment<nu>(nx + u_offset);
+    p.f = z.template segment<nf>(nx + f_offset);
+    return p;
+  }
+
+  template <class T, class Z, class R>
+  static void residual(const P& policy, const Z& z, R& r, bool poison = false) {
+    Vector<T, nq> q = z.template head<nq>();
+    Vector<T, nq> qd = z.template segment<nq>(nq);
+    Vector<T, nq> qdd = z.template segment<nq>(nx);
+    Vector<T, nu> u = z.template segment<nu>(nx + u_offset);
+    Vector<T, nf> f = z.template segment<nf>(nx + f_offset);
+    Vector<T, nq> out;
+    if (poison) out.setConstant(T(std::numeric_limits<double>::quiet_NaN()));
+    policy.residual(q, qd, qdd, u, f, out);
+    r = out;
+  }
+};
+
+}  // namespace collo

@@ -1,0 +1,548 @@
+// SPDX-License-Identifier: MIT
+#pragma once
+// OptimalControlProblem: a dynamics policy, an integrator and a mesh, plus bounds, constraints
+// and costs, transcribed into a sparse NLP by direct collocation.
+//
+//   collo::OptimalControlProblem problem(CartPole{}, collo::RadauIIA<3>{}, collo::Mesh::fixed(30, 2));
+//   problem.fix_initial_state(x0);
+//   problem.fix_final_state(xT);
+//   problem.bound_states(x_min, x_max);
+//   problem.bound_controls(u_min, u_max);
+//   problem.add_cost(collo::ControlEffort(1.0));
+//   collo::Solution s = collo::solve(problem, collo::IpoptOptions{});
+//
+// The problem is a description; transcribe() builds the NLP (patterns, scatter positions) once and
+// every evaluation afterwards only reads and writes preallocated buffers.
+//
+// WARNINGS
+// 1. A later bound call on the same variables replaces the earlier one; it does not intersect.
+// 2. Path constraints and integrand costs are evaluated at the collocation points (nodes 1..N),
+//    where controls exist; the initial point is constrained by bounds and boundary constraints.
+// 3. A callable given to add_path_constraint etc. must be generic over the scalar (an `auto`
+//    parameter or a member template): it is called with double, Jet and nested Jet.
+
+#include <Eigen/Core>
+#include <algorithm>
+#include <cmath>
+#include <memory>
+#include <type_traits>
+#include <vector>
+
+#include "collo/error.hpp"
+#include "collo/integrators/integrator.hpp"
+#include "collo/integrators/radau_iia.hpp"
+#include "collo/model/policy.hpp"
+#include "collo/nlp/ad_block_set.hpp"
+#include "collo/nlp/sparse_nlp.hpp"
+#include "collo/solution.hpp"
+#include "collo/transcription/defects.hpp"
+#include "collo/transcription/layout.hpp"
+#include "collo/transcription/mesh.hpp"
+#include "collo/transcription/node_range.hpp"
+#include "collo/transcription/point_layout.hpp"
+
+namespace collo {
+
+namespace detail {
+/// A constant cost (final time on a fixed mesh) or a linear one (final time otherwise).
+class LinearCost final : public nlp::Component {
+ public:
+  LinearCost(std::vector<int> variables, std::vector<double> coefficients, double constant)
+      : variables_(std::move(variables)), coefficients_(std::move(coefficients)), constant_(constant) {}
+  std::unique_ptr<nlp::Component> clone() const override {
+    return std::make_unique<LinearCost>(*this);
+  }
+  int rows() const override { return 0; }
+  bool is_cost() const override { return true; }
+  void row_bounds(double*, double*) const override {}
+  void structure(int, nlp::JacobianPattern&, nlp::HessianPattern&) override {}
+  void values(const double* x, double* f) const override {
+    double sum = constant_;
+    for (std::size_t i = 0; i < variables_.size(); ++i) sum += coefficients_[i] * x[variables_[i]];
+    *f += sum;
+  }
+  void first_derivatives(const double*, double* grad) const override {
+    for (std::size_t i = 0; i < variables_.size(); ++i) grad[variables_[i]] += coefficients_[i];
+  }
+  void add_hessian(const double*, double, const double*, double*) const override {}
+
+ private:
+  std::vector<int> variables_;
+  std::vector<double> coefficients_;
+  double constant_;
+};
+
+template <class Z>
+using ScalarOf = typename std::decay_t<Z>::Scalar;
+}  // namespace detail
+
+template <class Policy>
+class OptimalControlProblem {
+  static_assert(DynamicsPolicy<Policy>, COLLO_POLICY_REQUIREMENTS);
+
+ public:
+  using Layout = PointLayout<Policy>;
+  static constexpr int nx = Layout::nx;
+  static constexpr int nu = Layout::nu;
+  static constexpr int nw = Layout::nw;
+  static constexpr int nf = Layout::nf;
+  template <class T>
+  using Point = typename Layout::template Point<T>;
+
+  OptimalControlProblem(Policy policy, ButcherTableau tableau, Mesh mesh)
+      : policy_(std::move(policy)), tableau_(std::move(tableau)), mesh_(std::move(mesh)) {
+    layout_.nx = nx;
+    layout_.nw = nw;
+    layout_.stages = tableau_.stages;
+    layout_.intervals = mesh_.intervals();
+    layout_.time_count = mesh_.time_variables();
+    const int n = layout_.variables();
+    lower_ = Eigen::VectorXd::Constant(n, -std::numeric_limits<double>::infinity());
+    upper_ = Eigen::VectorXd::Constant(n, std::numeric_limits<double>::infinity());
+    for (int i = 0; i < layout_.time_count; ++i) {
+      lower_[layout_.time(i)] = mesh_.time_lower();
+      upper_[layout_.time(i)] = mesh_.time_upper();
+    }
+  }
+
+  template <Integrator I>
+  OptimalControlProblem(Policy policy, I, Mesh mesh)
+      : OptimalControlProblem(std::move(policy), I::tableau(), std::move(mesh)) {}
+
+  const Policy& policy() const { return policy_; }
+  const ButcherTableau& tableau() const { return tableau_; }
+  const Mesh& mesh() const { return mesh_; }
+  const VariableLayout& layout() const { return layout_; }
+  int intervals() const { return layout_.intervals; }
+  int stages() const { return layout_.stages; }
+
+  // ---------------------------------------------------------------- bounds
+  /// Bounds on the states at every point of the given nodes.
+  void bound_states(const Eigen::VectorXd& lower, const Eigen::VectorXd& upper,
+                    NodeRange nodes = NodeRange::all()) {
+    check_bounds(lower, upper, nx, "state bounds");
+    for_points(nodes, false, [&](int k) { set_block(layout_.state(k, 0), lower, upper); });
+  }
+  /// Bounds on the controls at every collocation point of the given nodes.
+  void bound_controls(const Eigen::VectorXd& lower, const Eigen::VectorXd& upper,
+                      NodeRange nodes = NodeRange::all()) {
+    check_bounds(lower, upper, nu, "control bounds");
+    for_points(nodes, true,
+               [&](int k) { set_block(layout_.stage(k, Layout::u_offset), lower, upper); });
+  }
+  /// Second-order policies: bounds on the accelerations qdd.
+  void bound_accelerations(const Eigen::VectorXd& lower, const Eigen::VectorXd& upper,
+                           NodeRange nodes = NodeRange::all())
+    requires Layout::second_order
+  {
+    check_bounds(lower, upper, Layout::nq, "acceleration bounds");
+    for_points(nodes, true, [&](int k) { set_block(layout_.stage(k, 0), lower, upper); });
+  }
+  /// Second-order policies: bounds on the force variables f.
+  void bound_forces(const Eigen::VectorXd& lower, const Eigen::VectorXd& upper,
+                    NodeRange nodes = NodeRange::all())
+    requires Layout::second_order
+  {
+    check_bounds(lower, upper, nf, "force bounds");
+    for_points(nodes, true,
+               [&](int k) { set_block(layout_.stage(k, Layout::f_offset), lower, upper); });
+  }
+  void bound_initial_state(const Eigen::VectorXd& lower, const Eigen::VectorXd& upper) {
+    bound_states(lower, upper, NodeRange::only(0));
+  }
+  void bound_final_state(const Eigen::VectorXd& lower, const Eigen::VectorXd& upper) {
+    check_bounds(lower, upper, nx, "final state bounds");
+    set_block(layout_.state(layout_.points() - 1, 0), lower, upper);
+  }
+  void fix_initial_state(const Eigen::VectorXd& x0) { bound_initial_state(x0, x0); }
+  void fix_final_state(const Eigen::VectorXd& xN) { bound_final_state(xN, xN); }
+  /// Fixes one component of the initial (final) state.
+  void fix_initial_state(int component, double value) { fix_component(0, component, value); }
+  void fix_final_state(int component, double value) {
+    fix_component(layout_.points() - 1, component, value);
+  }
+
+  // ------------------------------------------------------------ constraints
+  /// lower <= g(point) <= upper at every collocation point of `nodes`;
+  /// g is called as g(const Point<T>&, Vector<T, M>&).
+  template <int M, class G>
+  void add_path_constraint(G g, const Vector<double, M>& lower, const Vector<double, M>& upper,
+                           NodeRange nodes = NodeRange::all()) {
+    check_bounds(lower, upper, M, "path constraint bounds");
+    auto local = [g = std::move(g)](const auto& z, double, auto& out) {
+      using T = detail::ScalarOf<decltype(z)>;
+      g(Layout::template unpack<T>(z), out);
+    };
+    auto set = std::make_shared<nlp::AdBlockSet<nx + nw, M, decltype(local)>>(local, lower, upper);
+    for_points(nodes, true, [&](int k) { set->add(point_inputs(k)); });
+    add_component(set);
+  }
+
+  /// lower <= b(x_0, x_N) <= upper; b is called as b(const Vector<T, nx>& x0, xN, Vector<T, M>&).
+  template <int M, class B>
+  void add_boundary_constraint(B b, const Vector<double, M>& lower,
+                               const Vector<double, M>& upper) {
+    check_bounds(lower, upper, M, "boundary constraint bounds");
+    auto local = [b = std::move(b)](const auto& z, double, auto& out) {
+      using T = detail::ScalarOf<decltype(z)>;
+      const Vector<T, nx> x0 = z.template head<nx>(), xN = z.template tail<nx>();
+      b(x0, xN, out);
+    };
+    auto set = std::make_shared<nlp::AdBlockSet<2 * nx, M, decltype(local)>>(local, lower, upper);
+    nlp::BlockInputs<2 * nx> in;
+    for (int i = 0; i < nx; ++i) {
+      in.variable[i] = layout_.state(0, i);
+      in.variable[nx + i] = layout_.state(layout_.points() - 1, i);
+    }
+    set->add(in);
+    add_component(set);
+  }
+
+  // ------------------------------------------------------------------ costs
+  /// Integral over the horizon of L(point) by the integrator's quadrature:
+  /// sum_n h_n sum_j b_j L(point(n, j)). L is called as L(const Point<T>&) and returns T.
+  template <class L>
+  void add_integral_cost(L integrand) {
+    constexpr int W = nx + nw + 1;
+    auto local = [L_ = std::move(integrand)](const auto& z, double weight, auto& out) {
+      using T = detail::ScalarOf<decltype(z)>;
+      out[0] = weight * z[W - 1] * L_(Layout::template unpack<T>(z));
+    };
+    auto set = std::make_shared<nlp::AdBlockSet<W, 1, decltype(local)>>(
+        nlp::AdBlockSet<W, 1, decltype(local)>::cost(local));
+    for (int n = 0; n < intervals(); ++n)
+      for (int j = 1; j <= stages(); ++j) {
+        auto point = point_inputs(layout_.point(n, j));
+        nlp::BlockInputs<W> in;
+        std::copy(point.variable.begin(), point.variable.end(), in.variable.begin());
+        const int tv = mesh_.time_variable_of(n);
+        in.variable[W - 1] = tv >= 0 ? layout_.time(tv) : -1;
+        in.constant[W - 1] = 1.0;
+        in.parameter = mesh_.scale(n) * tableau_.b[j - 1];
+        set->add(in);
+      }
+    add_component(set);
+  }
+
+  /// phi(x_N), called as phi(const Vector<T, nx>&) returning T.
+  template <class Phi>
+  void add_terminal_cost(Phi phi) {
+    auto local = [phi = std::move(phi)](const auto& z, double, auto& out) { out[0] = phi(z); };
+    auto set = std::make_shared<nlp::AdBlockSet<nx, 1, decltype(local)>>(
+        nlp::AdBlockSet<nx, 1, decltype(local)>::cost(local));
+    nlp::BlockInputs<nx> in;
+    for (int i = 0; i < nx; ++i) in.variable[i] = layout_.state(layout_.points() - 1, i);
+    set->add(in);
+    add_component(set);
+  }
+
+  /// weight * t_N (on a fixed mesh a constant).
+  void add_final_time_cost(double weight = 1.0) {
+    COLLO_CHECK(std::isfinite(weight), "final-time cost weight is " << weight << " (expected finite)");
+    std::vector<int> vars;
+    std::vector<double> coef;
+    double constant = 0;
+    for (int n = 0; n < intervals(); ++n) {
+      const int tv = mesh_.time_variable_of(n);
+      if (tv < 0) {
+        constant += weight * mesh_.scale(n);
+      } else if (mesh_.kind() == Mesh::Kind::variable) {
+        vars.push_back(layout_.time(tv));
+        coef.push_back(weight * mesh_.scale(n));
+      }
+    }
+    if (mesh_.kind() == Mesh::Kind::free_final_time) {
+      vars.push_back(layout_.time(0));
+      coef.push_back(weight);
+    }
+    components_.push_back(std::make_shared<detail::LinearCost>(vars, coef, constant));
+  }
+
+  /// A cost term type (collo/costs/) attaches itself: term.attach(problem).
+  template <class Term>
+  void add_cost(const Term& term) {
+    term.attach(*this);
+  }
+
+  // ---------------------------------------------------------- initial guess
+  /// Linear interpolation in time between two states; stage variables at the slope (first
+  /// order) or zero, clipped into their bounds.
+  void guess_linear(const Eigen::VectorXd& x_start, const Eigen::VectorXd& x_end) {
+    COLLO_CHECK_SIZE(x_start.size(), nx, "initial-guess start state");
+    COLLO_CHECK_SIZE(x_end.size(), nx, "initial-guess end state");
+    check_finite(x_start, "initial-guess start state");
+    check_finite(x_end, "initial-guess end state");
+    guess_ = make_linear_guess(x_start, x_end);
+  }
+  /// The whole NLP vector (for example Solution::primal of an earlier solve of this problem).
+  void set_guess(const Eigen::VectorXd& primal) {
+    COLLO_CHECK_SIZE(primal.size(), layout_.variables(), "initial guess");
+    check_finite(primal, "initial guess");
+    guess_ = primal;
+  }
+  /// Warm start from an earlier solution: its NLP vector if the layout matches, otherwise its
+  /// trajectories interpolated linearly in normalised time onto this mesh.
+  void set_guess(const Solution& earlier) {
+    if (earlier.primal.size() == layout_.variables() && earlier.intervals == intervals() &&
+        earlier.stages == stages()) {
+      set_guess(earlier.primal);
+      return;
+    }
+    COLLO_CHECK(earlier.x.cols() == nx && earlier.stage.cols() == nw && earlier.t.size() >= 2,
+                "warm-start solution has " << earlier.x.cols() << " states and "
+                                           << earlier.stage.cols() << " stage variables (expected "
+                                           << nx << " and " << nw << ")");
+    Eigen::VectorXd z = make_linear_guess(earlier.x.row(0).transpose(),
+                                          earlier.x.bottomRows(1).transpose());
+    const Eigen::VectorXd times = nominal_times();
+    const double T0 = earlier.t[0], T1 = earlier.t[earlier.t.size() - 1];
+    for (int k = 0; k < layout_.points(); ++k) {
+      const double s = times[k] / times[times.size() - 1];
+      const double tq = T0 + s * (T1 - T0);
+      int j = 0;
+      while (j + 2 < earlier.t.size() && earlier.t[j + 1] < tq) ++j;
+      const double span = earlier.t[j + 1] - earlier.t[j];
+      const double a = span > 0 ? std::clamp((tq - earlier.t[j]) / span, 0.0, 1.0) : 0.0;
+      for (int i = 0; i < nx; ++i)
+        z[layout_.state(k, i)] = (1 - a) * earlier.x(j, i) + a * earlier.x(j + 1, i);
+      if (k > 0)
+        for (int i = 0; i < nw; ++i)
+          z[layout_.stage(k, i)] = (1 - a) * earlier.stage(j, i) + a * earlier.stage(j + 1, i);
+    }
+    guess_ = z;
+  }
+  bool has_guess() const { return guess_.size() > 0; }
+
+  // ---------------------------------------------------------- transcription
+  /// The sparse NLP, ready for a solver. Validates bounds and guess and probes the policy.
+  nlp::SparseNlp transcribe() const {
+    nlp::SparseNlp nlp(layout_.variables());
+    for (int i = 0; i < layout_.variables(); ++i) {
+      nlp.variable_lower()[i] = std::max(lower_[i], -nlp::SparseNlp::kInfinity);
+      nlp.variable_upper()[i] = std::min(upper_[i], nlp::SparseNlp::kInfinity);
+    }
+    nlp.initial_guess() = has_guess() ? guess_ : default_guess();
+    probe_policy(nlp.initial_guess());
+
+    nlp.add(std::make_unique<detail::CollocationDefects>(
+        layout_, tableau_, mesh_, [this](int point, int i) {
+          const auto src = Layout::derivative_of_state(i);
+          return src.block == PointBlock::state ? layout_.state(point, src.offset)
+                                                : layout_.stage(point, src.offset);
+        }));
+    nlp.add(dynamics_component());
+    for (const auto& c : components_) nlp.add(c->clone());
+    nlp.finalize();
+    return nlp;
+  }
+
+  /// Turns a solver's answer into trajectories on the collocation grid.
+  Solution make_solution(const nlp::SparseNlp& nlp, const NlpResult& result) const {
+    Solution s;
+    s.status = result.status;
+    s.solver = result.solver;
+    s.solver_status = result.solver_status;
+    s.message = result.message;
+    s.iterations = result.iterations;
+    s.objective = result.objective;
+    s.solve_seconds = result.solve_seconds;
+    s.evaluations = nlp.stats();
+    s.eval_seconds = nlp.stats().total_seconds();
+    s.variables = nlp.variables();
+    s.constraints = nlp.constraints();
+    s.intervals = intervals();
+    s.stages = stages();
+    if constexpr (Layout::second_order) s.nq = Layout::nq;
+    s.nu = nu;
+    s.nf = nf;
+    s.primal = result.primal;
+    if (result.primal.size() != layout_.variables()) return s;
+    s.constraint_violation = constraint_violation(nlp, result.primal);
+    const int P = layout_.points();
+    s.t = times_of(result.primal);
+    s.x.resize(P, nx);
+    s.stage.resize(P, nw);
+    s.node.resize(P);
+    for (int k = 0; k < P; ++k) {
+      s.node[k] = layout_.node_of(k);
+      for (int i = 0; i < nx; ++i) s.x(k, i) = result.primal[layout_.state(k, i)];
+      const int kw = std::max(k, 1);
+      for (int i = 0; i < nw; ++i) s.stage(k, i) = result.primal[layout_.stage(kw, i)];
+    }
+    s.u = s.stage.middleCols(Layout::u_offset, nu);
+    return s;
+  }
+
+  /// Times of every point for an NLP vector z.
+  Eigen::VectorXd times_of(const Eigen::VectorXd& z) const {
+    Eigen::VectorXd t(layout_.points());
+    t[0] = 0;
+    double start = 0;
+    for (int n = 0; n < intervals(); ++n) {
+      const int tv = mesh_.time_variable_of(n);
+      const double h = mesh_.scale(n) * (tv >= 0 ? z[layout_.time(tv)] : 1.0);
+      for (int p = 1; p <= stages(); ++p) t[layout_.point(n, p)] = start + tableau_.c[p - 1] * h;
+      start += h;
+    }
+    return t;
+  }
+
+  const Eigen::VectorXd& variable_lower() const { return lower_; }
+  const Eigen::VectorXd& variable_upper() const { return upper_; }
+
+ private:
+  template <class Set>
+  void add_component(std::shared_ptr<Set> set) {
+    components_.push_back(std::move(set));
+  }
+
+  std::unique_ptr<nlp::Component> dynamics_component() const {
+    auto local = [policy = policy_](const auto& z, double, auto& out) {
+      using T = detail::ScalarOf<decltype(z)>;
+      Layout::template residual<T>(policy, z, out);
+    };
+    using Set = nlp::AdBlockSet<nx + nw, Layout::nr, decltype(local)>;
+    auto set = std::make_unique<Set>(local, Vector<double, Layout::nr>::Zero(),
+                                     Vector<double, Layout::nr>::Zero());
+    for (int k = 1; k < layout_.points(); ++k) set->add(point_inputs(k));
+    return set;
+  }
+
+  nlp::BlockInputs<nx + nw> point_inputs(int k) const {
+    nlp::BlockInputs<nx + nw> in;
+    for (int i = 0; i < nx; ++i) in.variable[i] = layout_.state(k, i);
+    for (int i = 0; i < nw; ++i) in.variable[nx + i] = layout_.stage(k, i);
+    return in;
+  }
+
+  template <class F>
+  void for_points(NodeRange nodes, bool collocation_only, F f) const {
+    const int last = std::min(nodes.last, intervals());
+    COLLO_CHECK(nodes.first >= 0 && nodes.first <= last,
+                "node range [" << nodes.first << ", " << nodes.last << "] is empty or invalid (expected 0 <= first <= last, nodes 0.." << intervals() << ")");
+    for (int k = 0; k < layout_.points(); ++k) {
+      const int node = layout_.node_of(k);
+      if (node < nodes.first || node > last) continue;
+      if (collocation_only && k == 0) continue;
+      f(k);
+    }
+  }
+
+  void set_block(int first, const Eigen::VectorXd& lower, const Eigen::VectorXd& upper) {
+    lower_.segment(first, lower.size()) = lower;
+    upper_.segment(first, upper.size()) = upper;
+  }
+
+  void fix_component(int point, int component, double value) {
+    COLLO_CHECK(component >= 0 && component < nx,
+                "state component " << component << " is out of range (expected 0.." << nx - 1 << ")");
+    COLLO_CHECK(std::isfinite(value), "fixed value of state " << component << " is " << value << " (expected finite)");
+    lower_[layout_.state(point, component)] = value;
+    upper_[layout_.state(point, component)] = value;
+  }
+
+  static void check_bounds(const Eigen::VectorXd& lower, const Eigen::VectorXd& upper, int size,
+                           const char* what) {
+    COLLO_CHECK_SIZE(lower.size(), size, what << " (lower)");
+    COLLO_CHECK_SIZE(upper.size(), size, what << " (upper)");
+    for (int i = 0; i < size; ++i) {
+      COLLO_CHECK(!std::isnan(lower[i]) && !std::isnan(upper[i]),
+                  what << ": component " << i << " is NaN (expected a number or +-infinity)");
+      COLLO_CHECK(lower[i] <= upper[i], what << ": component " << i << " has lower bound "
+                                             << lower[i] << " above upper bound " << upper[i]);
+      COLLO_CHECK(lower[i] < std::numeric_limits<double>::infinity() &&
+                      upper[i] > -std::numeric_limits<double>::infinity(),
+                  what << ": component " << i << " has bounds [" << lower[i] << ", " << upper[i]
+                       << "] that no finite value satisfies");
+    }
+  }
+
+  static void check_finite(const Eigen::VectorXd& v, const char* what) {
+    for (int i = 0; i < v.size(); ++i)
+      COLLO_CHECK(std::isfinite(v[i]),
+                  what << ": entry " << i << " is " << v[i] << " (expected a finite value)");
+  }
+
+  double clip(int var, double value) const { return std::clamp(value, lower_[var], upper_[var]); }
+
+  // A point of a state block: the fixed value if fixed, else the midpoint of finite bounds, else
+  // the finite bound, else 0.
+  Eigen::VectorXd endpoint_guess(int point) const {
+    Eigen::VectorXd x(nx);
+    for (int i = 0; i < nx; ++i) {
+      const double lo = lower_[layout_.state(point, i)], hi = upper_[layout_.state(point, i)];
+      x[i] = std::isfinite(lo) && std::isfinite(hi) ? 0.5 * (lo + hi)
+             : std::isfinite(lo)                    ? lo
+             : std::isfinite(hi)                    ? hi
+                                                    : 0.0;
+    }
+    return x;
+  }
+
+  Eigen::VectorXd nominal_times() const {
+    Eigen::VectorXd z = Eigen::VectorXd::Zero(layout_.variables());
+    for (int i = 0; i < layout_.time_count; ++i) z[layout_.time(i)] = mesh_.time_guess();
+    return times_of(z);
+  }
+
+  Eigen::VectorXd default_guess() const {
+    return make_linear_guess(endpoint_guess(0), endpoint_guess(layout_.points() - 1));
+  }
+
+  Eigen::VectorXd make_linear_guess(const Eigen::VectorXd& x_start,
+                                    const Eigen::VectorXd& x_end) const {
+    Eigen::VectorXd z = Eigen::VectorXd::Zero(layout_.variables());
+    for (int i = 0; i < layout_.time_count; ++i)
+      z[layout_.time(i)] = clip(layout_.time(i), mesh_.time_guess());
+    const Eigen::VectorXd t = times_of(z);
+    const double T = t[t.size() - 1];
+    const Eigen::VectorXd slope = (x_end - x_start) / T;
+    for (int k = 0; k < layout_.points(); ++k) {
+      const double s = t[k] / T;
+      for (int i = 0; i < nx; ++i) {
+        const int var = layout_.state(k, i);
+        z[var] = clip(var, (1 - s) * x_start[i] + s * x_end[i]);
+      }
+      if (k == 0) continue;
+      for (int i = 0; i < nw; ++i) z[layout_.stage(k, i)] = clip(layout_.stage(k, i), 0.0);
+      if constexpr (!Layout::second_order)
+        for (int i = 0; i < nx; ++i) z[layout_.stage(k, i)] = clip(layout_.stage(k, i), slope[i]);
+    }
+    return z;
+  }
+
+  // Evaluates the policy once at the guess with NaN-filled outputs, so "forgot to write r[3]" or
+  // a model that is not finite at the start is reported clearly rather than as a solver failure.
+  void probe_policy(const Eigen::VectorXd& z) const {
+    for (int i = 0; i < layout_.variables(); ++i) {
+      COLLO_CHECK(!std::isnan(lower_[i]) && !std::isnan(upper_[i]),
+                  "variable " << i << " has a NaN bound");
+      COLLO_CHECK(std::isfinite(z[i]), "initial guess: entry " << i << " is " << z[i]
+                                                               << " (expected a finite value)");
+    }
+    const int k = std::min(1, layout_.points() - 1);
+    Vector<double, nx + nw> point;
+    for (int i = 0; i < nx; ++i) point[i] = z[layout_.state(k, i)];
+    for (int i = 0; i < nw; ++i) point[nx + i] = z[layout_.stage(k, i)];
+    Vector<double, Layout::nr> r = Vector<double, Layout::nr>::Constant(std::numeric_limits<double>::quiet_NaN());
+    Layout::template residual<double>(policy_, point, r, /*poison=*/true);
+    for (int i = 0; i < Layout::nr; ++i)
+      COLLO_CHECK(std::isfinite(r[i]),
+                  "the policy's " << (Layout::second_order ? "residual r" : "dynamics xdot") << "["
+                                  << i << "] is " << r[i]
+                                  << " at the initial guess (unwritten, or not finite there)");
+  }
+
+  Policy policy_;
+  ButcherTableau tableau_;
+  Mesh mesh_;
+  VariableLayout layout_;
+  Eigen::VectorXd lower_, upper_, guess_;
+  // Descriptions only: transcribe() clones them, so each NLP owns its scatter positions.
+  std::vector<std::shared_ptr<const nlp::Component>> components_;
+};
+
+template <class Policy, Integrator I>
+OptimalControlProblem(Policy, I, Mesh) -> OptimalControlProblem<Policy>;
+
+}  // namespace collo

@@ -1,0 +1,138 @@
+find_package(Catch2 REQUIRED)
+include(Catch)
+
+# Catch2's main() is compiled once and shared by every test executable.
+add_library(collo_catch_main STATIC main.cpp)
+target_link_libraries(collo_catch_main PUBLIC Catch2::Catch2)
+target_compile_features(collo_catch_main PUBLIC cxx_std_20)
+
+# collo_add_test(NAME <name> SOURCES <files...> [LIBRARIES <targets...>])
+#
+# Builds executable <name> from SOURCES (relative to this directory), links it to the shared
+# Catch2 main, collo::collo and LIBRARIES, and registers every Catch2 test case as "<name>:<case>".
+#
+# Transitional: sources that do not exist yet are skipped with a message, and a test whose
+# sources are all missing is not created. The test files are being written in parallel; once
+# they have all landed, make a missing source a FATAL_ERROR here.
+function(collo_add_test)
+  cmake_parse_arguments(PARSE_ARGV 0 arg "" "NAME" "SOURCES;LIBRARIES")
+  if(NOT arg_NAME OR NOT arg_SOURCES)
+    message(FATAL_ERROR "collo_add_test: NAME and SOURCES are required")
+  endif()
+  set(sources "")
+  foreach(src IN LISTS arg_SOURCES)
+    cmake_path(ABSOLUTE_PATH src BASE_DIRECTORY "${CMAKE_CURRENT_SOURCE_DIR}" OUTPUT_VARIABLE abs)
+    if(EXISTS "${abs}")
+      list(APPEND sources "${abs}")
+    else()
+      message(STATUS "collo: test '${arg_NAME}': skipping missing source ${src}")
+    endif()
+  endforeach()
+  if(NOT sources)
+    message(STATUS "collo: test '${arg_NAME}' not built (no sources yet)")
+    return()
+  endif()
+  add_executable(${arg_NAME} ${sources})
+  target_link_libraries(${arg_NAME} PRIVATE collo_catch_main collo::collo ${arg_LIBRARIES})
+  target_compile_options(${arg_NAME} PRIVATE ${COLLO_WARNING_FLAGS})
+  catch_discover_tests(${arg_NAME} TEST_PREFIX "${arg_NAME}:")
+endfunction()
+
+collo_add_test(NAME ad SOURCES ad/jet.test.cpp ad/derivatives.test.cpp)
+collo_add_test(NAME integrators SOURCES integrators/radau_iia.test.cpp)
+collo_add_test(NAME transcription SOURCES transcription/derivatives.test.cpp
+  transcription/bad_input.test.cpp)
+if(TARGET collo::ipopt)
+  collo_add_test(NAME solvers SOURCES solvers/double_integrator.test.cpp
+    LIBRARIES collo::ipopt)
+  collo_add_test(NAME examples SOURCES examples/cartpole.test.cpp
+    LIBRARIES collo::ipopt $<TARGET_NAME_IF_EXISTS:collo::nlopt>)
+endif()
+
+# --- command-line programs: exit codes and messages -----------------------------------------
+# collo_add_cli_test(NAME <name> EXIT <code> [MATCH <regex>] [NO_FILE <path>]
+#                    COMMAND <program> <args...>)
+function(collo_add_cli_test)
+  cmake_parse_arguments(PARSE_ARGV 0 arg "" "NAME;EXIT;MATCH;NO_FILE" "COMMAND")
+  add_test(NAME cli:${arg_NAME}
+    COMMAND ${CMAKE_COMMAND} "-DEXPECT_EXIT=${arg_EXIT}" "-DEXPECT_MATCH=${arg_MATCH}"
+      "-DEXPECT_NO_FILE=${arg_NO_FILE}"
+      "-DCOMMAND=${arg_COMMAND}" -P "${CMAKE_CURRENT_SOURCE_DIR}/cli/expect.cmake")
+endfunction()
+
+if(TARGET cartpole)
+  set(cp $<TARGET_FILE:cartpole>)
+  collo_add_cli_test(NAME cartpole-solves EXIT 0 MATCH "\"status\":\"Solve_Succeeded\""
+    COMMAND ${cp} --integrator radau2 --nodes 10 --json)
+  collo_add_cli_test(NAME cartpole-unknown-option EXIT 2 MATCH "--bogus"
+    COMMAND ${cp} --bogus)
+  collo_add_cli_test(NAME cartpole-unknown-integrator EXIT 2 MATCH "unknown integrator 'rk4'"
+    COMMAND ${cp} --integrator rk4)
+  collo_add_cli_test(NAME cartpole-bad-nodes EXIT 2 MATCH "0 intervals.*N >= 1"
+    COMMAND ${cp} --nodes 0)
+  collo_add_cli_test(NAME cartpole-bad-solver EXIT 2 MATCH "--solver"
+    COMMAND ${cp} --solver cplex)
+  collo_add_cli_test(NAME cartpole-unwritable-out EXIT 2 MATCH "cannot open"
+    COMMAND ${cp} --integrator bwe --nodes 10 --out /nonexistent-dir/traj.csv)
+  collo_add_cli_test(NAME cartpole-solver-failure EXIT 1 MATCH "Maximum_Iterations_Exceeded"
+    NO_FILE ${CMAKE_CURRENT_BINARY_DIR}/cli-failed.csv
+    COMMAND ${cp} --integrator bwe --nodes 10 --max-iter 2
+      --out ${CMAKE_CURRENT_BINARY_DIR}/cli-failed.csv)
+endif()
+
+# --- downstream: consume collo the two supported ways, from scratch, inside the build tree ----
+# Each test configures, builds and runs a tiny consumer project (tests/downstream/*) with
+# tests/downstream/run.cmake.
+set(COLLO_DOWNSTREAM_DIR "${CMAKE_CURRENT_SOURCE_DIR}/downstream")
+set(COLLO_DOWNSTREAM_BINARY_DIR "${CMAKE_BINARY_DIR}/downstream")
+set(COLLO_DOWNSTREAM_PREFIX "${CMAKE_BINARY_DIR}/downstream-prefix")
+if(CMAKE_BUILD_TYPE)
+  set(downstream_build_type "${CMAKE_BUILD_TYPE}")
+else()
+  set(downstream_build_type Release)
+endif()
+set(downstream_common
+  "-DGENERATOR=${CMAKE_GENERATOR}"
+  "-DMAKE_PROGRAM=${CMAKE_MAKE_PROGRAM}"
+  "-DCXX_COMPILER=${CMAKE_CXX_COMPILER}"
+  "-DBUILD_TYPE=${downstream_build_type}"
+  "-DEXPECT_IPOPT=${COLLO_HAS_IPOPT}")
+
+if(NOT EXISTS "${PROJECT_SOURCE_DIR}/include/collo/ad/jet.hpp")
+  # Transitional like the guard in collo_add_test: the consumers include <collo/ad/jet.hpp>.
+  message(STATUS "collo: downstream tests not registered (include/collo/ad/jet.hpp missing)")
+  return()
+endif()
+
+# (a) find_package(collo): install into a prefix in the build tree (fixture), then consume it.
+add_test(NAME downstream:install
+  COMMAND ${CMAKE_COMMAND}
+    -DMODE=install
+    "-DCOLLO_BINARY_DIR=${CMAKE_BINARY_DIR}"
+    "-DPREFIX=${COLLO_DOWNSTREAM_PREFIX}"
+    -P "${COLLO_DOWNSTREAM_DIR}/run.cmake")
+set_tests_properties(downstream:install PROPERTIES FIXTURES_SETUP collo_installed)
+
+add_test(NAME downstream:find_package
+  COMMAND ${CMAKE_COMMAND}
+    -DMODE=consumer
+    "-DSOURCE_DIR=${COLLO_DOWNSTREAM_DIR}/find_package"
+    "-DBINARY_DIR=${COLLO_DOWNSTREAM_BINARY_DIR}/find_package"
+    "-DPREFIX=${COLLO_DOWNSTREAM_PREFIX}"
+    ${downstream_common}
+    -P "${COLLO_DOWNSTREAM_DIR}/run.cmake")
+set_tests_properties(downstream:find_package PROPERTIES
+  FIXTURES_REQUIRED collo_installed TIMEOUT 600)
+
+# (b) add_subdirectory(collo): collo's own tests/examples/benchmarks must stay off.
+add_test(NAME downstream:add_subdirectory
+  COMMAND ${CMAKE_COMMAND}
+    -DMODE=consumer
+    "-DSOURCE_DIR=${COLLO_DOWNSTREAM_DIR}/add_subdirectory"
+    "-DBINARY_DIR=${COLLO_DOWNSTREAM_BINARY_DIR}/add_subdirectory"
+    "-DCOLLO_SOURCE_DIR=${PROJECT_SOURCE_DIR}"
+    "-DCOLLO_WITH_IPOPT=${COLLO_WITH_IPOPT}"
+    "-DCOLLO_WITH_NLOPT=${COLLO_WITH_NLOPT}"
+    ${downstream_common}
+    -P "${COLLO_DOWNSTREAM_DIR}/run.cmake")
+set_tests_properties(downstream:add_subdirectory PROPERTIES TIMEOUT 600)

@@ -1,0 +1,16 @@
+# Runs COMMAND (a ;-list) and checks its exit code is EXPECT_EXIT and, if EXPECT_MATCH is set,
+# that its combined output matches that regex, and, if EXPECT_NO_FILE is set, that the program did not write that file.
+if(EXPECT_NO_FILE)
+  file(REMOVE "${EXPECT_NO_FILE}")
+endif()
+execute_process(COMMAND ${COMMAND} RESULT_VARIABLE code OUTPUT_VARIABLE out ERROR_VARIABLE err)
+message("${out}${err}")
+if(NOT "${code}" STREQUAL "${EXPECT_EXIT}")
+  message(FATAL_ERROR "exit code ${code} (expected ${EXPECT_EXIT})")
+endif()
+if(EXPECT_MATCH AND NOT "${out}${err}" MATCHES "${EXPECT_MATCH}")
+  message(FATAL_ERROR "output does not match '${EXPECT_MATCH}'")
+endif()
+if(EXPECT_NO_FILE AND EXISTS "${EXPECT_NO_FILE}")
+  message(FATAL_ERROR "${EXPECT_NO_FILE} was written, but it must not be")
+endif()

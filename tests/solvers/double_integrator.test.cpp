@@ -1,0 +1,163 @@
+// SPDX-License-Identifier: MIT
+// Rest-to-rest double integrator x'' = u from 0 to 1 in time T, minimising int u^2: the analytic
+// optimum is u(t) = 6/T^2 - 12 t/T^3 with cost 12/T^3 (Bryson & Ho). Each integrator must approach
+// it as N grows, in the first-order and in the second-order formulation.
+
+#include <catch2/catch.hpp>
+#include <collo/solvers/ipopt.hpp>
+
+#include "../support/test_policies.hpp"
+
+namespace {
+
+constexpr double kT = 2.0;
+const double kOptimum = 12.0 / (kT * kT * kT);
+
+template <class Policy>
+collo::Solution solve_double_integrator(const collo::ButcherTableau& tableau, int N,
+                                        collo::Mesh mesh) {
+  collo::OptimalControlProblem<Policy> problem(Policy{}, tableau, std::move(mesh));
+  problem.fix_initial_state(Eigen::Vector2d(0, 0));
+  problem.fix_final_state(Eigen::Vector2d(1, 0));
+  problem.add_cost(collo::ControlEffort(1.0));
+  (void)N;
+  return collo::solve(problem, collo::IpoptOptions{});
+}
+
+template <class Policy>
+double objective(const collo::ButcherTableau& tableau, int N) {
+  const collo::Solution s = solve_double_integrator<Policy>(tableau, N, collo::Mesh::fixed(N, kT));
+  REQUIRE(s.solver_status == "Solve_Succeeded");
+  REQUIRE(s.success());
+  return s.objective;
+}
+
+}  // namespace
+
+TEMPLATE_TEST_CASE("double integrator approaches 12/T^3 as N grows", "[solvers][ipopt][analytic]",
+                   collo_test::DoubleIntegrator, collo_test::DoubleIntegrator2) {
+  const int K = GENERATE(1, 2, 3);
+  CAPTURE(K);
+  const collo::ButcherTableau tableau = collo::radau_iia(K);
+  const double e10 = std::abs(objective<TestType>(tableau, 10) - kOptimum);
+  const double e20 = std::abs(objective<TestType>(tableau, 20) - kOptimum);
+  const double e40 = std::abs(objective<TestType>(tableau, 40) - kOptimum);
+  if (K == 1) {
+    // Backward Euler: first order, the error halves as N doubles.
+    CHECK(e20 < 0.6 * e10);
+    CHECK(e40 < 0.6 * e20);
+    CHECK(e40 / e20 == Approx(0.5).margin(0.1));
+    CHECK(e40 < 0.05 * kOptimum);
+  } else if (K == 2) {
+    CHECK(e20 < 0.3 * e10 + 1e-9);
+    CHECK(e40 < 1e-3 * kOptimum);
+  } else {
+    // Three stages represent the cubic optimal state exactly.
+    CHECK(e10 < 1e-7);
+    CHECK(e40 < 1e-7);
+  }
+}
+
+TEST_CASE("double integrator control matches the analytic optimum", "[solvers][ipopt][analytic]") {
+  const collo::Solution s =
+      solve_double_integrator<collo_test::DoubleIntegrator>(collo::radau_iia(3), 10,
+                                                           collo::Mesh::fixed(10, kT));
+  REQUIRE(s.success());
+  for (int k = 1; k < s.t.size(); ++k) {
+    const double t = s.t[k];
+    CHECK(s.u(k, 0) == Approx(6 / (kT * kT) - 12 * t / (kT * kT * kT)).margin(1e-6));
+    CHECK(s.x(k, 0) == Approx(3 * t * t / (kT * kT) - 2 * t * t * t / (kT * kT * kT)).margin(1e-6));
+  }
+}
+
+TEST_CASE("variable steps keep the horizon free within their bounds", "[solvers][ipopt][mesh]") {
+  // With steps hm*h[n], h in [0.5, 1.2], minimising int u^2 wants the longest horizon:
+  // every h at its upper bound, t_N = 1.2 T, cost 12/(1.2 T)^3.
+  const collo::Solution s = solve_double_integrator<collo_test::DoubleIntegrator>(
+      collo::radau_iia(3), 10, collo::Mesh::variable(10, kT, 0.5, 1.2));
+  REQUIRE(s.success());
+  CHECK(s.final_time() == Approx(1.2 * kT).epsilon(1e-6));
+  CHECK(s.objective == Approx(12 / std::pow(1.2 * kT, 3)).epsilon(1e-6));
+}
+
+TEST_CASE("free final time with a time cost balances effort and duration", "[solvers][ipopt][mesh]") {
+  // J(T) = 12/T^3 + w T is minimal at T = (36/w)^(1/4).
+  const double w = 2.25;
+  collo::OptimalControlProblem<collo_test::DoubleIntegrator> problem(
+      collo_test::DoubleIntegrator{}, collo::RadauIIA<3>{}, collo::Mesh::free_final_time(10, 1.0, 0.2, 10));
+  problem.fix_initial_state(Eigen::Vector2d(0, 0));
+  problem.fix_final_state(Eigen::Vector2d(1, 0));
+  problem.add_cost(collo::ControlEffort(1.0));
+  problem.add_cost(collo::FinalTime(w));
+  const collo::Solution s = collo::solve(problem, collo::IpoptOptions{});
+  REQUIRE(s.success());
+  const double T = std::pow(36 / w, 0.25);
+  CHECK(s.final_time() == Approx(T).epsilon(1e-6));
+  CHECK(s.objective == Approx(12 / (T * T * T) + w * T).epsilon(1e-6));
+}
+
+TEST_CASE("an infeasible problem is reported as a failure, with Ipopt's status",
+          "[solvers][ipopt][status]") {
+  collo::OptimalControlProblem<collo_test::DoubleIntegrator> problem(
+      collo_test::DoubleIntegrator{}, collo::RadauIIA<2>{}, collo::Mesh::fixed(10, 1.0));
+  problem.fix_initial_state(Eigen::Vector2d(0, 0));
+  problem.fix_final_state(Eigen::Vector2d(1, 0));
+  // |u| <= 1 cannot move 1 m in 1 s from rest to rest (needs 4).
+  problem.bound_controls(Eigen::VectorXd::Constant(1, -1), Eigen::VectorXd::Constant(1, 1));
+  problem.add_cost(collo::ControlEffort(1.0));
+  const collo::Solution s = collo::solve(problem, collo::IpoptOptions{});
+  CHECK_FALSE(s.success());
+  CHECK(s.status == collo::SolveStatus::infeasible);
+  CHECK(s.solver_status == "Infeasible_Problem_Detected");
+}
+
+TEST_CASE("an iteration limit is reported as such", "[solvers][ipopt][status]") {
+  collo::OptimalControlProblem<collo_test::DoubleIntegrator> problem(
+      collo_test::DoubleIntegrator{}, collo::RadauIIA<2>{}, collo::Mesh::fixed(10, 1.0));
+  problem.fix_initial_state(Eigen::Vector2d(0, 0));
+  problem.fix_final_state(Eigen::Vector2d(1, 0));
+  problem.add_cost(collo::ControlEffort(1.0));
+  collo::IpoptOptions options;
+  options.max_iter = 1;
+  const collo::Solution s = collo::solve(problem, options);
+  CHECK(s.status == collo::SolveStatus::iteration_limit);
+  CHECK(s.solver_status == "Maximum_Iterations_Exceeded");
+}
+
+TEST_CASE("an unknown Ipopt option is reported, not ignored", "[solvers][ipopt][status]") {
+  collo::OptimalControlProblem<collo_test::DoubleIntegrator> problem(
+      collo_test::DoubleIntegrator{}, collo::RadauIIA<2>{}, collo::Mesh::fixed(5, 1.0));
+  problem.add_cost(collo::ControlEffort(1.0));
+  collo::IpoptOptions options;
+  options.string_options["no_such_option"] = "yes";
+  const collo::Solution s = collo::solve(problem, options);
+  CHECK(s.status == collo::SolveStatus::invalid_problem);
+  CHECK(s.solver_status == "Invalid_Option");
+  CHECK_THAT(s.message, Catch::Contains("no_such_option"));
+}
+
+TEST_CASE("warm start from a solution converges at once", "[solvers][ipopt][warmstart]") {
+  collo::OptimalControlProblem<collo_test::DoubleIntegrator> problem(
+      collo_test::DoubleIntegrator{}, collo::RadauIIA<3>{}, collo::Mesh::fixed(10, kT));
+  problem.fix_initial_state(Eigen::Vector2d(0, 0));
+  problem.fix_final_state(Eigen::Vector2d(1, 0));
+  problem.add_cost(collo::ControlEffort(1.0));
+  const collo::Solution cold = collo::solve(problem, collo::IpoptOptions{});
+  REQUIRE(cold.success());
+  problem.set_guess(cold);
+  const collo::Solution warm = collo::solve(problem, collo::IpoptOptions{});
+  REQUIRE(warm.success());
+  CHECK(warm.iterations < cold.iterations);
+  CHECK(warm.objective == Approx(cold.objective).epsilon(1e-8));
+
+  // A different mesh takes the trajectory by interpolation.
+  collo::OptimalControlProblem<collo_test::DoubleIntegrator> finer(
+      collo_test::DoubleIntegrator{}, collo::RadauIIA<2>{}, collo::Mesh::fixed(25, kT));
+  finer.fix_initial_state(Eigen::Vector2d(0, 0));
+  finer.fix_final_state(Eigen::Vector2d(1, 0));
+  finer.add_cost(collo::ControlEffort(1.0));
+  finer.set_guess(cold);
+  const collo::Solution s = collo::solve(finer, collo::IpoptOptions{});
+  REQUIRE(s.success());
+  CHECK(s.objective == Approx(kOptimum).epsilon(1e-3));
+}

@@ -1,0 +1,128 @@
+// SPDX-License-Identifier: MIT
+// Bad input gets a collo::Error that names what is wrong and what was expected.
+
+#include <catch2/catch.hpp>
+
+#include "../support/test_policies.hpp"
+
+using Catch::Contains;
+using collo_test::DoubleIntegrator;
+
+namespace {
+collo::OptimalControlProblem<DoubleIntegrator> make_problem(int N = 5) {
+  return collo::OptimalControlProblem<DoubleIntegrator>(DoubleIntegrator{}, collo::RadauIIA<2>{},
+                                                        collo::Mesh::fixed(N, 1.0));
+}
+const double kNaN = std::numeric_limits<double>::quiet_NaN();
+const double kInf = std::numeric_limits<double>::infinity();
+
+struct ForgetfulPolicy {
+  static constexpr int nx = 3, nu = 1;
+  template <class T>
+  void dynamics(const collo::Vector<T, 3>& x, const collo::Vector<T, 1>& u,
+                collo::Vector<T, 3>& xdot) const {
+    xdot[0] = x[1];
+    xdot[1] = u[0];  // xdot[2] never written
+  }
+};
+
+struct DoubleOnlyPolicy {  // not a template over the scalar
+  static constexpr int nx = 1, nu = 1;
+  void dynamics(const collo::Vector<double, 1>& x, const collo::Vector<double, 1>& u,
+                collo::Vector<double, 1>& xdot) const {
+    xdot = x + u;
+  }
+};
+struct NoSizes {
+  template <class T>
+  void dynamics(const T&, const T&, T&) const {}
+};
+}  // namespace
+
+TEST_CASE("a policy that is not a template over the scalar is rejected at compile time",
+          "[transcription][policy]") {
+  STATIC_REQUIRE(collo::DynamicsPolicy<DoubleIntegrator>);
+  STATIC_REQUIRE(collo::DynamicsPolicy<collo_test::DoubleIntegrator2>);
+  STATIC_REQUIRE(collo::FirstOrderPolicy<DoubleIntegrator>);
+  STATIC_REQUIRE_FALSE(collo::SecondOrderPolicy<DoubleIntegrator>);
+  STATIC_REQUIRE_FALSE(collo::DynamicsPolicy<DoubleOnlyPolicy>);
+  STATIC_REQUIRE_FALSE(collo::DynamicsPolicy<NoSizes>);
+  STATIC_REQUIRE_FALSE(collo::DynamicsPolicy<int>);
+}
+
+TEST_CASE("N < 1 and bad meshes are refused", "[transcription][mesh][errors]") {
+  CHECK_THROWS_WITH(collo::Mesh::fixed(0, 1.0), Contains("0 intervals") && Contains("N >= 1"));
+  CHECK_THROWS_WITH(collo::Mesh::fixed(-3, 1.0), Contains("-3 intervals"));
+  CHECK_THROWS_WITH(collo::Mesh::fixed(5, -1.0), Contains("duration is -1"));
+  CHECK_THROWS_WITH(collo::Mesh::fixed(5, kNaN), Contains("duration"));
+  CHECK_THROWS_WITH(collo::Mesh::variable(5, 1.0, 1.2, 0.5),
+                    Contains("step bounds are [1.2, 0.5]") && Contains("h_min <= h_max"));
+  CHECK_THROWS_WITH(collo::Mesh::variable(5, 1.0, -0.1, 0.5), Contains("0 < h_min"));
+  CHECK_THROWS_WITH(collo::Mesh::free_final_time(5, 1.0, 2.0, 1.0), Contains("final-time bounds"));
+  CHECK_THROWS_WITH(collo::Mesh::free_final_time(5, 3.0, 0.5, 2.0), Contains("guess is 3"));
+  CHECK_THROWS_WITH(collo::Mesh::fixed_steps({0.1, 0.0}), Contains("mesh step 1 is 0"));
+}
+
+TEST_CASE("inverted, NaN and unsatisfiable bounds are refused", "[transcription][errors]") {
+  auto problem = make_problem();
+  CHECK_THROWS_WITH(problem.bound_states(Eigen::Vector2d(0, 2), Eigen::Vector2d(1, 1)),
+                    Contains("component 1 has lower bound 2 above upper bound 1"));
+  CHECK_THROWS_WITH(problem.bound_controls(Eigen::VectorXd::Constant(1, kNaN),
+                                           Eigen::VectorXd::Constant(1, 1)),
+                    Contains("control bounds") && Contains("NaN"));
+  CHECK_THROWS_WITH(problem.bound_states(Eigen::Vector2d(kInf, 0), Eigen::Vector2d(kInf, 1)),
+                    Contains("no finite value satisfies"));
+  CHECK_THROWS_WITH(problem.fix_initial_state(Eigen::Vector2d(kNaN, 0)), Contains("NaN"));
+  CHECK_THROWS_WITH(problem.fix_final_state(5, 1.0), Contains("component 5 is out of range"));
+  CHECK_THROWS_WITH(problem.fix_final_state(0, kInf), Contains("expected finite"));
+}
+
+TEST_CASE("wrong vector sizes are refused with both sizes named", "[transcription][errors]") {
+  auto problem = make_problem();
+  CHECK_THROWS_WITH(problem.bound_states(Eigen::Vector3d::Zero(), Eigen::Vector3d::Ones()),
+                    Contains("state bounds (lower) has size 3 (expected 2)"));
+  CHECK_THROWS_WITH(problem.bound_controls(Eigen::VectorXd::Zero(1), Eigen::VectorXd::Ones(2)),
+                    Contains("control bounds (upper) has size 2 (expected 1)"));
+  CHECK_THROWS_WITH(problem.fix_initial_state(Eigen::VectorXd::Zero(4)),
+                    Contains("has size 4 (expected 2)"));
+  CHECK_THROWS_WITH(problem.set_guess(Eigen::VectorXd::Zero(3)),
+                    Contains("initial guess has size 3 (expected"));
+  CHECK_THROWS_WITH(problem.guess_linear(Eigen::VectorXd::Zero(1), Eigen::VectorXd::Zero(2)),
+                    Contains("start state has size 1 (expected 2)"));
+  CHECK_THROWS_WITH(problem.add_cost(collo::ControlEffort(Eigen::VectorXd::Ones(3))),
+                    Contains("control effort weights has size 3 (expected 1)"));
+}
+
+TEST_CASE("NaN or Inf in the initial guess is refused", "[transcription][errors]") {
+  auto problem = make_problem();
+  Eigen::VectorXd guess = Eigen::VectorXd::Zero(problem.layout().variables());
+  guess[4] = kNaN;
+  CHECK_THROWS_WITH(problem.set_guess(guess), Contains("entry 4 is nan"));
+  guess[4] = kInf;
+  CHECK_THROWS_WITH(problem.set_guess(guess), Contains("entry 4 is inf"));
+  CHECK_THROWS_WITH(problem.guess_linear(Eigen::Vector2d(0, kInf), Eigen::Vector2d(1, 0)),
+                    Contains("entry 1 is inf"));
+}
+
+TEST_CASE("an unwritten policy output is reported by name", "[transcription][errors]") {
+  collo::OptimalControlProblem<ForgetfulPolicy> problem(ForgetfulPolicy{}, collo::RadauIIA<1>{},
+                                                        collo::Mesh::fixed(3, 1.0));
+  CHECK_THROWS_WITH(problem.transcribe(), Contains("dynamics xdot[2]") && Contains("unwritten"));
+}
+
+TEST_CASE("bad integrator names and stage counts are refused", "[integrators][errors]") {
+  CHECK_THROWS_WITH(collo::integrator_from_name("rk4"), Contains("'rk4'") && Contains("bwe"));
+  CHECK_THROWS_WITH(collo::radau_iia(0), Contains("K = 0"));
+}
+
+TEST_CASE("an empty node range is refused", "[transcription][errors]") {
+  auto problem = make_problem(5);
+  CHECK_THROWS_WITH(problem.bound_controls(Eigen::VectorXd::Zero(1), Eigen::VectorXd::Ones(1),
+                                           collo::NodeRange{4, 2}),
+                    Contains("node range [4, 2]"));
+}
+
+TEST_CASE("CSV output is atomic and its failure is an error", "[solution][errors]") {
+  collo::Solution s;
+  CHECK_THROWS_WITH(s.write_csv("/nonexistent-dir/x.csv"), Contains("cannot open"));
+}
