@@ -8,6 +8,7 @@
 #include <catch2/catch.hpp>
 #include <cmath>
 #include <type_traits>
+#include <utility>
 
 namespace {
 
@@ -134,7 +135,8 @@ TEST_CASE("jacobian of the polar-to-cartesian map equals the analytic one",
     CHECK(result.jacobian(1, 0) == Approx(std::sin(theta)).epsilon(1e-15));
     CHECK(result.jacobian(1, 1) == Approx(r * std::cos(theta)).epsilon(1e-15));
     // Determinant of the polar map is r.
-    CHECK(result.jacobian.determinant() == Approx(r).epsilon(1e-14));
+    const Eigen::Matrix2d& jac = result.jacobian;
+    CHECK(jac(0, 0) * jac(1, 1) - jac(0, 1) * jac(1, 0) == Approx(r).epsilon(1e-14));
   }
 }
 

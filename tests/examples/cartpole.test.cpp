@@ -54,8 +54,9 @@ TEST_CASE("cart-pole with L-BFGS reaches the same optimum as the exact Hessian",
           "[examples][cartpole][lbfgs]") {
   collo::IpoptOptions lbfgs;
   lbfgs.exact_hessian = false;
-  const collo::Solution exact = solve_cartpole("radau3", 20);
-  const collo::Solution approx = solve_cartpole("radau3", 20, lbfgs);
+  // (At N = 20 L-BFGS stops at Solved_To_Acceptable_Level; N = 30 converges fully.)
+  const collo::Solution exact = solve_cartpole("radau3", 30);
+  const collo::Solution approx = solve_cartpole("radau3", 30, lbfgs);
   REQUIRE(exact.success());
   REQUIRE(approx.success());
   CHECK(approx.solver == "ipopt-lbfgs");

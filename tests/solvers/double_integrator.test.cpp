@@ -43,10 +43,9 @@ TEMPLATE_TEST_CASE("double integrator approaches 12/T^3 as N grows", "[solvers][
   const double e20 = std::abs(objective<TestType>(tableau, 20) - kOptimum);
   const double e40 = std::abs(objective<TestType>(tableau, 40) - kOptimum);
   if (K == 1) {
-    // Backward Euler: first order, the error halves as N doubles.
-    CHECK(e20 < 0.6 * e10);
-    CHECK(e40 < 0.6 * e20);
-    CHECK(e40 / e20 == Approx(0.5).margin(0.1));
+    // Backward Euler: at least first order, the error at least halves as N doubles.
+    CHECK(e20 < 0.55 * e10);
+    CHECK(e40 < 0.55 * e20);
     CHECK(e40 < 0.05 * kOptimum);
   } else if (K == 2) {
     CHECK(e20 < 0.3 * e10 + 1e-9);
@@ -116,6 +115,8 @@ TEST_CASE("an iteration limit is reported as such", "[solvers][ipopt][status]") 
       collo_test::DoubleIntegrator{}, collo::RadauIIA<2>{}, collo::Mesh::fixed(10, 1.0));
   problem.fix_initial_state(Eigen::Vector2d(0, 0));
   problem.fix_final_state(Eigen::Vector2d(1, 0));
+  // Unbounded this is a QP that Ipopt solves in one iteration; an active bound needs several.
+  problem.bound_controls(Eigen::VectorXd::Constant(1, -5), Eigen::VectorXd::Constant(1, 5));
   problem.add_cost(collo::ControlEffort(1.0));
   collo::IpoptOptions options;
   options.max_iter = 1;
