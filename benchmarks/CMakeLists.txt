@@ -19,6 +19,10 @@ function(collo_add_benchmark)
   target_compile_options(${arg_NAME} PRIVATE ${COLLO_WARNING_FLAGS})
 endfunction()
 
-# No benchmarks yet. Register them here, e.g.
-#   collo_add_benchmark(NAME bench_jet SOURCES jet.bench.cpp)
-#   collo_add_benchmark(NAME bench_cartpole SOURCES cartpole.bench.cpp LIBRARIES collo::ipopt)
+collo_add_benchmark(NAME bench_cartpole_eval SOURCES cartpole_eval.bench.cpp)
+
+# A short smoke run of the suite belongs to the test run (numbers are not checked there).
+if(COLLO_BUILD_TESTS)
+  add_test(NAME benchmarks:smoke COMMAND bench_cartpole_eval --benchmark_min_time=0.01
+    --benchmark_filter=/1/50$)
+endif()

@@ -3,8 +3,8 @@
 //
 //   cartpole --integrator radau3 --nodes 30 --solver ipopt --out cartpole.csv --json
 
-#include "cartpole_model.hpp"
 #include "../common/example_cli.hpp"
+#include "cartpole_model.hpp"
 
 int main(int argc, char** argv) {
   CLI::App app{"Cart-pole swing-up (Kelly 2017, section 6) by direct collocation"};

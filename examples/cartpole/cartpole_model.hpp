@@ -35,16 +35,16 @@ struct CartPole {
 };
 
 struct SwingUpTask {
-  double distance = 1.0;    // d: final cart position [m]
-  double duration = 2.0;    // T [s]
+  double distance = 1.0;      // d: final cart position [m]
+  double duration = 2.0;      // T [s]
   double max_position = 2.0;  // |q1| <= d_max [m]
-  double max_force = 20.0;  // |u| <= u_max [N]
+  double max_force = 20.0;    // |u| <= u_max [N]
 };
 
 /// The swing-up as an optimal control problem on a fixed mesh of N intervals.
 inline collo::OptimalControlProblem<CartPole> make_swing_up(const collo::ButcherTableau& tableau,
-                                                           int intervals,
-                                                           const SwingUpTask& task = {}) {
+                                                            int intervals,
+                                                            const SwingUpTask& task = {}) {
   collo::OptimalControlProblem<CartPole> problem(CartPole{}, tableau,
                                                  collo::Mesh::fixed(intervals, task.duration));
   const double inf = std::numeric_limits<double>::infinity();

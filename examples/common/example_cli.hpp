@@ -38,8 +38,7 @@ struct CommonOptions {
 inline void add_common_options(CLI::App& app, CommonOptions& o) {
   app.add_option("--integrator", o.integrator, "bwe, or radauK for K = 1..20 (radau1 = bwe)")
       ->capture_default_str();
-  app.add_option("--nodes,-N", o.nodes, "number of mesh intervals N (>= 1)")
-      ->capture_default_str();
+  app.add_option("--nodes,-N", o.nodes, "number of mesh intervals N (>= 1)")->capture_default_str();
   app.add_option("--solver", o.solver, "ipopt (exact Hessian), ipopt-lbfgs, or nlopt (SLSQP)")
       ->capture_default_str()
       ->check(CLI::IsMember({"ipopt", "ipopt-lbfgs", "nlopt"}));
@@ -100,7 +99,8 @@ inline void print_summary(const collo::Solution& s, const CommonOptions& o) {
   }
   std::printf("status        %s (%s)\n", s.solver_status.c_str(), collo::to_string(s.status));
   if (!s.message.empty()) std::printf("message       %s\n", s.message.c_str());
-  std::printf("solver        %s, %s, N = %d\n", s.solver.c_str(), o.integrator.c_str(), s.intervals);
+  std::printf("solver        %s, %s, N = %d\n", s.solver.c_str(), o.integrator.c_str(),
+              s.intervals);
   std::printf("iterations    %d\n", s.iterations);
   std::printf("objective     %.10g\n", s.objective);
   std::printf("violation     %.3g\n", s.constraint_violation);

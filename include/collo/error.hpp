@@ -36,17 +36,17 @@ namespace detail {
 }  // namespace collo
 
 /// Throws collo::Error with the streamed message when `condition` is false.
-#define COLLO_CHECK(condition, message)                 \
-  do {                                                  \
-    if (!(condition)) {                                 \
-      std::ostringstream collo_check_stream_;           \
-      collo_check_stream_ << message;                   \
+#define COLLO_CHECK(condition, message)                        \
+  do {                                                         \
+    if (!(condition)) {                                        \
+      std::ostringstream collo_check_stream_;                  \
+      collo_check_stream_ << message;                          \
       ::collo::detail::throw_error(collo_check_stream_.str()); \
-    }                                                   \
+    }                                                          \
   } while (false)
 
 /// Throws "<what> has size A (expected E)" when the sizes differ.
-#define COLLO_CHECK_SIZE(actual, expected, what)                                          \
-  COLLO_CHECK(static_cast<long>(actual) == static_cast<long>(expected),                    \
-              what << " has size " << static_cast<long>(actual) << " (expected "          \
+#define COLLO_CHECK_SIZE(actual, expected, what)                                 \
+  COLLO_CHECK(static_cast<long>(actual) == static_cast<long>(expected),          \
+              what << " has size " << static_cast<long>(actual) << " (expected " \
                    << static_cast<long>(expected) << ")")

@@ -39,14 +39,22 @@ enum class SolveStatus {
 
 inline const char* to_string(SolveStatus s) {
   switch (s) {
-    case SolveStatus::success: return "success";
-    case SolveStatus::acceptable: return "acceptable";
-    case SolveStatus::infeasible: return "infeasible";
-    case SolveStatus::iteration_limit: return "iteration_limit";
-    case SolveStatus::time_limit: return "time_limit";
-    case SolveStatus::numerical_error: return "numerical_error";
-    case SolveStatus::invalid_problem: return "invalid_problem";
-    case SolveStatus::error: return "error";
+    case SolveStatus::success:
+      return "success";
+    case SolveStatus::acceptable:
+      return "acceptable";
+    case SolveStatus::infeasible:
+      return "infeasible";
+    case SolveStatus::iteration_limit:
+      return "iteration_limit";
+    case SolveStatus::time_limit:
+      return "time_limit";
+    case SolveStatus::numerical_error:
+      return "numerical_error";
+    case SolveStatus::invalid_problem:
+      return "invalid_problem";
+    case SolveStatus::error:
+      return "error";
   }
   return "error";
 }
@@ -95,12 +103,12 @@ struct Solution {
   int stages = 0;     ///< K
   int nq = 0;         ///< second-order policies: coordinates (0 for first order)
   int nu = 0, nf = 0;
-  Eigen::VectorXd t;          ///< time of every point [s] (dim N*K+1)
-  Eigen::MatrixXd x;          ///< states, one row per point (dim N*K+1 x nx)
-  Eigen::MatrixXd stage;      ///< stage variables w (see PointLayout), row 0 repeats row 1
-  Eigen::MatrixXd u;          ///< controls, row 0 repeats row 1
-  std::vector<int> node;      ///< dissertation node number of each point
-  Eigen::VectorXd primal;     ///< the raw NLP vector, for warm starts
+  Eigen::VectorXd t;       ///< time of every point [s] (dim N*K+1)
+  Eigen::MatrixXd x;       ///< states, one row per point (dim N*K+1 x nx)
+  Eigen::MatrixXd stage;   ///< stage variables w (see PointLayout), row 0 repeats row 1
+  Eigen::MatrixXd u;       ///< controls, row 0 repeats row 1
+  std::vector<int> node;   ///< dissertation node number of each point
+  Eigen::VectorXd primal;  ///< the raw NLP vector, for warm starts
 
   bool success() const { return status == SolveStatus::success; }
   double final_time() const { return t.size() ? t[t.size() - 1] : 0.0; }
@@ -108,7 +116,9 @@ struct Solution {
   /// Second-order parts (empty for a first-order policy).
   Eigen::MatrixXd q() const { return x.leftCols(nq); }
   Eigen::MatrixXd qd() const { return x.middleCols(nq, nq); }
-  Eigen::MatrixXd qdd() const { return nq ? Eigen::MatrixXd(stage.leftCols(nq)) : Eigen::MatrixXd(); }
+  Eigen::MatrixXd qdd() const {
+    return nq ? Eigen::MatrixXd(stage.leftCols(nq)) : Eigen::MatrixXd();
+  }
   Eigen::MatrixXd forces() const { return stage.middleCols(stage.cols() - nf, nf); }
 
   /// Writes t, node, x, u (and qdd, f for second-order policies) with a header row. Column names
@@ -117,9 +127,9 @@ struct Solution {
                  const std::vector<std::string>& control_names = {}) const {
     COLLO_CHECK(state_names.empty() || static_cast<int>(state_names.size()) == x.cols(),
                 "state_names has size " << state_names.size() << " (expected " << x.cols() << ")");
-    COLLO_CHECK(control_names.empty() || static_cast<int>(control_names.size()) == u.cols(),
-                "control_names has size " << control_names.size() << " (expected " << u.cols()
-                                          << ")");
+    COLLO_CHECK(
+        control_names.empty() || static_cast<int>(control_names.size()) == u.cols(),
+        "control_names has size " << control_names.size() << " (expected " << u.cols() << ")");
     const std::string tmp = path + ".tmp";
     {
       std::ofstream out(tmp);

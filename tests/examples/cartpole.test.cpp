@@ -12,14 +12,14 @@
 #endif
 
 namespace {
-collo::Solution solve_cartpole(const char* integrator, int N,
-                               collo::IpoptOptions options = {}) {
+collo::Solution solve_cartpole(const char* integrator, int N, collo::IpoptOptions options = {}) {
   return collo::solve(cartpole::make_swing_up(collo::integrator_from_name(integrator), N), options);
 }
 }  // namespace
 
 TEST_CASE("cart-pole solves to Ipopt's optimal status", "[examples][cartpole]") {
-  const auto [integrator, N] = GENERATE(table<const char*, int>({{"bwe", 100}, {"radau2", 50}, {"radau3", 30}}));
+  const auto [integrator, N] =
+      GENERATE(table<const char*, int>({{"bwe", 100}, {"radau2", 50}, {"radau3", 30}}));
   CAPTURE(integrator, N);
   const collo::Solution s = solve_cartpole(integrator, N);
   CHECK(s.solver_status == "Solve_Succeeded");
@@ -47,7 +47,8 @@ TEST_CASE("cart-pole objectives of the integrators agree as N grows", "[examples
   CHECK(std::abs(radau2 - reference) < 1e-2 * reference);
   CHECK(std::abs(bwe_fine - reference) < std::abs(bwe_coarse - reference));
   // Backward Euler is first order: doubling N roughly halves its objective error.
-  CHECK(std::abs(bwe_fine - reference) / std::abs(bwe_coarse - reference) == Approx(0.5).margin(0.15));
+  CHECK(std::abs(bwe_fine - reference) / std::abs(bwe_coarse - reference) ==
+        Approx(0.5).margin(0.15));
 }
 
 TEST_CASE("cart-pole with L-BFGS reaches the same optimum as the exact Hessian",

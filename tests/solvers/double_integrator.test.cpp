@@ -58,9 +58,8 @@ TEMPLATE_TEST_CASE("double integrator approaches 12/T^3 as N grows", "[solvers][
 }
 
 TEST_CASE("double integrator control matches the analytic optimum", "[solvers][ipopt][analytic]") {
-  const collo::Solution s =
-      solve_double_integrator<collo_test::DoubleIntegrator>(collo::radau_iia(3), 10,
-                                                           collo::Mesh::fixed(10, kT));
+  const collo::Solution s = solve_double_integrator<collo_test::DoubleIntegrator>(
+      collo::radau_iia(3), 10, collo::Mesh::fixed(10, kT));
   REQUIRE(s.success());
   for (int k = 1; k < s.t.size(); ++k) {
     const double t = s.t[k];
@@ -79,11 +78,13 @@ TEST_CASE("variable steps keep the horizon free within their bounds", "[solvers]
   CHECK(s.objective == Approx(12 / std::pow(1.2 * kT, 3)).epsilon(1e-6));
 }
 
-TEST_CASE("free final time with a time cost balances effort and duration", "[solvers][ipopt][mesh]") {
+TEST_CASE("free final time with a time cost balances effort and duration",
+          "[solvers][ipopt][mesh]") {
   // J(T) = 12/T^3 + w T is minimal at T = (36/w)^(1/4).
   const double w = 2.25;
   collo::OptimalControlProblem<collo_test::DoubleIntegrator> problem(
-      collo_test::DoubleIntegrator{}, collo::RadauIIA<3>{}, collo::Mesh::free_final_time(10, 1.0, 0.2, 10));
+      collo_test::DoubleIntegrator{}, collo::RadauIIA<3>{},
+      collo::Mesh::free_final_time(10, 1.0, 0.2, 10));
   problem.fix_initial_state(Eigen::Vector2d(0, 0));
   problem.fix_final_state(Eigen::Vector2d(1, 0));
   problem.add_cost(collo::ControlEffort(1.0));

@@ -39,8 +39,8 @@ struct ForcedArm {
     using std::cos;
     using std::sin;
     const T c = cos(q[1] - q[0]), s = sin(q[1] - q[0]);
-    r[0] = 2.0 * qdd[0] + c * qdd[1] - s * qd[1] * qd[1] + 9.81 * sin(q[0]) - u[0] -
-           f[0] * cos(q[0]);
+    r[0] =
+        2.0 * qdd[0] + c * qdd[1] - s * qd[1] * qd[1] + 9.81 * sin(q[0]) - u[0] - f[0] * cos(q[0]);
     r[1] = c * qdd[0] + qdd[1] + s * qd[0] * qd[0] + 4.0 * sin(q[1]) - f[0] * sin(q[1]) * q[0];
   }
 };

@@ -67,9 +67,9 @@ TEST_CASE("inverted, NaN and unsatisfiable bounds are refused", "[transcription]
   auto problem = make_problem();
   CHECK_THROWS_WITH(problem.bound_states(Eigen::Vector2d(0, 2), Eigen::Vector2d(1, 1)),
                     Contains("component 1 has lower bound 2 above upper bound 1"));
-  CHECK_THROWS_WITH(problem.bound_controls(Eigen::VectorXd::Constant(1, kNaN),
-                                           Eigen::VectorXd::Constant(1, 1)),
-                    Contains("control bounds") && Contains("NaN"));
+  CHECK_THROWS_WITH(
+      problem.bound_controls(Eigen::VectorXd::Constant(1, kNaN), Eigen::VectorXd::Constant(1, 1)),
+      Contains("control bounds") && Contains("NaN"));
   CHECK_THROWS_WITH(problem.bound_states(Eigen::Vector2d(kInf, 0), Eigen::Vector2d(kInf, 1)),
                     Contains("no finite value satisfies"));
   CHECK_THROWS_WITH(problem.fix_initial_state(Eigen::Vector2d(kNaN, 0)), Contains("NaN"));

@@ -70,7 +70,8 @@ void check_derivatives(const collo::nlp::SparseNlp& nlp, unsigned seed) {
     nlp.constraint_values(xm.data(), gm.data());
     const Eigen::VectorXd fd_col = (gp - gm) / (2 * step);
     for (int i = 0; i < m; ++i)
-      worst_jac = std::max(worst_jac, std::abs(fd_col[i] - d.jacobian(i, j)) / (1 + std::abs(fd_col[i])));
+      worst_jac =
+          std::max(worst_jac, std::abs(fd_col[i] - d.jacobian(i, j)) / (1 + std::abs(fd_col[i])));
     // Hessian column j: difference of the Lagrangian's gradient sigma grad f + J^T lambda
     const Dense dp = dense_derivatives(nlp, xp, sigma, lambda);
     const Dense dm = dense_derivatives(nlp, xm, sigma, lambda);
@@ -78,7 +79,8 @@ void check_derivatives(const collo::nlp::SparseNlp& nlp, unsigned seed) {
     const Eigen::VectorXd lm = sigma * dm.gradient + dm.jacobian.transpose() * lambda;
     const Eigen::VectorXd fd_h = (lp - lm) / (2 * step);
     for (int i = 0; i < n; ++i)
-      worst_hess = std::max(worst_hess, std::abs(fd_h[i] - d.hessian(i, j)) / (1 + std::abs(fd_h[i])));
+      worst_hess =
+          std::max(worst_hess, std::abs(fd_h[i] - d.hessian(i, j)) / (1 + std::abs(fd_h[i])));
   }
   CHECK(worst_grad < 1e-6);
   CHECK(worst_jac < 1e-6);
@@ -90,9 +92,12 @@ void check_derivatives(const collo::nlp::SparseNlp& nlp, unsigned seed) {
 
 collo::Mesh mesh_of_kind(int kind, int N, double T) {
   switch (kind) {
-    case 0: return collo::Mesh::fixed(N, T);
-    case 1: return collo::Mesh::variable(N, T, 0.5, 1.2);
-    default: return collo::Mesh::free_final_time(N, T, 0.5 * T, 2 * T);
+    case 0:
+      return collo::Mesh::fixed(N, T);
+    case 1:
+      return collo::Mesh::variable(N, T, 0.5, 1.2);
+    default:
+      return collo::Mesh::free_final_time(N, T, 0.5 * T, 2 * T);
   }
 }
 
@@ -102,9 +107,8 @@ TEST_CASE("cart-pole NLP derivatives match finite differences", "[transcription]
   const int K = GENERATE(1, 2, 3, 5);
   const int kind = GENERATE(0, 1, 2);
   CAPTURE(K, kind);
-  collo::OptimalControlProblem<cartpole::CartPole> problem(cartpole::CartPole{},
-                                                           collo::radau_iia(K),
-                                                           mesh_of_kind(kind, 4, 2.0));
+  collo::OptimalControlProblem<cartpole::CartPole> problem(
+      cartpole::CartPole{}, collo::radau_iia(K), mesh_of_kind(kind, 4, 2.0));
   problem.fix_initial_state(Eigen::Vector4d::Zero());
   problem.fix_final_state(Eigen::Vector4d(1, M_PI, 0, 0));
   problem.add_cost(collo::ControlEffort(1.0));
@@ -126,7 +130,8 @@ TEST_CASE("second-order NLP derivatives match finite differences", "[transcripti
   CAPTURE(K, kind);
   collo::OptimalControlProblem<collo_test::ForcedArm> problem(
       collo_test::ForcedArm{}, collo::radau_iia(K), mesh_of_kind(kind, 3, 1.0));
-  problem.add_integral_cost([](const auto& p) { return p.u[0] * p.u[0] + p.f[0] * p.qdd[1] * p.q[0]; });
+  problem.add_integral_cost(
+      [](const auto& p) { return p.u[0] * p.u[0] + p.f[0] * p.qdd[1] * p.q[0]; });
   problem.add_path_constraint<2>(
       [](const auto& p, auto& g) {
         g[0] = cos(p.q[0]) + sin(p.q[1]) * p.f[0];
@@ -140,9 +145,8 @@ TEST_CASE("second-order NLP derivatives match finite differences", "[transcripti
 TEST_CASE("transcription sizes follow the layout", "[transcription][layout]") {
   const int K = GENERATE(1, 2, 4);
   const int N = 7;
-  collo::OptimalControlProblem<cartpole::CartPole> problem(cartpole::CartPole{},
-                                                           collo::radau_iia(K),
-                                                           collo::Mesh::variable(N, 2.0));
+  collo::OptimalControlProblem<cartpole::CartPole> problem(
+      cartpole::CartPole{}, collo::radau_iia(K), collo::Mesh::variable(N, 2.0));
   const auto nlp = problem.transcribe();
   // x at N*K+1 points, [xdot, u] at N*K points, N step variables.
   CHECK(nlp.variables() == 4 * (N * K + 1) + 5 * N * K + N);

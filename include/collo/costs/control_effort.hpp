@@ -21,9 +21,9 @@ class ControlEffort {
   }
   explicit ControlEffort(Eigen::VectorXd weights) : weights_(std::move(weights)) {
     for (int i = 0; i < weights_.size(); ++i)
-      COLLO_CHECK(std::isfinite(weights_[i]) && weights_[i] >= 0,
-                  "control effort weight " << i << " is " << weights_[i]
-                                           << " (expected finite and >= 0)");
+      COLLO_CHECK(
+          std::isfinite(weights_[i]) && weights_[i] >= 0,
+          "control effort weight " << i << " is " << weights_[i] << " (expected finite and >= 0)");
   }
 
   template <class Problem>

@@ -57,13 +57,14 @@ template <class P>
 concept FirstOrderPolicy = requires {
   { P::nx } -> std::convertible_to<int>;
   { P::nu } -> std::convertible_to<int>;
-} && (P::nx > 0) && (P::nu >= 0) &&
+}
+&&(P::nx > 0) && (P::nu >= 0) &&
     requires(const P& policy, const Vector<double, P::nx>& x, const Vector<double, P::nu>& u,
              Vector<double, P::nx>& xdot, const Vector<detail::ProbeJet, P::nx>& xj,
              const Vector<detail::ProbeJet, P::nu>& uj, Vector<detail::ProbeJet, P::nx>& xdotj) {
-      policy.dynamics(x, u, xdot);
-      policy.dynamics(xj, uj, xdotj);
-    };
+  policy.dynamics(x, u, xdot);
+  policy.dynamics(xj, uj, xdotj);
+};
 
 /// r(q, qd, qdd, u, f) = 0: `nq > 0`, `nu >= 0`, `nf >= 0`, `residual<T>(q, qd, qdd, u, f, r)`.
 template <class P>
@@ -71,15 +72,16 @@ concept SecondOrderPolicy = requires {
   { P::nq } -> std::convertible_to<int>;
   { P::nu } -> std::convertible_to<int>;
   { P::nf } -> std::convertible_to<int>;
-} && (P::nq > 0) && (P::nu >= 0) && (P::nf >= 0) &&
+}
+&&(P::nq > 0) && (P::nu >= 0) && (P::nf >= 0) &&
     requires(const P& policy, const Vector<detail::ProbeJet, P::nq>& q,
              const Vector<detail::ProbeJet, P::nu>& u, const Vector<detail::ProbeJet, P::nf>& f,
              Vector<detail::ProbeJet, P::nq>& r, const Vector<double, P::nq>& qd,
              const Vector<double, P::nu>& ud, const Vector<double, P::nf>& fd,
              Vector<double, P::nq>& rd) {
-      policy.residual(q, q, q, u, f, r);
-      policy.residual(qd, qd, qd, ud, fd, rd);
-    };
+  policy.residual(q, q, q, u, f, r);
+  policy.residual(qd, qd, qd, ud, fd, rd);
+};
 
 /// Either kind of policy. Every collo entry point that takes a policy checks this.
 template <class P>
@@ -88,9 +90,9 @@ concept DynamicsPolicy = FirstOrderPolicy<P> || SecondOrderPolicy<P>;
 }  // namespace collo
 
 /// The text of collo's static_assert on a type that is not a dynamics policy.
-#define COLLO_POLICY_REQUIREMENTS                                                                \
-  "collo: this type is not a dynamics policy. Give it either (first order) `static constexpr "   \
-  "int nx, nu;` and `template <class T> void dynamics(const collo::Vector<T, nx>& x, const "     \
-  "collo::Vector<T, nu>& u, collo::Vector<T, nx>& xdot) const`, or (second order) `static "      \
+#define COLLO_POLICY_REQUIREMENTS                                                                 \
+  "collo: this type is not a dynamics policy. Give it either (first order) `static constexpr "    \
+  "int nx, nu;` and `template <class T> void dynamics(const collo::Vector<T, nx>& x, const "      \
+  "collo::Vector<T, nu>& u, collo::Vector<T, nx>& xdot) const`, or (second order) `static "       \
   "constexpr int nq, nu, nf;` and `template <class T> void residual(q, qd, qdd, u, f, r) const` " \
   "with collo::Vector<T, n> arguments. The function must be a template over the scalar T."

@@ -50,9 +50,7 @@ class AdBlockSet final : public Component {
   void add(const BlockInputs<W>& inputs) { instances_.push_back({inputs, {}, 0, 0, 0}); }
   int instances() const { return static_cast<int>(instances_.size()); }
 
-  std::unique_ptr<Component> clone() const override {
-    return std::make_unique<AdBlockSet>(*this);
-  }
+  std::unique_ptr<Component> clone() const override { return std::make_unique<AdBlockSet>(*this); }
   int rows() const override { return cost_ ? 0 : M * instances(); }
   bool is_cost() const override { return cost_; }
 
@@ -75,14 +73,16 @@ class AdBlockSet final : public Component {
         if (in.inputs.variable[s] >= 0) in.active_slots[in.active++] = s;
       for (int a = 0; a < in.active; ++a)
         for (int b = a + 1; b < in.active; ++b)
-          COLLO_CHECK(in.inputs.variable[in.active_slots[a]] != in.inputs.variable[in.active_slots[b]],
-                      "internal: a block reads variable " << in.inputs.variable[in.active_slots[a]]
-                                                          << " twice");
+          COLLO_CHECK(
+              in.inputs.variable[in.active_slots[a]] != in.inputs.variable[in.active_slots[b]],
+              "internal: a block reads variable " << in.inputs.variable[in.active_slots[a]]
+                                                  << " twice");
       if (!cost_) {
         in.jacobian_start = -1;
         for (int m = 0; m < M; ++m)
           for (int a = 0; a < in.active; ++a) {
-            const int pos = jacobian.add(first_row + k * M + m, in.inputs.variable[in.active_slots[a]]);
+            const int pos =
+                jacobian.add(first_row + k * M + m, in.inputs.variable[in.active_slots[a]]);
             if (in.jacobian_start < 0) in.jacobian_start = pos;
           }
       }

@@ -20,8 +20,8 @@ namespace collo::nlp {
 
 /// Time spent in, and number of calls of, each evaluation callback.
 struct EvaluationStats {
-  double objective_seconds = 0, gradient_seconds = 0, constraints_seconds = 0,
-         jacobian_seconds = 0, hessian_seconds = 0;
+  double objective_seconds = 0, gradient_seconds = 0, constraints_seconds = 0, jacobian_seconds = 0,
+         hessian_seconds = 0;
   long objective_calls = 0, gradient_calls = 0, constraints_calls = 0, jacobian_calls = 0,
        hessian_calls = 0;
   double total_seconds() const {

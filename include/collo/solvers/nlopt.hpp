@@ -29,18 +29,30 @@ namespace detail {
 
 inline const char* nlopt_result_name(nlopt::result r) {
   switch (r) {
-    case nlopt::FAILURE: return "NLOPT_FAILURE";
-    case nlopt::INVALID_ARGS: return "NLOPT_INVALID_ARGS";
-    case nlopt::OUT_OF_MEMORY: return "NLOPT_OUT_OF_MEMORY";
-    case nlopt::ROUNDOFF_LIMITED: return "NLOPT_ROUNDOFF_LIMITED";
-    case nlopt::FORCED_STOP: return "NLOPT_FORCED_STOP";
-    case nlopt::SUCCESS: return "NLOPT_SUCCESS";
-    case nlopt::STOPVAL_REACHED: return "NLOPT_STOPVAL_REACHED";
-    case nlopt::FTOL_REACHED: return "NLOPT_FTOL_REACHED";
-    case nlopt::XTOL_REACHED: return "NLOPT_XTOL_REACHED";
-    case nlopt::MAXEVAL_REACHED: return "NLOPT_MAXEVAL_REACHED";
-    case nlopt::MAXTIME_REACHED: return "NLOPT_MAXTIME_REACHED";
-    default: return "NLOPT_UNKNOWN";
+    case nlopt::FAILURE:
+      return "NLOPT_FAILURE";
+    case nlopt::INVALID_ARGS:
+      return "NLOPT_INVALID_ARGS";
+    case nlopt::OUT_OF_MEMORY:
+      return "NLOPT_OUT_OF_MEMORY";
+    case nlopt::ROUNDOFF_LIMITED:
+      return "NLOPT_ROUNDOFF_LIMITED";
+    case nlopt::FORCED_STOP:
+      return "NLOPT_FORCED_STOP";
+    case nlopt::SUCCESS:
+      return "NLOPT_SUCCESS";
+    case nlopt::STOPVAL_REACHED:
+      return "NLOPT_STOPVAL_REACHED";
+    case nlopt::FTOL_REACHED:
+      return "NLOPT_FTOL_REACHED";
+    case nlopt::XTOL_REACHED:
+      return "NLOPT_XTOL_REACHED";
+    case nlopt::MAXEVAL_REACHED:
+      return "NLOPT_MAXEVAL_REACHED";
+    case nlopt::MAXTIME_REACHED:
+      return "NLOPT_MAXTIME_REACHED";
+    default:
+      return "NLOPT_UNKNOWN";
   }
 }
 
@@ -146,7 +158,9 @@ inline NlpResult solve_nlp(const nlp::SparseNlp& nlp, const NloptOptions& option
     local.set_xtol_rel(options.xtol_rel);
     opt.set_local_optimizer(local);
   }
-  auto unbounded = [](double v) { return std::abs(v) >= nlp::SparseNlp::kInfinity ? std::copysign(HUGE_VAL, v) : v; };
+  auto unbounded = [](double v) {
+    return std::abs(v) >= nlp::SparseNlp::kInfinity ? std::copysign(HUGE_VAL, v) : v;
+  };
   std::vector<double> lower(n), upper(n), x(n);
   for (unsigned i = 0; i < n; ++i) {
     lower[i] = unbounded(nlp.variable_lower()[i]);
@@ -201,16 +215,26 @@ inline NlpResult solve_nlp(const nlp::SparseNlp& nlp, const NloptOptions& option
     case nlopt::FTOL_REACHED:
     case nlopt::XTOL_REACHED:
       result.status = violation <= 10 * options.constraint_tolerance ? SolveStatus::success
-                                                                      : SolveStatus::infeasible;
+                                                                     : SolveStatus::infeasible;
       if (result.status == SolveStatus::infeasible)
-        result.message = "search converged but the constraint violation is " +
-                         std::to_string(violation);
+        result.message =
+            "search converged but the constraint violation is " + std::to_string(violation);
       break;
-    case nlopt::MAXEVAL_REACHED: result.status = SolveStatus::iteration_limit; break;
-    case nlopt::MAXTIME_REACHED: result.status = SolveStatus::time_limit; break;
-    case nlopt::ROUNDOFF_LIMITED: result.status = SolveStatus::numerical_error; break;
-    case nlopt::INVALID_ARGS: result.status = SolveStatus::invalid_problem; break;
-    default: result.status = SolveStatus::error; break;
+    case nlopt::MAXEVAL_REACHED:
+      result.status = SolveStatus::iteration_limit;
+      break;
+    case nlopt::MAXTIME_REACHED:
+      result.status = SolveStatus::time_limit;
+      break;
+    case nlopt::ROUNDOFF_LIMITED:
+      result.status = SolveStatus::numerical_error;
+      break;
+    case nlopt::INVALID_ARGS:
+      result.status = SolveStatus::invalid_problem;
+      break;
+    default:
+      result.status = SolveStatus::error;
+      break;
   }
   return result;
 }

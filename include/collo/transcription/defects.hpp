@@ -32,8 +32,7 @@ class CollocationDefects final : public nlp::Component {
       const int tv = mesh.time_variable_of(n);
       for (int p = 1; p <= K; ++p)
         for (int i = 0; i < nx; ++i) {
-          rows_.push_back({layout.state(layout.point(n, p), i),
-                           layout.state(layout.point(n, 0), i),
+          rows_.push_back({layout.state(layout.point(n, p), i), layout.state(layout.point(n, 0), i),
                            tv >= 0 ? layout.time(tv) : -1, mesh.scale(n), p - 1});
           for (int j = 1; j <= K; ++j)
             derivative_.push_back(derivative_variable(layout.point(n, j), i));

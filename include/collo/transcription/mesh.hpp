@@ -42,14 +42,14 @@ class Mesh {
   static Mesh variable(int intervals, double nominal_duration, double h_min = 0.5,
                        double h_max = 1.2) {
     check_intervals(intervals);
-    COLLO_CHECK(std::isfinite(nominal_duration) && nominal_duration > 0,
-                "mesh nominal duration TT is " << nominal_duration
-                                               << " (expected a finite value > 0)");
+    COLLO_CHECK(
+        std::isfinite(nominal_duration) && nominal_duration > 0,
+        "mesh nominal duration TT is " << nominal_duration << " (expected a finite value > 0)");
     COLLO_CHECK(std::isfinite(h_min) && std::isfinite(h_max) && h_min > 0 && h_min <= h_max,
                 "mesh step bounds are [" << h_min << ", " << h_max
                                          << "] (expected 0 < h_min <= h_max, finite)");
-    return Mesh(Kind::variable, std::vector<double>(intervals, nominal_duration / intervals),
-                h_min, h_max, 1.0);
+    return Mesh(Kind::variable, std::vector<double>(intervals, nominal_duration / intervals), h_min,
+                h_max, 1.0);
   }
 
   /// Equal steps T / N with T in [min_duration, max_duration], initially `guess`.

@@ -74,8 +74,7 @@ struct PointLayout<P> {
 };
 
 template <SecondOrderPolicy P>
-  requires(!FirstOrderPolicy<P>)
-struct PointLayout<P> {
+requires(!FirstOrderPolicy<P>) struct PointLayout<P> {
   static constexpr bool second_order = true;
   static constexpr int nq = P::nq;
   static constexpr int nx = 2 * P::nq;
@@ -83,7 +82,7 @@ struct PointLayout<P> {
   static constexpr int nf = P::nf;
   static constexpr int nw = P::nq + P::nu + P::nf;
   static constexpr int nr = P::nq;
-  static constexpr int u_offset = P::nq;         // in w
+  static constexpr int u_offset = P::nq;          // in w
   static constexpr int f_offset = P::nq + P::nu;  // in w
 
   struct Source {

@@ -3,12 +3,9 @@
 // OptimalControlProblem: a dynamics policy, an integrator and a mesh, plus bounds, constraints
 // and costs, transcribed into a sparse NLP by direct collocation.
 //
-//   collo::OptimalControlProblem problem(CartPole{}, collo::RadauIIA<3>{}, collo::Mesh::fixed(30, 2));
-//   problem.fix_initial_state(x0);
-//   problem.fix_final_state(xT);
-//   problem.bound_states(x_min, x_max);
-//   problem.bound_controls(u_min, u_max);
-//   problem.add_cost(collo::ControlEffort(1.0));
+//   collo::OptimalControlProblem problem(CartPole{}, collo::RadauIIA<3>{}, collo::Mesh::fixed(30,
+//   2)); problem.fix_initial_state(x0); problem.fix_final_state(xT); problem.bound_states(x_min,
+//   x_max); problem.bound_controls(u_min, u_max); problem.add_cost(collo::ControlEffort(1.0));
 //   collo::Solution s = collo::solve(problem, collo::IpoptOptions{});
 //
 // The problem is a description; transcribe() builds the NLP (patterns, scatter positions) once and
@@ -48,7 +45,9 @@ namespace detail {
 class LinearCost final : public nlp::Component {
  public:
   LinearCost(std::vector<int> variables, std::vector<double> coefficients, double constant)
-      : variables_(std::move(variables)), coefficients_(std::move(coefficients)), constant_(constant) {}
+      : variables_(std::move(variables)),
+        coefficients_(std::move(coefficients)),
+        constant_(constant) {}
   std::unique_ptr<nlp::Component> clone() const override {
     return std::make_unique<LinearCost>(*this);
   }
@@ -132,17 +131,13 @@ class OptimalControlProblem {
   }
   /// Second-order policies: bounds on the accelerations qdd.
   void bound_accelerations(const Eigen::VectorXd& lower, const Eigen::VectorXd& upper,
-                           NodeRange nodes = NodeRange::all())
-    requires Layout::second_order
-  {
+                           NodeRange nodes = NodeRange::all()) requires Layout::second_order {
     check_bounds(lower, upper, Layout::nq, "acceleration bounds");
     for_points(nodes, true, [&](int k) { set_block(layout_.stage(k, 0), lower, upper); });
   }
   /// Second-order policies: bounds on the force variables f.
   void bound_forces(const Eigen::VectorXd& lower, const Eigen::VectorXd& upper,
-                    NodeRange nodes = NodeRange::all())
-    requires Layout::second_order
-  {
+                    NodeRange nodes = NodeRange::all()) requires Layout::second_order {
     check_bounds(lower, upper, nf, "force bounds");
     for_points(nodes, true,
                [&](int k) { set_block(layout_.stage(k, Layout::f_offset), lower, upper); });
@@ -238,7 +233,8 @@ class OptimalControlProblem {
 
   /// weight * t_N (on a fixed mesh a constant).
   void add_final_time_cost(double weight = 1.0) {
-    COLLO_CHECK(std::isfinite(weight), "final-time cost weight is " << weight << " (expected finite)");
+    COLLO_CHECK(std::isfinite(weight),
+                "final-time cost weight is " << weight << " (expected finite)");
     std::vector<int> vars;
     std::vector<double> coef;
     double constant = 0;
@@ -292,8 +288,8 @@ class OptimalControlProblem {
                 "warm-start solution has " << earlier.x.cols() << " states and "
                                            << earlier.stage.cols() << " stage variables (expected "
                                            << nx << " and " << nw << ")");
-    Eigen::VectorXd z = make_linear_guess(earlier.x.row(0).transpose(),
-                                          earlier.x.bottomRows(1).transpose());
+    Eigen::VectorXd z =
+        make_linear_guess(earlier.x.row(0).transpose(), earlier.x.bottomRows(1).transpose());
     const Eigen::VectorXd times = nominal_times();
     const double T0 = earlier.t[0], T1 = earlier.t[earlier.t.size() - 1];
     for (int k = 0; k < layout_.points(); ++k) {
@@ -419,7 +415,9 @@ class OptimalControlProblem {
   void for_points(NodeRange nodes, bool collocation_only, F f) const {
     const int last = std::min(nodes.last, intervals());
     COLLO_CHECK(nodes.first >= 0 && nodes.first <= last,
-                "node range [" << nodes.first << ", " << nodes.last << "] is empty or invalid (expected 0 <= first <= last, nodes 0.." << intervals() << ")");
+                "node range [" << nodes.first << ", " << nodes.last
+                               << "] is empty or invalid (expected 0 <= first <= last, nodes 0.."
+                               << intervals() << ")");
     for (int k = 0; k < layout_.points(); ++k) {
       const int node = layout_.node_of(k);
       if (node < nodes.first || node > last) continue;
@@ -434,9 +432,11 @@ class OptimalControlProblem {
   }
 
   void fix_component(int point, int component, double value) {
-    COLLO_CHECK(component >= 0 && component < nx,
-                "state component " << component << " is out of range (expected 0.." << nx - 1 << ")");
-    COLLO_CHECK(std::isfinite(value), "fixed value of state " << component << " is " << value << " (expected finite)");
+    COLLO_CHECK(
+        component >= 0 && component < nx,
+        "state component " << component << " is out of range (expected 0.." << nx - 1 << ")");
+    COLLO_CHECK(std::isfinite(value),
+                "fixed value of state " << component << " is " << value << " (expected finite)");
     lower_[layout_.state(point, component)] = value;
     upper_[layout_.state(point, component)] = value;
   }
@@ -517,14 +517,15 @@ class OptimalControlProblem {
     for (int i = 0; i < layout_.variables(); ++i) {
       COLLO_CHECK(!std::isnan(lower_[i]) && !std::isnan(upper_[i]),
                   "variable " << i << " has a NaN bound");
-      COLLO_CHECK(std::isfinite(z[i]), "initial guess: entry " << i << " is " << z[i]
-                                                               << " (expected a finite value)");
+      COLLO_CHECK(std::isfinite(z[i]),
+                  "initial guess: entry " << i << " is " << z[i] << " (expected a finite value)");
     }
     const int k = std::min(1, layout_.points() - 1);
     Vector<double, nx + nw> point;
     for (int i = 0; i < nx; ++i) point[i] = z[layout_.state(k, i)];
     for (int i = 0; i < nw; ++i) point[nx + i] = z[layout_.stage(k, i)];
-    Vector<double, Layout::nr> r = Vector<double, Layout::nr>::Constant(std::numeric_limits<double>::quiet_NaN());
+    Vector<double, Layout::nr> r =
+        Vector<double, Layout::nr>::Constant(std::numeric_limits<double>::quiet_NaN());
     Layout::template residual<double>(policy_, point, r, /*poison=*/true);
     for (int i = 0; i < Layout::nr; ++i)
       COLLO_CHECK(std::isfinite(r[i]),
