@@ -62,8 +62,7 @@ TEST_CASE("gradient of the Rosenbrock function", "[ad][derivatives]") {
   }
 }
 
-TEST_CASE("hessian of the Rosenbrock function equals the analytic Hessian",
-          "[ad][derivatives]") {
+TEST_CASE("hessian of the Rosenbrock function equals the analytic Hessian", "[ad][derivatives]") {
   for (const auto& [x, y] :
        {std::pair{-1.2, 1.0}, std::pair{1.0, 1.0}, std::pair{0.3, -0.4}, std::pair{2.0, 3.5}}) {
     INFO("(x, y) = (" << x << ", " << y << ")");
@@ -89,13 +88,12 @@ TEST_CASE("hessian of a three-variable function: analytic, symmetric, matches FD
 
   const double x = p(0), y = p(1), z = p(2);
   const double ez = std::exp(z);
-  CHECK(result.value ==
-        Approx(x * y * z + std::sin(x) * ez + y * y / z).epsilon(1e-14));
+  CHECK(result.value == Approx(x * y * z + std::sin(x) * ez + y * y / z).epsilon(1e-14));
   const Eigen::Vector3d expected_gradient(y * z + std::cos(x) * ez, x * z + 2 * y / z,
                                           x * y + std::sin(x) * ez - y * y / (z * z));
   Eigen::Matrix3d expected_hessian;
   expected_hessian << -std::sin(x) * ez, z, y + std::cos(x) * ez,  //
-      z, 2 / z, x - 2 * y / (z * z),                              //
+      z, 2 / z, x - 2 * y / (z * z),                               //
       y + std::cos(x) * ez, x - 2 * y / (z * z), std::sin(x) * ez + 2 * y * y / (z * z * z);
   for (int i = 0; i < 3; ++i) {
     CHECK(result.gradient(i) == Approx(expected_gradient(i)).epsilon(1e-13));
@@ -119,8 +117,7 @@ TEST_CASE("hessian of a three-variable function: analytic, symmetric, matches FD
     }
 }
 
-TEST_CASE("jacobian of the polar-to-cartesian map equals the analytic one",
-          "[ad][derivatives]") {
+TEST_CASE("jacobian of the polar-to-cartesian map equals the analytic one", "[ad][derivatives]") {
   for (const auto& [r, theta] :
        {std::pair{2.0, 0.3}, std::pair{0.5, 2.0}, std::pair{1.5, -2.5}, std::pair{3.0, -0.7}}) {
     INFO("(r, theta) = (" << r << ", " << theta << ")");
@@ -202,6 +199,7 @@ TEST_CASE("gradient accepts x as any fixed-size vector expression", "[ad][deriva
   STATIC_REQUIRE(std::is_same_v<std::decay_t<decltype(g)>, collo::GradientResult<2>>);
   CHECK(g.value == 5.0);
   CHECK(g.gradient == Eigen::Vector2d(2.0, 4.0));
-  const auto g1 = collo::gradient([](const auto& p) { return exp(p(0)); }, Eigen::Matrix<double, 1, 1>(0.5));
+  const auto g1 =
+      collo::gradient([](const auto& p) { return exp(p(0)); }, Eigen::Matrix<double, 1, 1>(0.5));
   CHECK(g1.gradient(0) == Approx(std::exp(0.5)).epsilon(1e-15));
 }

@@ -116,12 +116,9 @@ void check_binary(const F& f, const G& grad, const H& hess,
     const auto dfdx_along_x = [&](double t) { return f(K1(t, 0), K1(y, 1)).v[0]; };
     const auto dfdx_along_y = [&](double t) { return f(K1(x, 0), K1(t, 1)).v[0]; };
     const auto dfdy_along_y = [&](double t) { return f(K1(x, 0), K1(t, 1)).v[1]; };
-    CHECK(r2.v[0].v[0] ==
-          Approx(central_difference(dfdx_along_x, x)).epsilon(1e-6).margin(1e-8));
-    CHECK(r2.v[0].v[1] ==
-          Approx(central_difference(dfdx_along_y, y)).epsilon(1e-6).margin(1e-8));
-    CHECK(r2.v[1].v[1] ==
-          Approx(central_difference(dfdy_along_y, y)).epsilon(1e-6).margin(1e-8));
+    CHECK(r2.v[0].v[0] == Approx(central_difference(dfdx_along_x, x)).epsilon(1e-6).margin(1e-8));
+    CHECK(r2.v[0].v[1] == Approx(central_difference(dfdx_along_y, y)).epsilon(1e-6).margin(1e-8));
+    CHECK(r2.v[1].v[1] == Approx(central_difference(dfdy_along_y, y)).epsilon(1e-6).margin(1e-8));
   }
 }
 
@@ -212,6 +209,7 @@ namespace {
 
 // Result types of every mixed combination (compile-time: an ambiguous or missing overload
 // makes the concept false).
+// clang-format off
 template <class J, class S>
 concept MixesWith = requires(const J& j, const S& s, J& m) {
   { j + s } -> std::same_as<J>;
@@ -245,9 +243,12 @@ concept MixesWith = requires(const J& j, const S& s, J& m) {
   { m *= s } -> std::same_as<J&>;
   { m /= s } -> std::same_as<J&>;
 };
+// clang-format on
 
 template <class A, class B>
-concept Addable = requires(const A& a, const B& b) { a + b; };
+concept Addable = requires(const A& a, const B& b) {
+  a + b;
+};
 
 // A constant operand of type S with value c, and the expected first and second derivatives
 // of each operation at the variable x.
@@ -425,9 +426,7 @@ TEMPLATE_TEST_CASE("Jet arithmetic with Jets, T and scalars at every nesting dep
   SECTION("with float") { check_mixed_arithmetic<J>(4.5f, 4.5); }
   SECTION("with T (a constant of the value type)") { check_mixed_arithmetic<J>(T(6.0), 6.0); }
   if constexpr (collo::scalar_depth_v<J> == 3) {
-    SECTION("with the innermost Jet") {
-      check_mixed_arithmetic<J>(Jet<double, 2>(5.0), 5.0);
-    }
+    SECTION("with the innermost Jet") { check_mixed_arithmetic<J>(Jet<double, 2>(5.0), 5.0); }
   }
 }
 
@@ -448,164 +447,265 @@ TEST_CASE("A lower-level Jet operand keeps its own derivatives", "[ad][jet][arit
 // ---------------------------------------------------------------------------------------
 
 TEST_CASE("sin", "[ad][jet][math]") {
-  check_unary([](const auto& x) { using std::sin; return sin(x); },
-              [](double x) { return std::cos(x); }, [](double x) { return -std::sin(x); },
-              {-2.0, -0.3, 0.0, 0.7, 2.5});
+  check_unary(
+      [](const auto& x) {
+        using std::sin;
+        return sin(x);
+      },
+      [](double x) { return std::cos(x); }, [](double x) { return -std::sin(x); },
+      {-2.0, -0.3, 0.0, 0.7, 2.5});
 }
 
 TEST_CASE("cos", "[ad][jet][math]") {
-  check_unary([](const auto& x) { using std::cos; return cos(x); },
-              [](double x) { return -std::sin(x); }, [](double x) { return -std::cos(x); },
-              {-2.0, -0.3, 0.0, 0.7, 2.5});
+  check_unary(
+      [](const auto& x) {
+        using std::cos;
+        return cos(x);
+      },
+      [](double x) { return -std::sin(x); }, [](double x) { return -std::cos(x); },
+      {-2.0, -0.3, 0.0, 0.7, 2.5});
 }
 
 TEST_CASE("tan", "[ad][jet][math]") {
-  check_unary([](const auto& x) { using std::tan; return tan(x); },
-              [](double x) { return 1.0 / (std::cos(x) * std::cos(x)); },
-              [](double x) { return 2.0 * std::tan(x) / (std::cos(x) * std::cos(x)); },
-              {-1.2, -0.4, 0.0, 0.5, 1.3});
+  check_unary(
+      [](const auto& x) {
+        using std::tan;
+        return tan(x);
+      },
+      [](double x) { return 1.0 / (std::cos(x) * std::cos(x)); },
+      [](double x) { return 2.0 * std::tan(x) / (std::cos(x) * std::cos(x)); },
+      {-1.2, -0.4, 0.0, 0.5, 1.3});
 }
 
 TEST_CASE("asin", "[ad][jet][math]") {
-  check_unary([](const auto& x) { using std::asin; return asin(x); },
-              [](double x) { return 1.0 / std::sqrt(1.0 - x * x); },
-              [](double x) { return x / std::pow(1.0 - x * x, 1.5); },
-              {-0.9, -0.3, 0.0, 0.4, 0.85});
+  check_unary(
+      [](const auto& x) {
+        using std::asin;
+        return asin(x);
+      },
+      [](double x) { return 1.0 / std::sqrt(1.0 - x * x); },
+      [](double x) { return x / std::pow(1.0 - x * x, 1.5); }, {-0.9, -0.3, 0.0, 0.4, 0.85});
 }
 
 TEST_CASE("acos", "[ad][jet][math]") {
-  check_unary([](const auto& x) { using std::acos; return acos(x); },
-              [](double x) { return -1.0 / std::sqrt(1.0 - x * x); },
-              [](double x) { return -x / std::pow(1.0 - x * x, 1.5); },
-              {-0.9, -0.3, 0.0, 0.4, 0.85});
+  check_unary(
+      [](const auto& x) {
+        using std::acos;
+        return acos(x);
+      },
+      [](double x) { return -1.0 / std::sqrt(1.0 - x * x); },
+      [](double x) { return -x / std::pow(1.0 - x * x, 1.5); }, {-0.9, -0.3, 0.0, 0.4, 0.85});
 }
 
 TEST_CASE("atan", "[ad][jet][math]") {
-  check_unary([](const auto& x) { using std::atan; return atan(x); },
-              [](double x) { return 1.0 / (1.0 + x * x); },
-              [](double x) { return -2.0 * x / ((1.0 + x * x) * (1.0 + x * x)); },
-              {-3.0, -0.5, 0.0, 0.8, 4.0});
+  check_unary(
+      [](const auto& x) {
+        using std::atan;
+        return atan(x);
+      },
+      [](double x) { return 1.0 / (1.0 + x * x); },
+      [](double x) { return -2.0 * x / ((1.0 + x * x) * (1.0 + x * x)); },
+      {-3.0, -0.5, 0.0, 0.8, 4.0});
 }
 
 TEST_CASE("sinh", "[ad][jet][math]") {
-  check_unary([](const auto& x) { using std::sinh; return sinh(x); },
-              [](double x) { return std::cosh(x); }, [](double x) { return std::sinh(x); },
-              {-2.0, -0.5, 0.0, 0.3, 1.7});
+  check_unary(
+      [](const auto& x) {
+        using std::sinh;
+        return sinh(x);
+      },
+      [](double x) { return std::cosh(x); }, [](double x) { return std::sinh(x); },
+      {-2.0, -0.5, 0.0, 0.3, 1.7});
 }
 
 TEST_CASE("cosh", "[ad][jet][math]") {
-  check_unary([](const auto& x) { using std::cosh; return cosh(x); },
-              [](double x) { return std::sinh(x); }, [](double x) { return std::cosh(x); },
-              {-2.0, -0.5, 0.0, 0.3, 1.7});
+  check_unary(
+      [](const auto& x) {
+        using std::cosh;
+        return cosh(x);
+      },
+      [](double x) { return std::sinh(x); }, [](double x) { return std::cosh(x); },
+      {-2.0, -0.5, 0.0, 0.3, 1.7});
 }
 
 TEST_CASE("tanh", "[ad][jet][math]") {
-  check_unary([](const auto& x) { using std::tanh; return tanh(x); },
-              [](double x) { return 1.0 - std::tanh(x) * std::tanh(x); },
-              [](double x) { return -2.0 * std::tanh(x) * (1.0 - std::tanh(x) * std::tanh(x)); },
-              {-2.0, -0.5, 0.0, 0.3, 1.7});
+  check_unary(
+      [](const auto& x) {
+        using std::tanh;
+        return tanh(x);
+      },
+      [](double x) { return 1.0 - std::tanh(x) * std::tanh(x); },
+      [](double x) { return -2.0 * std::tanh(x) * (1.0 - std::tanh(x) * std::tanh(x)); },
+      {-2.0, -0.5, 0.0, 0.3, 1.7});
 }
 
 TEST_CASE("sqrt", "[ad][jet][math]") {
-  check_unary([](const auto& x) { using std::sqrt; return sqrt(x); },
-              [](double x) { return 0.5 / std::sqrt(x); },
-              [](double x) { return -0.25 / (x * std::sqrt(x)); }, {0.2, 1.0, 2.5, 40.0});
+  check_unary(
+      [](const auto& x) {
+        using std::sqrt;
+        return sqrt(x);
+      },
+      [](double x) { return 0.5 / std::sqrt(x); },
+      [](double x) { return -0.25 / (x * std::sqrt(x)); }, {0.2, 1.0, 2.5, 40.0});
 }
 
 TEST_CASE("cbrt", "[ad][jet][math]") {
-  check_unary([](const auto& x) { using std::cbrt; return cbrt(x); },
-              [](double x) { return 1.0 / (3.0 * std::cbrt(x) * std::cbrt(x)); },
-              [](double x) { return -2.0 / (9.0 * std::pow(std::cbrt(x), 5)); },
-              {-8.0, -0.5, 0.3, 1.0, 27.0});
+  check_unary(
+      [](const auto& x) {
+        using std::cbrt;
+        return cbrt(x);
+      },
+      [](double x) { return 1.0 / (3.0 * std::cbrt(x) * std::cbrt(x)); },
+      [](double x) { return -2.0 / (9.0 * std::pow(std::cbrt(x), 5)); },
+      {-8.0, -0.5, 0.3, 1.0, 27.0});
 }
 
 TEST_CASE("square", "[ad][jet][math]") {
-  check_unary([](const auto& x) { using collo::square; return square(x); },
-              [](double x) { return 2.0 * x; }, [](double) { return 2.0; },
-              {-3.0, -0.5, 0.0, 1.5});
+  check_unary(
+      [](const auto& x) {
+        using collo::square;
+        return square(x);
+      },
+      [](double x) { return 2.0 * x; }, [](double) { return 2.0; }, {-3.0, -0.5, 0.0, 1.5});
 }
 
 TEST_CASE("exp", "[ad][jet][math]") {
-  check_unary([](const auto& x) { using std::exp; return exp(x); },
-              [](double x) { return std::exp(x); }, [](double x) { return std::exp(x); },
-              {-3.0, -0.2, 0.0, 1.0, 3.0});
+  check_unary(
+      [](const auto& x) {
+        using std::exp;
+        return exp(x);
+      },
+      [](double x) { return std::exp(x); }, [](double x) { return std::exp(x); },
+      {-3.0, -0.2, 0.0, 1.0, 3.0});
 }
 
 TEST_CASE("expm1", "[ad][jet][math]") {
-  check_unary([](const auto& x) { using std::expm1; return expm1(x); },
-              [](double x) { return std::exp(x); }, [](double x) { return std::exp(x); },
-              {-2.0, -1e-3, 0.0, 0.5, 2.0});
+  check_unary(
+      [](const auto& x) {
+        using std::expm1;
+        return expm1(x);
+      },
+      [](double x) { return std::exp(x); }, [](double x) { return std::exp(x); },
+      {-2.0, -1e-3, 0.0, 0.5, 2.0});
 }
 
 TEST_CASE("log", "[ad][jet][math]") {
-  check_unary([](const auto& x) { using std::log; return log(x); },
-              [](double x) { return 1.0 / x; }, [](double x) { return -1.0 / (x * x); },
-              {0.2, 0.9, 1.0, 3.0, 50.0});
+  check_unary(
+      [](const auto& x) {
+        using std::log;
+        return log(x);
+      },
+      [](double x) { return 1.0 / x; }, [](double x) { return -1.0 / (x * x); },
+      {0.2, 0.9, 1.0, 3.0, 50.0});
 }
 
 TEST_CASE("log10", "[ad][jet][math]") {
   const double ln10 = std::log(10.0);
-  check_unary([](const auto& x) { using std::log10; return log10(x); },
-              [&](double x) { return 1.0 / (x * ln10); },
-              [&](double x) { return -1.0 / (x * x * ln10); }, {0.2, 0.9, 1.0, 3.0, 50.0});
+  check_unary(
+      [](const auto& x) {
+        using std::log10;
+        return log10(x);
+      },
+      [&](double x) { return 1.0 / (x * ln10); }, [&](double x) { return -1.0 / (x * x * ln10); },
+      {0.2, 0.9, 1.0, 3.0, 50.0});
 }
 
 TEST_CASE("log1p", "[ad][jet][math]") {
-  check_unary([](const auto& x) { using std::log1p; return log1p(x); },
-              [](double x) { return 1.0 / (1.0 + x); },
-              [](double x) { return -1.0 / ((1.0 + x) * (1.0 + x)); },
-              {-0.7, -0.1, 0.0, 0.5, 9.0});
+  check_unary(
+      [](const auto& x) {
+        using std::log1p;
+        return log1p(x);
+      },
+      [](double x) { return 1.0 / (1.0 + x); },
+      [](double x) { return -1.0 / ((1.0 + x) * (1.0 + x)); }, {-0.7, -0.1, 0.0, 0.5, 9.0});
 }
 
 TEST_CASE("abs and fabs away from 0", "[ad][jet][math]") {
   const auto sign = [](double x) { return x > 0 ? 1.0 : -1.0; };
-  check_unary([](const auto& x) { using std::abs; return abs(x); }, sign,
-              [](double) { return 0.0; }, {-2.5, -0.1, 0.3, 4.0});
-  check_unary([](const auto& x) { using std::fabs; return fabs(x); }, sign,
-              [](double) { return 0.0; }, {-2.5, -0.1, 0.3, 4.0});
+  check_unary(
+      [](const auto& x) {
+        using std::abs;
+        return abs(x);
+      },
+      sign, [](double) { return 0.0; }, {-2.5, -0.1, 0.3, 4.0});
+  check_unary(
+      [](const auto& x) {
+        using std::fabs;
+        return fabs(x);
+      },
+      sign, [](double) { return 0.0; }, {-2.5, -0.1, 0.3, 4.0});
 }
 
 TEST_CASE("pow with a constant exponent (Jet^double, Jet^int)", "[ad][jet][math]") {
-  check_unary([](const auto& x) { using std::pow; return pow(x, 2.5); },
-              [](double x) { return 2.5 * std::pow(x, 1.5); },
-              [](double x) { return 2.5 * 1.5 * std::pow(x, 0.5); }, {0.3, 1.0, 2.0, 5.0});
-  check_unary([](const auto& x) { using std::pow; return pow(x, -1.5); },
-              [](double x) { return -1.5 * std::pow(x, -2.5); },
-              [](double x) { return -1.5 * -2.5 * std::pow(x, -3.5); }, {0.4, 1.0, 3.0});
+  check_unary(
+      [](const auto& x) {
+        using std::pow;
+        return pow(x, 2.5);
+      },
+      [](double x) { return 2.5 * std::pow(x, 1.5); },
+      [](double x) { return 2.5 * 1.5 * std::pow(x, 0.5); }, {0.3, 1.0, 2.0, 5.0});
+  check_unary(
+      [](const auto& x) {
+        using std::pow;
+        return pow(x, -1.5);
+      },
+      [](double x) { return -1.5 * std::pow(x, -2.5); },
+      [](double x) { return -1.5 * -2.5 * std::pow(x, -3.5); }, {0.4, 1.0, 3.0});
   // Integer exponent: negative bases are fine.
-  check_unary([](const auto& x) { using std::pow; return pow(x, 3); },
-              [](double x) { return 3.0 * x * x; }, [](double x) { return 6.0 * x; },
-              {-2.0, -0.5, 0.5, 1.7});
+  check_unary(
+      [](const auto& x) {
+        using std::pow;
+        return pow(x, 3);
+      },
+      [](double x) { return 3.0 * x * x; }, [](double x) { return 6.0 * x; },
+      {-2.0, -0.5, 0.5, 1.7});
 }
 
 TEST_CASE("pow with a constant base (double^Jet)", "[ad][jet][math]") {
   for (const double base : {2.0, 0.5, 7.0}) {
     INFO("base = " << base);
     const double log_base = std::log(base);
-    check_unary([base](const auto& x) { using std::pow; return pow(base, x); },
-                [&](double x) { return log_base * std::pow(base, x); },
-                [&](double x) { return log_base * log_base * std::pow(base, x); },
-                {-2.0, 0.0, 0.5, 3.0});
+    check_unary(
+        [base](const auto& x) {
+          using std::pow;
+          return pow(base, x);
+        },
+        [&](double x) { return log_base * std::pow(base, x); },
+        [&](double x) { return log_base * log_base * std::pow(base, x); }, {-2.0, 0.0, 0.5, 3.0});
   }
 }
 
 TEST_CASE("atan2 and hypot with one constant argument", "[ad][jet][math]") {
-  check_unary([](const auto& x) { using std::atan2; return atan2(x, 2.0); },
-              [](double x) { return 2.0 / (4.0 + x * x); },
-              [](double x) { return -4.0 * x / ((4.0 + x * x) * (4.0 + x * x)); },
-              {-3.0, -0.5, 0.0, 1.0, 5.0});
-  check_unary([](const auto& x) { using std::atan2; return atan2(1.5, x); },
-              [](double x) { return -1.5 / (x * x + 2.25); },
-              [](double x) { return 3.0 * x / ((x * x + 2.25) * (x * x + 2.25)); },
-              {-3.0, -0.5, 0.0, 1.0, 5.0});
-  check_unary([](const auto& x) { using std::hypot; return hypot(x, 2.0); },
-              [](double x) { return x / std::hypot(x, 2.0); },
-              [](double x) { return 4.0 / std::pow(std::hypot(x, 2.0), 3); },
-              {-3.0, -0.5, 0.0, 1.0, 5.0});
-  check_unary([](const auto& x) { using std::hypot; return hypot(3, x); },
-              [](double x) { return x / std::hypot(3.0, x); },
-              [](double x) { return 9.0 / std::pow(std::hypot(3.0, x), 3); },
-              {-3.0, -0.5, 0.0, 1.0, 5.0});
+  check_unary(
+      [](const auto& x) {
+        using std::atan2;
+        return atan2(x, 2.0);
+      },
+      [](double x) { return 2.0 / (4.0 + x * x); },
+      [](double x) { return -4.0 * x / ((4.0 + x * x) * (4.0 + x * x)); },
+      {-3.0, -0.5, 0.0, 1.0, 5.0});
+  check_unary(
+      [](const auto& x) {
+        using std::atan2;
+        return atan2(1.5, x);
+      },
+      [](double x) { return -1.5 / (x * x + 2.25); },
+      [](double x) { return 3.0 * x / ((x * x + 2.25) * (x * x + 2.25)); },
+      {-3.0, -0.5, 0.0, 1.0, 5.0});
+  check_unary(
+      [](const auto& x) {
+        using std::hypot;
+        return hypot(x, 2.0);
+      },
+      [](double x) { return x / std::hypot(x, 2.0); },
+      [](double x) { return 4.0 / std::pow(std::hypot(x, 2.0), 3); }, {-3.0, -0.5, 0.0, 1.0, 5.0});
+  check_unary(
+      [](const auto& x) {
+        using std::hypot;
+        return hypot(3, x);
+      },
+      [](double x) { return x / std::hypot(3.0, x); },
+      [](double x) { return 9.0 / std::pow(std::hypot(3.0, x), 3); }, {-3.0, -0.5, 0.0, 1.0, 5.0});
 }
 
 TEST_CASE("Arithmetic compositions of one variable", "[ad][jet][math]") {
@@ -621,51 +721,69 @@ TEST_CASE("Arithmetic compositions of one variable", "[ad][jet][math]") {
 }
 
 TEST_CASE("atan2(y, x) as a function of both arguments", "[ad][jet][math]") {
-  check_binary([](const auto& x, const auto& y) { using std::atan2; return atan2(y, x); },
-               [](double x, double y) {
-                 const double r2 = x * x + y * y;
-                 return Gradient2{-y / r2, x / r2};
-               },
-               [](double x, double y) {
-                 const double r4 = (x * x + y * y) * (x * x + y * y);
-                 return Hessian2{2 * x * y / r4, (y * y - x * x) / r4, -2 * x * y / r4};
-               },
-               {{1.0, 0.5}, {-0.7, 1.2}, {-2.0, -0.3}, {0.4, -1.5}, {0.0, 2.0}});
+  check_binary(
+      [](const auto& x, const auto& y) {
+        using std::atan2;
+        return atan2(y, x);
+      },
+      [](double x, double y) {
+        const double r2 = x * x + y * y;
+        return Gradient2{-y / r2, x / r2};
+      },
+      [](double x, double y) {
+        const double r4 = (x * x + y * y) * (x * x + y * y);
+        return Hessian2{2 * x * y / r4, (y * y - x * x) / r4, -2 * x * y / r4};
+      },
+      {{1.0, 0.5}, {-0.7, 1.2}, {-2.0, -0.3}, {0.4, -1.5}, {0.0, 2.0}});
 }
 
 TEST_CASE("hypot(x, y) as a function of both arguments", "[ad][jet][math]") {
-  check_binary([](const auto& x, const auto& y) { using std::hypot; return hypot(x, y); },
-               [](double x, double y) {
-                 const double h = std::hypot(x, y);
-                 return Gradient2{x / h, y / h};
-               },
-               [](double x, double y) {
-                 const double h3 = std::pow(std::hypot(x, y), 3);
-                 return Hessian2{y * y / h3, -x * y / h3, x * x / h3};
-               },
-               {{3.0, 4.0}, {-0.5, 1.2}, {-2.0, -0.3}, {0.4, -1.5}, {2.0, 0.0}});
+  check_binary(
+      [](const auto& x, const auto& y) {
+        using std::hypot;
+        return hypot(x, y);
+      },
+      [](double x, double y) {
+        const double h = std::hypot(x, y);
+        return Gradient2{x / h, y / h};
+      },
+      [](double x, double y) {
+        const double h3 = std::pow(std::hypot(x, y), 3);
+        return Hessian2{y * y / h3, -x * y / h3, x * x / h3};
+      },
+      {{3.0, 4.0}, {-0.5, 1.2}, {-2.0, -0.3}, {0.4, -1.5}, {2.0, 0.0}});
 }
 
 TEST_CASE("pow(x, y) with Jet base and Jet exponent", "[ad][jet][math]") {
-  check_binary([](const auto& x, const auto& y) { using std::pow; return pow(x, y); },
-               [](double x, double y) {
-                 return Gradient2{y * std::pow(x, y - 1), std::log(x) * std::pow(x, y)};
-               },
-               [](double x, double y) {
-                 const double l = std::log(x);
-                 return Hessian2{y * (y - 1) * std::pow(x, y - 2),
-                                 std::pow(x, y - 1) * (1 + y * l), l * l * std::pow(x, y)};
-               },
-               {{0.5, 2.0}, {1.5, -0.7}, {2.0, 0.5}, {3.0, 3.0}, {1.0, 1.0}});
+  check_binary(
+      [](const auto& x, const auto& y) {
+        using std::pow;
+        return pow(x, y);
+      },
+      [](double x, double y) {
+        return Gradient2{y * std::pow(x, y - 1), std::log(x) * std::pow(x, y)};
+      },
+      [](double x, double y) {
+        const double l = std::log(x);
+        return Hessian2{y * (y - 1) * std::pow(x, y - 2), std::pow(x, y - 1) * (1 + y * l),
+                        l * l * std::pow(x, y)};
+      },
+      {{0.5, 2.0}, {1.5, -0.7}, {2.0, 0.5}, {3.0, 3.0}, {1.0, 1.0}});
 }
 
 TEST_CASE("Product and quotient rules on multivariate functions", "[ad][jet][math]") {
   check_binary([](const auto& x, const auto& y) { return x * y; },
-               [](double x, double y) { return Gradient2{y, x}; },
-               [](double, double) { return Hessian2{0.0, 1.0, 0.0}; },
+               [](double x, double y) {
+                 return Gradient2{y, x};
+               },
+               [](double, double) {
+                 return Hessian2{0.0, 1.0, 0.0};
+               },
                {{1.0, 2.0}, {-3.0, 0.5}});
   check_binary([](const auto& x, const auto& y) { return x / y; },
-               [](double x, double y) { return Gradient2{1 / y, -x / (y * y)}; },
+               [](double x, double y) {
+                 return Gradient2{1 / y, -x / (y * y)};
+               },
                [](double x, double y) {
                  return Hessian2{0.0, -1 / (y * y), 2 * x / (y * y * y)};
                },
@@ -877,8 +995,8 @@ TEST_CASE("E8 pow special cases", "[ad][jet][edge]") {
   CHECK(zero_base.v == Eigen::Vector2d::Zero());
   const K zero_zero = pow(K(0.0, 0), K(0.0, 1));
   CHECK(zero_zero.a == 1.0);
-  CHECK(std::isnan(zero_zero.v[0]));  // 0 * dx + (-inf) * 0
-  CHECK(zero_zero.v[1] == -kInf);       // 0 * 0 + (-inf) * dy
+  CHECK(std::isnan(zero_zero.v[0]));                        // 0 * dx + (-inf) * 0
+  CHECK(zero_zero.v[1] == -kInf);                           // 0 * 0 + (-inf) * dy
   CHECK(pow(K(0.0, 0), 0.0).v == Eigen::Vector2d::Zero());  // constant exponent: clean
   const K negative_base = pow(K(-2.0, 0), K(2.0, 1));
   CHECK(negative_base.a == 4.0);
@@ -1096,4 +1214,18 @@ TEST_CASE("Mixed double-matrix * Jet-vector products and casts", "[ad][eigen]") 
       CHECK(y2(i).v[j].a == a(i, j));
       CHECK(y2(i).v[j].v == Eigen::Vector3d::Zero());
     }
+}
+
+TEST_CASE("std::numeric_limits of Jet gives the value type's limits", "[ad][jet]") {
+  using Limits = std::numeric_limits<J2>;
+  STATIC_REQUIRE(Limits::is_specialized);
+  STATIC_REQUIRE(Limits::has_quiet_NaN);
+  STATIC_REQUIRE(Limits::digits == std::numeric_limits<double>::digits);
+  CHECK(std::isnan(collo::value(Limits::quiet_NaN())));
+  CHECK(collo::value(Limits::infinity()) == kInf);
+  CHECK(collo::value(Limits::epsilon()) == std::numeric_limits<double>::epsilon());
+  CHECK(collo::value(Limits::max()) == std::numeric_limits<double>::max());
+  CHECK(collo::value(Limits::lowest()) == std::numeric_limits<double>::lowest());
+  CHECK(Limits::epsilon().a.v == Eigen::Matrix<double, 1, 1>::Zero());
+  CHECK(Limits::epsilon().v[0].a == 0.0);
 }

@@ -64,8 +64,8 @@ namespace detail {
 
 template <class Derived>
 inline constexpr bool is_fixed_size_arithmetic_vector_v =
-    Derived::SizeAtCompileTime != Eigen::Dynamic && Derived::IsVectorAtCompileTime &&
-    std::is_arithmetic_v<typename Derived::Scalar>;
+    (Derived::SizeAtCompileTime != Eigen::Dynamic) &&
+    bool(Derived::IsVectorAtCompileTime) && std::is_arithmetic_v<typename Derived::Scalar>;
 
 // x with every component seeded as an independent variable: x_k -> Jet(x_k, k).
 template <int N, class Derived>
@@ -79,8 +79,7 @@ Eigen::Matrix<Jet<double, N>, N, 1> seed_first_order(const Eigen::MatrixBase<Der
 
 // Both nesting levels seeded: x_k -> Jet(Jet(x_k, k), k).
 template <int N, class Derived>
-Eigen::Matrix<Jet<Jet<double, N>, N>, N, 1> seed_second_order(
-    const Eigen::MatrixBase<Derived>& x) {
+Eigen::Matrix<Jet<Jet<double, N>, N>, N, 1> seed_second_order(const Eigen::MatrixBase<Derived>& x) {
   Eigen::Matrix<Jet<Jet<double, N>, N>, N, 1> seeded;
   for (int k = 0; k < N; ++k) {
     seeded(k) = Jet<Jet<double, N>, N>(Jet<double, N>(static_cast<double>(x(k)), k), k);

@@ -61,14 +61,14 @@ struct NumTraits<collo::Jet<T, N>> {
 
 // Jet op S -> Jet, for every constant operand type S of the Jet (see collo::detail).
 template <class T, int N, class S, class BinaryOp>
-  requires collo::detail::is_lower_scalar_v<S, collo::Jet<T, N>>
+requires collo::detail::is_lower_scalar_v<S, collo::Jet<T, N>>
 struct ScalarBinaryOpTraits<collo::Jet<T, N>, S, BinaryOp> {
   using ReturnType = collo::Jet<T, N>;
 };
 
 // S op Jet -> Jet.
 template <class T, int N, class S, class BinaryOp>
-  requires collo::detail::is_lower_scalar_v<S, collo::Jet<T, N>>
+requires collo::detail::is_lower_scalar_v<S, collo::Jet<T, N>>
 struct ScalarBinaryOpTraits<S, collo::Jet<T, N>, BinaryOp> {
   using ReturnType = collo::Jet<T, N>;
 };

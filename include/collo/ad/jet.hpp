@@ -176,6 +176,9 @@ inline constexpr bool is_lower_scalar_v<S, Jet<T, N>> =
 template <class S, class J>
 concept LowerScalarOf = is_lower_scalar_v<S, J>;
 
+template <class S>
+concept Arithmetic = std::is_arithmetic_v<S>;
+
 // Arithmetic operands are converted to the innermost scalar type of T (so `x / 3` does not
 // do integer division and float Jets stay float); Jet operands are passed through.
 template <class T, class S>
@@ -208,8 +211,8 @@ struct Jet {
   Jet(const T& value) : a(value) { v.setZero(); }  // NOLINT(google-explicit-constructor)
 
   /// A constant from any arithmetic type (int, float, double, ...): derivative 0.
-  template <class S>
-    requires std::is_arithmetic_v<S>
+  /// (detail::Arithmetic<S> is std::is_arithmetic_v<S>.)
+  template <detail::Arithmetic S>
   Jet(S value) : a(static_cast<T>(value)) {  // NOLINT(google-explicit-constructor)
     v.setZero();
   }
@@ -265,8 +268,7 @@ struct Jet {
 // ---------------------------------------------------------------------------------------
 
 /// The value of a plain number is the number itself.
-template <class S>
-  requires std::is_arithmetic_v<S>
+template <detail::Arithmetic S>
 constexpr S value(S x) {
   return x;
 }
@@ -378,18 +380,18 @@ Jet<T, N> operator/(const S& s, const Jet<T, N>& g) {
 // Comparisons: values only (WARNING 1).
 // ---------------------------------------------------------------------------------------
 
-#define COLLO_JET_DEFINE_COMPARISON(op)                                            \
-  template <class T, int N>                                                        \
-  bool operator op(const Jet<T, N>& f, const Jet<T, N>& g) {                       \
-    return f.a op g.a;                                                             \
-  }                                                                                \
-  template <class T, int N, detail::LowerScalarOf<Jet<T, N>> S>                    \
-  bool operator op(const Jet<T, N>& f, const S& s) {                               \
-    return f.a op s;                                                               \
-  }                                                                                \
-  template <class T, int N, detail::LowerScalarOf<Jet<T, N>> S>                    \
-  bool operator op(const S& s, const Jet<T, N>& f) {                               \
-    return s op f.a;                                                               \
+#define COLLO_JET_DEFINE_COMPARISON(op)                         \
+  template <class T, int N>                                     \
+  bool operator op(const Jet<T, N>& f, const Jet<T, N>& g) {    \
+    return f.a op g.a;                                          \
+  }                                                             \
+  template <class T, int N, detail::LowerScalarOf<Jet<T, N>> S> \
+  bool operator op(const Jet<T, N>& f, const S& s) {            \
+    return f.a op s;                                            \
+  }                                                             \
+  template <class T, int N, detail::LowerScalarOf<Jet<T, N>> S> \
+  bool operator op(const S& s, const Jet<T, N>& f) {            \
+    return s op f.a;                                            \
   }
 
 COLLO_JET_DEFINE_COMPARISON(==)
@@ -527,8 +529,7 @@ Jet<T, N> square(const Jet<T, N>& f) {
 }
 
 /// square(x) = x * x for plain numbers, so generic code can call square() unqualified.
-template <class S>
-  requires std::is_arithmetic_v<S>
+template <detail::Arithmetic S>
 constexpr S square(S x) {
   return x * x;
 }
@@ -693,5 +694,50 @@ std::ostream& operator<<(std::ostream& os, const Jet<T, N>& f) {
 }
 
 }  // namespace collo
+
+// std::numeric_limits for Jets: the limits of the value type, as constants (zero derivative).
+// Without it the primary template would silently return Jet() == 0 for quiet_NaN(),
+// infinity(), epsilon(), ...  The functions are not constexpr because Jet is not a literal type.
+namespace std {
+template <class T, int N>
+struct numeric_limits<collo::Jet<T, N>> {
+ private:
+  using Jet = collo::Jet<T, N>;
+  using Limits = numeric_limits<T>;
+
+ public:
+  static constexpr bool is_specialized = Limits::is_specialized;
+  static constexpr bool is_signed = Limits::is_signed;
+  static constexpr bool is_integer = false;
+  static constexpr bool is_exact = false;
+  static constexpr bool has_infinity = Limits::has_infinity;
+  static constexpr bool has_quiet_NaN = Limits::has_quiet_NaN;
+  static constexpr bool has_signaling_NaN = Limits::has_signaling_NaN;
+  static constexpr bool is_iec559 = false;  // a Jet is not an IEC 559 number
+  static constexpr bool is_bounded = Limits::is_bounded;
+  static constexpr bool is_modulo = false;
+  static constexpr int digits = Limits::digits;
+  static constexpr int digits10 = Limits::digits10;
+  static constexpr int max_digits10 = Limits::max_digits10;
+  static constexpr int radix = Limits::radix;
+  static constexpr int min_exponent = Limits::min_exponent;
+  static constexpr int min_exponent10 = Limits::min_exponent10;
+  static constexpr int max_exponent = Limits::max_exponent;
+  static constexpr int max_exponent10 = Limits::max_exponent10;
+  static constexpr bool traps = Limits::traps;
+  static constexpr bool tinyness_before = Limits::tinyness_before;
+  static constexpr float_round_style round_style = Limits::round_style;
+
+  static Jet min() { return Jet(Limits::min()); }
+  static Jet max() { return Jet(Limits::max()); }
+  static Jet lowest() { return Jet(Limits::lowest()); }
+  static Jet epsilon() { return Jet(Limits::epsilon()); }
+  static Jet round_error() { return Jet(Limits::round_error()); }
+  static Jet infinity() { return Jet(Limits::infinity()); }
+  static Jet quiet_NaN() { return Jet(Limits::quiet_NaN()); }
+  static Jet signaling_NaN() { return Jet(Limits::signaling_NaN()); }
+  static Jet denorm_min() { return Jet(Limits::denorm_min()); }
+};
+}  // namespace std
 
 #include "collo/ad/eigen.hpp"  // IWYU pragma: export

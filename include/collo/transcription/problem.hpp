@@ -37,6 +37,7 @@
 #include "collo/transcription/mesh.hpp"
 #include "collo/transcription/node_range.hpp"
 #include "collo/transcription/point_layout.hpp"
+#include "collo/transcription/structured_dynamics.hpp"
 
 namespace collo {
 
@@ -326,7 +327,10 @@ class OptimalControlProblem {
           return src.block == PointBlock::state ? layout_.state(point, src.offset)
                                                 : layout_.stage(point, src.offset);
         }));
-    nlp.add(dynamics_component());
+    if constexpr (detail::TermwisePolicy<Policy>)
+      nlp.add(std::make_unique<detail::StructuredDynamics<Policy>>(policy_, layout_));
+    else
+      nlp.add(dynamics_component());
     for (const auto& c : components_) nlp.add(c->clone());
     nlp.finalize();
     return nlp;

@@ -1,0 +1,252 @@
+// SPDX-License-Identifier: MIT
+#pragma once
+// The terms a planar Lagrangian model is made of. Each term reads a few local variables and adds
+// its share to the second-order residual
+//
+//   r(q, qd, qdd, u, f) = M(q) qdd + C(q, qd) qd + G(q) - Q(q, qd, u, f)
+//
+// on the coordinates it touches:
+//
+//   body<I...>(m, J, pose)        m J_p^T a_p + J J_th^T alpha + m g (dp_y/dq)^T      (inertia, gravity)
+//   potential<I...>(V)            dV/dq                                               (springs, ...)
+//   damping(i, d)                 + d qd_i                                            (Q_i = -d qd_i)
+//   actuation<I...>(j, b)         - b u_j                                             (Q = B u)
+//   point_force<I...>(p, ix, iy)  - J_p(q)^T [f_ix, f_iy]                              (contact, closure)
+//
+// `I...` are the coordinates (indices into q) the term depends on; `pose(c, out)` and `p(c, out)`
+// receive only those coordinates, c = Vector<S, sizeof...(I)>, and are templates over S. Because a
+// term is differentiated with the width of its own variables (3 * sizeof...(I) for a body), not of
+// the whole point, the derivatives of a large model stay cheap (see structured_dynamics.hpp).
+//
+// Why J_p^T a_p: for a body whose CoM is p(q), Lagrange's equations of T = m/2 |J_p qd|^2 give
+// d/dt dT/dqd - dT/dq = m J_p^T (J_p qdd + Jdot_p qd) = m J_p^T a_p, the body's acceleration a_p
+// being the second time derivative of p along the motion; collo gets a_p from a nested dual
+// evaluated along q + qd t + qdd t^2 / 2.
+//
+// WARNINGS
+// 1. A term must depend only on the coordinates it names: the others are not passed to it.
+// 2. The list of coordinates must not repeat an index.
+// 3. A term type states `nonlinear`: false only if its contribution is linear in its inputs
+//    (its Hessian is then skipped).
+
+#include <Eigen/Core>
+#include <array>
+#include <utility>
+
+#include "collo/ad/jet.hpp"
+#include "collo/model/policy.hpp"
+
+namespace collo::mechanics {
+
+/// Planar pose of a body's centre of mass: position [m] in the world frame (y up) and angle [rad].
+template <class S>
+struct Pose {
+  Vector<S, 2> position = Vector<S, 2>::Zero();
+  S angle = S(0.0);
+};
+
+/// Which point-vector entries a term reads, in the order z = [q, qd, qdd, u, f].
+enum class Part { q, qd, qdd, u, f };
+
+namespace detail {
+
+template <int... I>
+constexpr bool distinct() {
+  constexpr std::array<int, sizeof...(I)> a{I...};
+  for (std::size_t i = 0; i < a.size(); ++i)
+    for (std::size_t j = i + 1; j < a.size(); ++j)
+      if (a[i] == a[j]) return false;
+  return true;
+}
+
+template <class S, int M, class Z>
+Vector<S, M> segment(const Z& z, int offset) {
+  Vector<S, M> out;
+  for (int i = 0; i < M; ++i) out[i] = z[offset + i];
+  return out;
+}
+
+}  // namespace detail
+
+/// A rigid body, or a rotor (mass 0), whose pose depends on coordinates I...
+template <class PoseFn, int... I>
+struct Body {
+  static_assert(sizeof...(I) >= 1, "collo: a body must depend on at least one coordinate");
+  static_assert(detail::distinct<I...>(), "collo: a body's coordinate list repeats an index");
+  static constexpr int m = sizeof...(I);
+  static constexpr int inputs = 3 * m;
+  static constexpr int rows = m;
+  static constexpr bool nonlinear = true;
+
+  double mass;     ///< [kg]
+  double inertia;  ///< about the CoM [kg m^2]
+  double gravity;  ///< [m/s^2], acting along -y
+  PoseFn pose;
+
+  static constexpr std::array<int, rows> coordinates() { return {I...}; }
+  /// Inputs as (part, index) pairs: q_I..., qd_I..., qdd_I...
+  static constexpr std::array<std::pair<Part, int>, inputs> input_map() {
+    std::array<std::pair<Part, int>, inputs> a{};
+    constexpr std::array<int, m> c{I...};
+    for (int i = 0; i < m; ++i) {
+      a[i] = {Part::q, c[i]};
+      a[m + i] = {Part::qd, c[i]};
+      a[2 * m + i] = {Part::qdd, c[i]};
+    }
+    return a;
+  }
+
+  template <class S, class Z>
+  void evaluate(const Z& z, Vector<S, rows>& out) const {
+    const Vector<S, m> q = detail::segment<S, m>(z, 0);
+    const Vector<S, m> qd = detail::segment<S, m>(z, m);
+    const Vector<S, m> qdd = detail::segment<S, m>(z, 2 * m);
+    // Jacobians of position and angle with respect to the body's coordinates.
+    using JQ = Jet<S, m>;
+    Vector<JQ, m> qj;
+    for (int i = 0; i < m; ++i) qj[i] = JQ(q[i], i);
+    Pose<JQ> pj;
+    pose(qj, pj);
+    // Accelerations: second derivative along q + qd t + qdd t^2 / 2 (nested dual in t).
+    using J1 = Jet<S, 1>;
+    using J2 = Jet<J1, 1>;
+    Vector<J2, m> qt;
+    for (int i = 0; i < m; ++i) {
+      J1 inner(q[i]);
+      inner.v[0] = qd[i];
+      J2 outer(inner);
+      outer.v[0] = J1(qd[i]);
+      outer.v[0].v[0] = qdd[i];
+      qt[i] = outer;
+    }
+    Pose<J2> pt;
+    pose(qt, pt);
+    const S ax = pt.position[0].v[0].v[0], ay = pt.position[1].v[0].v[0];
+    const S alpha = pt.angle.v[0].v[0];
+    for (int i = 0; i < m; ++i)
+      out[i] = mass * (pj.position[0].v[i] * ax + pj.position[1].v[i] * (ay + gravity)) +
+               inertia * pj.angle.v[i] * alpha;
+  }
+};
+
+template <int... I, class PoseFn>
+Body<PoseFn, I...> body(double mass, double inertia, PoseFn pose, double gravity = 9.81) {
+  return {mass, inertia, gravity, std::move(pose)};
+}
+
+/// A potential energy V(q_I...) [J]; contributes dV/dq.
+template <class EnergyFn, int... I>
+struct Potential {
+  static_assert(detail::distinct<I...>(), "collo: a potential's coordinate list repeats an index");
+  static constexpr int m = sizeof...(I);
+  static constexpr int inputs = m;
+  static constexpr int rows = m;
+  static constexpr bool nonlinear = true;
+  EnergyFn energy;
+
+  static constexpr std::array<int, rows> coordinates() { return {I...}; }
+  static constexpr std::array<std::pair<Part, int>, inputs> input_map() {
+    std::array<std::pair<Part, int>, inputs> a{};
+    constexpr std::array<int, m> c{I...};
+    for (int i = 0; i < m; ++i) a[i] = {Part::q, c[i]};
+    return a;
+  }
+  template <class S, class Z>
+  void evaluate(const Z& z, Vector<S, rows>& out) const {
+    using JQ = Jet<S, m>;
+    Vector<JQ, m> qj;
+    for (int i = 0; i < m; ++i) qj[i] = JQ(z[i], i);
+    const JQ V = energy(qj);
+    out = V.v;
+  }
+};
+
+template <int... I, class EnergyFn>
+Potential<EnergyFn, I...> potential(EnergyFn energy) {
+  return {std::move(energy)};
+}
+
+/// Viscous damping on coordinate I: Q_I = -d qd_I.
+template <int I>
+struct Damping {
+  static constexpr int inputs = 1;
+  static constexpr int rows = 1;
+  static constexpr bool nonlinear = false;
+  double coefficient;  ///< d [N s/m or N m s/rad]
+  static constexpr std::array<int, 1> coordinates() { return {I}; }
+  static constexpr std::array<std::pair<Part, int>, 1> input_map() { return {{{Part::qd, I}}}; }
+  template <class S, class Z>
+  void evaluate(const Z& z, Vector<S, 1>& out) const {
+    out[0] = coefficient * z[0];
+  }
+};
+
+template <int I>
+Damping<I> damping(double coefficient) {
+  return {coefficient};
+}
+
+/// Control u_J acting on coordinates I... with gains b (a column of B): Q_I += b u_J.
+template <int J, int... I>
+struct Actuation {
+  static_assert(detail::distinct<I...>(), "collo: an actuation's coordinate list repeats an index");
+  static constexpr int m = sizeof...(I);
+  static constexpr int inputs = 1;
+  static constexpr int rows = m;
+  static constexpr bool nonlinear = false;
+  std::array<double, m> gains;
+  static constexpr std::array<int, rows> coordinates() { return {I...}; }
+  static constexpr std::array<std::pair<Part, int>, 1> input_map() { return {{{Part::u, J}}}; }
+  template <class S, class Z>
+  void evaluate(const Z& z, Vector<S, rows>& out) const {
+    for (int i = 0; i < m; ++i) out[i] = -gains[i] * z[0];
+  }
+};
+
+template <int J, int... I>
+Actuation<J, I...> actuation(std::array<double, sizeof...(I)> gains) {
+  return {gains};
+}
+
+/// A force (f_FX, f_FY) [N] applied at point p(q_I...): Q += J_p^T [f_FX, f_FY]. Either force
+/// index may be -1 for "no component".
+template <class PointFn, int FX, int FY, int... I>
+struct PointForce {
+  static_assert(detail::distinct<I...>(), "collo: a point force's coordinate list repeats an index");
+  static constexpr int m = sizeof...(I);
+  static constexpr int nforce = (FX >= 0) + (FY >= 0);
+  static constexpr int inputs = m + nforce;
+  static constexpr int rows = m;
+  static constexpr bool nonlinear = true;
+  PointFn point;
+
+  static constexpr std::array<int, rows> coordinates() { return {I...}; }
+  static constexpr std::array<std::pair<Part, int>, inputs> input_map() {
+    std::array<std::pair<Part, int>, inputs> a{};
+    constexpr std::array<int, m> c{I...};
+    for (int i = 0; i < m; ++i) a[i] = {Part::q, c[i]};
+    int k = m;
+    if (FX >= 0) a[k++] = {Part::f, FX};
+    if (FY >= 0) a[k++] = {Part::f, FY};
+    return a;
+  }
+  template <class S, class Z>
+  void evaluate(const Z& z, Vector<S, rows>& out) const {
+    using JQ = Jet<S, m>;
+    Vector<JQ, m> qj;
+    for (int i = 0; i < m; ++i) qj[i] = JQ(z[i], i);
+    Vector<JQ, 2> p;
+    point(qj, p);
+    int k = m;
+    const S fx = FX >= 0 ? S(z[k++]) : S(0.0);
+    const S fy = FY >= 0 ? S(z[k]) : S(0.0);
+    for (int i = 0; i < m; ++i) out[i] = -(p[0].v[i] * fx + p[1].v[i] * fy);
+  }
+};
+
+template <int FX, int FY, int... I, class PointFn>
+PointForce<PointFn, FX, FY, I...> point_force(PointFn point) {
+  return {std::move(point)};
+}
+
+}  // namespace collo::mechanics

@@ -1,0 +1,163 @@
+// SPDX-License-Identifier: MIT
+#pragma once
+// The dynamics rows of a policy made of local terms (mechanics::LagrangianSystem), differentiated
+// term by term with the width of each term's own variables.
+//
+// A term that reads W variables costs Jet<double, W> for its Jacobian and Jet<Jet<double, W>, W>
+// for its share of the Hessian; the whole point (for Baleka II about 50 variables) is never the
+// width. The residual of a point is the sum of its terms' contributions, so the Jacobian and the
+// Hessian are sums too, scattered into positions fixed once in structure().
+
+#include <map>
+#include <tuple>
+#include <vector>
+
+#include "collo/ad/jet.hpp"
+#include "collo/mechanics/lagrangian_system.hpp"
+#include "collo/nlp/component.hpp"
+#include "collo/transcription/layout.hpp"
+
+namespace collo::detail {
+
+template <class Policy>
+concept TermwisePolicy = requires(const Policy& p) {
+  p.terms();
+  Policy::nz;
+};
+
+template <TermwisePolicy Policy>
+class StructuredDynamics final : public nlp::Component {
+  static constexpr int nq = Policy::nq;
+  static constexpr int nu = Policy::nu;
+  static constexpr int nz = Policy::nz;
+
+ public:
+  StructuredDynamics(Policy policy, const VariableLayout& layout)
+      : policy_(std::move(policy)), layout_(layout) {}
+
+  std::unique_ptr<nlp::Component> clone() const override {
+    return std::make_unique<StructuredDynamics>(*this);
+  }
+  int rows() const override { return (layout_.points() - 1) * nq; }
+  bool is_cost() const override { return false; }
+  void row_bounds(double* lower, double* upper) const override {
+    std::fill(lower, lower + rows(), 0.0);
+    std::fill(upper, upper + rows(), 0.0);
+  }
+
+  void structure(int first_row, nlp::JacobianPattern& jacobian,
+                 nlp::HessianPattern& hessian) override {
+    first_row_ = first_row;
+    jacobian_begin_ = jacobian.size();
+    jacobian_positions_.clear();
+    hessian_positions_.clear();
+    for (int k = 1; k < layout_.points(); ++k) {
+      std::map<std::pair<int, int>, int> local;
+      for_each_term([&](const auto& term) {
+        using Term = std::decay_t<decltype(term)>;
+        constexpr auto inputs = Term::input_map();
+        constexpr auto coords = Term::coordinates();
+        for (int r = 0; r < Term::rows; ++r)
+          for (int c = 0; c < Term::inputs; ++c) {
+            const int row = row_of(k, coords[r]);
+            const int col = variable(k, mechanics::point_index<nq, nu>(inputs[c]));
+            auto [it, inserted] = local.try_emplace({row, col}, 0);
+            if (inserted) it->second = jacobian.add(row, col);
+            jacobian_positions_.push_back(it->second);
+          }
+        for (int a = 0; a < Term::inputs; ++a)
+          for (int b = 0; b <= a; ++b)
+            hessian_positions_.push_back(
+                hessian.position(variable(k, mechanics::point_index<nq, nu>(inputs[a])),
+                                 variable(k, mechanics::point_index<nq, nu>(inputs[b]))));
+      });
+    }
+    jacobian_end_ = jacobian.size();
+  }
+
+  void values(const double* x, double* g) const override {
+    for (int k = 1; k < layout_.points(); ++k) {
+      Vector<double, nz> z;
+      for (int e = 0; e < nz; ++e) z[e] = x[variable(k, e)];
+      Vector<double, nq> r;
+      policy_.residual_of_point(z, r);
+      for (int i = 0; i < nq; ++i) g[row_of(k, i)] = r[i];
+    }
+  }
+
+  void first_derivatives(const double* x, double* values) const override {
+    std::fill(values + jacobian_begin_, values + jacobian_end_, 0.0);
+    const int* pos = jacobian_positions_.data();
+    for (int k = 1; k < layout_.points(); ++k)
+      for_each_term([&](const auto& term) {
+        using Term = std::decay_t<decltype(term)>;
+        using J = Jet<double, Term::inputs>;
+        constexpr auto inputs = Term::input_map();
+        Vector<J, Term::inputs> z;
+        for (int c = 0; c < Term::inputs; ++c)
+          z[c] = J(x[variable(k, mechanics::point_index<nq, nu>(inputs[c]))], c);
+        Vector<J, Term::rows> out;
+        term.template evaluate<J>(z, out);
+        for (int r = 0; r < Term::rows; ++r)
+          for (int c = 0; c < Term::inputs; ++c) values[*pos++] += out[r].v[c];
+      });
+  }
+
+  void add_hessian(const double* x, double, const double* lambda,
+                   double* hessian_values) const override {
+    const int* pos = hessian_positions_.data();
+    for (int k = 1; k < layout_.points(); ++k)
+      for_each_term([&](const auto& term) {
+        using Term = std::decay_t<decltype(term)>;
+        constexpr int W = Term::inputs;
+        constexpr auto inputs = Term::input_map();
+        constexpr auto coords = Term::coordinates();
+        constexpr int pairs = W * (W + 1) / 2;
+        std::array<double, Term::rows> weight;
+        bool any = false;
+        for (int r = 0; r < Term::rows; ++r) {
+          weight[r] = lambda[row_of(k, coords[r])];
+          any = any || weight[r] != 0.0;
+        }
+        if (!any || !Term::nonlinear) {
+          pos += pairs;
+          return;
+        }
+        using J1 = Jet<double, W>;
+        using J2 = Jet<J1, W>;
+        Vector<J2, W> z;
+        for (int c = 0; c < W; ++c)
+          z[c] = J2(J1(x[variable(k, mechanics::point_index<nq, nu>(inputs[c]))], c), c);
+        Vector<J2, Term::rows> out;
+        term.template evaluate<J2>(z, out);
+        for (int a = 0; a < W; ++a)
+          for (int b = 0; b <= a; ++b) {
+            double h = 0;
+            for (int r = 0; r < Term::rows; ++r) h += weight[r] * out[r].v[a].v[b];
+            hessian_values[*pos++] += h;
+          }
+      });
+  }
+
+ private:
+  int row_of(int point, int coordinate) const {
+    return first_row_ + (point - 1) * nq + coordinate;
+  }
+  // z = [q, qd, qdd, u, f] is the prefix [x, w] of the point's variables.
+  int variable(int point, int e) const {
+    return e < 2 * nq ? layout_.state(point, e) : layout_.stage(point, e - 2 * nq);
+  }
+  template <class F>
+  void for_each_term(F&& f) const {
+    std::apply([&](const auto&... term) { (f(term), ...); }, policy_.terms());
+  }
+
+  Policy policy_;
+  VariableLayout layout_;
+  int first_row_ = 0;
+  int jacobian_begin_ = 0, jacobian_end_ = 0;
+  std::vector<int> jacobian_positions_;
+  std::vector<int> hessian_positions_;
+};
+
+}  // namespace collo::detail

@@ -1,0 +1,137 @@
+// SPDX-License-Identifier: MIT
+// The term-by-term derivatives of a Lagrangian model's dynamics equal those of the whole-point AD
+// path, and both equal finite differences.
+
+#include <catch2/catch.hpp>
+#include <collo/mechanics/lagrangian_system.hpp>
+#include <random>
+
+#include <collo/collo.hpp>
+
+namespace {
+
+// A two-link arm on a sliding base with every kind of term.
+struct Arm {
+  static constexpr int nq = 3, nu = 2, nf = 2;
+  auto terms() const {
+    using namespace collo::mechanics;
+    auto tip = [](const auto& c, auto& p) {
+      p << c[0] + 0.8 * sin(c[1]) + 0.5 * sin(c[2]), -0.8 * cos(c[1]) - 0.5 * cos(c[2]);
+    };
+    return std::tuple{
+        body<0>(2.0, 0.0,
+                [](const auto& c, auto& pose) {
+                  pose.position << c[0], 0.0 * c[0];
+                  pose.angle = 0.0 * c[0];
+                }),
+        body<0, 1>(1.0, 0.05,
+                   [](const auto& c, auto& pose) {
+                     pose.position << c[0] + 0.4 * sin(c[1]), -0.4 * cos(c[1]);
+                     pose.angle = c[1];
+                   }),
+        body<0, 1, 2>(0.7, 0.02,
+                      [](const auto& c, auto& pose) {
+                        pose.position << c[0] + 0.8 * sin(c[1]) + 0.25 * sin(c[2]),
+                            -0.8 * cos(c[1]) - 0.25 * cos(c[2]);
+                        pose.angle = c[2];
+                      }),
+        potential<1, 2>([](const auto& c) { return 3.0 * (c[1] - c[0]) * (c[1] - c[0]); }),
+        damping<1>(0.3), actuation<0, 0>({1.0}), actuation<1, 1, 2>({1.0, -1.0}),
+        point_force<0, 1, 0, 1, 2>(tip)};
+  }
+};
+
+// The same system with its terms hidden, so the transcription takes the whole-point AD path.
+struct OpaqueArm {
+  static constexpr int nq = 3, nu = 2, nf = 2;
+  collo::mechanics::LagrangianSystem<Arm> system;
+  template <class T>
+  void residual(const collo::Vector<T, 3>& q, const collo::Vector<T, 3>& qd,
+                const collo::Vector<T, 3>& qdd, const collo::Vector<T, 2>& u,
+                const collo::Vector<T, 2>& f, collo::Vector<T, 3>& r) const {
+    system.residual(q, qd, qdd, u, f, r);
+  }
+};
+
+template <class Policy>
+collo::nlp::SparseNlp make_nlp(int K) {
+  collo::OptimalControlProblem<Policy> problem(Policy{}, collo::radau_iia(K),
+                                               collo::Mesh::variable(3, 1.0));
+  problem.guess_linear(Eigen::VectorXd::LinSpaced(6, 0.1, 0.6),
+                       Eigen::VectorXd::LinSpaced(6, -0.4, 0.9));
+  return problem.transcribe();
+}
+
+Eigen::MatrixXd dense_jacobian(const collo::nlp::SparseNlp& nlp, const Eigen::VectorXd& x) {
+  Eigen::VectorXd v(nlp.jacobian_pattern().size());
+  nlp.jacobian_values(x.data(), v.data());
+  Eigen::MatrixXd J = Eigen::MatrixXd::Zero(nlp.constraints(), nlp.variables());
+  for (int e = 0; e < v.size(); ++e)
+    J(nlp.jacobian_pattern().rows[e], nlp.jacobian_pattern().cols[e]) += v[e];
+  return J;
+}
+
+Eigen::MatrixXd dense_hessian(const collo::nlp::SparseNlp& nlp, const Eigen::VectorXd& x,
+                              const Eigen::VectorXd& lambda) {
+  Eigen::VectorXd v(nlp.hessian_pattern().size());
+  nlp.hessian_values(x.data(), 1.0, lambda.data(), v.data());
+  Eigen::MatrixXd H = Eigen::MatrixXd::Zero(nlp.variables(), nlp.variables());
+  for (int e = 0; e < v.size(); ++e) {
+    const int i = nlp.hessian_pattern().rows[e], j = nlp.hessian_pattern().cols[e];
+    H(i, j) += v[e];
+    if (i != j) H(j, i) += v[e];
+  }
+  return H;
+}
+
+}  // namespace
+
+TEST_CASE("termwise dynamics derivatives equal whole-point AD and finite differences",
+          "[transcription][structured][derivatives]") {
+  STATIC_REQUIRE(collo::detail::TermwisePolicy<collo::mechanics::LagrangianSystem<Arm>>);
+  STATIC_REQUIRE_FALSE(collo::detail::TermwisePolicy<OpaqueArm>);
+  const int K = GENERATE(1, 2, 3);
+  CAPTURE(K);
+  const auto structured = make_nlp<collo::mechanics::LagrangianSystem<Arm>>(K);
+  const auto opaque = make_nlp<OpaqueArm>(K);
+  REQUIRE(structured.variables() == opaque.variables());
+  REQUIRE(structured.constraints() == opaque.constraints());
+
+  std::mt19937 rng(7 + K);
+  std::uniform_real_distribution<double> unit(-1, 1);
+  Eigen::VectorXd x = structured.initial_guess();
+  for (int i = 0; i < x.size(); ++i) x[i] += 0.5 * unit(rng);
+  for (int i = 0; i < x.size(); ++i)
+    x[i] = std::clamp(x[i], structured.variable_lower()[i], structured.variable_upper()[i]);
+  Eigen::VectorXd lambda(structured.constraints());
+  for (int i = 0; i < lambda.size(); ++i) lambda[i] = unit(rng);
+
+  Eigen::VectorXd gs(structured.constraints()), go(opaque.constraints());
+  structured.constraint_values(x.data(), gs.data());
+  opaque.constraint_values(x.data(), go.data());
+  CHECK((gs - go).cwiseAbs().maxCoeff() < 1e-12);
+
+  const Eigen::MatrixXd Js = dense_jacobian(structured, x), Jo = dense_jacobian(opaque, x);
+  CHECK((Js - Jo).cwiseAbs().maxCoeff() < 1e-10);
+  const Eigen::MatrixXd Hs = dense_hessian(structured, x, lambda);
+  const Eigen::MatrixXd Ho = dense_hessian(opaque, x, lambda);
+  CHECK((Hs - Ho).cwiseAbs().maxCoeff() < 1e-10);
+  CHECK(Hs.norm() > 1.0);
+
+  // And against central differences of the constraint values.
+  const double h = 1e-6;
+  double worst = 0;
+  for (int j = 0; j < x.size(); ++j) {
+    Eigen::VectorXd xp = x, xm = x;
+    xp[j] += h;
+    xm[j] -= h;
+    Eigen::VectorXd gp(gs.size()), gm(gs.size());
+    structured.constraint_values(xp.data(), gp.data());
+    structured.constraint_values(xm.data(), gm.data());
+    worst = std::max(worst, ((gp - gm) / (2 * h) - Js.col(j)).cwiseAbs().maxCoeff());
+  }
+  CHECK(worst < 1e-6);
+  // The termwise pattern is sparser than the whole-point one.
+  CHECK(structured.jacobian_pattern().size() < opaque.jacobian_pattern().size());
+  CHECK(structured.hessian_pattern().size() <= opaque.hessian_pattern().size());
+}
