@@ -102,7 +102,7 @@ struct Solution {
   int intervals = 0;  ///< N
   int stages = 0;     ///< K
   int nq = 0;         ///< second-order policies: coordinates (0 for first order)
-  int nu = 0, nf = 0;
+  int nu = 0, nf = 0, na = 0;
   Eigen::VectorXd t;       ///< time of every point [s] (dim N*K+1)
   Eigen::MatrixXd x;       ///< states, one row per point (dim N*K+1 x nx)
   Eigen::MatrixXd stage;   ///< stage variables w (see PointLayout), row 0 repeats row 1
@@ -119,7 +119,8 @@ struct Solution {
   Eigen::MatrixXd qdd() const {
     return nq ? Eigen::MatrixXd(stage.leftCols(nq)) : Eigen::MatrixXd();
   }
-  Eigen::MatrixXd forces() const { return stage.middleCols(stage.cols() - nf, nf); }
+  Eigen::MatrixXd forces() const { return stage.middleCols(nq + nu, nf); }
+  Eigen::MatrixXd auxiliary() const { return stage.middleCols(nq + nu + nf, na); }
 
   /// Writes t, node, x, u (and qdd, f for second-order policies) with a header row. Column names
   /// default to x0.., u0..; pass state_names/control_names to name them. Atomic.
@@ -142,14 +143,16 @@ struct Solution {
         out << ',' << (control_names.empty() ? "u" + std::to_string(i) : control_names[i]);
       for (int i = 0; i < (nq ? nq : 0); ++i) out << ",qdd" << i;
       for (int i = 0; i < nf; ++i) out << ",f" << i;
+      for (int i = 0; i < na; ++i) out << ",a" << i;
       out << '\n';
-      const Eigen::MatrixXd accel = qdd(), f = forces();
+      const Eigen::MatrixXd accel = qdd(), f = forces(), aux = auxiliary();
       for (int k = 0; k < t.size(); ++k) {
         out << t[k] << ',' << node[k];
         for (int i = 0; i < x.cols(); ++i) out << ',' << x(k, i);
         for (int i = 0; i < u.cols(); ++i) out << ',' << u(k, i);
         for (int i = 0; i < accel.cols(); ++i) out << ',' << accel(k, i);
         for (int i = 0; i < f.cols(); ++i) out << ',' << f(k, i);
+        for (int i = 0; i < aux.cols(); ++i) out << ',' << aux(k, i);
         out << '\n';
       }
       out.flush();

@@ -11,7 +11,7 @@
 //   potential<I...>(V)            dV/dq                                               (springs, ...)
 //   damping(i, d)                 + d qd_i                                            (Q_i = -d qd_i)
 //   actuation<I...>(j, b)         - b u_j                                             (Q = B u)
-//   point_force<I...>(p, ix, iy)  - J_p(q)^T [f_ix, f_iy]                              (contact, closure)
+//   point_force<FX, FY, I...>(p, s)  - s J_p(q)^T [f_FX, f_FY]                         (contact, closure)
 //
 // `I...` are the coordinates (indices into q) the term depends on; `pose(c, out)` and `p(c, out)`
 // receive only those coordinates, c = Vector<S, sizeof...(I)>, and are templates over S. Because a
@@ -219,6 +219,7 @@ struct PointForce {
   static constexpr int rows = m;
   static constexpr bool nonlinear = true;
   PointFn point;
+  double scale = 1.0;  ///< Q += scale * J_p^T F (e.g. -1 for the reaction of a connection force)
 
   static constexpr std::array<int, rows> coordinates() { return {I...}; }
   static constexpr std::array<std::pair<Part, int>, inputs> input_map() {
@@ -240,13 +241,13 @@ struct PointForce {
     int k = m;
     const S fx = FX >= 0 ? S(z[k++]) : S(0.0);
     const S fy = FY >= 0 ? S(z[k]) : S(0.0);
-    for (int i = 0; i < m; ++i) out[i] = -(p[0].v[i] * fx + p[1].v[i] * fy);
+    for (int i = 0; i < m; ++i) out[i] = -scale * (p[0].v[i] * fx + p[1].v[i] * fy);
   }
 };
 
 template <int FX, int FY, int... I, class PointFn>
-PointForce<PointFn, FX, FY, I...> point_force(PointFn point) {
-  return {std::move(point)};
+PointForce<PointFn, FX, FY, I...> point_force(PointFn point, double scale = 1.0) {
+  return {std::move(point), scale};
 }
 
 }  // namespace collo::mechanics

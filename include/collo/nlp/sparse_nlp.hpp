@@ -12,6 +12,7 @@
 #include <algorithm>
 #include <chrono>
 #include <memory>
+#include <string>
 #include <vector>
 
 #include "collo/nlp/component.hpp"
@@ -50,9 +51,19 @@ class SparseNlp {
   const Eigen::VectorXd& constraint_lower() const { return g_lower_; }
   const Eigen::VectorXd& constraint_upper() const { return g_upper_; }
 
-  void add(std::unique_ptr<Component> component) {
+  void add(std::unique_ptr<Component> component, std::string label = "constraint") {
     COLLO_CHECK(!finalized_, "internal: component added after finalize()");
     components_.push_back(std::move(component));
+    labels_.push_back(std::move(label));
+  }
+
+  /// "path constraint 2, row 5 of 40": which component a constraint row belongs to.
+  std::string describe_row(int row) const {
+    for (std::size_t i = 0; i < components_.size(); ++i)
+      if (row >= first_rows_[i] && row < first_rows_[i] + components_[i]->rows())
+        return labels_[i] + ", row " + std::to_string(row - first_rows_[i]) + " of " +
+               std::to_string(components_[i]->rows());
+    return "row " + std::to_string(row);
   }
 
   /// Builds the row layout and the derivative patterns. Call once, after every add().
@@ -127,6 +138,7 @@ class SparseNlp {
 
   Eigen::VectorXd lower_, upper_, guess_, g_lower_, g_upper_;
   std::vector<std::unique_ptr<Component>> components_;
+  std::vector<std::string> labels_;
   std::vector<int> first_rows_;
   JacobianPattern jacobian_;
   HessianPattern hessian_;

@@ -7,14 +7,20 @@
 //
 //   kind          x            w                     dynamics residual at a stage point
 //   first order   x (nx)       [xdot (nx), u (nu)]   xdot - f(x, u)                  (nx rows)
-//   second order  [q, qd]      [qdd (nq), u, f]      r(q, qd, qdd, u, f)             (nq rows)
+//   second order  [q, qd]      [qdd (nq), u, f, a]   r(q, qd, qdd, u, f)             (nq rows)
+//
+// `a` holds a second-order policy's auxiliary algebraic variables (`static constexpr int na`,
+// 0 when absent): variables that path constraints use but the residual does not, such as the
+// slack and penalty variables of a complementarity contact model.
 //
 // The derivative of each state component is one variable of the same point (first order: xdot_i;
 // second order: qd_i for q_i and qdd_i for qd_i), so the defects are bilinear in the step and
 // those variables, and their derivatives are exact and cheap.
 //
 // Path constraints and integrand costs receive a Point<T> view with named parts: `x`, `u`, and,
-// for second-order policies, `q`, `qd`, `qdd`, `f`.
+// for second-order policies, `q`, `qd`, `qdd`, `f`, `a`. PointIndex<Policy> names the position of
+// each part's entries in the point vector [x, w], for constraints that declare which variables
+// they read.
 
 #include <Eigen/Core>
 #include <limits>
@@ -29,16 +35,28 @@ enum class PointBlock { state, stage };
 template <class Policy>
 struct PointLayout;
 
+namespace detail {
+template <class P>
+constexpr int auxiliary_count() {
+  if constexpr (requires { P::na; })
+    return P::na;
+  else
+    return 0;
+}
+}  // namespace detail
+
 template <FirstOrderPolicy P>
 struct PointLayout<P> {
   static constexpr bool second_order = false;
   static constexpr int nx = P::nx;
   static constexpr int nu = P::nu;
   static constexpr int nf = 0;
+  static constexpr int na = 0;
   static constexpr int nw = P::nx + P::nu;
   static constexpr int nr = P::nx;
   static constexpr int u_offset = P::nx;  // in w
   static constexpr int f_offset = nw;     // in w (empty)
+  static constexpr int a_offset = nw;     // in w (empty)
 
   struct Source {
     PointBlock block;
@@ -80,10 +98,13 @@ requires(!FirstOrderPolicy<P>) struct PointLayout<P> {
   static constexpr int nx = 2 * P::nq;
   static constexpr int nu = P::nu;
   static constexpr int nf = P::nf;
-  static constexpr int nw = P::nq + P::nu + P::nf;
+  static constexpr int na = detail::auxiliary_count<P>();
+  static_assert(na >= 0, "collo: a policy's na (auxiliary variables) must be >= 0");
+  static constexpr int nw = P::nq + P::nu + P::nf + na;
   static constexpr int nr = P::nq;
   static constexpr int u_offset = P::nq;          // in w
   static constexpr int f_offset = P::nq + P::nu;  // in w
+  static constexpr int a_offset = P::nq + P::nu + P::nf;  // in w
 
   struct Source {
     PointBlock block;
@@ -99,6 +120,7 @@ requires(!FirstOrderPolicy<P>) struct PointLayout<P> {
     Vector<T, nq> q, qd, qdd;
     Vector<T, nu> u;
     Vector<T, nf> f;
+    Vector<T, na> a;
   };
 
   template <class T, class Z>
@@ -110,6 +132,7 @@ requires(!FirstOrderPolicy<P>) struct PointLayout<P> {
     p.qdd = z.template segment<nq>(nx);
     p.u = z.template segment<nu>(nx + u_offset);
     p.f = z.template segment<nf>(nx + f_offset);
+    p.a = z.template segment<na>(nx + a_offset);
     return p;
   }
 
@@ -125,6 +148,19 @@ requires(!FirstOrderPolicy<P>) struct PointLayout<P> {
     policy.residual(q, qd, qdd, u, f, out);
     r = out;
   }
+};
+
+/// Positions of a policy's variables in the point vector [x, w] (for PointSelection).
+template <class Policy>
+struct PointIndex {
+  using L = PointLayout<Policy>;
+  static constexpr int x(int i) { return i; }
+  static constexpr int u(int i) { return L::nx + L::u_offset + i; }
+  static constexpr int q(int i) requires L::second_order { return i; }
+  static constexpr int qd(int i) requires L::second_order { return L::nq + i; }
+  static constexpr int qdd(int i) requires L::second_order { return L::nx + i; }
+  static constexpr int f(int i) requires L::second_order { return L::nx + L::f_offset + i; }
+  static constexpr int a(int i) requires L::second_order { return L::nx + L::a_offset + i; }
 };
 
 }  // namespace collo

@@ -21,7 +21,9 @@
 #include <Eigen/Core>
 #include <algorithm>
 #include <cmath>
+#include <map>
 #include <memory>
+#include <string>
 #include <type_traits>
 #include <vector>
 
@@ -123,6 +125,37 @@ class OptimalControlProblem {
     check_bounds(lower, upper, nx, "state bounds");
     for_points(nodes, false, [&](int k) { set_block(layout_.state(k, 0), lower, upper); });
   }
+  /// Bounds on one state component at every point of the given nodes.
+  void bound_state(int i, double lower, double upper, NodeRange nodes = NodeRange::all()) {
+    check_component(i, nx, "state");
+    check_bounds(Eigen::VectorXd::Constant(1, lower), Eigen::VectorXd::Constant(1, upper), 1,
+                 "state bound");
+    for_points(nodes, false, [&](int k) { set_one(layout_.state(k, i), lower, upper); });
+  }
+  /// Bounds on one stage variable (PointIndex position minus nx) at the collocation points.
+  void bound_stage_variable(int i, double lower, double upper, NodeRange nodes = NodeRange::all()) {
+    check_component(i, nw, "stage variable");
+    check_bounds(Eigen::VectorXd::Constant(1, lower), Eigen::VectorXd::Constant(1, upper), 1,
+                 "stage variable bound");
+    for_points(nodes, true, [&](int k) { set_one(layout_.stage(k, i), lower, upper); });
+  }
+  void bound_control(int i, double lower, double upper, NodeRange nodes = NodeRange::all()) {
+    check_component(i, nu, "control");
+    bound_stage_variable(Layout::u_offset + i, lower, upper, nodes);
+  }
+  void bound_force(int i, double lower, double upper, NodeRange nodes = NodeRange::all())
+    requires Layout::second_order
+  {
+    check_component(i, nf, "force");
+    bound_stage_variable(Layout::f_offset + i, lower, upper, nodes);
+  }
+  void bound_auxiliary(int i, double lower, double upper, NodeRange nodes = NodeRange::all())
+    requires Layout::second_order
+  {
+    check_component(i, Layout::na, "auxiliary variable");
+    bound_stage_variable(Layout::a_offset + i, lower, upper, nodes);
+  }
+
   /// Bounds on the controls at every collocation point of the given nodes.
   void bound_controls(const Eigen::VectorXd& lower, const Eigen::VectorXd& upper,
                       NodeRange nodes = NodeRange::all()) {
@@ -142,6 +175,15 @@ class OptimalControlProblem {
     check_bounds(lower, upper, nf, "force bounds");
     for_points(nodes, true,
                [&](int k) { set_block(layout_.stage(k, Layout::f_offset), lower, upper); });
+  }
+  /// Second-order policies: bounds on the auxiliary variables a.
+  void bound_auxiliary(const Eigen::VectorXd& lower, const Eigen::VectorXd& upper,
+                       NodeRange nodes = NodeRange::all())
+    requires Layout::second_order
+  {
+    check_bounds(lower, upper, Layout::na, "auxiliary bounds");
+    for_points(nodes, true,
+               [&](int k) { set_block(layout_.stage(k, Layout::a_offset), lower, upper); });
   }
   void bound_initial_state(const Eigen::VectorXd& lower, const Eigen::VectorXd& upper) {
     bound_states(lower, upper, NodeRange::only(0));
@@ -171,7 +213,38 @@ class OptimalControlProblem {
     };
     auto set = std::make_shared<nlp::AdBlockSet<nx + nw, M, decltype(local)>>(local, lower, upper);
     for_points(nodes, true, [&](int k) { set->add(point_inputs(k)); });
-    add_component(set);
+    add_component(set, "path constraint");
+  }
+
+  /// As above, for a g that reads only the point variables `reads` (positions in [x, w], see
+  /// PointIndex): it is differentiated with their width W instead of the whole point's. g still
+  /// receives a whole Point<T>; the entries it does not declare hold NaN, so reading one shows as
+  /// a non-finite value, which transcribe() reports. A g that reads states only is also imposed at
+  /// node 0.
+  template <int M, int W, class G>
+  void add_path_constraint(G g, const Vector<double, M>& lower, const Vector<double, M>& upper,
+                           const std::array<int, W>& reads, NodeRange nodes = NodeRange::all()) {
+    check_bounds(lower, upper, M, "path constraint bounds");
+    for (int i = 0; i < W; ++i)
+      COLLO_CHECK(reads[i] >= 0 && reads[i] < nx + nw,
+                  "path constraint reads point variable " << reads[i] << " (expected 0.."
+                                                          << nx + nw - 1 << ")");
+    auto local = [g = std::move(g), reads](const auto& z, double, auto& out) {
+      using T = detail::ScalarOf<decltype(z)>;
+      Vector<T, nx + nw> full =
+          Vector<T, nx + nw>::Constant(T(std::numeric_limits<double>::quiet_NaN()));
+      for (int i = 0; i < W; ++i) full[reads[i]] = z[i];
+      g(Layout::template unpack<T>(full), out);
+    };
+    auto set = std::make_shared<nlp::AdBlockSet<W, M, decltype(local)>>(local, lower, upper);
+    // A constraint on states alone also holds at the initial point (node 0).
+    const bool states_only = std::all_of(reads.begin(), reads.end(), [](int e) { return e < nx; });
+    for_points(nodes, !states_only, [&](int k) {
+      nlp::BlockInputs<W> in;
+      for (int i = 0; i < W; ++i) in.variable[i] = point_variable(k, reads[i]);
+      set->add(in);
+    });
+    add_component(set, "path constraint");
   }
 
   /// lower <= b(x_0, x_N) <= upper; b is called as b(const Vector<T, nx>& x0, xN, Vector<T, M>&).
@@ -191,14 +264,19 @@ class OptimalControlProblem {
       in.variable[nx + i] = layout_.state(layout_.points() - 1, i);
     }
     set->add(in);
-    add_component(set);
+    add_component(set, "boundary constraint");
   }
 
   // ------------------------------------------------------------------ costs
   /// Integral over the horizon of L(point) by the integrator's quadrature:
   /// sum_n h_n sum_j b_j L(point(n, j)). L is called as L(const Point<T>&) and returns T.
+  enum class Quadrature {
+    integrator,   ///< sum_n h_n sum_j b_j L(n, j): the integrator's own quadrature
+    node_points,  ///< sum_n h_n L(n, K): interval ends only (the dissertation's eqs. 29-30)
+  };
+
   template <class L>
-  void add_integral_cost(L integrand) {
+  void add_integral_cost(L integrand, Quadrature quadrature = Quadrature::integrator) {
     constexpr int W = nx + nw + 1;
     auto local = [L_ = std::move(integrand)](const auto& z, double weight, auto& out) {
       using T = detail::ScalarOf<decltype(z)>;
@@ -208,16 +286,44 @@ class OptimalControlProblem {
         nlp::AdBlockSet<W, 1, decltype(local)>::cost(local));
     for (int n = 0; n < intervals(); ++n)
       for (int j = 1; j <= stages(); ++j) {
+        if (quadrature == Quadrature::node_points && j != stages()) continue;
         auto point = point_inputs(layout_.point(n, j));
         nlp::BlockInputs<W> in;
         std::copy(point.variable.begin(), point.variable.end(), in.variable.begin());
         const int tv = mesh_.time_variable_of(n);
         in.variable[W - 1] = tv >= 0 ? layout_.time(tv) : -1;
         in.constant[W - 1] = 1.0;
-        in.parameter = mesh_.scale(n) * tableau_.b[j - 1];
+        in.parameter =
+            mesh_.scale(n) * (quadrature == Quadrature::node_points ? 1.0 : tableau_.b[j - 1]);
         set->add(in);
       }
-    add_component(set);
+    add_component(set, "integral cost");
+  }
+
+  /// weight * sum of L(point) over the collocation points (all, or the interval ends only), for a
+  /// penalty that is a sum of variables rather than an integral (the dissertation's eq. 29).
+  /// L reads only the point variables `reads`, like add_path_constraint.
+  template <int W, class L>
+  void add_sum_cost(L term, double weight, const std::array<int, W>& reads,
+                    bool interval_ends_only = false) {
+    COLLO_CHECK(std::isfinite(weight), "sum cost weight is " << weight << " (expected finite)");
+    auto local = [L_ = std::move(term), reads](const auto& z, double w, auto& out) {
+      using T = detail::ScalarOf<decltype(z)>;
+      Vector<T, nx + nw> full =
+          Vector<T, nx + nw>::Constant(T(std::numeric_limits<double>::quiet_NaN()));
+      for (int i = 0; i < W; ++i) full[reads[i]] = z[i];
+      out[0] = w * L_(Layout::template unpack<T>(full));
+    };
+    auto set = std::make_shared<nlp::AdBlockSet<W, 1, decltype(local)>>(
+        nlp::AdBlockSet<W, 1, decltype(local)>::cost(local));
+    for (int k = 1; k < layout_.points(); ++k) {
+      if (interval_ends_only && (k - 1) % stages() != stages() - 1) continue;
+      nlp::BlockInputs<W> in;
+      for (int i = 0; i < W; ++i) in.variable[i] = point_variable(k, reads[i]);
+      in.parameter = weight;
+      set->add(in);
+    }
+    add_component(set, "sum cost");
   }
 
   /// phi(x_N), called as phi(const Vector<T, nx>&) returning T.
@@ -229,7 +335,7 @@ class OptimalControlProblem {
     nlp::BlockInputs<nx> in;
     for (int i = 0; i < nx; ++i) in.variable[i] = layout_.state(layout_.points() - 1, i);
     set->add(in);
-    add_component(set);
+    add_component(set, "terminal cost");
   }
 
   /// weight * t_N (on a fixed mesh a constant).
@@ -252,7 +358,7 @@ class OptimalControlProblem {
       vars.push_back(layout_.time(0));
       coef.push_back(weight);
     }
-    components_.push_back(std::make_shared<detail::LinearCost>(vars, coef, constant));
+    add_component(std::make_shared<detail::LinearCost>(vars, coef, constant), "final-time cost");
   }
 
   /// A cost term type (collo/costs/) attaches itself: term.attach(problem).
@@ -322,17 +428,21 @@ class OptimalControlProblem {
     probe_policy(nlp.initial_guess());
 
     nlp.add(std::make_unique<detail::CollocationDefects>(
-        layout_, tableau_, mesh_, [this](int point, int i) {
-          const auto src = Layout::derivative_of_state(i);
-          return src.block == PointBlock::state ? layout_.state(point, src.offset)
-                                                : layout_.stage(point, src.offset);
-        }));
+                layout_, tableau_, mesh_,
+                [this](int point, int i) {
+                  const auto src = Layout::derivative_of_state(i);
+                  return src.block == PointBlock::state ? layout_.state(point, src.offset)
+                                                        : layout_.stage(point, src.offset);
+                }),
+            "collocation defects");
     if constexpr (detail::TermwisePolicy<Policy>)
-      nlp.add(std::make_unique<detail::StructuredDynamics<Policy>>(policy_, layout_));
+      nlp.add(std::make_unique<detail::StructuredDynamics<Policy>>(policy_, layout_), "dynamics");
     else
-      nlp.add(dynamics_component());
-    for (const auto& c : components_) nlp.add(c->clone());
+      nlp.add(dynamics_component(), "dynamics");
+    for (std::size_t i = 0; i < components_.size(); ++i)
+      nlp.add(components_[i]->clone(), labels_[i]);
     nlp.finalize();
+    check_finite_at_guess(nlp);
     return nlp;
   }
 
@@ -355,6 +465,7 @@ class OptimalControlProblem {
     if constexpr (Layout::second_order) s.nq = Layout::nq;
     s.nu = nu;
     s.nf = nf;
+    s.na = Layout::na;
     s.primal = result.primal;
     if (result.primal.size() != layout_.variables()) return s;
     s.constraint_violation = constraint_violation(nlp, result.primal);
@@ -392,8 +503,23 @@ class OptimalControlProblem {
 
  private:
   template <class Set>
-  void add_component(std::shared_ptr<Set> set) {
+  void add_component(std::shared_ptr<Set> set, const char* kind) {
     components_.push_back(std::move(set));
+    labels_.push_back(std::string(kind) + " " + std::to_string(++component_count_[kind]));
+  }
+
+  // A NaN here is a constraint reading a variable it did not declare (those hold NaN) or a model
+  // that is not finite at the guess; either way Ipopt would stop with Invalid_Number_Detected.
+  void check_finite_at_guess(const nlp::SparseNlp& nlp) const {
+    Eigen::VectorXd g(nlp.constraints());
+    nlp.constraint_values(nlp.initial_guess().data(), g.data());
+    for (int i = 0; i < g.size(); ++i)
+      COLLO_CHECK(std::isfinite(g[i]),
+                  nlp.describe_row(i) << " is " << g[i]
+                                      << " at the initial guess (a constraint that reads a "
+                                         "variable it did not declare, or not finite there)");
+    const double f = nlp.objective(nlp.initial_guess().data());
+    COLLO_CHECK(std::isfinite(f), "the objective is " << f << " at the initial guess");
   }
 
   std::unique_ptr<nlp::Component> dynamics_component() const {
@@ -401,11 +527,21 @@ class OptimalControlProblem {
       using T = detail::ScalarOf<decltype(z)>;
       Layout::template residual<T>(policy, z, out);
     };
-    using Set = nlp::AdBlockSet<nx + nw, Layout::nr, decltype(local)>;
+    // The residual never reads the auxiliary variables: leave them out of its width.
+    constexpr int W = nx + nw - Layout::na;
+    using Set = nlp::AdBlockSet<W, Layout::nr, decltype(local)>;
     auto set = std::make_unique<Set>(local, Vector<double, Layout::nr>::Zero(),
                                      Vector<double, Layout::nr>::Zero());
-    for (int k = 1; k < layout_.points(); ++k) set->add(point_inputs(k));
+    for (int k = 1; k < layout_.points(); ++k) {
+      nlp::BlockInputs<W> in;
+      for (int e = 0; e < W; ++e) in.variable[e] = point_variable(k, e);
+      set->add(in);
+    }
     return set;
+  }
+
+  int point_variable(int k, int e) const {
+    return e < nx ? layout_.state(k, e) : layout_.stage(k, e - nx);
   }
 
   nlp::BlockInputs<nx + nw> point_inputs(int k) const {
@@ -428,6 +564,15 @@ class OptimalControlProblem {
       if (collocation_only && k == 0) continue;
       f(k);
     }
+  }
+
+  void set_one(int var, double lower, double upper) {
+    lower_[var] = lower;
+    upper_[var] = upper;
+  }
+  static void check_component(int i, int size, const char* what) {
+    COLLO_CHECK(i >= 0 && i < size,
+                what << " index " << i << " is out of range (expected 0.." << size - 1 << ")");
   }
 
   void set_block(int first, const Eigen::VectorXd& lower, const Eigen::VectorXd& upper) {
@@ -545,6 +690,8 @@ class OptimalControlProblem {
   Eigen::VectorXd lower_, upper_, guess_;
   // Descriptions only: transcribe() clones them, so each NLP owns its scatter positions.
   std::vector<std::shared_ptr<const nlp::Component>> components_;
+  std::vector<std::string> labels_;
+  std::map<std::string, int> component_count_;
 };
 
 template <class Policy, Integrator I>

@@ -1,0 +1,190 @@
+// SPDX-License-Identifier: MIT
+#pragma once
+// Through-contact by relaxed complementarity (the Baleka II dissertation, section 5.1.4,
+// eqs. 23-26), without a fixed contact order.
+//
+// Per contact point, with foot height PF_y and horizontal velocity V_x = d/dt PF_x:
+//
+//   GRF_y, GRF_x+, GRF_x- >= 0,  GRF_x = GRF_x+ - GRF_x-                        (23)
+//   V_x = V+ - V-,  V+, V- >= 0                                                (24)
+//   mu GRF_y - GRF_x+ - GRF_x- >= 0                                            (25)
+//   PF_y GRF_y <= GP_contact,  (V+ + V-)(mu GRF_y - GRF_x+ - GRF_x-) <= GP_friction,
+//   V+ GRF_x+ <= GP_slip+,     V- GRF_x- <= GP_slip-,     0 <= GP <= GP_max     (26)
+//   PF_y >= 0
+//
+// and the cost rho * sum GP over the interval ends (eq. 29). The forces are variables of the
+// policy's f (the policy applies them through J^T, e.g. mechanics::point_force); V+, V- and the
+// four GP are its auxiliary variables a. A contact point names its coordinates and a position
+// function of them, so any policy reuses this:
+//
+//   auto foot = collo::contact::point<0, 1, 4, 5, 6>(foot_position, indices);
+//   collo::contact::add_complementarity(problem, options, foot_a, foot_b);
+//
+// An optional schedule fixes the contact order per node instead (in contact: PF_y = 0 and
+// V+ = V- = 0; in flight: GRF = 0), which is how a contact order found by one solve is handed to
+// another (dissertation 3.3, 5.3.1).
+//
+// WARNINGS
+// 1. The complementarity products are nonconvex: give the solver a guess with the feet above
+//    ground and zero forces, and expect local solutions.
+
+#include <Eigen/Core>
+#include <array>
+#include <limits>
+#include <vector>
+
+#include "collo/ad/jet.hpp"
+#include "collo/error.hpp"
+#include "collo/transcription/node_range.hpp"
+#include "collo/transcription/point_layout.hpp"
+
+namespace collo::contact {
+
+/// Where one contact point's variables live: forces in f, slacks and penalties in a.
+struct Indices {
+  int grf_y, grf_x_pos, grf_x_neg;                            ///< in f
+  int v_pos, v_neg;                                           ///< in a
+  int gp_contact, gp_friction, gp_slip_pos, gp_slip_neg;      ///< in a
+};
+
+/// A contact point whose world position [m] (y up, ground at y = 0) depends on coordinates I...
+template <class PositionFn, int... I>
+struct Point {
+  static constexpr int m = sizeof...(I);
+  PositionFn position;  ///< position(c, p): c = Vector<S, m> of q_I..., p = Vector<S, 2>
+  Indices index;
+  static constexpr std::array<int, m> coordinates() { return {I...}; }
+};
+
+template <int... I, class PositionFn>
+Point<PositionFn, I...> point(PositionFn position, Indices index) {
+  return {std::move(position), index};
+}
+
+struct Options {
+  double friction = 0.8;        ///< mu (dissertation: 0.8)
+  double max_penalty = 1e-6;    ///< GP upper bound (dissertation: 1e-6)
+  double penalty_weight = 1e3;  ///< rho (dissertation: 1e3)
+  double max_force = std::numeric_limits<double>::infinity();  ///< GRF bound (eq. 19)
+};
+
+/// A per-node contact order: in_contact[node] for nodes 1..N (index 0 unused).
+using Schedule = std::vector<bool>;
+
+namespace detail {
+
+/// Position and horizontal velocity of a contact point at a Point<T> of the problem.
+template <class Contact, class P, class T>
+void kinematics(const Contact& c, const P& pt, T& px, T& py, T& vx) {
+  constexpr auto coords = Contact::coordinates();
+  constexpr int m = Contact::m;
+  using J = Jet<T, 1>;
+  Vector<J, m> q;
+  for (int i = 0; i < m; ++i) {
+    q[i] = J(pt.q[coords[i]]);
+    q[i].v[0] = pt.qd[coords[i]];
+  }
+  Vector<J, 2> p;
+  c.position(q, p);
+  px = p[0].a;
+  py = p[1].a;
+  vx = p[0].v[0];
+}
+
+template <class Policy, class Contact>
+std::array<int, 2 * Contact::m + 9> reads(const Contact& c) {
+  using PI = PointIndex<Policy>;
+  std::array<int, 2 * Contact::m + 9> r{};
+  constexpr auto coords = Contact::coordinates();
+  int k = 0;
+  for (int i : coords) r[k++] = PI::q(i);
+  for (int i : coords) r[k++] = PI::qd(i);
+  for (int i : {c.index.grf_y, c.index.grf_x_pos, c.index.grf_x_neg}) r[k++] = PI::f(i);
+  for (int i : {c.index.v_pos, c.index.v_neg, c.index.gp_contact, c.index.gp_friction,
+                c.index.gp_slip_pos, c.index.gp_slip_neg})
+    r[k++] = PI::a(i);
+  return r;
+}
+
+}  // namespace detail
+
+/// Adds eqs. 23-26, the ground, the bounds and the penalty cost for one contact point.
+template <class Problem, class Contact>
+void add_complementarity(Problem& problem, const Options& options, const Contact& c) {
+  using Policy = std::decay_t<decltype(problem.policy())>;
+  const Indices& ix = c.index;
+  const double inf = std::numeric_limits<double>::infinity();
+  for (int i : {ix.grf_y, ix.grf_x_pos, ix.grf_x_neg}) problem.bound_force(i, 0.0, options.max_force);
+  for (int i : {ix.v_pos, ix.v_neg}) problem.bound_auxiliary(i, 0.0, inf);
+  for (int i : {ix.gp_contact, ix.gp_friction, ix.gp_slip_pos, ix.gp_slip_neg})
+    problem.bound_auxiliary(i, 0.0, options.max_penalty);
+
+  const double mu = options.friction;
+  auto rows = [c, mu](const auto& pt, auto& g) {
+    using T = std::decay_t<decltype(g[0])>;
+    const Indices& k = c.index;
+    T px, py, vx;
+    detail::kinematics(c, pt, px, py, vx);
+    const T fy = pt.f[k.grf_y], fp = pt.f[k.grf_x_pos], fn = pt.f[k.grf_x_neg];
+    const T vp = pt.a[k.v_pos], vn = pt.a[k.v_neg];
+    const T cone = mu * fy - fp - fn;
+    g[0] = vx - (vp - vn);                             // (24)
+    g[1] = cone;                                       // (25) >= 0
+    g[2] = py * fy - pt.a[k.gp_contact];               // (26) <= 0
+    g[3] = (vp + vn) * cone - pt.a[k.gp_friction];     // (26) <= 0
+    g[4] = vp * fp - pt.a[k.gp_slip_pos];              // (26) <= 0
+    g[5] = vn * fn - pt.a[k.gp_slip_neg];              // (26) <= 0
+    g[6] = py;                                         // above ground
+  };
+  Vector<double, 7> lower, upper;
+  lower << 0, 0, -inf, -inf, -inf, -inf, 0;
+  upper << 0, inf, 0, 0, 0, 0, inf;
+  problem.template add_path_constraint<7>(rows, lower, upper, detail::reads<Policy>(c));
+
+  using PI = PointIndex<Policy>;
+  const std::array<int, 4> gp{PI::a(ix.gp_contact), PI::a(ix.gp_friction), PI::a(ix.gp_slip_pos),
+                              PI::a(ix.gp_slip_neg)};
+  problem.add_sum_cost(
+      [ix](const auto& pt) {
+        return pt.a[ix.gp_contact] + pt.a[ix.gp_friction] + pt.a[ix.gp_slip_pos] +
+               pt.a[ix.gp_slip_neg];
+      },
+      options.penalty_weight, gp, /*interval_ends_only=*/true);
+}
+
+/// Imposes a contact order on one contact point: per node 1..N, in contact (PF_y = 0, no slip)
+/// or in flight (no force).
+template <class Problem, class Contact>
+void impose_schedule(Problem& problem, const Contact& c, const Schedule& in_contact) {
+  using Policy = std::decay_t<decltype(problem.policy())>;
+  const int N = problem.intervals();
+  COLLO_CHECK(static_cast<int>(in_contact.size()) == N + 1,
+              "contact schedule has " << in_contact.size() << " entries (expected N + 1 = "
+                                      << N + 1 << ", entry 0 unused)");
+  constexpr int m = Contact::m;
+  std::array<int, m> reads{};
+  constexpr auto coords = Contact::coordinates();
+  for (int i = 0; i < m; ++i) reads[i] = PointIndex<Policy>::q(coords[i]);
+  auto height = [c](const auto& pt, auto& g) {
+    using T = std::decay_t<decltype(g[0])>;
+    Vector<T, m> q;
+    for (int i = 0; i < m; ++i) q[i] = pt.q[Contact::coordinates()[i]];
+    Vector<T, 2> p;
+    c.position(q, p);
+    g[0] = p[1];
+  };
+  for (int node = 1; node <= N; ++node) {
+    const NodeRange only = NodeRange::only(node);
+    if (in_contact[node]) {
+      problem.template add_path_constraint<1>(height, Vector<double, 1>(0.0), Vector<double, 1>(0.0),
+                                              reads, only);
+      problem.bound_auxiliary(c.index.v_pos, 0.0, 0.0, only);
+      problem.bound_auxiliary(c.index.v_neg, 0.0, 0.0, only);
+    } else {
+      for (int i : {c.index.grf_y, c.index.grf_x_pos, c.index.grf_x_neg})
+        problem.bound_force(i, 0.0, 0.0, only);
+    }
+  }
+}
+
+}  // namespace collo::contact
