@@ -7,3 +7,7 @@ if(EXISTS "${CMAKE_CURRENT_SOURCE_DIR}/cartpole/CMakeLists.txt")
 else()
   message(STATUS "collo: examples/cartpole not present yet, skipped")
 endif()
+
+# Swing-up of a chain of n = 1..3 rods on a cart, a Lagrangian model (collo/mechanics). Built as
+# build/examples/cartpendulum/cartpendulum.
+add_subdirectory(cartpendulum)

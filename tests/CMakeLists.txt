@@ -45,8 +45,9 @@ collo_add_test(NAME transcription SOURCES transcription/derivatives.test.cpp
 if(TARGET collo::ipopt)
   collo_add_test(NAME solvers SOURCES solvers/double_integrator.test.cpp
     LIBRARIES collo::ipopt)
-  collo_add_test(NAME examples SOURCES examples/cartpole.test.cpp
+  collo_add_test(NAME examples SOURCES examples/cartpole.test.cpp examples/cartpendulum.test.cpp
     LIBRARIES collo::ipopt $<TARGET_NAME_IF_EXISTS:collo::nlopt>)
+  collo_add_test(NAME mechanics SOURCES mechanics/lagrangian_system.test.cpp LIBRARIES collo::ipopt)
 endif()
 
 # --- command-line programs: exit codes and messages -----------------------------------------
@@ -78,6 +79,14 @@ if(TARGET cartpole)
     NO_FILE ${CMAKE_CURRENT_BINARY_DIR}/cli-failed.csv
     COMMAND ${cp} --integrator bwe --nodes 10 --max-iter 2
       --out ${CMAKE_CURRENT_BINARY_DIR}/cli-failed.csv)
+endif()
+
+if(TARGET cartpendulum)
+  set(cpn $<TARGET_FILE:cartpendulum>)
+  collo_add_cli_test(NAME cartpendulum-solves EXIT 0 MATCH "\"status\":\"Solve_Succeeded\""
+    COMMAND ${cpn} --links 2 --integrator radau3 --nodes 20 --json)
+  collo_add_cli_test(NAME cartpendulum-bad-links EXIT 2 MATCH "--links is 4 .expected 1, 2 or 3."
+    COMMAND ${cpn} --links 4)
 endif()
 
 # --- downstream: consume collo the two supported ways, from scratch, inside the build tree ----

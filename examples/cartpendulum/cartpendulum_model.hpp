@@ -10,14 +10,15 @@
 //
 // Rod i (1-based) hangs from the tip of rod i - 1 (rod 1 from the cart), so its centre of mass is
 //
-//   p_i = (x + sum_{j<i} l sin theta_j + l/2 sin theta_i,  -sum_{j<i} l cos theta_j - l/2 cos theta_i)
+//   p_i = (x + sum_{j<i} l sin theta_j + l/2 sin theta_i,  -sum_{j<i} l cos theta_j - l/2 cos
+//   theta_i)
 //
 // and its pose depends on coordinates 0..i. The swing-up task: from hanging at x = 0 to upright at
 // x = d, at rest at both ends, in a fixed time, minimising the integral of u^2.
 
+#include <cmath>
 #include <collo/collo.hpp>
 #include <collo/mechanics/lagrangian_system.hpp>
-#include <cmath>
 #include <limits>
 #include <tuple>
 #include <utility>
@@ -106,6 +107,12 @@ Eigen::VectorXd upright(double x) {
   s.segment(1, n).setConstant(M_PI);
   return s;
 }
+
+/// Mesh intervals N for Radau IIA K = 3 (radau3) that give a faithful swing-up of n rods: the work
+/// of the cart force matches the potential energy gained, m g l n^2, to better than 1e-3. Coarser
+/// meshes also converge, but for n >= 2 to trajectories that exploit the discretisation error
+/// (n = 3, N = 30: 5.4 J of work for a 13.2 J gain; n = 2, N = 40: 5.75 J for 5.89 J).
+constexpr int recommended_intervals(int links) { return links == 1 ? 30 : links == 2 ? 80 : 60; }
 
 /// The swing-up of n rods as an optimal control problem on a fixed mesh of N intervals.
 template <int n>

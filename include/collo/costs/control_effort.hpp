@@ -7,9 +7,12 @@
 //   problem.add_cost(collo::ControlEffort(Eigen::Vector2d(1.0, 0.1)));
 
 #include <Eigen/Core>
+#include <array>
 #include <cmath>
+#include <type_traits>
 
 #include "collo/error.hpp"
+#include "collo/transcription/point_layout.hpp"
 
 namespace collo {
 
@@ -37,11 +40,16 @@ class ControlEffort {
       COLLO_CHECK_SIZE(weights_.size(), nu, "control effort weights");
       w = weights_;
     }
-    problem.add_integral_cost([w](const auto& point) {
-      auto sum = w[0] * point.u[0] * point.u[0];
-      for (int i = 1; i < nu; ++i) sum += w[i] * point.u[i] * point.u[i];
-      return sum;
-    });
+    using Policy = std::decay_t<decltype(problem.policy())>;
+    std::array<int, nu> controls{};
+    for (int i = 0; i < nu; ++i) controls[i] = PointIndex<Policy>::u(i);
+    problem.add_integral_cost(
+        [w](const auto& point) {
+          auto sum = w[0] * point.u[0] * point.u[0];
+          for (int i = 1; i < nu; ++i) sum += w[i] * point.u[i] * point.u[i];
+          return sum;
+        },
+        controls);
   }
 
  private:

@@ -60,6 +60,13 @@ class LagrangianSystem {
   static constexpr int nu = Model::nu;
   static constexpr int nf = Model::nf;
   static constexpr int nz = 3 * nq + nu + nf;  ///< size of [q, qd, qdd, u, f]
+  /// Auxiliary variables the model declares for its constraints (Model::na, or 0).
+  static constexpr int na = [] {
+    if constexpr (requires { Model::na; })
+      return static_cast<int>(Model::na);
+    else
+      return 0;
+  }();
 
   LagrangianSystem() = default;
   explicit LagrangianSystem(Model model) : model_(std::move(model)) {}

@@ -32,6 +32,35 @@ namespace collo {
 /// Which block of a point a variable lives in.
 enum class PointBlock { state, stage };
 
+/// A read-only view of one point's variables, by part. A part is indexed like a vector
+/// (`p.q[3]`); entries a constraint did not declare read as NaN. Use `vector()` for Eigen maths.
+template <class T>
+class PointPart {
+ public:
+  PointPart() = default;
+  PointPart(const T* values, const int* slots, int size) : values_(values), slots_(slots), size_(size) {}
+  const T& operator[](int i) const {
+    const int s = slots_[i];
+    return s >= 0 ? values_[s] : undeclared();
+  }
+  int size() const { return size_; }
+  template <int N>
+  Vector<T, N> vector() const {
+    Vector<T, N> v;
+    for (int i = 0; i < N; ++i) v[i] = (*this)[i];
+    return v;
+  }
+
+ private:
+  static const T& undeclared() {
+    static const T nan(std::numeric_limits<double>::quiet_NaN());
+    return nan;
+  }
+  const T* values_ = nullptr;
+  const int* slots_ = nullptr;
+  int size_ = 0;
+};
+
 template <class Policy>
 struct PointLayout;
 
@@ -78,6 +107,16 @@ struct PointLayout<P> {
     return p;
   }
 
+  template <class T>
+  struct View {
+    PointPart<T> x, u;
+  };
+  /// values[slots[e]] is point entry e of [x, w] (slots[e] < 0: not declared).
+  template <class T>
+  static View<T> view(const T* values, const int* slots) {
+    return {{values, slots, nx}, {values, slots + nx + u_offset, nu}};
+  }
+
   /// z = [x, w] (nx + nw); r (nr).
   /// poison: fill the policy's output with NaN first, so unwritten entries show (probe only).
   template <class T, class Z, class R>
@@ -122,6 +161,21 @@ requires(!FirstOrderPolicy<P>) struct PointLayout<P> {
     Vector<T, nf> f;
     Vector<T, na> a;
   };
+
+  template <class T>
+  struct View {
+    PointPart<T> x, q, qd, qdd, u, f, a;
+  };
+  template <class T>
+  static View<T> view(const T* values, const int* slots) {
+    return {{values, slots, nx},
+            {values, slots, nq},
+            {values, slots + nq, nq},
+            {values, slots + nx, nq},
+            {values, slots + nx + u_offset, nu},
+            {values, slots + nx + f_offset, nf},
+            {values, slots + nx + a_offset, na}};
+  }
 
   template <class T, class Z>
   static Point<T> unpack(const Z& z) {

@@ -206,14 +206,7 @@ class OptimalControlProblem {
   template <int M, class G>
   void add_path_constraint(G g, const Vector<double, M>& lower, const Vector<double, M>& upper,
                            NodeRange nodes = NodeRange::all()) {
-    check_bounds(lower, upper, M, "path constraint bounds");
-    auto local = [g = std::move(g)](const auto& z, double, auto& out) {
-      using T = detail::ScalarOf<decltype(z)>;
-      g(Layout::template unpack<T>(z), out);
-    };
-    auto set = std::make_shared<nlp::AdBlockSet<nx + nw, M, decltype(local)>>(local, lower, upper);
-    for_points(nodes, true, [&](int k) { set->add(point_inputs(k)); });
-    add_component(set, "path constraint");
+    add_path_constraint<M>(std::move(g), lower, upper, all_point_variables(), nodes);
   }
 
   /// As above, for a g that reads only the point variables `reads` (positions in [x, w], see
@@ -221,30 +214,46 @@ class OptimalControlProblem {
   /// receives a whole Point<T>; the entries it does not declare hold NaN, so reading one shows as
   /// a non-finite value, which transcribe() reports. A g that reads states only is also imposed at
   /// node 0.
-  template <int M, int W, class G>
+  template <int M, std::size_t W, class G>
   void add_path_constraint(G g, const Vector<double, M>& lower, const Vector<double, M>& upper,
                            const std::array<int, W>& reads, NodeRange nodes = NodeRange::all()) {
     check_bounds(lower, upper, M, "path constraint bounds");
-    for (int i = 0; i < W; ++i)
+    for (int i = 0; i < static_cast<int>(W); ++i)
       COLLO_CHECK(reads[i] >= 0 && reads[i] < nx + nw,
                   "path constraint reads point variable " << reads[i] << " (expected 0.."
                                                           << nx + nw - 1 << ")");
-    auto local = [g = std::move(g), reads](const auto& z, double, auto& out) {
-      using T = detail::ScalarOf<decltype(z)>;
-      Vector<T, nx + nw> full =
-          Vector<T, nx + nw>::Constant(T(std::numeric_limits<double>::quiet_NaN()));
-      for (int i = 0; i < W; ++i) full[reads[i]] = z[i];
-      g(Layout::template unpack<T>(full), out);
+    auto local = [g = std::move(g), slots = slot_table(reads)](const auto& z, double, auto& out) {
+      g(Layout::view(z.data(), slots.data()), out);
     };
-    auto set = std::make_shared<nlp::AdBlockSet<W, M, decltype(local)>>(local, lower, upper);
+    auto set = std::make_shared<nlp::AdBlockSet<static_cast<int>(W), M, decltype(local)>>(local, lower, upper);
     // A constraint on states alone also holds at the initial point (node 0).
     const bool states_only = std::all_of(reads.begin(), reads.end(), [](int e) { return e < nx; });
     for_points(nodes, !states_only, [&](int k) {
-      nlp::BlockInputs<W> in;
-      for (int i = 0; i < W; ++i) in.variable[i] = point_variable(k, reads[i]);
+      nlp::BlockInputs<static_cast<int>(W)> in;
+      for (int i = 0; i < static_cast<int>(W); ++i) in.variable[i] = point_variable(k, reads[i]);
       set->add(in);
     });
     add_component(set, "path constraint");
+  }
+
+  /// lower <= g(point) <= upper at the final point only, for a g that reads only the states
+  /// `reads` (positions in x); g receives a whole Point<T> as in add_path_constraint.
+  template <int M, std::size_t W, class G>
+  void add_final_constraint(G g, const Vector<double, M>& lower, const Vector<double, M>& upper,
+                            const std::array<int, W>& reads) {
+    check_bounds(lower, upper, M, "final constraint bounds");
+    for (int i = 0; i < static_cast<int>(W); ++i)
+      COLLO_CHECK(reads[i] >= 0 && reads[i] < nx,
+                  "final constraint reads point variable " << reads[i] << " (expected a state, 0.."
+                                                           << nx - 1 << ")");
+    auto local = [g = std::move(g), slots = slot_table(reads)](const auto& z, double, auto& out) {
+      g(Layout::view(z.data(), slots.data()), out);
+    };
+    auto set = std::make_shared<nlp::AdBlockSet<static_cast<int>(W), M, decltype(local)>>(local, lower, upper);
+    nlp::BlockInputs<static_cast<int>(W)> in;
+    for (int i = 0; i < static_cast<int>(W); ++i) in.variable[i] = point_variable(layout_.points() - 1, reads[i]);
+    set->add(in);
+    add_component(set, "final constraint");
   }
 
   /// lower <= b(x_0, x_N) <= upper; b is called as b(const Vector<T, nx>& x0, xN, Vector<T, M>&).
@@ -277,19 +286,31 @@ class OptimalControlProblem {
 
   template <class L>
   void add_integral_cost(L integrand, Quadrature quadrature = Quadrature::integrator) {
-    constexpr int W = nx + nw + 1;
-    auto local = [L_ = std::move(integrand)](const auto& z, double weight, auto& out) {
-      using T = detail::ScalarOf<decltype(z)>;
-      out[0] = weight * z[W - 1] * L_(Layout::template unpack<T>(z));
+    add_integral_cost(std::move(integrand), all_point_variables(), quadrature);
+  }
+
+  /// As above, for an integrand that reads only the point variables `reads` (see
+  /// add_path_constraint): differentiated with their width, not the whole point's.
+  template <class L, std::size_t R>
+  void add_integral_cost(L integrand, const std::array<int, R>& reads,
+                         Quadrature quadrature = Quadrature::integrator) {
+    constexpr int W = static_cast<int>(R) + 1;  // the reads and the step variable
+    for (int i = 0; i < static_cast<int>(R); ++i)
+      COLLO_CHECK(reads[i] >= 0 && reads[i] < nx + nw,
+                  "integral cost reads point variable " << reads[i] << " (expected 0.."
+                                                        << nx + nw - 1 << ")");
+    auto local = [L_ = std::move(integrand), slots = slot_table(reads)](
+                     const auto& z, double weight, auto& out) {
+      out[0] = weight * z[W - 1] * L_(Layout::view(z.data(), slots.data()));
     };
     auto set = std::make_shared<nlp::AdBlockSet<W, 1, decltype(local)>>(
         nlp::AdBlockSet<W, 1, decltype(local)>::cost(local));
     for (int n = 0; n < intervals(); ++n)
       for (int j = 1; j <= stages(); ++j) {
         if (quadrature == Quadrature::node_points && j != stages()) continue;
-        auto point = point_inputs(layout_.point(n, j));
+        const int k = layout_.point(n, j);
         nlp::BlockInputs<W> in;
-        std::copy(point.variable.begin(), point.variable.end(), in.variable.begin());
+        for (int i = 0; i < static_cast<int>(R); ++i) in.variable[i] = point_variable(k, reads[i]);
         const int tv = mesh_.time_variable_of(n);
         in.variable[W - 1] = tv >= 0 ? layout_.time(tv) : -1;
         in.constant[W - 1] = 1.0;
@@ -303,23 +324,20 @@ class OptimalControlProblem {
   /// weight * sum of L(point) over the collocation points (all, or the interval ends only), for a
   /// penalty that is a sum of variables rather than an integral (the dissertation's eq. 29).
   /// L reads only the point variables `reads`, like add_path_constraint.
-  template <int W, class L>
+  template <std::size_t W, class L>
   void add_sum_cost(L term, double weight, const std::array<int, W>& reads,
                     bool interval_ends_only = false) {
     COLLO_CHECK(std::isfinite(weight), "sum cost weight is " << weight << " (expected finite)");
-    auto local = [L_ = std::move(term), reads](const auto& z, double w, auto& out) {
-      using T = detail::ScalarOf<decltype(z)>;
-      Vector<T, nx + nw> full =
-          Vector<T, nx + nw>::Constant(T(std::numeric_limits<double>::quiet_NaN()));
-      for (int i = 0; i < W; ++i) full[reads[i]] = z[i];
-      out[0] = w * L_(Layout::template unpack<T>(full));
+    auto local = [L_ = std::move(term), slots = slot_table(reads)](const auto& z, double w,
+                                                                    auto& out) {
+      out[0] = w * L_(Layout::view(z.data(), slots.data()));
     };
-    auto set = std::make_shared<nlp::AdBlockSet<W, 1, decltype(local)>>(
-        nlp::AdBlockSet<W, 1, decltype(local)>::cost(local));
+    auto set = std::make_shared<nlp::AdBlockSet<static_cast<int>(W), 1, decltype(local)>>(
+        nlp::AdBlockSet<static_cast<int>(W), 1, decltype(local)>::cost(local));
     for (int k = 1; k < layout_.points(); ++k) {
       if (interval_ends_only && (k - 1) % stages() != stages() - 1) continue;
-      nlp::BlockInputs<W> in;
-      for (int i = 0; i < W; ++i) in.variable[i] = point_variable(k, reads[i]);
+      nlp::BlockInputs<static_cast<int>(W)> in;
+      for (int i = 0; i < static_cast<int>(W); ++i) in.variable[i] = point_variable(k, reads[i]);
       in.parameter = weight;
       set->add(in);
     }
@@ -533,11 +551,31 @@ class OptimalControlProblem {
     auto set = std::make_unique<Set>(local, Vector<double, Layout::nr>::Zero(),
                                      Vector<double, Layout::nr>::Zero());
     for (int k = 1; k < layout_.points(); ++k) {
-      nlp::BlockInputs<W> in;
+      nlp::BlockInputs<static_cast<int>(W)> in;
       for (int e = 0; e < W; ++e) in.variable[e] = point_variable(k, e);
       set->add(in);
     }
     return set;
+  }
+
+  static std::array<int, nx + nw> all_point_variables() {
+    std::array<int, nx + nw> all{};
+    for (int i = 0; i < nx + nw; ++i) all[i] = i;
+    return all;
+  }
+  template <std::size_t R>
+  static std::array<int, nx + nw> slot_table(const std::array<int, R>& reads) {
+    std::array<int, nx + nw> slots;
+    slots.fill(-1);
+    for (int i = 0; i < static_cast<int>(R); ++i) {
+      COLLO_CHECK(reads[i] >= 0 && reads[i] < nx + nw,
+                  "a constraint or cost reads point variable " << reads[i] << " (expected 0.."
+                                                               << nx + nw - 1 << ")");
+      COLLO_CHECK(slots[reads[i]] < 0,
+                  "a constraint or cost declares point variable " << reads[i] << " twice");
+      slots[reads[i]] = i;
+    }
+    return slots;
   }
 
   int point_variable(int k, int e) const {

@@ -1,0 +1,68 @@
+// SPDX-License-Identifier: MIT
+#pragma once
+// The validation tasks of the dissertation's section 5.2 and the two-stage warm start of 5.1.5
+// (penalty only, then penalty and torque).
+
+#include <string>
+
+#include "baleka_pose.hpp"
+#include "baleka_problem.hpp"
+
+namespace baleka {
+
+enum class Task { high_drop, low_drop, leg_rotation };
+
+struct TaskSetup {
+  const char* name;
+  double body_height;  ///< y_b at release [m]
+  double foot_x;       ///< PF_x of both feet [m]
+  double foot_y;       ///< PF_y of both feet [m]
+  double duration;     ///< TT [s]
+  int nodes;           ///< N (Radau; the dissertation's value)
+  bool torque_free;    ///< torques are decision variables (else fixed at zero)
+};
+
+inline TaskSetup setup_of(Task task) {
+  switch (task) {
+    case Task::high_drop: return {"high-drop", 0.95, 0.0, 0.7, 0.3, 50, false};
+    case Task::low_drop: return {"low-drop", 0.5, 0.0, 0.3, 0.3, 20, false};
+    case Task::leg_rotation: return {"leg-rotation", 0.95, 0.1, 0.7, 0.3, 30, true};
+  }
+  return {"", 0, 0, 0, 0, 0, false};
+}
+
+/// The initial state of a task: at rest, body at (0, y_b), both feet at (PF_x, PF_y).
+inline Eigen::VectorXd initial_state(const Model& model, const TaskSetup& setup) {
+  return rest_state(model.kinematics(), 0.0, setup.body_height, setup.foot_x, setup.foot_y);
+}
+
+/// A validation task as an optimal control problem with the given cost.
+inline Problem make_task(const Model& model, Task task, ProblemOptions options) {
+  const TaskSetup setup = setup_of(task);
+  options.duration = setup.duration;
+  Problem problem = make_problem(model, options);
+  const Eigen::VectorXd x0 = initial_state(model, setup);
+  problem.fix_initial_state(x0);
+  problem.guess_linear(x0, x0);
+  if (!setup.torque_free)
+    problem.bound_controls(Eigen::VectorXd::Zero(4), Eigen::VectorXd::Zero(4));
+  if (task == Task::leg_rotation) {
+    // Terminal requirement of 5.2.3: PF_xA < -0.05 m and PF_xB > 0.05 m.
+    const Kinematics k = model.kinematics();
+    using PI = collo::PointIndex<Policy>;
+    const double inf = std::numeric_limits<double>::infinity();
+    problem.add_final_constraint<2>(
+        [k](const auto& pt, auto& g) {
+          const auto& q = pt.q;
+          g[0] = k.foot(q[XB], q[YB], q[kLegA.ur], q[kLegA.lr], q[kLegA.deflection])[0];
+          g[1] = k.foot(q[XB], q[YB], q[kLegB.ur], q[kLegB.lr], q[kLegB.deflection])[0];
+        },
+        Eigen::Vector2d(-inf, 0.05), Eigen::Vector2d(-0.05, inf),
+        std::array<int, 8>{PI::q(XB), PI::q(YB), PI::q(kLegA.ur), PI::q(kLegA.lr),
+                           PI::q(kLegA.deflection), PI::q(kLegB.ur), PI::q(kLegB.lr),
+                           PI::q(kLegB.deflection)});
+  }
+  return problem;
+}
+
+}  // namespace baleka

@@ -1,0 +1,78 @@
+// SPDX-License-Identifier: MIT
+// cartpendulum: swing-up of a chain of n rods on a cart (n = 1, 2, 3), a Lagrangian model whose
+// equations of motion collo generates from the bodies' poses, solved by direct collocation.
+//
+//   cartpendulum --links 2 --integrator radau3 --nodes 80 --solver ipopt --out chain.csv --json
+//
+// Without --nodes the mesh is cartpendulum::recommended_intervals(n), not the common default 30.
+// The CSV columns are t, node, x, q1..qn, xd, q1d..qnd, u, qdd0..qddn.
+
+#include <string>
+#include <vector>
+
+#include "../common/example_cli.hpp"
+#include "cartpendulum_model.hpp"
+
+namespace {
+
+// Column names: x, q1..qn, xd, q1d..qnd.
+std::vector<std::string> state_names(int links) {
+  std::vector<std::string> names{"x"};
+  for (int i = 1; i <= links; ++i) names.push_back("q" + std::to_string(i));
+  names.push_back("xd");
+  for (int i = 1; i <= links; ++i) names.push_back("q" + std::to_string(i) + "d");
+  return names;
+}
+
+template <int n>
+int run(const examples::CommonOptions& options, const cartpendulum::SwingUpTask& task) {
+  const collo::ButcherTableau tableau = collo::integrator_from_name(options.integrator);
+  const auto problem = cartpendulum::make_swing_up<n>(tableau, options.nodes, task);
+  const collo::Solution solution = examples::solve_with(problem, options);
+  examples::print_summary(solution, options);
+  if (!solution.success()) {
+    std::cerr << "error: the solver ended with " << solution.solver_status
+              << "; no trajectory written\n";
+    return examples::kExitSolverFailed;
+  }
+  if (!options.out.empty()) {
+    solution.write_csv(options.out, state_names(n), {"u"});
+    if (!options.json) std::printf("trajectory    %s\n", options.out.c_str());
+  }
+  return examples::kExitSolved;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{"Swing-up of a chain of n rods on a cart by direct collocation"};
+  examples::CommonOptions options;
+  examples::add_common_options(app, options);
+  int links = 1;
+  cartpendulum::SwingUpTask task;
+  app.add_option("--links", links,
+                 "number of rods n in the chain (1, 2 or 3); without --nodes, N is 30, 80 or 60 "
+                 "(faithful with radau3; see cartpendulum_model.hpp)")
+      ->capture_default_str();
+  app.add_option("--duration", task.duration, "swing-up time T [s]")->capture_default_str();
+  app.add_option("--distance", task.distance, "final cart position d [m]")->capture_default_str();
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    return app.exit(e) == 0 ? 0 : examples::kExitBadInput;
+  }
+  return examples::guarded_main([&] {
+    if (app.count("--nodes") == 0 && links >= 1 && links <= 3)
+      options.nodes = cartpendulum::recommended_intervals(links);
+    switch (links) {
+      case 1:
+        return run<1>(options, task);
+      case 2:
+        return run<2>(options, task);
+      case 3:
+        return run<3>(options, task);
+      default:
+        throw collo::Error("--links is " + std::to_string(links) + " (expected 1, 2 or 3)");
+    }
+  });
+}
