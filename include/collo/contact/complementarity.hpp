@@ -12,7 +12,10 @@
 //   V+ GRF_x+ <= GP_slip+,     V- GRF_x- <= GP_slip-,     0 <= GP <= GP_max     (26)
 //   PF_y >= 0
 //
-// and the cost rho * sum GP over the interval ends (eq. 29). The forces are variables of the
+// and the cost rho * sum GP over the interval ends (eq. 29). The penalty variables are stored
+// scaled, gp = GP / GP_max in [0, 1], and V+, V- are bounded by a slip-speed limit: both keep the
+// NLP well scaled for an interior-point solver (an unscaled GP in [0, 1e-6] with weight 1e3 sat at
+// the barrier's centre of its tiny box and stalled Ipopt); the mathematics is unchanged. The forces are variables of the
 // policy's f (the policy applies them through J^T, e.g. mechanics::point_force); V+, V- and the
 // four GP are its auxiliary variables a. A contact point names its coordinates and a position
 // function of them, so any policy reuses this:
@@ -44,7 +47,7 @@ namespace collo::contact {
 struct Indices {
   int grf_y, grf_x_pos, grf_x_neg;                            ///< in f
   int v_pos, v_neg;                                           ///< in a
-  int gp_contact, gp_friction, gp_slip_pos, gp_slip_neg;      ///< in a
+  int gp_contact, gp_friction, gp_slip_pos, gp_slip_neg;      ///< in a, as GP / GP_max
 };
 
 /// A contact point whose world position [m] (y up, ground at y = 0) depends on coordinates I...
@@ -66,6 +69,7 @@ struct Options {
   double max_penalty = 1e-6;    ///< GP upper bound (dissertation: 1e-6)
   double penalty_weight = 1e3;  ///< rho (dissertation: 1e3)
   double max_force = std::numeric_limits<double>::infinity();  ///< GRF bound (eq. 19)
+  double max_slip_speed = 20.0;  ///< bound on V+, V- [m/s] (keeps them bounded in flight)
 };
 
 /// A per-node contact order: in_contact[node] for nodes 1..N (index 0 unused).
@@ -115,12 +119,16 @@ void add_complementarity(Problem& problem, const Options& options, const Contact
   const Indices& ix = c.index;
   const double inf = std::numeric_limits<double>::infinity();
   for (int i : {ix.grf_y, ix.grf_x_pos, ix.grf_x_neg}) problem.bound_force(i, 0.0, options.max_force);
-  for (int i : {ix.v_pos, ix.v_neg}) problem.bound_auxiliary(i, 0.0, inf);
+  COLLO_CHECK(options.max_penalty > 0 && options.max_slip_speed > 0 && options.friction > 0,
+              "contact options need max_penalty, max_slip_speed and friction > 0 (got "
+                  << options.max_penalty << ", " << options.max_slip_speed << ", "
+                  << options.friction << ")");
+  for (int i : {ix.v_pos, ix.v_neg}) problem.bound_auxiliary(i, 0.0, options.max_slip_speed);
   for (int i : {ix.gp_contact, ix.gp_friction, ix.gp_slip_pos, ix.gp_slip_neg})
-    problem.bound_auxiliary(i, 0.0, options.max_penalty);
+    problem.bound_auxiliary(i, 0.0, 1.0);
 
-  const double mu = options.friction;
-  auto rows = [c, mu](const auto& pt, auto& g) {
+  const double mu = options.friction, gp_max = options.max_penalty;
+  auto rows = [c, mu, gp_max](const auto& pt, auto& g) {
     using T = std::decay_t<decltype(g[0])>;
     const Indices& k = c.index;
     T px, py, vx;
@@ -130,10 +138,10 @@ void add_complementarity(Problem& problem, const Options& options, const Contact
     const T cone = mu * fy - fp - fn;
     g[0] = vx - (vp - vn);                             // (24)
     g[1] = cone;                                       // (25) >= 0
-    g[2] = py * fy - pt.a[k.gp_contact];               // (26) <= 0
-    g[3] = (vp + vn) * cone - pt.a[k.gp_friction];     // (26) <= 0
-    g[4] = vp * fp - pt.a[k.gp_slip_pos];              // (26) <= 0
-    g[5] = vn * fn - pt.a[k.gp_slip_neg];              // (26) <= 0
+    g[2] = py * fy - gp_max * pt.a[k.gp_contact];            // (26) <= 0
+    g[3] = (vp + vn) * cone - gp_max * pt.a[k.gp_friction];  // (26) <= 0
+    g[4] = vp * fp - gp_max * pt.a[k.gp_slip_pos];           // (26) <= 0
+    g[5] = vn * fn - gp_max * pt.a[k.gp_slip_neg];           // (26) <= 0
     g[6] = py;                                         // above ground
   };
   Vector<double, 7> lower, upper;
@@ -149,7 +157,7 @@ void add_complementarity(Problem& problem, const Options& options, const Contact
         return pt.a[ix.gp_contact] + pt.a[ix.gp_friction] + pt.a[ix.gp_slip_pos] +
                pt.a[ix.gp_slip_neg];
       },
-      options.penalty_weight, gp, /*interval_ends_only=*/true);
+      options.penalty_weight * options.max_penalty, gp, /*interval_ends_only=*/true);
 }
 
 /// Imposes a contact order on one contact point: per node 1..N, in contact (PF_y = 0, no slip)

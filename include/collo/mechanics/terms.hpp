@@ -96,6 +96,10 @@ struct Body {
     return a;
   }
 
+  /// sum_i w_i out_i, computed more cheaply than evaluate() (used for Hessians).
+  template <class S, class Z>
+  S contracted(const Z& z, const std::array<double, rows>& w) const;
+
   template <class S, class Z>
   void evaluate(const Z& z, Vector<S, rows>& out) const {
     const Vector<S, m> q = detail::segment<S, m>(z, 0);
@@ -128,6 +132,36 @@ struct Body {
                inertia * pj.angle.v[i] * alpha;
   }
 };
+
+template <class PoseFn, int... I>
+template <class S, class Z>
+S Body<PoseFn, I...>::contracted(const Z& z, const std::array<double, rows>& w) const {
+  // sum_i w_i r_i = m (D_w p).(a + g e_y) + I (D_w th) alpha, with D_w the derivative along w:
+  // one directional dual instead of the m-wide Jacobian.
+  using J1 = Jet<S, 1>;
+  Vector<J1, m> qw;
+  for (int i = 0; i < m; ++i) {
+    qw[i] = J1(S(z[i]));
+    qw[i].v[0] = S(w[i]);
+  }
+  Pose<J1> pw;
+  pose(qw, pw);
+  using J2 = Jet<J1, 1>;
+  Vector<J2, m> qt;
+  for (int i = 0; i < m; ++i) {
+    J1 inner(S(z[i]));
+    inner.v[0] = S(z[m + i]);
+    J2 outer(inner);
+    outer.v[0] = J1(S(z[m + i]));
+    outer.v[0].v[0] = S(z[2 * m + i]);
+    qt[i] = outer;
+  }
+  Pose<J2> pt;
+  pose(qt, pt);
+  return mass * (pw.position[0].v[0] * pt.position[0].v[0].v[0] +
+                 pw.position[1].v[0] * (pt.position[1].v[0].v[0] + gravity)) +
+         inertia * pw.angle.v[0] * pt.angle.v[0].v[0];
+}
 
 template <int... I, class PoseFn>
 Body<PoseFn, I...> body(double mass, double inertia, PoseFn pose, double gravity = 9.81) {
@@ -231,6 +265,22 @@ struct PointForce {
     if (FY >= 0) a[k++] = {Part::f, FY};
     return a;
   }
+  template <class S, class Z>
+  S contracted(const Z& z, const std::array<double, rows>& w) const {
+    using J1 = Jet<S, 1>;
+    Vector<J1, m> qw;
+    for (int i = 0; i < m; ++i) {
+      qw[i] = J1(S(z[i]));
+      qw[i].v[0] = S(w[i]);
+    }
+    Vector<J1, 2> p;
+    point(qw, p);
+    int k = m;
+    const S fx = FX >= 0 ? S(z[k++]) : S(0.0);
+    const S fy = FY >= 0 ? S(z[k]) : S(0.0);
+    return -scale * (p[0].v[0] * fx + p[1].v[0] * fy);
+  }
+
   template <class S, class Z>
   void evaluate(const Z& z, Vector<S, rows>& out) const {
     using JQ = Jet<S, m>;

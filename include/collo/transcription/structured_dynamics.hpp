@@ -128,14 +128,20 @@ class StructuredDynamics final : public nlp::Component {
         Vector<J2, W> z;
         for (int c = 0; c < W; ++c)
           z[c] = J2(J1(x[variable(k, mechanics::point_index<nq, nu>(inputs[c]))], c), c);
-        Vector<J2, Term::rows> out;
-        term.template evaluate<J2>(z, out);
-        for (int a = 0; a < W; ++a)
-          for (int b = 0; b <= a; ++b) {
-            double h = 0;
-            for (int r = 0; r < Term::rows; ++r) h += weight[r] * out[r].v[a].v[b];
-            hessian_values[*pos++] += h;
-          }
+        if constexpr (requires { term.template contracted<J2>(z, weight); }) {
+          const J2 phi = term.template contracted<J2>(z, weight);
+          for (int a = 0; a < W; ++a)
+            for (int b = 0; b <= a; ++b) hessian_values[*pos++] += phi.v[a].v[b];
+        } else {
+          Vector<J2, Term::rows> out;
+          term.template evaluate<J2>(z, out);
+          for (int a = 0; a < W; ++a)
+            for (int b = 0; b <= a; ++b) {
+              double h = 0;
+              for (int r = 0; r < Term::rows; ++r) h += weight[r] * out[r].v[a].v[b];
+              hessian_values[*pos++] += h;
+            }
+        }
       });
   }
 
