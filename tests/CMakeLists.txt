@@ -43,6 +43,7 @@ collo_add_test(NAME integrators SOURCES integrators/radau_iia.test.cpp)
 collo_add_test(NAME transcription SOURCES transcription/derivatives.test.cpp
   transcription/bad_input.test.cpp transcription/structured_dynamics.test.cpp)
 if(TARGET collo::ipopt)
+  collo_add_test(NAME baleka_tests SOURCES examples/baleka.test.cpp LIBRARIES collo::ipopt)
   collo_add_test(NAME solvers SOURCES solvers/double_integrator.test.cpp
     LIBRARIES collo::ipopt)
   collo_add_test(NAME examples SOURCES examples/cartpole.test.cpp examples/cartpendulum.test.cpp
@@ -60,6 +61,16 @@ function(collo_add_cli_test)
       "-DEXPECT_NO_FILE=${arg_NO_FILE}"
       "-DCOMMAND=${arg_COMMAND}" -P "${CMAKE_CURRENT_SOURCE_DIR}/cli/expect.cmake")
 endfunction()
+
+if(TARGET baleka)
+  set(bk $<TARGET_FILE:baleka>)
+  collo_add_cli_test(NAME baleka-unknown-task EXIT 2 MATCH "walk" COMMAND ${bk} walk)
+  collo_add_cli_test(NAME baleka-bad-integrator EXIT 2 MATCH "unknown integrator 'rk9'"
+    COMMAND ${bk} high-drop --integrator rk9)
+  collo_add_cli_test(NAME baleka-solver-failure EXIT 1 MATCH "Maximum_Iterations_Exceeded"
+    NO_FILE ${CMAKE_CURRENT_BINARY_DIR}/baleka-failed.csv
+    COMMAND ${bk} high-drop --nodes 10 --max-iter 2 --out ${CMAKE_CURRENT_BINARY_DIR}/baleka-failed.csv)
+endif()
 
 if(TARGET cartpole)
   set(cp $<TARGET_FILE:cartpole>)

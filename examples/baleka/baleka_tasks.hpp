@@ -44,8 +44,11 @@ inline Problem make_task(const Model& model, Task task, ProblemOptions options) 
   const Eigen::VectorXd x0 = initial_state(model, setup);
   problem.fix_initial_state(x0);
   problem.guess_linear(x0, x0);
-  if (!setup.torque_free)
-    problem.bound_controls(Eigen::VectorXd::Zero(4), Eigen::VectorXd::Zero(4));
+  // With zero torque the motor joints are free, so a five-bar leg transmits no vertical load:
+  // nothing can stop the body after the feet land, and a horizon pinned to TT is infeasible
+  // (Ipopt: Infeasible_Problem_Detected). The free steps (h in [0.5, 1.2]) let the horizon end at
+  // the landing instead; docs/baleka.md discusses it.
+  if (!setup.torque_free) problem.bound_controls(Eigen::VectorXd::Zero(4), Eigen::VectorXd::Zero(4));
   if (task == Task::leg_rotation) {
     // Terminal requirement of 5.2.3: PF_xA < -0.05 m and PF_xB > 0.05 m.
     const Kinematics k = model.kinematics();

@@ -76,6 +76,44 @@ class LinearCost final : public nlp::Component {
 
 template <class Z>
 using ScalarOf = typename std::decay_t<Z>::Scalar;
+
+/// One linear row lower <= sum_i c_i x_i <= upper.
+class LinearConstraint final : public nlp::Component {
+ public:
+  LinearConstraint(std::vector<int> variables, std::vector<double> coefficients, double lower,
+                   double upper)
+      : variables_(std::move(variables)), coefficients_(std::move(coefficients)), lower_(lower),
+        upper_(upper) {}
+  std::unique_ptr<nlp::Component> clone() const override {
+    return std::make_unique<LinearConstraint>(*this);
+  }
+  int rows() const override { return 1; }
+  bool is_cost() const override { return false; }
+  void row_bounds(double* lower, double* upper) const override {
+    *lower = lower_;
+    *upper = upper_;
+  }
+  void structure(int first_row, nlp::JacobianPattern& jacobian, nlp::HessianPattern&) override {
+    row_ = first_row;
+    start_ = jacobian.size();
+    for (int v : variables_) jacobian.add(first_row, v);
+  }
+  void values(const double* x, double* g) const override {
+    double sum = 0;
+    for (std::size_t i = 0; i < variables_.size(); ++i) sum += coefficients_[i] * x[variables_[i]];
+    g[row_] = sum;
+  }
+  void first_derivatives(const double*, double* values) const override {
+    std::copy(coefficients_.begin(), coefficients_.end(), values + start_);
+  }
+  void add_hessian(const double*, double, const double*, double*) const override {}
+
+ private:
+  std::vector<int> variables_;
+  std::vector<double> coefficients_;
+  double lower_, upper_;
+  int row_ = 0, start_ = 0;
+};
 }  // namespace detail
 
 template <class Policy>
@@ -377,6 +415,34 @@ class OptimalControlProblem {
       coef.push_back(weight);
     }
     add_component(std::make_shared<detail::LinearCost>(vars, coef, constant), "final-time cost");
+  }
+
+  /// lower <= t_N <= upper. On a variable mesh this is one linear row on the steps (so the steps
+  /// can still move, but the horizon is pinned); with a free final time it bounds T.
+  void bound_final_time(double lower, double upper) {
+    COLLO_CHECK(!std::isnan(lower) && !std::isnan(upper) && lower <= upper,
+                "final-time bounds are [" << lower << ", " << upper << "] (expected lower <= upper)");
+    if (mesh_.kind() == Mesh::Kind::fixed) {
+      double T = 0;
+      for (int n = 0; n < intervals(); ++n) T += mesh_.scale(n);
+      COLLO_CHECK(T >= lower - 1e-12 && T <= upper + 1e-12,
+                  "the fixed mesh lasts " << T << " s, outside the final-time bounds [" << lower
+                                          << ", " << upper << "]");
+      return;
+    }
+    if (mesh_.kind() == Mesh::Kind::free_final_time) {
+      lower_[layout_.time(0)] = std::max(lower_[layout_.time(0)], lower);
+      upper_[layout_.time(0)] = std::min(upper_[layout_.time(0)], upper);
+      return;
+    }
+    std::vector<int> vars;
+    std::vector<double> coef;
+    for (int n = 0; n < intervals(); ++n) {
+      vars.push_back(layout_.time(mesh_.time_variable_of(n)));
+      coef.push_back(mesh_.scale(n));
+    }
+    add_component(std::make_shared<detail::LinearConstraint>(vars, coef, lower, upper),
+                  "final-time bound");
   }
 
   /// A cost term type (collo/costs/) attaches itself: term.attach(problem).

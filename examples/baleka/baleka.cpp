@@ -1,0 +1,140 @@
+// SPDX-License-Identifier: MIT
+// baleka: the Baleka II biped's validation tasks (dissertation 5.2) by direct collocation.
+//
+//   baleka high-drop    --integrator radau2 --nodes 50 --out high-drop.csv --json
+//   baleka low-drop     --integrator bwe --nodes 40
+//   baleka leg-rotation
+//
+// Exit codes: 0 solved; 1 the solver did not reach its optimal status (no CSV is written);
+// 2 bad input.
+
+#include <CLI/CLI.hpp>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <iostream>
+#include <nlohmann/json.hpp>
+
+#include "baleka_solve.hpp"
+
+namespace {
+
+const char* kCoordinates[12] = {"x_b",   "y_b",   "th_ULA", "th_LLA", "th_URA", "th_LRA",
+                                "D_A",   "th_ULB", "th_LLB", "th_URB", "th_LRB", "D_B"};
+const char* kTorques[4] = {"T_ULA", "T_URA", "T_ULB", "T_URB"};
+const char* kForces[10] = {"lambda_Ax", "lambda_Ay", "lambda_Bx", "lambda_By", "GRF_yA",
+                           "GRF_x+A",   "GRF_x-A",   "GRF_yB",    "GRF_x+B",   "GRF_x-B"};
+const char* kAux[6] = {"V_x+", "V_x-", "GP_contact", "GP_friction", "GP_slip+", "GP_slip-"};
+
+void write_trajectory(const std::string& path, const baleka::Model& model,
+                      const collo::Solution& s) {
+  const std::string tmp = path + ".tmp";
+  {
+    std::ofstream out(tmp);
+    COLLO_CHECK(out.good(), "cannot open '" << tmp << "' for writing");
+    out.precision(12);
+    out << "t,node";
+    for (const char* c : kCoordinates) out << ',' << c;
+    for (const char* c : kCoordinates) out << ",d" << c;
+    for (const char* c : kCoordinates) out << ",dd" << c;
+    for (const char* c : kTorques) out << ',' << c;
+    for (const char* c : kForces) out << ',' << c;
+    for (const char* foot : {"A", "B"})
+      for (const char* c : kAux) out << ',' << c << foot;
+    out << ",PF_xA,PF_yA,PF_xB,PF_yB\n";
+    const Eigen::MatrixXd feet = baleka::foot_positions(model, s);
+    const Eigen::MatrixXd qdd = s.qdd(), f = s.forces(), a = s.auxiliary();
+    constexpr double gp_max = 1e-6;  // penalties are stored as GP / GP_max
+    for (int k = 0; k < s.t.size(); ++k) {
+      out << s.t[k] << ',' << s.node[k];
+      for (int i = 0; i < 24; ++i) out << ',' << s.x(k, i);
+      for (int i = 0; i < 12; ++i) out << ',' << qdd(k, i);
+      for (int i = 0; i < 4; ++i) out << ',' << s.u(k, i);
+      for (int i = 0; i < 10; ++i) out << ',' << f(k, i);
+      for (int i = 0; i < 12; ++i) out << ',' << ((i % 6) >= 2 ? gp_max * a(k, i) : a(k, i));
+      for (int i = 0; i < 4; ++i) out << ',' << feet(k, i);
+      out << '\n';
+    }
+    out.flush();
+    COLLO_CHECK(out.good(), "failed writing '" << tmp << "'");
+  }
+  std::filesystem::rename(tmp, path);
+}
+
+nlohmann::json stage_json(const collo::Solution& s) {
+  return {{"status", s.solver_status},       {"iterations", s.iterations},
+          {"objective", s.objective},        {"solve_seconds", s.solve_seconds},
+          {"eval_seconds", s.eval_seconds},  {"constraint_violation", s.constraint_violation},
+          {"final_time", s.final_time()}};
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{"Baleka II validation tasks (dissertation 5.2) by direct collocation"};
+  app.require_subcommand(1);
+  std::string integrator = "radau2", out;
+  int nodes = 0, max_iter = 1000, print_level = 0;
+  bool json = false, fixed_steps = false;
+  for (const char* name : {"high-drop", "low-drop", "leg-rotation"}) {
+    CLI::App* sub = app.add_subcommand(name, std::string("validation task ") + name);
+    sub->add_option("--integrator", integrator, "bwe, or radauK (K = 1..20)")->capture_default_str();
+    sub->add_option("--nodes,-N", nodes, "mesh intervals N (default: the dissertation's)");
+    sub->add_option("--out", out, "write the trajectory as CSV to this file");
+    sub->add_flag("--json", json, "print one line of JSON with the result");
+    sub->add_flag("--fixed-steps", fixed_steps, "h = 1 at every node instead of h in [0.5, 1.2]");
+    sub->add_option("--max-iter", max_iter, "Ipopt iteration limit per stage")
+        ->capture_default_str()
+        ->check(CLI::PositiveNumber);
+    sub->add_option("--print-level", print_level, "Ipopt print_level")->capture_default_str();
+  }
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    return app.exit(e) == 0 ? 0 : 2;
+  }
+  try {
+    const std::string name = app.get_subcommands().front()->get_name();
+    const baleka::Task task = name == "high-drop"  ? baleka::Task::high_drop
+                              : name == "low-drop" ? baleka::Task::low_drop
+                                                   : baleka::Task::leg_rotation;
+    const baleka::Model model;
+    baleka::ProblemOptions options;
+    options.tableau = collo::integrator_from_name(integrator);
+    options.nodes = nodes > 0 ? nodes : baleka::setup_of(task).nodes;
+    COLLO_CHECK(nodes >= 0, "--nodes is " << nodes << " (expected N >= 1)");
+    options.fixed_steps = fixed_steps;
+    const auto r = baleka::solve_task(model, task, options,
+                                      baleka::ipopt_options(max_iter, print_level));
+    const collo::Solution& s = r.final;
+    if (json) {
+      nlohmann::json j = stage_json(s);
+      j["task"] = name;
+      j["integrator"] = integrator;
+      j["nodes"] = options.nodes;
+      j["variables"] = s.variables;
+      j["constraints"] = s.constraints;
+      j["penalty_stage"] = stage_json(r.penalty);
+      std::cout << j.dump() << std::endl;
+    } else {
+      for (const auto& [label, stage] : {std::pair{"stage 1 (J_GP)", &r.penalty},
+                                         std::pair{"stage 2 (J_GP + J_T)", &r.final}})
+        std::printf("%-22s %s, %d iterations, objective %.6g, %.2f s (%.2f s in collo)\n", label,
+                    stage->solver_status.c_str(), stage->iterations, stage->objective,
+                    stage->solve_seconds, stage->eval_seconds);
+      std::printf("size                   %d variables, %d constraints, t[N] = %.4f s\n",
+                  s.variables, s.constraints, s.final_time());
+    }
+    if (!s.success()) {
+      std::cerr << "error: the solver ended with " << s.solver_status << "; no trajectory written\n";
+      return 1;
+    }
+    if (!out.empty()) write_trajectory(out, model, s);
+    return 0;
+  } catch (const collo::Error& e) {
+    std::cerr << "error: " << e.what() << '\n';
+  } catch (const std::invalid_argument& e) {
+    std::cerr << "error: " << e.what() << '\n';
+  }
+  return 2;
+}
