@@ -9,8 +9,8 @@
 //
 //   body<I...>(m, J, pose)        m J_p^T a_p + J J_th^T alpha + m g (dp_y/dq)^T      (inertia, gravity)
 //   potential<I...>(V)            dV/dq                                               (springs, ...)
-//   damping(i, d)                 + d qd_i                                            (Q_i = -d qd_i)
-//   actuation<I...>(j, b)         - b u_j                                             (Q = B u)
+//   damping<I>(d)                 + d qd_I                                            (Q_I = -d qd_I)
+//   actuation<J, I...>(b)         - b u_J on coordinates I...                         (Q = B u)
 //   point_force<FX, FY, I...>(p, s)  - s J_p(q)^T [f_FX, f_FY]                         (contact, closure)
 //
 // `I...` are the coordinates (indices into q) the term depends on; `pose(c, out)` and `p(c, out)`

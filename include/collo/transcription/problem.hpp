@@ -16,7 +16,9 @@
 // 2. Path constraints and integrand costs are evaluated at the collocation points (nodes 1..N),
 //    where controls exist; the initial point is constrained by bounds and boundary constraints.
 // 3. A callable given to add_path_constraint etc. must be generic over the scalar (an `auto`
-//    parameter or a member template): it is called with double, Jet and nested Jet.
+//    parameter or a member template): it is called with double, Jet and nested Jet. It receives
+//    a PointView (parts x, u and, for second-order policies, q, qd, qdd, f, a), indexed like
+//    vectors; entries a constraint did not declare in `reads` read as NaN.
 
 #include <Eigen/Core>
 #include <algorithm>
@@ -240,7 +242,7 @@ class OptimalControlProblem {
 
   // ------------------------------------------------------------ constraints
   /// lower <= g(point) <= upper at every collocation point of `nodes`;
-  /// g is called as g(const Point<T>&, Vector<T, M>&).
+  /// g is called as g(const PointView<T>&, Vector<T, M>&).
   template <int M, class G>
   void add_path_constraint(G g, const Vector<double, M>& lower, const Vector<double, M>& upper,
                            NodeRange nodes = NodeRange::all()) {
