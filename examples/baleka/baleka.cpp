@@ -19,8 +19,8 @@
 
 namespace {
 
-const char* kCoordinates[12] = {"x_b",   "y_b",   "th_ULA", "th_LLA", "th_URA", "th_LRA",
-                                "D_A",   "th_ULB", "th_LLB", "th_URB", "th_LRB", "D_B"};
+const char* kCoordinates[12] = {"x_b", "y_b",    "th_ULA", "th_LLA", "th_URA", "th_LRA",
+                                "D_A", "th_ULB", "th_LLB", "th_URB", "th_LRB", "D_B"};
 const char* kTorques[4] = {"T_ULA", "T_URA", "T_ULB", "T_URB"};
 const char* kForces[10] = {"lambda_Ax", "lambda_Ay", "lambda_Bx", "lambda_By", "GRF_yA",
                            "GRF_x+A",   "GRF_x-A",   "GRF_yB",    "GRF_x+B",   "GRF_x-B"};
@@ -62,9 +62,9 @@ void write_trajectory(const std::string& path, const baleka::Model& model,
 }
 
 nlohmann::json stage_json(const collo::Solution& s) {
-  return {{"status", s.solver_status},       {"iterations", s.iterations},
-          {"objective", s.objective},        {"solve_seconds", s.solve_seconds},
-          {"eval_seconds", s.eval_seconds},  {"constraint_violation", s.constraint_violation},
+  return {{"status", s.solver_status},      {"iterations", s.iterations},
+          {"objective", s.objective},       {"solve_seconds", s.solve_seconds},
+          {"eval_seconds", s.eval_seconds}, {"constraint_violation", s.constraint_violation},
           {"final_time", s.final_time()}};
 }
 
@@ -78,7 +78,8 @@ int main(int argc, char** argv) {
   bool json = false, fixed_steps = false;
   for (const char* name : {"high-drop", "low-drop", "leg-rotation"}) {
     CLI::App* sub = app.add_subcommand(name, std::string("validation task ") + name);
-    sub->add_option("--integrator", integrator, "bwe, or radauK (K = 1..20)")->capture_default_str();
+    sub->add_option("--integrator", integrator, "bwe, or radauK (K = 1..20)")
+        ->capture_default_str();
     sub->add_option("--nodes,-N", nodes, "mesh intervals N (default: the dissertation's)");
     sub->add_option("--out", out, "write the trajectory as CSV to this file");
     sub->add_flag("--json", json, "print one line of JSON with the result");
@@ -104,8 +105,8 @@ int main(int argc, char** argv) {
     options.nodes = nodes > 0 ? nodes : baleka::setup_of(task).nodes;
     COLLO_CHECK(nodes >= 0, "--nodes is " << nodes << " (expected N >= 1)");
     options.fixed_steps = fixed_steps;
-    const auto r = baleka::solve_task(model, task, options,
-                                      baleka::ipopt_options(max_iter, print_level));
+    const auto r =
+        baleka::solve_task(model, task, options, baleka::ipopt_options(max_iter, print_level));
     const collo::Solution& s = r.final;
     if (json) {
       nlohmann::json j = stage_json(s);
@@ -117,8 +118,8 @@ int main(int argc, char** argv) {
       j["penalty_stage"] = stage_json(r.penalty);
       std::cout << j.dump() << std::endl;
     } else {
-      for (const auto& [label, stage] : {std::pair{"stage 1 (J_GP)", &r.penalty},
-                                         std::pair{"stage 2 (J_GP + J_T)", &r.final}})
+      for (const auto& [label, stage] :
+           {std::pair{"stage 1 (J_GP)", &r.penalty}, std::pair{"stage 2 (J_GP + J_T)", &r.final}})
         std::printf("%-22s %s, %d iterations, objective %.6g, %.2f s (%.2f s in collo)\n", label,
                     stage->solver_status.c_str(), stage->iterations, stage->objective,
                     stage->solve_seconds, stage->eval_seconds);
@@ -126,7 +127,8 @@ int main(int argc, char** argv) {
                   s.variables, s.constraints, s.final_time());
     }
     if (!s.success()) {
-      std::cerr << "error: the solver ended with " << s.solver_status << "; no trajectory written\n";
+      std::cerr << "error: the solver ended with " << s.solver_status
+                << "; no trajectory written\n";
       return 1;
     }
     if (!out.empty()) write_trajectory(out, model, s);

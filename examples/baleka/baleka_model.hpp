@@ -34,7 +34,8 @@ inline constexpr int T_ULA = 0, T_URA = 1, T_ULB = 2, T_URB = 3;
 inline constexpr int LAMBDA_AX = 0, LAMBDA_AY = 1, LAMBDA_BX = 2, LAMBDA_BY = 3;
 inline constexpr int GRF_A = 4, GRF_B = 7;  ///< + 0: y, + 1: x+, + 2: x-
 // Auxiliary variables.
-inline constexpr int AUX_A = 0, AUX_B = 6;  ///< + 0: V+, 1: V-, 2..5: GP contact, friction, slip+, slip-
+inline constexpr int AUX_A = 0,
+                     AUX_B = 6;  ///< + 0: V+, 1: V-, 2..5: GP contact, friction, slip+, slip-
 
 /// Planar kinematics of one leg, templated over the scalar.
 struct Kinematics {
@@ -112,53 +113,60 @@ class Model {
     const double g = p.gravity;
     const Kinematics k = k_;
     return std::tuple{
-        body<XB, YB, UL>(p.upper.mass, p.upper.inertia,
-                         [k](const auto& c, auto& pose) {
-                           pose.position = k.hip_left(c[0], c[1]) -
-                                           k.p.upper.com_distance * Kinematics::dir(c[2]);
-                           pose.angle = c[2];
-                         },
-                         g),
-        body<XB, YB, UL, LL>(p.lower_left.mass, p.lower_left.inertia,
-                             [k](const auto& c, auto& pose) {
-                               pose.position = k.knee_left(c[0], c[1], c[2]) -
-                                               k.p.lower_left.com_distance * Kinematics::dir(c[3]);
-                               pose.angle = c[3];
-                             },
-                             g),
-        body<XB, YB, UR>(p.upper.mass, p.upper.inertia,
-                         [k](const auto& c, auto& pose) {
-                           pose.position = k.hip_right(c[0], c[1]) -
-                                           k.p.upper.com_distance * Kinematics::dir(c[2]);
-                           pose.angle = c[2];
-                         },
-                         g),
-        body<XB, YB, UR, LR>(p.lower_right.mass, p.lower_right.inertia,
-                             [k](const auto& c, auto& pose) {
-                               pose.position = k.knee_right(c[0], c[1], c[2]) -
-                                               k.p.lower_right.com_distance * Kinematics::dir(c[3]);
-                               pose.angle = c[3];
-                             },
-                             g),
-        body<XB, YB, UR, LR, D>(p.sfoot_mass, 0.0,
-                                [k](const auto& c, auto& pose) {
-                                  pose.position = k.foot(c[0], c[1], c[2], c[3], c[4]);
-                                  pose.angle = 0.0 * c[0];
-                                },
-                                g),
+        body<XB, YB, UL>(
+            p.upper.mass, p.upper.inertia,
+            [k](const auto& c, auto& pose) {
+              pose.position =
+                  k.hip_left(c[0], c[1]) - k.p.upper.com_distance * Kinematics::dir(c[2]);
+              pose.angle = c[2];
+            },
+            g),
+        body<XB, YB, UL, LL>(
+            p.lower_left.mass, p.lower_left.inertia,
+            [k](const auto& c, auto& pose) {
+              pose.position = k.knee_left(c[0], c[1], c[2]) -
+                              k.p.lower_left.com_distance * Kinematics::dir(c[3]);
+              pose.angle = c[3];
+            },
+            g),
+        body<XB, YB, UR>(
+            p.upper.mass, p.upper.inertia,
+            [k](const auto& c, auto& pose) {
+              pose.position =
+                  k.hip_right(c[0], c[1]) - k.p.upper.com_distance * Kinematics::dir(c[2]);
+              pose.angle = c[2];
+            },
+            g),
+        body<XB, YB, UR, LR>(
+            p.lower_right.mass, p.lower_right.inertia,
+            [k](const auto& c, auto& pose) {
+              pose.position = k.knee_right(c[0], c[1], c[2]) -
+                              k.p.lower_right.com_distance * Kinematics::dir(c[3]);
+              pose.angle = c[3];
+            },
+            g),
+        body<XB, YB, UR, LR, D>(
+            p.sfoot_mass, 0.0,
+            [k](const auto& c, auto& pose) {
+              pose.position = k.foot(c[0], c[1], c[2], c[3], c[4]);
+              pose.angle = 0.0 * c[0];
+            },
+            g),
         // Rotors (eq. 8): spin with the upper links' absolute rates (the body does not rotate).
-        body<UL>(0.0, p.rotor_reflected_inertia(),
-                 [](const auto& c, auto& pose) {
-                   pose.position << 0.0 * c[0], 0.0 * c[0];
-                   pose.angle = c[0];
-                 },
-                 g),
-        body<UR>(0.0, p.rotor_reflected_inertia(),
-                 [](const auto& c, auto& pose) {
-                   pose.position << 0.0 * c[0], 0.0 * c[0];
-                   pose.angle = c[0];
-                 },
-                 g),
+        body<UL>(
+            0.0, p.rotor_reflected_inertia(),
+            [](const auto& c, auto& pose) {
+              pose.position << 0.0 * c[0], 0.0 * c[0];
+              pose.angle = c[0];
+            },
+            g),
+        body<UR>(
+            0.0, p.rotor_reflected_inertia(),
+            [](const auto& c, auto& pose) {
+              pose.position << 0.0 * c[0], 0.0 * c[0];
+              pose.angle = c[0];
+            },
+            g),
         // Foot spring (B.15) and damper (B.23, dissipative sign).
         potential<D>([K = p.foot_stiffness](const auto& c) { return 0.5 * K * c[0] * c[0]; }),
         damping<D>(p.foot_damping),
@@ -176,7 +184,6 @@ class Model {
             [k](const auto& c, auto& out) { out = k.ankle_left(c[0], c[1], c[2], c[3]); }, -1.0)};
   }
 
-
  public:
   auto terms() const {
     using namespace collo::mechanics;
@@ -185,31 +192,34 @@ class Model {
     const double kx = p.boom_com_from_pivot / p.boom_radius_x;
     const double ky = p.boom_com_from_pivot / p.boom_radius_y;
     const double rx = p.boom_radius_x, ry = p.boom_radius_y, y0 = p.boom_pivot_height;
-    auto global = std::tuple{
-        body<XB, YB>(p.body_mass, 0.0,
-                     [](const auto& c, auto& pose) {
-                       pose.position << c[0], c[1];
-                       pose.angle = 0.0 * c[0];
-                     },
-                     g),
-        // Appendix A: the boom's CoM follows the body at ratios kx, ky; it pitches with
-        // asin((y_b - y0) / Ry) and swings with asin(x_b / Rx).
-        body<XB, YB>(p.boom_mass, p.boom_inertia,
-                     [=](const auto& c, auto& pose) {
-                       using std::asin;
-                       pose.position << kx * c[0], y0 + ky * (c[1] - y0);
-                       pose.angle = asin((c[1] - y0) / ry);
-                     },
-                     g),
-        body<XB>(0.0, p.boom_inertia,
-                 [=](const auto& c, auto& pose) {
-                   using std::asin;
-                   pose.position << 0.0 * c[0], 0.0 * c[0];
-                   pose.angle = asin(c[0] / rx);
-                 },
-                 g)};
-    return std::tuple_cat(global, leg<kLegA.ul, kLegA.ll, kLegA.ur, kLegA.lr, kLegA.deflection,
-                                      T_ULA, T_URA, LAMBDA_AX, GRF_A>(),
+    auto global = std::tuple{body<XB, YB>(
+                                 p.body_mass, 0.0,
+                                 [](const auto& c, auto& pose) {
+                                   pose.position << c[0], c[1];
+                                   pose.angle = 0.0 * c[0];
+                                 },
+                                 g),
+                             // Appendix A: the boom's CoM follows the body at ratios kx, ky; it
+                             // pitches with asin((y_b - y0) / Ry) and swings with asin(x_b / Rx).
+                             body<XB, YB>(
+                                 p.boom_mass, p.boom_inertia,
+                                 [=](const auto& c, auto& pose) {
+                                   using std::asin;
+                                   pose.position << kx * c[0], y0 + ky * (c[1] - y0);
+                                   pose.angle = asin((c[1] - y0) / ry);
+                                 },
+                                 g),
+                             body<XB>(
+                                 0.0, p.boom_inertia,
+                                 [=](const auto& c, auto& pose) {
+                                   using std::asin;
+                                   pose.position << 0.0 * c[0], 0.0 * c[0];
+                                   pose.angle = asin(c[0] / rx);
+                                 },
+                                 g)};
+    return std::tuple_cat(global,
+                          leg<kLegA.ul, kLegA.ll, kLegA.ur, kLegA.lr, kLegA.deflection, T_ULA,
+                              T_URA, LAMBDA_AX, GRF_A>(),
                           leg<kLegB.ul, kLegB.ll, kLegB.ur, kLegB.lr, kLegB.deflection, T_ULB,
                               T_URB, LAMBDA_BX, GRF_B>());
   }
@@ -218,8 +228,7 @@ class Model {
   template <int UR, int LR, int D>
   auto foot_contact(collo::contact::Indices index) const {
     return collo::contact::point<XB, YB, UR, LR, D>(
-        [k = k_](const auto& c, auto& out) { out = k.foot(c[0], c[1], c[2], c[3], c[4]); },
-        index);
+        [k = k_](const auto& c, auto& out) { out = k.foot(c[0], c[1], c[2], c[3], c[4]); }, index);
   }
 
  private:

@@ -36,27 +36,27 @@ struct Parameters {
   double boom_valid_fraction = 0.8;
 
   // Motors (tables 2-3, eqs. 8, 20-22).
-  double gear_ratio = 9.0;                    ///< N_GR
-  double rotor_inertia = 181877e-9;           ///< [kg m^2] (181877 g mm^2)
-  bool reflected_rotor_inertia = false;       ///< false: eq. 8 as printed (N_GR I); true: N_GR^2 I
-  double torque_limit = 30.0;                 ///< T_Des [N m]
-  double rated_torque = 15.0;                 ///< T_rated [N m]
-  double rated_speed_rpm = 222.0;             ///< output speed at rated torque [rpm]
-  double supply_voltage = 24.0;               ///< [V]
-  double kv = 100.0;                          ///< [rpm/V], motor side
+  double gear_ratio = 9.0;               ///< N_GR
+  double rotor_inertia = 181877e-9;      ///< [kg m^2] (181877 g mm^2)
+  bool reflected_rotor_inertia = false;  ///< false: eq. 8 as printed (N_GR I); true: N_GR^2 I
+  double torque_limit = 30.0;            ///< T_Des [N m]
+  double rated_torque = 15.0;            ///< T_rated [N m]
+  double rated_speed_rpm = 222.0;        ///< output speed at rated torque [rpm]
+  double supply_voltage = 24.0;          ///< [V]
+  double kv = 100.0;                     ///< [rpm/V], motor side
 
   // Hip and foot geometry (not in the dissertation; docs/baleka.md).
-  double hip_half_spacing = 0.06;                          ///< XB0 [m]
-  double hip_drop = 0.00836;                               ///< YB0 [m]
-  double foot_length = 0.0425;                             ///< L_foot [m]
-  double foot_angle = 135.0 * std::numbers::pi / 180.0;    ///< theta_foot [rad]
-  double ankle_offset = 0.0;                               ///< theta_offset [rad]
+  double hip_half_spacing = 0.06;                        ///< XB0 [m]
+  double hip_drop = 0.00836;                             ///< YB0 [m]
+  double foot_length = 0.0425;                           ///< L_foot [m]
+  double foot_angle = 135.0 * std::numbers::pi / 180.0;  ///< theta_foot [rad]
+  double ankle_offset = 0.0;                             ///< theta_offset [rad]
 
   // Foot and ground (4.1, 5.1.3-5.1.4).
-  double foot_stiffness = 1e4;  ///< K [N/m]
-  double foot_damping = 1e3;    ///< D [N s/m]
-  double max_deflection = 0.01; ///< |Delta| bound [m]
-  double friction = 0.8;        ///< mu
+  double foot_stiffness = 1e4;   ///< K [N/m]
+  double foot_damping = 1e3;     ///< D [N s/m]
+  double max_deflection = 0.01;  ///< |Delta| bound [m]
+  double friction = 0.8;         ///< mu
 
   double knee_min = 10.0 * std::numbers::pi / 180.0;   ///< [rad]
   double knee_max = 170.0 * std::numbers::pi / 180.0;  ///< [rad]
@@ -86,12 +86,12 @@ struct Parameters {
   /// Throws collo::Error naming the first parameter that makes no physical sense.
   void validate() const {
     auto positive = [](double v, const char* name) {
-      COLLO_CHECK(std::isfinite(v) && v > 0, "parameter " << name << " is " << v
-                                                          << " (expected a finite value > 0)");
+      COLLO_CHECK(std::isfinite(v) && v > 0,
+                  "parameter " << name << " is " << v << " (expected a finite value > 0)");
     };
     auto nonnegative = [](double v, const char* name) {
-      COLLO_CHECK(std::isfinite(v) && v >= 0, "parameter " << name << " is " << v
-                                                           << " (expected a finite value >= 0)");
+      COLLO_CHECK(std::isfinite(v) && v >= 0,
+                  "parameter " << name << " is " << v << " (expected a finite value >= 0)");
     };
     positive(body_mass, "body_mass");
     for (const auto& [link, name] : {std::pair{upper, "upper"}, std::pair{lower_left, "lower_left"},
@@ -115,8 +115,9 @@ struct Parameters {
     COLLO_CHECK(boom_com_from_pivot <= std::min(boom_radius_x, boom_radius_y),
                 "parameter boom_com_from_pivot is " << boom_com_from_pivot
                                                     << " (expected <= the boom radius)");
-    COLLO_CHECK(boom_valid_fraction > 0 && boom_valid_fraction < 1,
-                "parameter boom_valid_fraction is " << boom_valid_fraction << " (expected in (0, 1))");
+    COLLO_CHECK(
+        boom_valid_fraction > 0 && boom_valid_fraction < 1,
+        "parameter boom_valid_fraction is " << boom_valid_fraction << " (expected in (0, 1))");
     positive(gear_ratio, "gear_ratio");
     nonnegative(rotor_inertia, "rotor_inertia");
     positive(torque_limit, "torque_limit");

@@ -22,9 +22,8 @@ inline Eigen::Vector2d circle_intersection(const Eigen::Vector2d& a, double ra,
   const Eigen::Vector2d d = b - a;
   const double dist = d.norm();
   COLLO_CHECK(dist > 1e-12 && dist <= ra + rb && dist >= std::abs(ra - rb),
-              "the foot position cannot be reached: " << what << " (distance " << dist
-                                                      << " m, links " << ra << " and " << rb
-                                                      << " m)");
+              "the foot position cannot be reached: "
+                  << what << " (distance " << dist << " m, links " << ra << " and " << rb << " m)");
   const double along = (ra * ra - rb * rb + dist * dist) / (2 * dist);
   const double h = std::sqrt(std::max(0.0, ra * ra - along * along));
   const Eigen::Vector2d mid = a + along * d / dist;
@@ -49,17 +48,20 @@ inline LegAngles leg_inverse_kinematics(const Kinematics& k, const Eigen::Vector
   const Eigen::Vector2d hip_l(-p.hip_half_spacing, -p.hip_drop);
   const Eigen::Vector2d hip_r(p.hip_half_spacing, -p.hip_drop);
   // LR and the foot form one rigid body: knee_R -> foot has fixed length c.
-  const auto rigid = [&](double lr) -> Eigen::Vector2d { return k.foot(0.0, 0.0, 0.0, lr, 0.0) - k.knee_right(0.0, 0.0, 0.0); };
+  const auto rigid = [&](double lr) -> Eigen::Vector2d {
+    return k.foot(0.0, 0.0, 0.0, lr, 0.0) - k.knee_right(0.0, 0.0, 0.0);
+  };
   const double c = rigid(0.0).norm();
-  const Eigen::Vector2d knee_r = detail::circle_intersection(hip_r, p.upper.length, foot, c, +1, "right knee");
+  const Eigen::Vector2d knee_r =
+      detail::circle_intersection(hip_r, p.upper.length, foot, c, +1, "right knee");
   const double ur = detail::link_angle(hip_r, knee_r, std::numbers::pi);
   // The direction knee_R -> foot fixes LR: rotate the rigid body's reference direction.
   const Eigen::Vector2d ref = rigid(0.0), want = foot - knee_r;
   const double lr = std::atan2(want.y(), want.x()) - std::atan2(ref.y(), ref.x());
   const double lr_wrapped = std::remainder(lr, 2 * std::numbers::pi);
   const Eigen::Vector2d ankle = k.ankle_right(0.0, 0.0, ur, lr_wrapped);
-  const Eigen::Vector2d knee_l =
-      detail::circle_intersection(hip_l, p.upper.length, ankle, p.lower_left.length, -1, "left knee");
+  const Eigen::Vector2d knee_l = detail::circle_intersection(hip_l, p.upper.length, ankle,
+                                                             p.lower_left.length, -1, "left knee");
   const double ul = detail::link_angle(hip_l, knee_l, 0.0);
   const double ll = detail::link_angle(knee_l, ankle, std::numbers::pi / 2);
   return {ul, ll, ur, lr_wrapped};

@@ -24,7 +24,7 @@ enum class Cost { penalty, penalty_and_torque };
 struct ProblemOptions {
   collo::ButcherTableau tableau = collo::radau_iia(2);
   int nodes = 50;
-  double duration = 0.3;     ///< TT [s]
+  double duration = 0.3;  ///< TT [s]
   double h_min = 0.5, h_max = 1.2;
   bool fixed_steps = false;  ///< true: h = 1 at every node
   Cost cost = Cost::penalty_and_torque;
@@ -38,7 +38,8 @@ inline collo::contact::Indices foot_indices(int grf, int aux) {
 }
 
 template <class LegT>
-void add_leg_constraints(Problem& problem, const Kinematics& k, const LegT& leg, int t_ul, int t_ur) {
+void add_leg_constraints(Problem& problem, const Kinematics& k, const LegT& leg, int t_ul,
+                         int t_ur) {
   const Parameters& p = k.p;
   const double inf = std::numeric_limits<double>::infinity();
   // Closed chain (eq. 27): CP_right - CP_left = 0, at every point.
@@ -98,8 +99,9 @@ inline Problem make_problem(const Model& model, const ProblemOptions& o) {
   COLLO_CHECK(o.nodes >= 1, "N is " << o.nodes << " (expected N >= 1)");
   COLLO_CHECK(std::isfinite(o.duration) && o.duration > 0,
               "TT is " << o.duration << " s (expected > 0)");
-  const collo::Mesh mesh = o.fixed_steps ? collo::Mesh::fixed(o.nodes, o.duration)
-                                         : collo::Mesh::variable(o.nodes, o.duration, o.h_min, o.h_max);
+  const collo::Mesh mesh = o.fixed_steps
+                               ? collo::Mesh::fixed(o.nodes, o.duration)
+                               : collo::Mesh::variable(o.nodes, o.duration, o.h_min, o.h_max);
   Problem problem(Policy(model), o.tableau, mesh);
   const Parameters& p = model.parameters();
   const Kinematics& k = model.kinematics();
@@ -130,8 +132,8 @@ inline Problem make_problem(const Model& model, const ProblemOptions& o) {
     const double scale = 1.0 / (p.gravity * p.total_mass());
     problem.add_integral_cost(
         [scale](const auto& pt) {
-          return scale * (pt.u[0] * pt.u[0] + pt.u[1] * pt.u[1] + pt.u[2] * pt.u[2] +
-                          pt.u[3] * pt.u[3]);
+          return scale *
+                 (pt.u[0] * pt.u[0] + pt.u[1] * pt.u[1] + pt.u[2] * pt.u[2] + pt.u[3] * pt.u[3]);
         },
         std::array<int, 4>{detail::PI::u(0), detail::PI::u(1), detail::PI::u(2), detail::PI::u(3)},
         Problem::Quadrature::node_points);

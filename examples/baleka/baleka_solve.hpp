@@ -43,8 +43,10 @@ inline Eigen::MatrixXd foot_positions(const Model& model, const collo::Solution&
   Eigen::MatrixXd feet(s.x.rows(), 4);
   for (int i = 0; i < s.x.rows(); ++i) {
     const Eigen::VectorXd q = s.x.row(i).head(12).transpose();
-    feet.block<1, 2>(i, 0) = k.foot(q[XB], q[YB], q[kLegA.ur], q[kLegA.lr], q[kLegA.deflection]).transpose();
-    feet.block<1, 2>(i, 2) = k.foot(q[XB], q[YB], q[kLegB.ur], q[kLegB.lr], q[kLegB.deflection]).transpose();
+    feet.block<1, 2>(i, 0) =
+        k.foot(q[XB], q[YB], q[kLegA.ur], q[kLegA.lr], q[kLegA.deflection]).transpose();
+    feet.block<1, 2>(i, 2) =
+        k.foot(q[XB], q[YB], q[kLegB.ur], q[kLegB.lr], q[kLegB.deflection]).transpose();
   }
   return feet;
 }

@@ -24,9 +24,12 @@ struct TaskSetup {
 
 inline TaskSetup setup_of(Task task) {
   switch (task) {
-    case Task::high_drop: return {"high-drop", 0.95, 0.0, 0.7, 0.3, 50, false};
-    case Task::low_drop: return {"low-drop", 0.5, 0.0, 0.3, 0.3, 20, false};
-    case Task::leg_rotation: return {"leg-rotation", 0.95, 0.1, 0.7, 0.3, 30, true};
+    case Task::high_drop:
+      return {"high-drop", 0.95, 0.0, 0.7, 0.3, 50, false};
+    case Task::low_drop:
+      return {"low-drop", 0.5, 0.0, 0.3, 0.3, 20, false};
+    case Task::leg_rotation:
+      return {"leg-rotation", 0.95, 0.1, 0.7, 0.3, 30, true};
   }
   return {"", 0, 0, 0, 0, 0, false};
 }
@@ -48,7 +51,8 @@ inline Problem make_task(const Model& model, Task task, ProblemOptions options) 
   // nothing can stop the body after the feet land, and a horizon pinned to TT is infeasible
   // (Ipopt: Infeasible_Problem_Detected). The free steps (h in [0.5, 1.2]) let the horizon end at
   // the landing instead; docs/baleka.md discusses it.
-  if (!setup.torque_free) problem.bound_controls(Eigen::VectorXd::Zero(4), Eigen::VectorXd::Zero(4));
+  if (!setup.torque_free)
+    problem.bound_controls(Eigen::VectorXd::Zero(4), Eigen::VectorXd::Zero(4));
   if (task == Task::leg_rotation) {
     // Terminal requirement of 5.2.3: PF_xA < -0.05 m and PF_xB > 0.05 m.
     const Kinematics k = model.kinematics();

@@ -61,7 +61,8 @@ TEST_CASE("Baleka kinematics agree with appendix C's forward kinematics", "[bale
 TEST_CASE("Baleka standby pose has knees near 77 degrees", "[baleka][model]") {
   // Foot straight below the body at r = 0.35 m (dissertation 6.4: body 0.35 m, knees 77 deg).
   const auto& k = model().kinematics();
-  const baleka::LegAngles a = baleka::leg_inverse_kinematics(k, Eigen::Vector2d(0.0, -0.35 - 0.00836));
+  const baleka::LegAngles a =
+      baleka::leg_inverse_kinematics(k, Eigen::Vector2d(0.0, -0.35 - 0.00836));
   const double left = k.knee_left_angle(a.ul, a.ll) * 180 / M_PI;
   const double right = k.knee_right_angle(a.ur, a.lr) * 180 / M_PI;
   CHECK(left == Approx(77).margin(3));
@@ -116,7 +117,8 @@ TEST_CASE("Baleka high drop: free fall on the boom, no contact, nothing sideways
   const double c2 = 1 - std::pow((0.95 - p.boom_pivot_height) / p.boom_radius_y, 2);
   auto accel = [&](double carried) {
     return -(carried + p.boom_mass * ky) * p.gravity /
-           (carried + p.boom_mass * ky * ky + p.boom_inertia / (p.boom_radius_y * p.boom_radius_y * c2));
+           (carried + p.boom_mass * ky * ky +
+            p.boom_inertia / (p.boom_radius_y * p.boom_radius_y * c2));
   };
   const double locked = accel(p.robot_mass()), floating = accel(p.body_mass);
   const double ydd = s.qdd()(1, baleka::YB);
@@ -141,13 +143,13 @@ TEST_CASE("Baleka low drop: the feet reach the ground at the free-fall time",
   CHECK(feet(last, 1) < 1e-4);
   CHECK(s.t[last] == Approx(0.245).margin(0.01));
   for (int k = 0; k < s.t.size(); ++k) {
-    CHECK(feet(k, 1) >= -1e-6);                     // never below ground
-    if (feet(k, 1) > 1e-3) CHECK(grf[k] < 1e-2);    // no force in flight
-    CHECK(feet(k, 1) * grf[k] <= 1e-6 + 1e-8);      // complementarity
+    CHECK(feet(k, 1) >= -1e-6);                   // never below ground
+    if (feet(k, 1) > 1e-3) CHECK(grf[k] < 1e-2);  // no force in flight
+    CHECK(feet(k, 1) * grf[k] <= 1e-6 + 1e-8);    // complementarity
   }
   CHECK(grf.maxCoeff() <= model().parameters().max_force() + 1e-6);
   CHECK(s.x.col(baleka::kLegA.deflection).cwiseAbs().maxCoeff() <= 0.01 + 1e-9);
-  for (int foot : {baleka::AUX_A, baleka::AUX_B})   // GP / GP_max <= 1
+  for (int foot : {baleka::AUX_A, baleka::AUX_B})  // GP / GP_max <= 1
     CHECK(s.auxiliary().middleCols(foot + 2, 4).maxCoeff() <= 1.0 + 1e-9);
   CHECK(s.x.col(baleka::XB).cwiseAbs().maxCoeff() < 1e-3);
 }
@@ -156,7 +158,8 @@ TEST_CASE("Baleka leg rotation: terminal foot positions within the motor limits"
           "[baleka][validation][slow]") {
   baleka::ProblemOptions o;
   o.nodes = 20;
-  const auto r = baleka::solve_task(model(), baleka::Task::leg_rotation, o, baleka::ipopt_options());
+  const auto r =
+      baleka::solve_task(model(), baleka::Task::leg_rotation, o, baleka::ipopt_options());
   REQUIRE(r.final.solver_status == "Solve_Succeeded");
   const collo::Solution& s = r.final;
   const Eigen::MatrixXd feet = baleka::foot_positions(model(), s);
@@ -164,8 +167,10 @@ TEST_CASE("Baleka leg rotation: terminal foot positions within the motor limits"
   CHECK(feet(last, 0) < -0.05 + 1e-6);
   CHECK(feet(last, 2) > 0.05 - 1e-6);
   const auto& p = model().parameters();
-  const int motors[4][2] = {{baleka::T_ULA, baleka::kLegA.ul}, {baleka::T_URA, baleka::kLegA.ur},
-                            {baleka::T_ULB, baleka::kLegB.ul}, {baleka::T_URB, baleka::kLegB.ur}};
+  const int motors[4][2] = {{baleka::T_ULA, baleka::kLegA.ul},
+                            {baleka::T_URA, baleka::kLegA.ur},
+                            {baleka::T_ULB, baleka::kLegB.ul},
+                            {baleka::T_URB, baleka::kLegB.ur}};
   for (int k = 1; k < s.t.size(); ++k)
     for (const auto& m : motors) {
       const double torque = s.u(k, m[0]), speed = s.x(k, 12 + m[1]);

@@ -36,7 +36,9 @@ struct Arm {
                         pose.angle = c[2];
                       }),
         potential<1, 2>([](const auto& c) { return 3.0 * (c[1] - c[0]) * (c[1] - c[0]); }),
-        damping<1>(0.3), actuation<0, 0>({1.0}), actuation<1, 1, 2>({1.0, -1.0}),
+        damping<1>(0.3),
+        actuation<0, 0>({1.0}),
+        actuation<1, 1, 2>({1.0, -1.0}),
         point_force<0, 1, 0, 1, 2>(tip)};
   }
 };

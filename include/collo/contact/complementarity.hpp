@@ -15,10 +15,10 @@
 // and the cost rho * sum GP over the interval ends (eq. 29). The penalty variables are stored
 // scaled, gp = GP / GP_max in [0, 1], and V+, V- are bounded by a slip-speed limit: both keep the
 // NLP well scaled for an interior-point solver (an unscaled GP in [0, 1e-6] with weight 1e3 sat at
-// the barrier's centre of its tiny box and stalled Ipopt); the mathematics is unchanged. The forces are variables of the
-// policy's f (the policy applies them through J^T, e.g. mechanics::point_force); V+, V- and the
-// four GP are its auxiliary variables a. A contact point names its coordinates and a position
-// function of them, so any policy reuses this:
+// the barrier's centre of its tiny box and stalled Ipopt); the mathematics is unchanged. The forces
+// are variables of the policy's f (the policy applies them through J^T, e.g.
+// mechanics::point_force); V+, V- and the four GP are its auxiliary variables a. A contact point
+// names its coordinates and a position function of them, so any policy reuses this:
 //
 //   auto foot = collo::contact::point<0, 1, 4, 5, 6>(foot_position, indices);
 //   collo::contact::add_complementarity(problem, options, foot_a, foot_b);
@@ -45,9 +45,9 @@ namespace collo::contact {
 
 /// Where one contact point's variables live: forces in f, slacks and penalties in a.
 struct Indices {
-  int grf_y, grf_x_pos, grf_x_neg;                            ///< in f
-  int v_pos, v_neg;                                           ///< in a
-  int gp_contact, gp_friction, gp_slip_pos, gp_slip_neg;      ///< in a, as GP / GP_max
+  int grf_y, grf_x_pos, grf_x_neg;                        ///< in f
+  int v_pos, v_neg;                                       ///< in a
+  int gp_contact, gp_friction, gp_slip_pos, gp_slip_neg;  ///< in a, as GP / GP_max
 };
 
 /// A contact point whose world position [m] (y up, ground at y = 0) depends on coordinates I...
@@ -118,7 +118,8 @@ void add_complementarity(Problem& problem, const Options& options, const Contact
   using Policy = std::decay_t<decltype(problem.policy())>;
   const Indices& ix = c.index;
   const double inf = std::numeric_limits<double>::infinity();
-  for (int i : {ix.grf_y, ix.grf_x_pos, ix.grf_x_neg}) problem.bound_force(i, 0.0, options.max_force);
+  for (int i : {ix.grf_y, ix.grf_x_pos, ix.grf_x_neg})
+    problem.bound_force(i, 0.0, options.max_force);
   COLLO_CHECK(options.max_penalty > 0 && options.max_slip_speed > 0 && options.friction > 0,
               "contact options need max_penalty, max_slip_speed and friction > 0 (got "
                   << options.max_penalty << ", " << options.max_slip_speed << ", "
@@ -136,13 +137,13 @@ void add_complementarity(Problem& problem, const Options& options, const Contact
     const T fy = pt.f[k.grf_y], fp = pt.f[k.grf_x_pos], fn = pt.f[k.grf_x_neg];
     const T vp = pt.a[k.v_pos], vn = pt.a[k.v_neg];
     const T cone = mu * fy - fp - fn;
-    g[0] = vx - (vp - vn);                             // (24)
-    g[1] = cone;                                       // (25) >= 0
+    g[0] = vx - (vp - vn);                                   // (24)
+    g[1] = cone;                                             // (25) >= 0
     g[2] = py * fy - gp_max * pt.a[k.gp_contact];            // (26) <= 0
     g[3] = (vp + vn) * cone - gp_max * pt.a[k.gp_friction];  // (26) <= 0
     g[4] = vp * fp - gp_max * pt.a[k.gp_slip_pos];           // (26) <= 0
     g[5] = vn * fn - gp_max * pt.a[k.gp_slip_neg];           // (26) <= 0
-    g[6] = py;                                         // above ground
+    g[6] = py;                                               // above ground
   };
   Vector<double, 7> lower, upper;
   lower << 0, 0, -inf, -inf, -inf, -inf, 0;
@@ -167,8 +168,8 @@ void impose_schedule(Problem& problem, const Contact& c, const Schedule& in_cont
   using Policy = std::decay_t<decltype(problem.policy())>;
   const int N = problem.intervals();
   COLLO_CHECK(static_cast<int>(in_contact.size()) == N + 1,
-              "contact schedule has " << in_contact.size() << " entries (expected N + 1 = "
-                                      << N + 1 << ", entry 0 unused)");
+              "contact schedule has " << in_contact.size() << " entries (expected N + 1 = " << N + 1
+                                      << ", entry 0 unused)");
   constexpr int m = Contact::m;
   std::array<int, m> reads{};
   constexpr auto coords = Contact::coordinates();
@@ -184,8 +185,8 @@ void impose_schedule(Problem& problem, const Contact& c, const Schedule& in_cont
   for (int node = 1; node <= N; ++node) {
     const NodeRange only = NodeRange::only(node);
     if (in_contact[node]) {
-      problem.template add_path_constraint<1>(height, Vector<double, 1>(0.0), Vector<double, 1>(0.0),
-                                              reads, only);
+      problem.template add_path_constraint<1>(height, Vector<double, 1>(0.0),
+                                              Vector<double, 1>(0.0), reads, only);
       problem.bound_auxiliary(c.index.v_pos, 0.0, 0.0, only);
       problem.bound_auxiliary(c.index.v_neg, 0.0, 0.0, only);
     } else {

@@ -44,11 +44,16 @@ concept LagrangianModel = requires(const Model& m) {
 template <int nq, int nu>
 constexpr int point_index(std::pair<Part, int> input) {
   switch (input.first) {
-    case Part::q: return input.second;
-    case Part::qd: return nq + input.second;
-    case Part::qdd: return 2 * nq + input.second;
-    case Part::u: return 3 * nq + input.second;
-    case Part::f: return 3 * nq + nu + input.second;
+    case Part::q:
+      return input.second;
+    case Part::qd:
+      return nq + input.second;
+    case Part::qdd:
+      return 2 * nq + input.second;
+    case Part::u:
+      return 3 * nq + input.second;
+    case Part::f:
+      return 3 * nq + nu + input.second;
   }
   return -1;
 }

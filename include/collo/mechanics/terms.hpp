@@ -7,11 +7,11 @@
 //
 // on the coordinates it touches:
 //
-//   body<I...>(m, J, pose)        m J_p^T a_p + J J_th^T alpha + m g (dp_y/dq)^T      (inertia, gravity)
-//   potential<I...>(V)            dV/dq                                               (springs, ...)
-//   damping<I>(d)                 + d qd_I                                            (Q_I = -d qd_I)
-//   actuation<J, I...>(b)         - b u_J on coordinates I...                         (Q = B u)
-//   point_force<FX, FY, I...>(p, s)  - s J_p(q)^T [f_FX, f_FY]                         (contact, closure)
+//   body<I...>(m, J, pose)        m J_p^T a_p + J J_th^T alpha + m g (dp_y/dq)^T      (inertia,
+//   gravity) potential<I...>(V)            dV/dq (springs, ...) damping<I>(d)                 + d
+//   qd_I                                            (Q_I = -d qd_I) actuation<J, I...>(b)         -
+//   b u_J on coordinates I...                         (Q = B u) point_force<FX, FY, I...>(p, s)  -
+//   s J_p(q)^T [f_FX, f_FY]                         (contact, closure)
 //
 // `I...` are the coordinates (indices into q) the term depends on; `pose(c, out)` and `p(c, out)`
 // receive only those coordinates, c = Vector<S, sizeof...(I)>, and are templates over S. Because a
@@ -246,7 +246,8 @@ Actuation<J, I...> actuation(std::array<double, sizeof...(I)> gains) {
 /// index may be -1 for "no component".
 template <class PointFn, int FX, int FY, int... I>
 struct PointForce {
-  static_assert(detail::distinct<I...>(), "collo: a point force's coordinate list repeats an index");
+  static_assert(detail::distinct<I...>(),
+                "collo: a point force's coordinate list repeats an index");
   static constexpr int m = sizeof...(I);
   static constexpr int nforce = (FX >= 0) + (FY >= 0);
   static constexpr int inputs = m + nforce;

@@ -38,7 +38,8 @@ template <class T>
 class PointPart {
  public:
   PointPart() = default;
-  PointPart(const T* values, const int* slots, int size) : values_(values), slots_(slots), size_(size) {}
+  PointPart(const T* values, const int* slots, int size)
+      : values_(values), slots_(slots), size_(size) {}
   const T& operator[](int i) const {
     const int s = slots_[i];
     return s >= 0 ? values_[s] : undeclared();
@@ -141,8 +142,8 @@ requires(!FirstOrderPolicy<P>) struct PointLayout<P> {
   static_assert(na >= 0, "collo: a policy's na (auxiliary variables) must be >= 0");
   static constexpr int nw = P::nq + P::nu + P::nf + na;
   static constexpr int nr = P::nq;
-  static constexpr int u_offset = P::nq;          // in w
-  static constexpr int f_offset = P::nq + P::nu;  // in w
+  static constexpr int u_offset = P::nq;                  // in w
+  static constexpr int f_offset = P::nq + P::nu;          // in w
   static constexpr int a_offset = P::nq + P::nu + P::nf;  // in w
 
   struct Source {

@@ -84,7 +84,9 @@ class LinearConstraint final : public nlp::Component {
  public:
   LinearConstraint(std::vector<int> variables, std::vector<double> coefficients, double lower,
                    double upper)
-      : variables_(std::move(variables)), coefficients_(std::move(coefficients)), lower_(lower),
+      : variables_(std::move(variables)),
+        coefficients_(std::move(coefficients)),
+        lower_(lower),
         upper_(upper) {}
   std::unique_ptr<nlp::Component> clone() const override {
     return std::make_unique<LinearConstraint>(*this);
@@ -183,15 +185,13 @@ class OptimalControlProblem {
     check_component(i, nu, "control");
     bound_stage_variable(Layout::u_offset + i, lower, upper, nodes);
   }
-  void bound_force(int i, double lower, double upper, NodeRange nodes = NodeRange::all())
-    requires Layout::second_order
-  {
+  void bound_force(int i, double lower, double upper,
+                   NodeRange nodes = NodeRange::all()) requires Layout::second_order {
     check_component(i, nf, "force");
     bound_stage_variable(Layout::f_offset + i, lower, upper, nodes);
   }
-  void bound_auxiliary(int i, double lower, double upper, NodeRange nodes = NodeRange::all())
-    requires Layout::second_order
-  {
+  void bound_auxiliary(int i, double lower, double upper,
+                       NodeRange nodes = NodeRange::all()) requires Layout::second_order {
     check_component(i, Layout::na, "auxiliary variable");
     bound_stage_variable(Layout::a_offset + i, lower, upper, nodes);
   }
@@ -218,9 +218,7 @@ class OptimalControlProblem {
   }
   /// Second-order policies: bounds on the auxiliary variables a.
   void bound_auxiliary(const Eigen::VectorXd& lower, const Eigen::VectorXd& upper,
-                       NodeRange nodes = NodeRange::all())
-    requires Layout::second_order
-  {
+                       NodeRange nodes = NodeRange::all()) requires Layout::second_order {
     check_bounds(lower, upper, Layout::na, "auxiliary bounds");
     for_points(nodes, true,
                [&](int k) { set_block(layout_.stage(k, Layout::a_offset), lower, upper); });
@@ -259,13 +257,14 @@ class OptimalControlProblem {
                            const std::array<int, W>& reads, NodeRange nodes = NodeRange::all()) {
     check_bounds(lower, upper, M, "path constraint bounds");
     for (int i = 0; i < static_cast<int>(W); ++i)
-      COLLO_CHECK(reads[i] >= 0 && reads[i] < nx + nw,
-                  "path constraint reads point variable " << reads[i] << " (expected 0.."
-                                                          << nx + nw - 1 << ")");
+      COLLO_CHECK(reads[i] >= 0 && reads[i] < nx + nw, "path constraint reads point variable "
+                                                           << reads[i] << " (expected 0.."
+                                                           << nx + nw - 1 << ")");
     auto local = [g = std::move(g), slots = slot_table(reads)](const auto& z, double, auto& out) {
       g(Layout::view(z.data(), slots.data()), out);
     };
-    auto set = std::make_shared<nlp::AdBlockSet<static_cast<int>(W), M, decltype(local)>>(local, lower, upper);
+    auto set = std::make_shared<nlp::AdBlockSet<static_cast<int>(W), M, decltype(local)>>(
+        local, lower, upper);
     // A constraint on states alone also holds at the initial point (node 0).
     const bool states_only = std::all_of(reads.begin(), reads.end(), [](int e) { return e < nx; });
     for_points(nodes, !states_only, [&](int k) {
@@ -283,15 +282,17 @@ class OptimalControlProblem {
                             const std::array<int, W>& reads) {
     check_bounds(lower, upper, M, "final constraint bounds");
     for (int i = 0; i < static_cast<int>(W); ++i)
-      COLLO_CHECK(reads[i] >= 0 && reads[i] < nx,
-                  "final constraint reads point variable " << reads[i] << " (expected a state, 0.."
-                                                           << nx - 1 << ")");
+      COLLO_CHECK(reads[i] >= 0 && reads[i] < nx, "final constraint reads point variable "
+                                                      << reads[i] << " (expected a state, 0.."
+                                                      << nx - 1 << ")");
     auto local = [g = std::move(g), slots = slot_table(reads)](const auto& z, double, auto& out) {
       g(Layout::view(z.data(), slots.data()), out);
     };
-    auto set = std::make_shared<nlp::AdBlockSet<static_cast<int>(W), M, decltype(local)>>(local, lower, upper);
+    auto set = std::make_shared<nlp::AdBlockSet<static_cast<int>(W), M, decltype(local)>>(
+        local, lower, upper);
     nlp::BlockInputs<static_cast<int>(W)> in;
-    for (int i = 0; i < static_cast<int>(W); ++i) in.variable[i] = point_variable(layout_.points() - 1, reads[i]);
+    for (int i = 0; i < static_cast<int>(W); ++i)
+      in.variable[i] = point_variable(layout_.points() - 1, reads[i]);
     set->add(in);
     add_component(set, "final constraint");
   }
@@ -336,11 +337,11 @@ class OptimalControlProblem {
                          Quadrature quadrature = Quadrature::integrator) {
     constexpr int W = static_cast<int>(R) + 1;  // the reads and the step variable
     for (int i = 0; i < static_cast<int>(R); ++i)
-      COLLO_CHECK(reads[i] >= 0 && reads[i] < nx + nw,
-                  "integral cost reads point variable " << reads[i] << " (expected 0.."
-                                                        << nx + nw - 1 << ")");
-    auto local = [L_ = std::move(integrand), slots = slot_table(reads)](
-                     const auto& z, double weight, auto& out) {
+      COLLO_CHECK(reads[i] >= 0 && reads[i] < nx + nw, "integral cost reads point variable "
+                                                           << reads[i] << " (expected 0.."
+                                                           << nx + nw - 1 << ")");
+    auto local = [L_ = std::move(integrand), slots = slot_table(reads)](const auto& z,
+                                                                        double weight, auto& out) {
       out[0] = weight * z[W - 1] * L_(Layout::view(z.data(), slots.data()));
     };
     auto set = std::make_shared<nlp::AdBlockSet<W, 1, decltype(local)>>(
@@ -369,7 +370,7 @@ class OptimalControlProblem {
                     bool interval_ends_only = false) {
     COLLO_CHECK(std::isfinite(weight), "sum cost weight is " << weight << " (expected finite)");
     auto local = [L_ = std::move(term), slots = slot_table(reads)](const auto& z, double w,
-                                                                    auto& out) {
+                                                                   auto& out) {
       out[0] = w * L_(Layout::view(z.data(), slots.data()));
     };
     auto set = std::make_shared<nlp::AdBlockSet<static_cast<int>(W), 1, decltype(local)>>(
@@ -422,8 +423,9 @@ class OptimalControlProblem {
   /// lower <= t_N <= upper. On a variable mesh this is one linear row on the steps (so the steps
   /// can still move, but the horizon is pinned); with a free final time it bounds T.
   void bound_final_time(double lower, double upper) {
-    COLLO_CHECK(!std::isnan(lower) && !std::isnan(upper) && lower <= upper,
-                "final-time bounds are [" << lower << ", " << upper << "] (expected lower <= upper)");
+    COLLO_CHECK(
+        !std::isnan(lower) && !std::isnan(upper) && lower <= upper,
+        "final-time bounds are [" << lower << ", " << upper << "] (expected lower <= upper)");
     if (mesh_.kind() == Mesh::Kind::fixed) {
       double T = 0;
       for (int n = 0; n < intervals(); ++n) T += mesh_.scale(n);
@@ -600,10 +602,10 @@ class OptimalControlProblem {
     Eigen::VectorXd g(nlp.constraints());
     nlp.constraint_values(nlp.initial_guess().data(), g.data());
     for (int i = 0; i < g.size(); ++i)
-      COLLO_CHECK(std::isfinite(g[i]),
-                  nlp.describe_row(i) << " is " << g[i]
-                                      << " at the initial guess (a constraint that reads a "
-                                         "variable it did not declare, or not finite there)");
+      COLLO_CHECK(std::isfinite(g[i]), nlp.describe_row(i)
+                                           << " is " << g[i]
+                                           << " at the initial guess (a constraint that reads a "
+                                              "variable it did not declare, or not finite there)");
     const double f = nlp.objective(nlp.initial_guess().data());
     COLLO_CHECK(std::isfinite(f), "the objective is " << f << " at the initial guess");
   }
@@ -636,9 +638,9 @@ class OptimalControlProblem {
     std::array<int, nx + nw> slots;
     slots.fill(-1);
     for (int i = 0; i < static_cast<int>(R); ++i) {
-      COLLO_CHECK(reads[i] >= 0 && reads[i] < nx + nw,
-                  "a constraint or cost reads point variable " << reads[i] << " (expected 0.."
-                                                               << nx + nw - 1 << ")");
+      COLLO_CHECK(reads[i] >= 0 && reads[i] < nx + nw, "a constraint or cost reads point variable "
+                                                           << reads[i] << " (expected 0.."
+                                                           << nx + nw - 1 << ")");
       COLLO_CHECK(slots[reads[i]] < 0,
                   "a constraint or cost declares point variable " << reads[i] << " twice");
       slots[reads[i]] = i;

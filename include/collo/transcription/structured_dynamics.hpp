@@ -146,9 +146,7 @@ class StructuredDynamics final : public nlp::Component {
   }
 
  private:
-  int row_of(int point, int coordinate) const {
-    return first_row_ + (point - 1) * nq + coordinate;
-  }
+  int row_of(int point, int coordinate) const { return first_row_ + (point - 1) * nq + coordinate; }
   // z = [q, qd, qdd, u, f] is the prefix [x, w] of the point's variables.
   int variable(int point, int e) const {
     return e < 2 * nq ? layout_.state(point, e) : layout_.stage(point, e - 2 * nq);
