@@ -89,6 +89,13 @@ int main(int argc, char** argv) {
         ->check(CLI::PositiveNumber);
     sub->add_option("--print-level", print_level, "Ipopt print_level")->capture_default_str();
   }
+  const std::string first = argc > 1 ? argv[1] : "";
+  if (!first.empty() && first[0] != '-' && first != "high-drop" && first != "low-drop" &&
+      first != "leg-rotation") {
+    std::cerr << "error: unknown task '" << argv[1]
+              << "' (expected high-drop, low-drop or leg-rotation; see --help)\n";
+    return 2;
+  }
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
