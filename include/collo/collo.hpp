@@ -10,6 +10,8 @@
 #include "collo/ad/jet.hpp"
 #include "collo/costs/control_effort.hpp"
 #include "collo/costs/final_time.hpp"
+#include "collo/costs/integral.hpp"
+#include "collo/costs/terminal.hpp"
 #include "collo/error.hpp"
 #include "collo/integrators/integrator.hpp"
 #include "collo/integrators/radau_iia.hpp"
