@@ -22,10 +22,12 @@
 // is derived by hand and nothing symbolic runs: each term is evaluated with duals.
 //
 // WARNINGS
-// 1. terms() is called on every evaluation: build the tuple from stored parameters, do no work.
+// 1. terms() is called once, when the system is constructed: a model whose parameters change
+//    afterwards needs a new LagrangianSystem.
 
 #include <Eigen/Core>
 #include <tuple>
+#include <utility>
 
 #include "collo/mechanics/terms.hpp"
 #include "collo/model/policy.hpp"
@@ -73,12 +75,12 @@ class LagrangianSystem {
       return 0;
   }();
 
-  LagrangianSystem() = default;
-  explicit LagrangianSystem(Model model) : model_(std::move(model)) {}
+  LagrangianSystem() : terms_(model_.terms()) {}
+  explicit LagrangianSystem(Model model) : model_(std::move(model)), terms_(model_.terms()) {}
   const Model& model() const { return model_; }
 
   /// The terms, for collo's structured derivatives (transcription/structured_dynamics.hpp).
-  auto terms() const { return model_.terms(); }
+  const auto& terms() const { return terms_; }
 
   template <class T>
   void residual(const Vector<T, nq>& q, const Vector<T, nq>& qd, const Vector<T, nq>& qdd,
@@ -98,7 +100,7 @@ class LagrangianSystem {
   template <class T>
   void residual_of_point(const Vector<T, nz>& z, Vector<T, nq>& r) const {
     r.setZero();
-    std::apply([&](const auto&... term) { (add_term<T>(term, z, r), ...); }, model_.terms());
+    std::apply([&](const auto&... term) { (add_term<T>(term, z, r), ...); }, terms_);
   }
 
   /// M(q) = dr/dqdd (symmetric positive definite for a well-posed model).
@@ -191,6 +193,8 @@ class LagrangianSystem {
   }
 
   Model model_;
+  // The model's terms, built once (terms() copies every term and what it captures).
+  decltype(std::declval<const Model&>().terms()) terms_;
 };
 
 }  // namespace collo::mechanics

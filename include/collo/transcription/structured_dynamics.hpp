@@ -33,7 +33,7 @@ class StructuredDynamics final : public nlp::Component {
 
  public:
   StructuredDynamics(Policy policy, const VariableLayout& layout)
-      : policy_(std::move(policy)), layout_(layout) {}
+      : policy_(std::move(policy)), terms_(policy_.terms()), layout_(layout) {}
 
   std::unique_ptr<nlp::Component> clone() const override {
     return std::make_unique<StructuredDynamics>(*this);
@@ -153,10 +153,12 @@ class StructuredDynamics final : public nlp::Component {
   }
   template <class F>
   void for_each_term(F&& f) const {
-    std::apply([&](const auto&... term) { (f(term), ...); }, policy_.terms());
+    std::apply([&](const auto&... term) { (f(term), ...); }, terms_);
   }
 
   Policy policy_;
+  // Built once: terms() returns fresh copies of every term (and what they capture).
+  std::decay_t<decltype(std::declval<const Policy&>().terms())> terms_;
   VariableLayout layout_;
   int first_row_ = 0;
   int jacobian_begin_ = 0, jacobian_end_ = 0;
