@@ -137,11 +137,19 @@ struct Solution {
       COLLO_CHECK(out.good(), "cannot open '" << tmp << "' for writing");
       out.precision(17);
       out << "t,node";
-      for (int i = 0; i < x.cols(); ++i)
-        out << ',' << (state_names.empty() ? "x" + std::to_string(i) : state_names[i]);
-      for (int i = 0; i < u.cols(); ++i)
-        out << ',' << (control_names.empty() ? "u" + std::to_string(i) : control_names[i]);
-      for (int i = 0; i < (nq ? nq : 0); ++i) out << ",qdd" << i;
+      for (int i = 0; i < x.cols(); ++i) {
+        if (state_names.empty())
+          out << ",x" << i;
+        else
+          out << ',' << state_names[i];
+      }
+      for (int i = 0; i < u.cols(); ++i) {
+        if (control_names.empty())
+          out << ",u" << i;
+        else
+          out << ',' << control_names[i];
+      }
+      for (int i = 0; i < nq; ++i) out << ",qdd" << i;
       for (int i = 0; i < nf; ++i) out << ",f" << i;
       for (int i = 0; i < na; ++i) out << ",a" << i;
       out << '\n';
