@@ -3,6 +3,9 @@
 
 #include <catch2/catch.hpp>
 
+// ForgetfulPolicy leaves an output unwritten on purpose; collo must report it, and g++ warns.
+#pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
+
 #include "../support/test_policies.hpp"
 
 using Catch::Contains;
