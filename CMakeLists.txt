@@ -26,6 +26,7 @@ endif()
 
 # --- collo::collo: the header-only core -----------------------------------------------------
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
+find_package(Threads REQUIRED)  # collo/multistart.hpp
 
 add_library(collo INTERFACE)
 add_library(collo::collo ALIAS collo)
@@ -33,7 +34,7 @@ target_compile_features(collo INTERFACE cxx_std_20)
 target_include_directories(collo INTERFACE
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
-target_link_libraries(collo INTERFACE Eigen3::Eigen)
+target_link_libraries(collo INTERFACE Eigen3::Eigen Threads::Threads)
 set(COLLO_EXPORTED_TARGETS collo)
 
 # --- collo::ipopt ---------------------------------------------------------------------------

@@ -42,6 +42,8 @@ collo_add_test(NAME ad SOURCES ad/jet.test.cpp ad/derivatives.test.cpp)
 collo_add_test(NAME integrators SOURCES integrators/radau_iia.test.cpp)
 collo_add_test(NAME transcription SOURCES transcription/derivatives.test.cpp
   transcription/bad_input.test.cpp transcription/structured_dynamics.test.cpp)
+collo_add_test(NAME trajectory SOURCES trajectory/stitch.test.cpp trajectory/resample.test.cpp
+  trajectory/multistart.test.cpp)
 if(TARGET collo::ipopt)
   collo_add_test(NAME baleka_tests SOURCES examples/baleka.test.cpp LIBRARIES collo::ipopt)
   collo_add_test(NAME solvers SOURCES solvers/double_integrator.test.cpp
