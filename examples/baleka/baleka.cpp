@@ -15,6 +15,7 @@
 #include <iostream>
 #include <nlohmann/json.hpp>
 
+#include "baleka_gait.hpp"
 #include "baleka_solve.hpp"
 
 namespace {
@@ -89,9 +90,25 @@ int main(int argc, char** argv) {
         ->check(CLI::PositiveNumber);
     sub->add_option("--print-level", print_level, "Ipopt print_level")->capture_default_str();
   }
+  baleka::GaitOptions gait;
+  std::string gait_schedule = "none";
+  CLI::App* gait_cmd = app.add_subcommand("gait", "steady half gait (5.3.1)");
+  gait_cmd->add_option("--speed", gait.speed, "desired average speed [m/s]")->capture_default_str();
+  gait_cmd->add_option("--duration", gait.duration, "TT [s]")->capture_default_str();
+  gait_cmd->add_option("--knee-max", gait.knee_max_deg, "maximum knee angle [deg]")
+      ->capture_default_str();
+  gait_cmd->add_option("--integrator", integrator, "bwe, or radauK")->capture_default_str();
+  gait_cmd->add_option("--nodes,-N", gait.nodes, "N")->capture_default_str();
+  gait_cmd->add_option("--schedule", gait_schedule, "none, or dissertation (algorithms 1-3)")
+      ->capture_default_str();
+  gait_cmd->add_option("--out", out, "write the trajectory as CSV to this file");
+  gait_cmd->add_flag("--json", json, "print one line of JSON with the result");
+  gait_cmd->add_option("--max-iter", max_iter, "Ipopt iteration limit per stage")
+      ->capture_default_str();
+  gait_cmd->add_option("--print-level", print_level, "Ipopt print_level")->capture_default_str();
   const std::string first = argc > 1 ? argv[1] : "";
   if (!first.empty() && first[0] != '-' && first != "high-drop" && first != "low-drop" &&
-      first != "leg-rotation") {
+      first != "leg-rotation" && first != "gait") {
     std::cerr << "error: unknown task '" << argv[1]
               << "' (expected high-drop, low-drop or leg-rotation; see --help)\n";
     return 2;
@@ -103,6 +120,39 @@ int main(int argc, char** argv) {
   }
   try {
     const std::string name = app.get_subcommands().front()->get_name();
+    if (name == "gait") {
+      gait.tableau = collo::integrator_from_name(integrator);
+      const int N = gait.nodes;
+      if (gait_schedule == "dissertation") {
+        if (gait.speed < 1.0) {
+          gait.contact_a = baleka::schedule_between(N, 0.0, 0.9);
+          gait.contact_b = baleka::schedule_between(N, 0.65, 1.0);
+        } else if (gait.speed < 3.0) {
+          gait.contact_a = baleka::schedule_between(N, 0.0, 0.75);
+          gait.contact_b = baleka::schedule_between(N, 0.9, 1.0);
+        } else {
+          gait.contact_a = baleka::schedule_between(N, 0.45, 0.65);
+          gait.contact_b = baleka::schedule_between(N, 2.0, 2.0);
+        }
+      }
+      const auto r = baleka::solve_gait(gait, baleka::ipopt_options(max_iter, print_level));
+      for (const auto& [label, stage] :
+           {std::pair{"stage 1 (J_GP)", &r.penalty}, std::pair{"stage 2 (J_GP + J_T)", &r.final}})
+        std::printf("%-22s %s, %d iterations, objective %.6g, %.2f s (%.2f s in collo)\n", label,
+                    stage->solver_status.c_str(), stage->iterations, stage->objective,
+                    stage->solve_seconds, stage->eval_seconds);
+      std::printf("t[N] = %.4f s\n", r.final.final_time());
+      for (const collo::Solution* st : {&r.penalty, &r.final}) {
+        const auto& e = st->evaluations;
+        std::printf("evals: f %ld/%.3fs  grad %ld/%.3fs  g %ld/%.3fs  jac %ld/%.3fs  hess %ld/%.3fs\n",
+                    e.objective_calls, e.objective_seconds, e.gradient_calls, e.gradient_seconds,
+                    e.constraints_calls, e.constraints_seconds, e.jacobian_calls,
+                    e.jacobian_seconds, e.hessian_calls, e.hessian_seconds);
+      }
+      if (!out.empty() && r.final.primal.size())
+        write_trajectory(out, baleka::detail::gait_model(gait), r.final);
+      return r.final.success() ? 0 : 1;
+    }
     const baleka::Task task = name == "high-drop"  ? baleka::Task::high_drop
                               : name == "low-drop" ? baleka::Task::low_drop
                                                    : baleka::Task::leg_rotation;

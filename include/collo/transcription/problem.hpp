@@ -317,6 +317,105 @@ class OptimalControlProblem {
     add_component(set, "boundary constraint");
   }
 
+  // ------------------------------------------------- linear coupling constraints
+  /// NLP index of point variable `e` (a PointIndex position in [x, w]) at point k (0..N*K).
+  int variable_index(int point, int e) const {
+    COLLO_CHECK(point >= 0 && point < layout_.points(),
+                "point " << point << " is out of range (expected 0.." << layout_.points() - 1
+                         << ")");
+    COLLO_CHECK(e >= 0 && e < nx + nw, "point variable " << e << " is out of range (expected 0.."
+                                                         << nx + nw - 1 << ")");
+    COLLO_CHECK(e < nx || point > 0, "point 0 has no stage variables (Radau IIA has no "
+                                     "collocation point at t = 0); asked for point variable "
+                                         << e);
+    return point_variable(point, e);
+  }
+
+  /// lower <= sum_i c_i z[v_i] + c_T t_N <= upper: one linear row on NLP variables (see
+  /// variable_index) and, if final_time_coefficient != 0, the horizon t_N.
+  void add_linear_constraint(std::vector<int> variables, std::vector<double> coefficients,
+                             double lower, double upper, double final_time_coefficient = 0.0) {
+    COLLO_CHECK(variables.size() == coefficients.size(),
+                "linear constraint has " << variables.size() << " variables and "
+                                         << coefficients.size() << " coefficients (expected equal)");
+    COLLO_CHECK(!std::isnan(lower) && !std::isnan(upper) && lower <= upper,
+                "linear constraint bounds are [" << lower << ", " << upper
+                                                 << "] (expected lower <= upper)");
+    for (int v : variables)
+      COLLO_CHECK(v >= 0 && v < layout_.variables(), "linear constraint names NLP variable "
+                                                         << v << " (expected 0.."
+                                                         << layout_.variables() - 1 << ")");
+    for (double c : coefficients)
+      COLLO_CHECK(std::isfinite(c), "linear constraint coefficient " << c << " is not finite");
+    if (final_time_coefficient != 0.0) {
+      // t_N = v * sum_n scale(n) for one time variable, sum_n scale(n) v_n for per-step ones.
+      double constant = 0;
+      for (int n = 0; n < intervals(); ++n) {
+        const int tv = mesh_.time_variable_of(n);
+        if (tv < 0) {
+          constant += final_time_coefficient * mesh_.scale(n);
+          continue;
+        }
+        const int var = layout_.time(tv);
+        auto it = std::find(variables.begin(), variables.end(), var);
+        if (it == variables.end()) {
+          variables.push_back(var);
+          coefficients.push_back(final_time_coefficient * mesh_.scale(n));
+        } else {
+          coefficients[it - variables.begin()] += final_time_coefficient * mesh_.scale(n);
+        }
+      }
+      lower -= constant;
+      upper -= constant;
+    }
+    for (std::size_t i = 0; i < variables.size(); ++i)
+      for (std::size_t j = i + 1; j < variables.size(); ++j)
+        COLLO_CHECK(variables[i] != variables[j],
+                    "linear constraint names NLP variable " << variables[i] << " twice");
+    add_component(std::make_shared<detail::LinearConstraint>(std::move(variables),
+                                                             std::move(coefficients), lower, upper),
+                  "linear constraint");
+  }
+
+  /// Periodicity with a coordinate map: x_0[first] = x_N[last] for every pair. A symmetric gait
+  /// solved over half a cycle maps each leg's states to the other leg's (the dissertation's
+  /// eq. 35); the identity pair (i, i) is plain periodicity.
+  void add_periodicity(const std::vector<std::pair<int, int>>& first_last) {
+    const int last_point = layout_.points() - 1;
+    for (const auto& [first, last] : first_last) {
+      check_component(first, nx, "periodicity: state");
+      check_component(last, nx, "periodicity: state");
+      add_linear_constraint({layout_.state(0, first), layout_.state(last_point, last)}, {1.0, -1.0},
+                            0.0, 0.0);
+    }
+  }
+
+  /// Average rate of a state over the horizon: (x_N[i] - x_0[i]) / t_N in [lower, upper], held
+  /// as the linear row x_N[i] - x_0[i] - rate t_N (the dissertation's eq. 34 for the body's
+  /// average speed). Needs lower == upper or t_N > 0 (always true here).
+  void add_average_rate(int state, double rate) {
+    check_component(state, nx, "average rate: state");
+    COLLO_CHECK(std::isfinite(rate), "average rate is " << rate << " (expected finite)");
+    add_linear_constraint({layout_.state(layout_.points() - 1, state), layout_.state(0, state)},
+                          {1.0, -1.0}, 0.0, 0.0, -rate);
+  }
+
+  /// Stage variable `a` at every collocation point of node `node_a` equals stage variable `b` at
+  /// the same collocation point of node `node_b` (nodes 1..N; stage positions as for
+  /// bound_stage_variable). The dissertation's torque transition (eq. 36) is a list of these.
+  void link_stage_variables(int node_a, int a, int node_b, int b) {
+    for (int node : {node_a, node_b})
+      COLLO_CHECK(node >= 1 && node <= intervals(),
+                  "stage link: node " << node << " is out of range (expected 1.." << intervals()
+                                      << ")");
+    check_component(a, nw, "stage link: stage variable");
+    check_component(b, nw, "stage link: stage variable");
+    for (int p = 1; p <= stages(); ++p)
+      add_linear_constraint(
+          {layout_.stage(layout_.point(node_a - 1, p), a), layout_.stage(layout_.point(node_b - 1, p), b)},
+          {1.0, -1.0}, 0.0, 0.0);
+  }
+
   // ------------------------------------------------------------------ costs
   /// Integral over the horizon of L(point) by the integrator's quadrature:
   /// sum_n h_n sum_j b_j L(point(n, j)). L is called as L(const Point<T>&) and returns T.
