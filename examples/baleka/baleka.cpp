@@ -106,6 +106,9 @@ int main(int argc, char** argv) {
   gait_cmd->add_option("--max-iter", max_iter, "Ipopt iteration limit per stage")
       ->capture_default_str();
   gait_cmd->add_option("--print-level", print_level, "Ipopt print_level")->capture_default_str();
+  std::vector<std::string> ipopt_settings;
+  gait_cmd->add_option("--ipopt", ipopt_settings, "extra Ipopt option name=value (repeatable)");
+  gait_cmd->add_option("--h-max", gait.h_max, "largest step scale h")->capture_default_str();
   const std::string first = argc > 1 ? argv[1] : "";
   if (!first.empty() && first[0] != '-' && first != "high-drop" && first != "low-drop" &&
       first != "leg-rotation" && first != "gait") {
@@ -135,7 +138,23 @@ int main(int argc, char** argv) {
           gait.contact_b = baleka::schedule_between(N, 2.0, 2.0);
         }
       }
-      const auto r = baleka::solve_gait(gait, baleka::ipopt_options(max_iter, print_level));
+      collo::IpoptOptions ipopt = baleka::ipopt_options(max_iter, print_level);
+      for (const std::string& setting : ipopt_settings) {
+        const auto eq = setting.find('=');
+        COLLO_CHECK(eq != std::string::npos, "--ipopt '" << setting << "' (expected name=value)");
+        const std::string key = setting.substr(0, eq), val = setting.substr(eq + 1);
+        char* end = nullptr;
+        const double number = std::strtod(val.c_str(), &end);
+        if (end && *end == '\0' && !val.empty()) {
+          if (val.find_first_of(".eE") == std::string::npos)
+            ipopt.integer_options[key] = static_cast<int>(number);
+          else
+            ipopt.numeric_options[key] = number;
+        } else {
+          ipopt.string_options[key] = val;
+        }
+      }
+      const auto r = baleka::solve_gait(gait, ipopt);
       for (const auto& [label, stage] :
            {std::pair{"stage 1 (J_GP)", &r.penalty}, std::pair{"stage 2 (J_GP + J_T)", &r.final}})
         std::printf("%-22s %s, %d iterations, objective %.6g, %.2f s (%.2f s in collo)\n", label,

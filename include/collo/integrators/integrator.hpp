@@ -50,7 +50,10 @@ namespace collo {
 /// `I::tableau()` returning `const ButcherTableau&`.
 template <class I>
 concept Integrator = requires {
-  typename std::integral_constant<int, I::stages>;  // checked first: a constant int
+  // A static constant, not a data member (ButcherTableau::stages must not match: GCC reports a
+  // hard error rather than a substitution failure for the integral_constant check below).
+  requires std::is_same_v<decltype(I::stages), const int>;
+  typename std::integral_constant<int, I::stages>;
   requires I::stages >= 1;
   { I::tableau() } -> std::same_as<const ButcherTableau&>;
 };

@@ -1,0 +1,136 @@
+// SPDX-License-Identifier: MIT
+// Constraints that couple points of a trajectory: periodicity with a coordinate map, the
+// average rate of a state over a free horizon, and links between stage variables of two nodes.
+// Each is checked against a problem whose optimum is known in closed form.
+
+#include <catch2/catch.hpp>
+#include <collo/solvers/ipopt.hpp>
+
+#include "../support/test_policies.hpp"
+
+namespace {
+
+/// Two independent integrators x' = u.
+struct TwoIntegrators {
+  static constexpr int nx = 2, nu = 2;
+  template <class T>
+  void dynamics(const collo::Vector<T, 2>& x, const collo::Vector<T, 2>& u,
+                collo::Vector<T, 2>& xdot) const {
+    (void)x;
+    xdot = u;
+  }
+};
+
+struct OneIntegrator {
+  static constexpr int nx = 1, nu = 1;
+  template <class T>
+  void dynamics(const collo::Vector<T, 1>&, const collo::Vector<T, 1>& u,
+                collo::Vector<T, 1>& xdot) const {
+    xdot = u;
+  }
+};
+
+collo::IpoptOptions quiet() {
+  collo::IpoptOptions o;
+  o.tol = 1e-10;
+  return o;
+}
+
+}  // namespace
+
+TEST_CASE("periodicity with a swap exchanges the two states", "[solvers][coupling][analytic]") {
+  // x_0 = (0, 1) fixed and x_0[0] = x_N[1], x_0[1] = x_N[0] force x_N = (1, 0); the cheapest
+  // way there is u = (1/T, -1/T), costing int |u|^2 = 2/T.
+  const double T = 2.0;
+  collo::OptimalControlProblem problem(TwoIntegrators{}, collo::radau_iia(2),
+                                       collo::Mesh::fixed(10, T));
+  problem.fix_initial_state(Eigen::Vector2d(0, 1));
+  problem.add_periodicity({{0, 1}, {1, 0}});
+  problem.add_cost(collo::ControlEffort(1.0));
+  const collo::Solution s = collo::solve(problem, quiet());
+  REQUIRE(s.success());
+  const int last = static_cast<int>(s.t.size()) - 1;
+  CHECK(s.x(last, 0) == Approx(1.0).margin(1e-8));
+  CHECK(s.x(last, 1) == Approx(0.0).margin(1e-8));
+  CHECK(s.objective == Approx(2.0 / T).epsilon(1e-8));
+  for (int k = 1; k <= last; ++k) {
+    CHECK(s.u(k, 0) == Approx(1.0 / T).margin(1e-7));
+    CHECK(s.u(k, 1) == Approx(-1.0 / T).margin(1e-7));
+  }
+}
+
+TEST_CASE("average rate holds over a free horizon", "[solvers][coupling][analytic]") {
+  // x' = u from x_0 = 0 with (x_N - x_0) / t_N = v: the cost int u^2 = v^2 t_N at u = v is
+  // smallest at the shortest horizon, every step at its lower bound: t_N = 0.5 T.
+  const double T = 2.0, v = 0.5;
+  collo::OptimalControlProblem problem(OneIntegrator{}, collo::radau_iia(2),
+                                       collo::Mesh::variable(8, T, 0.5, 1.2));
+  problem.fix_initial_state(Eigen::VectorXd::Zero(1));
+  problem.add_average_rate(0, v);
+  problem.add_cost(collo::ControlEffort(1.0));
+  const collo::Solution s = collo::solve(problem, quiet());
+  REQUIRE(s.success());
+  const int last = static_cast<int>(s.t.size()) - 1;
+  CHECK(s.final_time() == Approx(0.5 * T).epsilon(1e-7));
+  CHECK((s.x(last, 0) - s.x(0, 0)) / s.final_time() == Approx(v).epsilon(1e-7));
+  CHECK(s.objective == Approx(v * v * 0.5 * T).epsilon(1e-7));
+}
+
+TEST_CASE("a stage link equates a control at two nodes", "[solvers][coupling]") {
+  // Rest to rest in T: unlinked, u = 6/T^2 - 12 t/T^3 runs from +6/T^2 to -6/T^2. Linking the
+  // first node's control to the last node's forces them equal, at a higher cost.
+  const double T = 2.0;
+  const int N = 10;
+  using Policy = collo_test::DoubleIntegrator;
+  const auto make = [&] {
+    collo::OptimalControlProblem problem(Policy{}, collo::radau_iia(2), collo::Mesh::fixed(N, T));
+    problem.fix_initial_state(Eigen::Vector2d(0, 0));
+    problem.fix_final_state(Eigen::Vector2d(1, 0));
+    problem.add_cost(collo::ControlEffort(1.0));
+    return problem;
+  };
+  auto free_problem = make();
+  const collo::Solution unlinked = collo::solve(free_problem, quiet());
+  REQUIRE(unlinked.success());
+  const int u_stage = collo::PointIndex<Policy>::u(0) - Policy::nx;
+  auto linked_problem = make();
+  linked_problem.link_stage_variables(1, u_stage, N, u_stage);
+  const collo::Solution linked = collo::solve(linked_problem, quiet());
+  REQUIRE(linked.success());
+  const int K = 2;
+  for (int p = 1; p <= K; ++p) {
+    const int first = p, last = (N - 1) * K + p;
+    CHECK(unlinked.u(first, 0) - unlinked.u(last, 0) > 1.0);
+    CHECK(linked.u(first, 0) == Approx(linked.u(last, 0)).margin(1e-8));
+  }
+  CHECK(linked.objective > unlinked.objective + 1e-3);
+}
+
+TEST_CASE("coupling constraints refuse bad input by name", "[solvers][coupling][errors]") {
+  collo::OptimalControlProblem problem(TwoIntegrators{}, collo::radau_iia(2),
+                                       collo::Mesh::fixed(4, 1.0));
+  const auto message = [](auto&& f) {
+    try {
+      f();
+    } catch (const collo::Error& e) {
+      return std::string(e.what());
+    }
+    return std::string("no error");
+  };
+  CHECK_THAT(message([&] { problem.add_periodicity({{0, 2}}); }),
+             Catch::Contains("periodicity: state index 2"));
+  CHECK_THAT(message([&] { problem.add_average_rate(-1, 1.0); }),
+             Catch::Contains("average rate: state index -1"));
+  CHECK_THAT(message([&] { problem.link_stage_variables(0, 2, 1, 2); }),
+             Catch::Contains("node 0 is out of range"));
+  CHECK_THAT(message([&] { problem.link_stage_variables(1, 9, 2, 2); }),
+             Catch::Contains("stage variable index 9"));
+  CHECK_THAT(message([&] { problem.add_linear_constraint({0, 0}, {1.0, 1.0}, 0, 0); }),
+             Catch::Contains("twice"));
+  CHECK_THAT(message([&] { problem.add_linear_constraint({0}, {1.0, 1.0}, 0, 0); }),
+             Catch::Contains("1 variables and 2 coefficients"));
+  CHECK_THAT(message([&] { problem.add_linear_constraint({0}, {1.0}, 1, 0); }),
+             Catch::Contains("expected lower <= upper"));
+  CHECK_THAT(message([&] { (void)problem.variable_index(0, 2); }),
+             Catch::Contains("point 0 has no stage variables"));
+}
