@@ -108,7 +108,12 @@ int main(int argc, char** argv) {
   gait_cmd->add_option("--print-level", print_level, "Ipopt print_level")->capture_default_str();
   std::vector<std::string> ipopt_settings;
   gait_cmd->add_option("--ipopt", ipopt_settings, "extra Ipopt option name=value (repeatable)");
+  std::vector<std::string> ipopt2_settings;
+  gait_cmd->add_option("--ipopt2", ipopt2_settings, "extra Ipopt option for stage 2 only");
   gait_cmd->add_option("--h-max", gait.h_max, "largest step scale h")->capture_default_str();
+  gait_cmd->add_option("--transition-nodes", gait.transition_nodes,
+                       "nodes i = 1..n of the torque transition (eq. 36)")
+      ->capture_default_str();
   const std::string first = argc > 1 ? argv[1] : "";
   if (!first.empty() && first[0] != '-' && first != "high-drop" && first != "low-drop" &&
       first != "leg-rotation" && first != "gait") {
@@ -139,7 +144,8 @@ int main(int argc, char** argv) {
         }
       }
       collo::IpoptOptions ipopt = baleka::ipopt_options(max_iter, print_level);
-      for (const std::string& setting : ipopt_settings) {
+      const auto apply = [](collo::IpoptOptions& ipopt, const std::vector<std::string>& settings) {
+      for (const std::string& setting : settings) {
         const auto eq = setting.find('=');
         COLLO_CHECK(eq != std::string::npos, "--ipopt '" << setting << "' (expected name=value)");
         const std::string key = setting.substr(0, eq), val = setting.substr(eq + 1);
@@ -154,13 +160,20 @@ int main(int argc, char** argv) {
           ipopt.string_options[key] = val;
         }
       }
-      const auto r = baleka::solve_gait(gait, ipopt);
+      };
+      apply(ipopt, ipopt_settings);
+      collo::IpoptOptions ipopt2 = ipopt;
+      apply(ipopt2, ipopt2_settings);
+      const auto r = baleka::solve_gait(gait, ipopt, nullptr, &ipopt2);
       for (const auto& [label, stage] :
            {std::pair{"stage 1 (J_GP)", &r.penalty}, std::pair{"stage 2 (J_GP + J_T)", &r.final}})
         std::printf("%-22s %s, %d iterations, objective %.6g, %.2f s (%.2f s in collo)\n", label,
                     stage->solver_status.c_str(), stage->iterations, stage->objective,
                     stage->solve_seconds, stage->eval_seconds);
       std::printf("t[N] = %.4f s\n", r.final.final_time());
+      for (const collo::Solution* st : {&r.penalty, &r.final})
+        if (!st->worst_violation.empty())
+          std::printf("worst violation: %s\n", st->worst_violation.c_str());
       for (const collo::Solution* st : {&r.penalty, &r.final}) {
         const auto& e = st->evaluations;
         std::printf("evals: f %ld/%.3fs  grad %ld/%.3fs  g %ld/%.3fs  jac %ld/%.3fs  hess %ld/%.3fs\n",

@@ -86,13 +86,117 @@ inline void check_gait_options(const GaitOptions& o) {
                                           << o.nodes + 1 << ")");
 }
 
-/// A standing pose at (x_b, y_b) with both feet under the hips, moving at `speed`.
-inline Eigen::VectorXd moving_pose(const Kinematics& k, double xb, double yb, double speed) {
-  Eigen::VectorXd x = rest_state(k, xb, yb, xb, 0.0);
-  x[Model::nq + XB] = speed;
-  return x;
+}  // namespace detail
+
+/// A kinematic initial guess for the half gait, on a fine uniform grid over [0, TT]: the body
+/// moves at the desired speed at 0.33 m; a foot scheduled in contact stands still on the ground
+/// (under the body at mid-stance) and carries its share of the weight; between stances it moves
+/// along an arc 4 cm high. Leg angles come from the inverse kinematics, rates and accelerations
+/// from differences. Without a schedule, `pattern_a`/`pattern_b` (fractions of the horizon) say
+/// where the guess puts the stances.
+struct GuessPattern {
+  collo::contact::Schedule a, b;
+};
+
+inline GuessPattern default_pattern(double speed, int nodes) {
+  // The dissertation's contact orders (algorithms 1-3) by speed class.
+  if (speed < 1.0) return {schedule_between(nodes, 0.0, 0.9), schedule_between(nodes, 0.65, 1.0)};
+  if (speed < 3.0) return {schedule_between(nodes, 0.0, 0.75), schedule_between(nodes, 0.9, 1.0)};
+  return {schedule_between(nodes, 0.45, 0.65), schedule_between(nodes, 2.0, 2.0)};
+}
+
+namespace detail {
+// World foot path (x, y) at normalised time s for a foot with per-node contact `in_contact`,
+// the body at x_b(s) = distance * s.
+inline Eigen::Vector2d foot_path(const collo::contact::Schedule& in_contact, double s,
+                                 double distance) {
+  const int N = static_cast<int>(in_contact.size()) - 1;
+  const auto contact_at = [&](int n) { return n >= 1 && n <= N && in_contact[n]; };
+  const int node = std::clamp(static_cast<int>(std::ceil(s * N)), 1, N);
+  // Stance intervals [first, last] in nodes.
+  std::vector<std::pair<int, int>> stances;
+  for (int n = 1; n <= N; ++n)
+    if (contact_at(n) && !contact_at(n - 1)) {
+      int m = n;
+      while (contact_at(m + 1)) ++m;
+      stances.emplace_back(n, m);
+    }
+  const auto stance_x = [&](const std::pair<int, int>& st) {
+    const double mid = 0.5 * (st.first - 1 + st.second) / N;
+    return distance * mid;
+  };
+  for (const auto& st : stances)
+    if (node >= st.first && node <= st.second) return {stance_x(st), 0.0};
+  // In flight: from the previous stance's spot (or behind the body at the start) to the next
+  // stance's spot (or ahead of the body at the end).
+  constexpr double kReach = 0.15, kLift = 0.04;
+  double s0 = 0, x0 = -kReach, s1 = 1, x1 = distance + kReach;
+  for (const auto& st : stances) {
+    if (st.second < node) {
+      s0 = static_cast<double>(st.second) / N;
+      x0 = stance_x(st);
+    }
+    if (st.first > node && s1 == 1) {
+      s1 = static_cast<double>(st.first - 1) / N;
+      x1 = stance_x(st);
+    }
+  }
+  const double phase = s1 > s0 ? std::clamp((s - s0) / (s1 - s0), 0.0, 1.0) : 0.5;
+  return {x0 + phase * (x1 - x0), kLift * std::sin(std::numbers::pi * phase) + 0.01};
 }
 }  // namespace detail
+
+inline collo::Solution kinematic_guess(const Model& model, const GaitOptions& o) {
+  const int N = o.nodes;
+  const GuessPattern pattern = default_pattern(o.speed, N);
+  const collo::contact::Schedule& sa = o.contact_a ? *o.contact_a : pattern.a;
+  const collo::contact::Schedule& sb = o.contact_b ? *o.contact_b : pattern.b;
+  const Kinematics& k = model.kinematics();
+  const Parameters& p = model.parameters();
+  constexpr int nq = Model::nq, M = 200;
+  const double T = o.duration, distance = o.speed * T, yb = 0.33;
+  collo::Solution g;
+  g.t = Eigen::VectorXd::LinSpaced(M + 1, 0.0, T);
+  g.x = Eigen::MatrixXd::Zero(M + 1, 2 * nq);
+  g.stage = Eigen::MatrixXd::Zero(M + 1, nq + Model::nu + Model::nf + Model::na);
+  const LegIndex legs[2] = {kLegA, kLegB};
+  const collo::contact::Schedule* schedules[2] = {&sa, &sb};
+  for (int i = 0; i <= M; ++i) {
+    const double s = static_cast<double>(i) / M, xb = distance * s;
+    g.x(i, XB) = xb;
+    g.x(i, YB) = yb;
+    int in_contact = 0;
+    for (int l = 0; l < 2; ++l) {
+      Eigen::Vector2d rel = detail::foot_path(*schedules[l], s, distance) - Eigen::Vector2d(xb, yb);
+      // Keep the foot within the leg's reach (0.18 .. 0.42 m from the hips).
+      const double r = rel.norm();
+      rel *= std::clamp(r, 0.18, 0.42) / r;
+      const LegAngles a = leg_inverse_kinematics(k, rel);
+      g.x(i, legs[l].ul) = a.ul;
+      g.x(i, legs[l].ll) = a.ll;
+      g.x(i, legs[l].ur) = a.ur;
+      g.x(i, legs[l].lr) = a.lr;
+      const int node = std::clamp(static_cast<int>(std::ceil(s * N)), 1, N);
+      in_contact += (*schedules[l])[node] ? 1 : 0;
+    }
+    for (int l = 0; l < 2; ++l) {
+      const int node = std::clamp(static_cast<int>(std::ceil(s * N)), 1, N);
+      if ((*schedules[l])[node])
+        g.stage(i, nq + Model::nu + (l == 0 ? GRF_A : GRF_B)) =
+            p.total_mass() * p.gravity / in_contact;
+    }
+  }
+  const double dt = T / M;
+  for (int i = 0; i <= M; ++i) {
+    const int lo = std::max(0, i - 1), hi = std::min(M, i + 1);
+    g.x.row(i).tail(nq) = (g.x.row(hi).head(nq) - g.x.row(lo).head(nq)) / ((hi - lo) * dt);
+  }
+  for (int i = 0; i <= M; ++i) {
+    const int lo = std::max(0, i - 1), hi = std::min(M, i + 1);
+    g.stage.row(i).head(nq) = (g.x.row(hi).tail(nq) - g.x.row(lo).tail(nq)) / ((hi - lo) * dt);
+  }
+  return g;
+}
 
 /// The half-gait problem with the given cost.
 inline Problem make_gait(const Model& model, const GaitOptions& o, Cost cost) {
@@ -104,6 +208,9 @@ inline Problem make_gait(const Model& model, const GaitOptions& o, Cost cost) {
   po.h_min = o.h_min;
   po.h_max = o.h_max;
   po.cost = cost;
+  po.closure_at_start = false;
+  po.schedule_a = o.contact_a;
+  po.schedule_b = o.contact_b;
   Problem problem = make_problem(model, po);
   const Kinematics k = model.kinematics();
   const Parameters& p = model.parameters();
@@ -149,14 +256,8 @@ inline Problem make_gait(const Model& model, const GaitOptions& o, Cost cost) {
   }
   problem.bound_state(YB, o.min_body_height, p.boom_pivot_height + p.boom_valid_fraction * p.boom_radius_y);
 
-  if (o.contact_a) collo::contact::impose_schedule(problem, foot_a(model), *o.contact_a);
-  if (o.contact_b) collo::contact::impose_schedule(problem, foot_b(model), *o.contact_b);
 
-  // Default guess: standing at 0.35 m, moving at the desired speed, carried forward by
-  // speed * TT.
-  const Eigen::VectorXd start = detail::moving_pose(k, 0.0, 0.35, o.speed);
-  const Eigen::VectorXd end = detail::moving_pose(k, o.speed * o.duration, 0.35, o.speed);
-  problem.guess_linear(start, end);
+  problem.set_guess(kinematic_guess(model, o));
   return problem;
 }
 
@@ -167,7 +268,8 @@ struct GaitResult {
 
 /// Two-stage solve (5.1.5) from the default guess, or from `guess` if given.
 inline GaitResult solve_gait(const GaitOptions& o, const collo::IpoptOptions& ipopt,
-                             const collo::Solution* guess = nullptr) {
+                             const collo::Solution* guess = nullptr,
+                             const collo::IpoptOptions* second_stage = nullptr) {
   const Model model = detail::gait_model(o);
   GaitResult r;
   Problem first = make_gait(model, o, Cost::penalty);
@@ -175,7 +277,7 @@ inline GaitResult solve_gait(const GaitOptions& o, const collo::IpoptOptions& ip
   r.penalty = collo::solve(first, ipopt);
   Problem second = make_gait(model, o, Cost::penalty_and_torque);
   if (r.penalty.primal.size() > 0) second.set_guess(r.penalty);
-  r.final = collo::solve(second, ipopt);
+  r.final = collo::solve(second, second_stage ? *second_stage : ipopt);
   return r;
 }
 

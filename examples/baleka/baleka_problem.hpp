@@ -8,10 +8,11 @@
 //   constraints  closed chains (eq. 27), foot below body (eq. 28), motor torque-speed line
 //                (eqs. 20-22), through-contact complementarity (eqs. 23-26)
 //   costs        J_GP = rho sum GP (eq. 29); J_T = sum hm h[n] |T|^2 / (g TM) (eq. 30), both at
-//                node points
+//                node points; torques constant over each interval (one per node)
 
 #include <collo/collo.hpp>
 #include <collo/contact/complementarity.hpp>
+#include <optional>
 
 #include "baleka_model.hpp"
 
@@ -28,6 +29,13 @@ struct ProblemOptions {
   double h_min = 0.5, h_max = 1.2;
   bool fixed_steps = false;  ///< true: h = 1 at every node
   Cost cost = Cost::penalty_and_torque;
+  /// false when the initial point's closure already follows from other constraints (the gait's
+  /// leg-swap periodicity maps it onto the final point's): a repeated equality makes the
+  /// constraint Jacobian rank-deficient, which slows Ipopt badly.
+  bool closure_at_start = true;
+  /// A contact order per foot (entries 1..N): the smooth scheduled contact of
+  /// collo::contact::add_scheduled_contact instead of the complementarity of eqs. 23-26.
+  std::optional<collo::contact::Schedule> schedule_a, schedule_b;
 };
 
 namespace detail {
@@ -39,7 +47,7 @@ inline collo::contact::Indices foot_indices(int grf, int aux) {
 
 template <class LegT>
 void add_leg_constraints(Problem& problem, const Kinematics& k, const LegT& leg, int t_ul,
-                         int t_ur) {
+                         int t_ur, bool closure_at_start) {
   const Parameters& p = k.p;
   const double inf = std::numeric_limits<double>::infinity();
   // Closed chain (eq. 27): CP_right - CP_left = 0, at every point.
@@ -51,7 +59,8 @@ void add_leg_constraints(Problem& problem, const Kinematics& k, const LegT& leg,
       },
       Eigen::Vector2d::Zero(), Eigen::Vector2d::Zero(),
       std::array<int, 6>{PI::q(XB), PI::q(YB), PI::q(leg.ul), PI::q(leg.ll), PI::q(leg.ur),
-                         PI::q(leg.lr)});
+                         PI::q(leg.lr)},
+      closure_at_start ? collo::NodeRange::all() : collo::NodeRange::from(1));
   // Knee angles within [10, 170] deg.
   problem.add_path_constraint<2>(
       [k, leg](const auto& pt, auto& g) {
@@ -119,15 +128,26 @@ inline Problem make_problem(const Model& model, const ProblemOptions& o) {
   for (int i : {LAMBDA_AX, LAMBDA_AY, LAMBDA_BX, LAMBDA_BY})
     problem.bound_force(i, -p.max_force(), p.max_force());
 
-  detail::add_leg_constraints(problem, k, kLegA, T_ULA, T_URA);
-  detail::add_leg_constraints(problem, k, kLegB, T_ULB, T_URB);
+  detail::add_leg_constraints(problem, k, kLegA, T_ULA, T_URA, o.closure_at_start);
+  detail::add_leg_constraints(problem, k, kLegB, T_ULB, T_URB, o.closure_at_start);
 
   collo::contact::Options contact;
   contact.friction = p.friction;
   contact.max_force = p.max_force();
-  collo::contact::add_complementarity(problem, contact, foot_a(model));
-  collo::contact::add_complementarity(problem, contact, foot_b(model));
+  if (o.schedule_a)
+    collo::contact::add_scheduled_contact(problem, contact, foot_a(model), *o.schedule_a);
+  else
+    collo::contact::add_complementarity(problem, contact, foot_a(model));
+  if (o.schedule_b)
+    collo::contact::add_scheduled_contact(problem, contact, foot_b(model), *o.schedule_b);
+  else
+    collo::contact::add_complementarity(problem, contact, foot_b(model));
 
+  // One torque per node, as the dissertation's model indexes T by node: J_T at the node points
+  // then counts every torque. With a torque per collocation point, the points inside an interval
+  // would be free of cost, and the solver uses them (an impulse at the first collocation point
+  // and no torque at the nodes), which also leaves Ipopt crawling on a singular reduced Hessian.
+  problem.piecewise_constant_controls();
   if (o.cost == Cost::penalty_and_torque) {
     const double scale = 1.0 / (p.gravity * p.total_mass());
     problem.add_integral_cost(

@@ -18,6 +18,7 @@
 #include <filesystem>
 #include <fstream>
 #include <limits>
+#include <sstream>
 #include <string>
 #include <vector>
 
@@ -85,6 +86,36 @@ inline double constraint_violation(const nlp::SparseNlp& nlp, const Eigen::Vecto
   return worst;
 }
 
+/// Where the largest violation at x is: "dynamics, row 40 of 1200: 3.2 above its upper bound 0"
+/// or "variable 17: 0.5 below its lower bound 1"; empty if x is feasible to `tolerance`.
+inline std::string describe_worst_violation(const nlp::SparseNlp& nlp, const Eigen::VectorXd& x,
+                                            double tolerance = 0.0) {
+  Eigen::VectorXd g(nlp.constraints());
+  nlp.constraint_values(x.data(), g.data());
+  double worst = tolerance;
+  std::ostringstream out;
+  const auto consider = [&](double value, double lower, double upper, auto&& name) {
+    const double below = lower - value, above = value - upper;
+    const double v = std::isnan(value) ? std::numeric_limits<double>::infinity()
+                                       : std::max(below, above);
+    if (!(v > worst)) return;
+    worst = v;
+    out.str("");
+    out << name() << ": " << value;
+    if (below >= above)
+      out << ", " << below << " below its lower bound " << lower;
+    else
+      out << ", " << above << " above its upper bound " << upper;
+  };
+  for (int i = 0; i < g.size(); ++i)
+    consider(g[i], nlp.constraint_lower()[i], nlp.constraint_upper()[i],
+             [&] { return nlp.describe_row(i); });
+  for (int i = 0; i < x.size(); ++i)
+    consider(x[i], nlp.variable_lower()[i], nlp.variable_upper()[i],
+             [&] { return "variable " + std::to_string(i); });
+  return out.str();
+}
+
 struct Solution {
   SolveStatus status = SolveStatus::error;
   std::string solver;
@@ -93,6 +124,7 @@ struct Solution {
   int iterations = 0;
   double objective = std::numeric_limits<double>::quiet_NaN();
   double constraint_violation = std::numeric_limits<double>::quiet_NaN();
+  std::string worst_violation;  ///< where the largest violation is (empty when within 1e-6)
   double solve_seconds = 0;  ///< wall time of the whole solver call
   double eval_seconds = 0;   ///< part of it spent in collo's callbacks
   nlp::EvaluationStats evaluations;

@@ -106,6 +106,25 @@ TEST_CASE("a stage link equates a control at two nodes", "[solvers][coupling]") 
   CHECK(linked.objective > unlinked.objective + 1e-3);
 }
 
+TEST_CASE("piecewise-constant controls: one value per interval", "[solvers][coupling][analytic]") {
+  // Rest to rest with a control held over each of N intervals: every collocation point of an
+  // interval carries the same u, and the optimum is the projection of the linear optimal control
+  // onto piecewise constants: for N = 2 the bang-bang u = +-4/T^2 with cost 16/T^3 (reach x = 1
+  // with zero final speed: a = 4/T^2 for T/2, then -a).
+  const double T = 2.0;
+  collo::OptimalControlProblem problem(collo_test::DoubleIntegrator{}, collo::radau_iia(3),
+                                       collo::Mesh::fixed(2, T));
+  problem.fix_initial_state(Eigen::Vector2d(0, 0));
+  problem.fix_final_state(Eigen::Vector2d(1, 0));
+  problem.piecewise_constant_controls();
+  problem.add_cost(collo::ControlEffort(1.0));
+  const collo::Solution s = collo::solve(problem, quiet());
+  REQUIRE(s.success());
+  for (int k = 1; k <= 3; ++k) CHECK(s.u(k, 0) == Approx(4 / (T * T)).epsilon(1e-8));
+  for (int k = 4; k <= 6; ++k) CHECK(s.u(k, 0) == Approx(-4 / (T * T)).epsilon(1e-8));
+  CHECK(s.objective == Approx(16 / (T * T * T)).epsilon(1e-8));
+}
+
 TEST_CASE("coupling constraints refuse bad input by name", "[solvers][coupling][errors]") {
   collo::OptimalControlProblem problem(TwoIntegrators{}, collo::radau_iia(2),
                                        collo::Mesh::fixed(4, 1.0));

@@ -161,6 +161,76 @@ void add_complementarity(Problem& problem, const Options& options, const Contact
       options.penalty_weight * options.max_penalty, gp, /*interval_ends_only=*/true);
 }
 
+/// A known contact order, without complementarity: per node 1..N, in contact the point is on
+/// the ground and does not slip (PF_y = 0, V_x = 0) with its force in the friction cone (25); in
+/// flight it is above ground with no force. Given the order, the products of eq. 26 are all zero
+/// already, and keeping them makes every one of them degenerate (an active product whose
+/// gradient is parallel to PF_y = 0 or GRF = 0), which stalls interior-point solvers; this is the
+/// smooth problem they leave. The slip speeds and penalties are fixed at zero (J_GP = 0).
+template <class Problem, class Contact>
+void add_scheduled_contact(Problem& problem, const Options& options, const Contact& c,
+                           const Schedule& in_contact) {
+  using Policy = std::decay_t<decltype(problem.policy())>;
+  using PI = PointIndex<Policy>;
+  const int N = problem.intervals();
+  COLLO_CHECK(static_cast<int>(in_contact.size()) == N + 1,
+              "contact schedule has " << in_contact.size() << " entries (expected N + 1 = " << N + 1
+                                      << ", entry 0 unused)");
+  COLLO_CHECK(options.friction > 0, "contact friction is " << options.friction << " (expected > 0)");
+  const Indices& ix = c.index;
+  const double inf = std::numeric_limits<double>::infinity();
+  for (int i : {ix.grf_y, ix.grf_x_pos, ix.grf_x_neg})
+    problem.bound_force(i, 0.0, options.max_force);
+  for (int i : {ix.v_pos, ix.v_neg, ix.gp_contact, ix.gp_friction, ix.gp_slip_pos, ix.gp_slip_neg})
+    problem.bound_auxiliary(i, 0.0, 0.0);
+
+  constexpr int m = Contact::m;
+  constexpr auto coords = Contact::coordinates();
+  std::array<int, 2 * m + 3> stance_reads{};
+  for (int i = 0; i < m; ++i) {
+    stance_reads[i] = PI::q(coords[i]);
+    stance_reads[m + i] = PI::qd(coords[i]);
+  }
+  stance_reads[2 * m] = PI::f(ix.grf_y);
+  stance_reads[2 * m + 1] = PI::f(ix.grf_x_pos);
+  stance_reads[2 * m + 2] = PI::f(ix.grf_x_neg);
+  std::array<int, m> height_reads{};
+  for (int i = 0; i < m; ++i) height_reads[i] = PI::q(coords[i]);
+
+  const double mu = options.friction;
+  auto stance = [c, mu](const auto& pt, auto& g) {
+    using T = std::decay_t<decltype(g[0])>;
+    T px, py, vx;
+    detail::kinematics(c, pt, px, py, vx);
+    g[0] = py;
+    g[1] = vx;
+    g[2] = mu * pt.f[c.index.grf_y] - pt.f[c.index.grf_x_pos] - pt.f[c.index.grf_x_neg];
+  };
+  auto height = [c](const auto& pt, auto& g) {
+    using T = std::decay_t<decltype(g[0])>;
+    Vector<T, m> q;
+    for (int i = 0; i < m; ++i) q[i] = pt.q[Contact::coordinates()[i]];
+    Vector<T, 2> p;
+    c.position(q, p);
+    g[0] = p[1];
+  };
+  // One constraint block per run of equal nodes.
+  for (int first = 1; first <= N;) {
+    int last = first;
+    while (last + 1 <= N && in_contact[last + 1] == in_contact[first]) ++last;
+    const NodeRange run{first, last};
+    if (in_contact[first]) {
+      problem.template add_path_constraint<3>(stance, Vector<double, 3>(0.0, 0.0, 0.0),
+                                              Vector<double, 3>(0.0, 0.0, inf), stance_reads, run);
+    } else {
+      for (int i : {ix.grf_y, ix.grf_x_pos, ix.grf_x_neg}) problem.bound_force(i, 0.0, 0.0, run);
+      problem.template add_path_constraint<1>(height, Vector<double, 1>(0.0),
+                                              Vector<double, 1>(inf), height_reads, run);
+    }
+    first = last + 1;
+  }
+}
+
 /// Imposes a contact order on one contact point: per node 1..N, in contact (PF_y = 0, no slip)
 /// or in flight (no force).
 template <class Problem, class Contact>

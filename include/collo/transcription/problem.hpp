@@ -400,6 +400,18 @@ class OptimalControlProblem {
                           {1.0, -1.0}, 0.0, 0.0, -rate);
   }
 
+  /// Controls held constant over each interval (one value per node, as when a model indexes its
+  /// inputs by node only): u at every collocation point equals u at the interval's end. A cost
+  /// or constraint evaluated at node points then sees every control value there is.
+  void piecewise_constant_controls() {
+    for (int n = 0; n < intervals(); ++n)
+      for (int p = 1; p < stages(); ++p)
+        for (int i = 0; i < nu; ++i)
+          add_linear_constraint({layout_.stage(layout_.point(n, p), Layout::u_offset + i),
+                                 layout_.stage(layout_.point(n, stages()), Layout::u_offset + i)},
+                                {1.0, -1.0}, 0.0, 0.0);
+  }
+
   /// Stage variable `a` at every collocation point of node `node_a` equals stage variable `b` at
   /// the same collocation point of node `node_b` (nodes 1..N; stage positions as for
   /// bound_stage_variable). The dissertation's torque transition (eq. 36) is a list of these.
@@ -656,6 +668,7 @@ class OptimalControlProblem {
     s.primal = result.primal;
     if (result.primal.size() != layout_.variables()) return s;
     s.constraint_violation = constraint_violation(nlp, result.primal);
+    s.worst_violation = describe_worst_violation(nlp, result.primal, 1e-6);
     const int P = layout_.points();
     s.t = times_of(result.primal);
     s.x.resize(P, nx);
