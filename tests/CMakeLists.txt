@@ -47,6 +47,7 @@ collo_add_test(NAME trajectory SOURCES trajectory/stitch.test.cpp trajectory/res
 if(TARGET collo::ipopt)
   collo_add_test(NAME baleka_tests SOURCES examples/baleka.test.cpp LIBRARIES collo::ipopt)
   collo_add_test(NAME solvers SOURCES solvers/double_integrator.test.cpp solvers/coupling.test.cpp
+    solvers/isolated.test.cpp
     LIBRARIES collo::ipopt)
   collo_add_test(NAME examples SOURCES examples/cartpole.test.cpp examples/cartpendulum.test.cpp
     LIBRARIES collo::ipopt $<TARGET_NAME_IF_EXISTS:collo::nlopt>)

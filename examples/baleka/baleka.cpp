@@ -1,11 +1,16 @@
 // SPDX-License-Identifier: MIT
-// baleka: the Baleka II biped's validation tasks (dissertation 5.2) by direct collocation.
+// baleka: the Baleka II biped by direct collocation: the validation tasks (dissertation 5.2) and
+// locomotion (5.3).
 //
 //   baleka high-drop    --integrator radau2 --nodes 50 --out high-drop.csv --json
 //   baleka low-drop     --integrator bwe --nodes 40
 //   baleka leg-rotation
+//   baleka gait         --speed 1.5 --schedule dissertation --out gait.csv
+//   baleka pipeline     --speed 1.5 --out out/          (the main job: search .. 1 kHz export)
+//   baleka accelerate | decelerate | stitch --speed 1.5 --out out/
+//   baleka topspeed
 //
-// Exit codes: 0 solved; 1 the solver did not reach its optimal status (no CSV is written);
+// Exit codes: 0 solved; 1 the solver did not reach its optimal status (no result is written);
 // 2 bad input.
 
 #include <CLI/CLI.hpp>
@@ -13,9 +18,11 @@
 #include <filesystem>
 #include <fstream>
 #include <iostream>
+#include <map>
 #include <nlohmann/json.hpp>
 
 #include "baleka_gait.hpp"
+#include "baleka_pipeline.hpp"
 #include "baleka_solve.hpp"
 
 namespace {
@@ -114,11 +121,72 @@ int main(int argc, char** argv) {
   gait_cmd->add_option("--transition-nodes", gait.transition_nodes,
                        "nodes i = 1..n of the torque transition (eq. 36)")
       ->capture_default_str();
+  baleka::PipelineOptions pipe;
+  bool no_search = false;
+  std::map<std::string, CLI::App*> locomotion;
+  for (const char* name : {"pipeline", "accelerate", "decelerate", "stitch"}) {
+    const std::string help =
+        std::string(name) == "pipeline"
+            ? "the whole locomotion job: contact-order search, Radau-2 transfer, seeded restarts, "
+              "selection, acceleration, deceleration, stitch, controller export"
+            : std::string("a Radau-2 gait with the dissertation's contact order, then ") + name;
+    CLI::App* sub = app.add_subcommand(name, help);
+    locomotion[name] = sub;
+    sub->add_option("--speed", pipe.speed, "desired average speed [m/s]")->capture_default_str();
+    sub->add_option("--nodes,-N", pipe.nodes, "N of the Radau-2 gait")->capture_default_str();
+    sub->add_option("--out", pipe.out_dir, "output directory (written whole or not at all)");
+    sub->add_flag("--overwrite", pipe.overwrite, "replace an existing output directory");
+    sub->add_option("--max-iter", max_iter, "Ipopt iteration limit per stage")
+        ->capture_default_str()
+        ->check(CLI::PositiveNumber);
+    sub->add_option("--accel-nodes", pipe.acceleration.nodes, "N of the acceleration")
+        ->capture_default_str();
+    sub->add_option("--accel-duration", pipe.acceleration.duration, "TT of the acceleration [s]")
+        ->capture_default_str();
+    sub->add_option("--decel-nodes", pipe.deceleration.nodes, "N of the deceleration")
+        ->capture_default_str();
+    sub->add_option("--decel-duration", pipe.deceleration.duration, "TT of the deceleration [s]")
+        ->capture_default_str();
+    sub->add_option("--cycles", pipe.cycles, "full gait cycles in the stitched trajectory")
+        ->capture_default_str();
+    sub->add_option("--rate", pipe.rate_hz, "controller export rate [Hz]")->capture_default_str();
+    sub->add_flag("--json", json, "print the JSON summary as one line at the end");
+    if (std::string(name) == "pipeline") {
+      sub->add_flag("--no-search", no_search, "skip the BWE search; use algorithms 1-3's order");
+      sub->add_option("--search-nodes", pipe.search_nodes, "N of the BWE search")
+          ->capture_default_str();
+      sub->add_option("--seeds", pipe.seeds, "seeded restarts")->capture_default_str();
+      sub->add_option("--seed", pipe.seed, "base seed of the restarts")->capture_default_str();
+      sub->add_option("--threads", pipe.threads, "restart threads")->capture_default_str();
+      sub->add_option("--seed-fraction", pipe.seed_fraction,
+                      "restart perturbation, a fraction of each state's range")
+          ->capture_default_str();
+      sub->add_option("--select", pipe.selection,
+                      "best-solution rule: a category A-H, or weighted:A=1,B=1,...")
+          ->capture_default_str();
+    }
+  }
+  double top_start = 2.0, top_step = 0.5, top_resolution = 0.1;
+  int top_nodes = 50;
+  CLI::App* topspeed = app.add_subcommand(
+      "topspeed", "highest steady speed: raise the speed until the gait is infeasible, then bisect");
+  topspeed->add_option("--start", top_start, "first speed [m/s]")->capture_default_str();
+  topspeed->add_option("--step", top_step, "speed increase [m/s]")->capture_default_str();
+  topspeed->add_option("--resolution", top_resolution, "bisection resolution [m/s]")
+      ->capture_default_str();
+  topspeed->add_option("--nodes,-N", top_nodes, "N of the Radau-2 gait")->capture_default_str();
+  topspeed->add_option("--max-iter", max_iter, "Ipopt iteration limit per stage")
+      ->capture_default_str();
+  topspeed->add_flag("--json", json, "print one line of JSON with the result");
   const std::string first = argc > 1 ? argv[1] : "";
-  if (!first.empty() && first[0] != '-' && first != "high-drop" && first != "low-drop" &&
-      first != "leg-rotation" && first != "gait") {
-    std::cerr << "error: unknown task '" << argv[1]
-              << "' (expected high-drop, low-drop or leg-rotation; see --help)\n";
+  const std::vector<std::string> commands = {"high-drop",  "low-drop",   "leg-rotation",
+                                             "gait",       "pipeline",   "accelerate",
+                                             "decelerate", "stitch",     "topspeed"};
+  if (!first.empty() && first[0] != '-' &&
+      std::find(commands.begin(), commands.end(), first) == commands.end()) {
+    std::cerr << "error: unknown subcommand '" << argv[1]
+              << "' (expected high-drop, low-drop, leg-rotation, gait, pipeline, accelerate, "
+                 "decelerate, stitch or topspeed; see --help)\n";
     return 2;
   }
   try {
@@ -128,6 +196,57 @@ int main(int argc, char** argv) {
   }
   try {
     const std::string name = app.get_subcommands().front()->get_name();
+    if (locomotion.count(name)) {
+      pipe.max_iterations = max_iter;
+      if (name != "pipeline") {
+        pipe.search = false;
+        pipe.seeds = 0;
+        pipe.acceleration_phase = name != "decelerate";
+        pipe.deceleration_phase = name != "accelerate";
+        pipe.stitch = name == "stitch";
+      }
+      if (no_search) pipe.search = false;
+      const baleka::PipelineResult r = baleka::run_pipeline(pipe, std::cout);
+      if (json) std::cout << r.summary.dump() << std::endl;
+      if (!r.ok) {
+        std::cerr << "error: " << r.failure << "; no results written\n";
+        return 1;
+      }
+      return 0;
+    }
+    if (name == "topspeed") {
+      COLLO_CHECK(top_start > 0 && top_step > 0 && top_resolution > 0,
+                  "topspeed needs --start, --step and --resolution > 0");
+      const collo::IpoptOptions ipopt = baleka::ipopt_options(max_iter);
+      const auto feasible = [&](double v) {
+        baleka::GaitOptions o = baleka::radau_setup(v, top_nodes);
+        const baleka::GuessPattern order = baleka::default_pattern(v, top_nodes);
+        o.contact_a = order.a;
+        o.contact_b = order.b;
+        const baleka::GaitResult r = baleka::solve_gait(o, ipopt);
+        std::printf("%.3f m/s: %s\n", v, baleka::stage_summary(r).c_str());
+        std::fflush(stdout);
+        return r.final.success();
+      };
+      double good = 0, bad = 0;
+      for (double v = top_start; v < 20; v += top_step) {
+        if (!feasible(v)) {
+          bad = v;
+          break;
+        }
+        good = v;
+      }
+      COLLO_CHECK(bad > 0, "no infeasible speed below 20 m/s");
+      if (good == 0) good = std::max(0.0, top_start - top_step);
+      while (bad - good > top_resolution) {
+        const double mid = 0.5 * (good + bad);
+        (feasible(mid) ? good : bad) = mid;
+      }
+      std::printf("top speed: %.3f m/s (infeasible at %.3f m/s)\n", good, bad);
+      if (json)
+        std::cout << nlohmann::json{{"top_speed", good}, {"infeasible_at", bad}}.dump() << std::endl;
+      return good > 0 ? 0 : 1;
+    }
     if (name == "gait") {
       gait.tableau = collo::integrator_from_name(integrator);
       const int N = gait.nodes;

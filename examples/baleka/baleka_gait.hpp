@@ -12,6 +12,8 @@
 #include <optional>
 #include <string>
 
+#include <collo/solvers/isolated.hpp>
+
 #include "baleka_pose.hpp"
 #include "baleka_solve.hpp"
 
@@ -29,6 +31,9 @@ struct GaitOptions {
   collo::ButcherTableau tableau = collo::radau_iia(2);
   double h_min = 0.5, h_max = 1.2;
   std::optional<collo::contact::Schedule> contact_a, contact_b;  ///< entries 1..N
+  /// Solve in a child process (collo/solvers/isolated.hpp), so that several gaits can be solved
+  /// at once: Debian's MUMPS is not thread-safe.
+  bool isolated = false;
 };
 
 /// A contact schedule for N nodes: in contact for n in [first, last) * N ... as the
@@ -274,10 +279,13 @@ inline GaitResult solve_gait(const GaitOptions& o, const collo::IpoptOptions& ip
   GaitResult r;
   Problem first = make_gait(model, o, Cost::penalty);
   if (guess) first.set_guess(*guess);
-  r.penalty = collo::solve(first, ipopt);
+  const auto solve = [&](const Problem& p, const collo::IpoptOptions& options) {
+    return o.isolated ? collo::solve_isolated(p, options) : collo::solve(p, options);
+  };
+  r.penalty = solve(first, ipopt);
   Problem second = make_gait(model, o, Cost::penalty_and_torque);
   if (r.penalty.primal.size() > 0) second.set_guess(r.penalty);
-  r.final = collo::solve(second, second_stage ? *second_stage : ipopt);
+  r.final = solve(second, second_stage ? *second_stage : ipopt);
   return r;
 }
 

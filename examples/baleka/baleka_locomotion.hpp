@@ -1,0 +1,348 @@
+// SPDX-License-Identifier: MIT
+#pragma once
+// The locomotion pipeline of the dissertation's section 5.3: contact-order search with Backward
+// Euler over the setups of table 4, transfer of the best order to Radau-2 (algorithms 1-3),
+// seeded restarts around it, acceleration from standby and deceleration back to it (5.3.2-5.3.3),
+// and the stitched trajectory (eq. 32).
+
+#include <collo/multistart.hpp>
+#include <collo/trajectory/resample.hpp>
+#include <collo/trajectory/stitch.hpp>
+#include <functional>
+
+#include "baleka_gait.hpp"
+#include "baleka_metrics.hpp"
+
+namespace baleka {
+
+/// One line of table 4: TT and the maximum knee angle of a search solve.
+struct SearchSetup {
+  double duration, knee_max_deg;
+};
+
+/// Table 4's setups for the speed class of `speed` (0.5, 1.5 or 4.0 m/s, nearest).
+inline std::vector<SearchSetup> table4_setups(double speed) {
+  if (speed < 1.0) return {{0.4, 150}, {0.6, 160}, {0.7, 145}, {1.0, 145}, {1.4, 150}};
+  if (speed < 2.75) return {{0.3, 145}, {0.6, 150}, {1.0, 160}, {1.2, 150}, {1.5, 160}};
+  return {{0.4, 160}, {0.6, 160}};
+}
+
+/// The Radau setup of algorithms 1-3 for the speed class: TT, knee limit, body height bound.
+inline GaitOptions radau_setup(double speed, int nodes) {
+  GaitOptions o;
+  o.speed = speed;
+  o.nodes = nodes;
+  o.tableau = collo::radau_iia(2);
+  o.h_min = 0.5;
+  o.h_max = 1.2;
+  o.knee_max_deg = 160;
+  o.duration = speed < 2.75 ? 0.7 : 0.4;
+  o.min_body_height = speed < 1.0 ? 0.25 : speed < 2.75 ? 0.27 : 0.25;
+  return o;
+}
+
+/// Progress lines ("search 2/5: bwe N = 100, TT 0.6 s: Solve_Succeeded in 12.3 s").
+using Progress = std::function<void(const std::string&)>;
+
+struct Candidate {
+  std::string label;
+  GaitOptions options;
+  GaitResult result;
+  Metrics metrics;
+  bool ok() const { return result.final.success(); }
+};
+
+inline std::string stage_summary(const GaitResult& r) {
+  char line[200];
+  std::snprintf(line, sizeof line, "%s/%s, %d+%d iterations, %.1f s", r.penalty.solver_status.c_str(),
+                r.final.solver_status.c_str(), r.penalty.iterations, r.final.iterations,
+                r.penalty.solve_seconds + r.final.solve_seconds);
+  return line;
+}
+
+inline Candidate run_candidate(std::string label, const GaitOptions& o,
+                               const collo::IpoptOptions& ipopt,
+                               const collo::Solution* guess = nullptr) {
+  Candidate c{std::move(label), o, solve_gait(o, ipopt, guess), {}};
+  if (c.result.final.primal.size() > 0 && c.result.final.t.size() > 1)
+    c.metrics = metrics_of(detail::gait_model(o), c.result.final);
+  return c;
+}
+
+/// Contact-order search (3.3, 5.3.1): Backward Euler, N nodes (100), h in [0.5, 1.0], no contact
+/// order, over table 4's setups.
+inline std::vector<Candidate> search_contact_order(double speed, int nodes,
+                                                   const collo::IpoptOptions& ipopt,
+                                                   const Progress& progress) {
+  std::vector<Candidate> out;
+  const std::vector<SearchSetup> setups = table4_setups(speed);
+  for (std::size_t i = 0; i < setups.size(); ++i) {
+    GaitOptions o;
+    o.speed = speed;
+    o.nodes = nodes;
+    o.tableau = collo::radau_iia(1);
+    o.h_min = 0.5;
+    o.h_max = 1.0;
+    o.duration = setups[i].duration;
+    o.knee_max_deg = setups[i].knee_max_deg;
+    char label[96];
+    std::snprintf(label, sizeof label, "search %zu/%zu: bwe N = %d, TT %.2f s, knees <= %.0f deg",
+                  i + 1, setups.size(), nodes, o.duration, o.knee_max_deg);
+    out.push_back(run_candidate(label, o, ipopt));
+    if (progress) progress(std::string(label) + ": " + stage_summary(out.back().result));
+  }
+  return out;
+}
+
+/// Seeded restarts around a solution (5.3.1): each listed state at every point is drawn
+/// uniformly within `fraction` of its dissertation range around the solution's value, clipped
+/// into that range (x_b in [0, TT v], y_b in [0.25, 0.4], motor angles in [-1.5 pi, 1.5 pi],
+/// deflections within their bounds; velocities are not perturbed, as the dissertation found that
+/// infeasible). Knee angles follow from the perturbed link angles.
+inline collo::Solution perturbed_guess(const collo::Solution& around, const GaitOptions& o,
+                                       double fraction, std::uint64_t seed) {
+  collo::Solution g = around;
+  g.primal.resize(0);  // interpolate, do not copy the NLP vector
+  const Parameters p;
+  struct Range {
+    int index;
+    double lo, hi;
+  };
+  std::vector<Range> ranges = {{XB, 0.0, std::max(1e-3, o.duration * o.speed)},
+                               {YB, 0.25, 0.4}};
+  for (const LegIndex& leg : {kLegA, kLegB}) {
+    for (int i : {leg.ul, leg.ll, leg.ur, leg.lr})
+      ranges.push_back({i, -1.5 * std::numbers::pi, 1.5 * std::numbers::pi});
+    ranges.push_back({leg.deflection, -p.max_deflection, p.max_deflection});
+  }
+  collo::UniformRandom random(seed);
+  for (int k = 0; k < g.x.rows(); ++k)
+    for (const Range& r : ranges) {
+      const double half = 0.5 * fraction * (r.hi - r.lo);
+      const double lo = std::max(r.lo, g.x(k, r.index) - half);
+      const double hi = std::min(r.hi, g.x(k, r.index) + half);
+      if (hi > lo) g.x(k, r.index) = random.uniform(lo, hi);
+    }
+  return g;
+}
+
+/// The states a stitch (eq. 32) leaves out of its match: x_b, the deflections and their rates.
+inline std::vector<int> unmatched_states() {
+  constexpr int nq = Model::nq;
+  return {XB, kLegA.deflection, kLegB.deflection, nq + kLegA.deflection, nq + kLegB.deflection};
+}
+
+/// Final (or initial) state bounds that hold `target` within a relative `relaxation` (10 % in
+/// 5.3.2), with at least `floor` of slack, except the unmatched states (left to the problem).
+inline std::pair<Eigen::VectorXd, Eigen::VectorXd> relaxed_match(const Eigen::VectorXd& target,
+                                                                 double relaxation,
+                                                                 double floor) {
+  const double inf = std::numeric_limits<double>::infinity();
+  Eigen::VectorXd lo = Eigen::VectorXd::Constant(target.size(), -inf);
+  Eigen::VectorXd hi = Eigen::VectorXd::Constant(target.size(), inf);
+  const std::vector<int> skip = unmatched_states();
+  for (int i = 0; i < target.size(); ++i) {
+    if (std::find(skip.begin(), skip.end(), i) != skip.end()) continue;
+    const double slack = std::max(floor, relaxation * std::abs(target[i]));
+    lo[i] = target[i] - slack;
+    hi[i] = target[i] + slack;
+  }
+  return {lo, hi};
+}
+
+struct TransitionOptions {
+  int nodes = 50;
+  double duration = 0.6;  ///< TT [s]
+  double relaxation = 0.1;  ///< relative state match (5.3.2: 10 %)
+  double floor = 0.02;  ///< absolute slack for states near zero
+  double knee_max_deg = 160;
+};
+
+/// Standby (6.4): body at (0, 0.35) m, feet on the ground under the hips, at rest.
+inline Eigen::VectorXd standby_state(const Model& model) {
+  return rest_state(model.kinematics(), 0.0, 0.35, 0.0, 0.0);
+}
+
+namespace detail {
+inline Model transition_model(double knee_max_deg) {
+  Parameters p;
+  p.knee_max = knee_max_deg * std::numbers::pi / 180.0;
+  return Model(p);
+}
+}  // namespace detail
+
+/// Acceleration (5.3.2): from standby to the gait's initial state (10 % relaxation, x_b and
+/// deflections free), Radau-2. Contact order: both feet push off for the first 30 % of the
+/// nodes, both are in flight to 70 %, then each foot takes the gait's contact state at n = 1.
+inline GaitResult accelerate(const Eigen::VectorXd& gait_start, bool a_starts_in_contact,
+                             bool b_starts_in_contact, const TransitionOptions& t,
+                             const collo::IpoptOptions& ipopt) {
+  const Model model = detail::transition_model(t.knee_max_deg);
+  const int N = t.nodes;
+  ProblemOptions po;
+  po.tableau = collo::radau_iia(2);
+  po.nodes = N;
+  po.duration = t.duration;
+  po.schedule_a = collo::contact::Schedule(N + 1, false);
+  po.schedule_b = collo::contact::Schedule(N + 1, false);
+  for (int n = 1; n <= N; ++n) {
+    const bool push = n <= 0.3 * N, land = n > 0.7 * N;
+    (*po.schedule_a)[n] = push || (land && a_starts_in_contact);
+    (*po.schedule_b)[n] = push || (land && b_starts_in_contact);
+  }
+  const Eigen::VectorXd x0 = standby_state(model);
+  const auto [lo, hi] = relaxed_match(gait_start, t.relaxation, t.floor);
+  GaitResult r;
+  for (Cost cost : {Cost::penalty, Cost::penalty_and_torque}) {
+    po.cost = cost;
+    Problem problem = make_problem(model, po);
+    problem.fix_initial_state(x0);
+    problem.bound_final_state(lo, hi);
+    Eigen::VectorXd end = gait_start;
+    end[XB] = std::max(0.05, gait_start[Model::nq + XB] * t.duration * 0.5);
+    if (cost == Cost::penalty) {
+      problem.guess_linear(x0, end);
+      r.penalty = collo::solve(problem, ipopt);
+    } else {
+      if (r.penalty.primal.size() > 0) problem.set_guess(r.penalty);
+      r.final = collo::solve(problem, ipopt);
+    }
+  }
+  return r;
+}
+
+/// Deceleration (5.3.3): from the gait's final state (10 % relaxation, x_b and deflections
+/// free; x_b starts at 0) to rest, every velocity zero over the last 20 % of the nodes except
+/// the body's forward speed, which may not be negative. Contact order: a foot on the ground at
+/// the gait's end stays down, one in flight lands at 30 % of the nodes.
+inline GaitResult decelerate(const Eigen::VectorXd& gait_end, bool a_ends_in_contact,
+                             bool b_ends_in_contact, const TransitionOptions& t,
+                             const collo::IpoptOptions& ipopt) {
+  const Model model = detail::transition_model(t.knee_max_deg);
+  const int N = t.nodes;
+  constexpr int nq = Model::nq;
+  ProblemOptions po;
+  po.tableau = collo::radau_iia(2);
+  po.nodes = N;
+  po.duration = t.duration;
+  po.schedule_a = collo::contact::Schedule(N + 1, false);
+  po.schedule_b = collo::contact::Schedule(N + 1, false);
+  for (int n = 1; n <= N; ++n) {
+    (*po.schedule_a)[n] = a_ends_in_contact || n > 0.3 * N;
+    (*po.schedule_b)[n] = b_ends_in_contact || n > 0.3 * N;
+  }
+  Eigen::VectorXd start = gait_end;
+  start[XB] = 0.0;
+  auto [lo, hi] = relaxed_match(start, t.relaxation, t.floor);
+  lo[XB] = hi[XB] = 0.0;
+  const Eigen::VectorXd rest = standby_state(model);
+  Eigen::VectorXd end = rest;
+  end[XB] = std::max(0.05, 0.5 * gait_end[nq + XB] * t.duration);
+  GaitResult r;
+  for (Cost cost : {Cost::penalty, Cost::penalty_and_torque}) {
+    po.cost = cost;
+    Problem problem = make_problem(model, po);
+    problem.bound_initial_state(lo, hi);
+    const collo::NodeRange last_fifth = collo::NodeRange::from(static_cast<int>(0.8 * N) + 1);
+    for (int i = 0; i < nq; ++i)
+      problem.bound_state(nq + i, i == XB ? 0.0 : 0.0,
+                          i == XB ? std::numeric_limits<double>::infinity() : 0.0, last_fifth);
+    if (cost == Cost::penalty) {
+      problem.guess_linear(start, end);
+      r.penalty = collo::solve(problem, ipopt);
+    } else {
+      if (r.penalty.primal.size() > 0) problem.set_guess(r.penalty);
+      r.final = collo::solve(problem, ipopt);
+    }
+  }
+  return r;
+}
+
+// --------------------------------------------------------------------------- stitching
+inline std::vector<std::string> state_names() {
+  static const char* q[12] = {"x_b",    "y_b",    "th_ULA", "th_LLA", "th_URA", "th_LRA",
+                              "D_A",    "th_ULB", "th_LLB", "th_URB", "th_LRB", "D_B"};
+  std::vector<std::string> names;
+  for (const char* c : q) names.emplace_back(c);
+  for (const char* c : q) names.push_back(std::string("d") + c);
+  return names;
+}
+inline std::vector<std::string> torque_names() { return {"T_ULA", "T_URA", "T_ULB", "T_URB"}; }
+
+/// The leg swap as a permutation of the 24 states (deflections swap with their feet) and of the
+/// four torques.
+inline collo::PhaseTransform leg_swap_transform() {
+  collo::PhaseTransform t;
+  t.permutation.resize(2 * Model::nq);
+  for (int i = 0; i < 2 * Model::nq; ++i) t.permutation[i] = i;
+  const int a[5] = {kLegA.ul, kLegA.ll, kLegA.ur, kLegA.lr, kLegA.deflection};
+  const int b[5] = {kLegB.ul, kLegB.ll, kLegB.ur, kLegB.lr, kLegB.deflection};
+  for (int j = 0; j < 5; ++j)
+    for (int offset : {0, Model::nq}) {
+      t.permutation[a[j] + offset] = b[j] + offset;
+      t.permutation[b[j] + offset] = a[j] + offset;
+    }
+  t.control_permutation = {T_ULB, T_URB, T_ULA, T_URA};
+  t.shifted_states = {XB};
+  return t;
+}
+
+/// Acceleration, `cycles` full gait cycles (half gait, then the half gait with the legs swapped)
+/// and deceleration in one trajectory (eq. 32): time continuous, x_b carried forward, states
+/// matched at every junction within the transitions' relaxation (x_b, deflections excluded).
+inline collo::Trajectory stitch_locomotion(const collo::Solution& acceleration,
+                                           const collo::Solution& half_gait, int cycles,
+                                           const collo::Solution& deceleration,
+                                           double relaxation, double floor) {
+  COLLO_CHECK(cycles >= 0, "gait cycles is " << cycles << " (expected >= 0)");
+  const std::vector<std::string> names = state_names(), torques = torque_names();
+  std::vector<collo::Trajectory> phases;
+  phases.push_back(collo::from_solution(acceleration, "acceleration", names, torques));
+  const collo::Trajectory half = collo::from_solution(half_gait, "gait", names, torques);
+  collo::PhaseTransform shift;
+  shift.shifted_states = {XB};
+  const collo::PhaseTransform swap = leg_swap_transform();
+  for (int c = 0; c < cycles; ++c)
+    for (int h = 0; h < 2; ++h) {
+      collo::Trajectory next = collo::apply_transform(half, h == 0 ? shift : swap,
+                                                      phases.back().final_state());
+      next.phase_names = {"gait " + std::to_string(c + 1) + (h == 0 ? "a" : "b")};
+      phases.push_back(std::move(next));
+    }
+  collo::Trajectory last = collo::apply_transform(
+      collo::from_solution(deceleration, "deceleration", names, torques),
+      // After whole cycles the legs are back in the half gait's order at its start state, which
+      // periodicity makes the swapped end state: decelerate() starts from swap_legs(end).
+      shift, phases.back().final_state());
+  phases.push_back(std::move(last));
+  collo::StitchOptions options;
+  options.tolerance = floor;
+  options.relative_tolerance = relaxation;
+  options.skip_states = unmatched_states();
+  return collo::stitch(phases, options);
+}
+
+/// The controller's view (6.3.1) at `rate_hz`: per motor position (cubic spline), velocity
+/// (linear) and feed-forward torque (zero-order hold).
+inline collo::Trajectory controller_commands(const collo::Trajectory& stitched, double rate_hz) {
+  const collo::Trajectory fine =
+      collo::resample(stitched, rate_hz, collo::ResampleSpec::second_order(Model::nq));
+  collo::Trajectory out;
+  out.t = fine.t;
+  const int motors[4] = {kLegA.ul, kLegA.ur, kLegB.ul, kLegB.ur};
+  const char* names[4] = {"ULA", "URA", "ULB", "URB"};
+  out.x.resize(fine.rows(), 8);
+  out.u = fine.u;
+  for (int m = 0; m < 4; ++m) {
+    out.x.col(2 * m) = fine.x.col(motors[m]);
+    out.x.col(2 * m + 1) = fine.x.col(Model::nq + motors[m]);
+    out.state_names.push_back(std::string("pos_") + names[m]);
+    out.state_names.push_back(std::string("vel_") + names[m]);
+  }
+  out.control_names = {"torque_ULA", "torque_URA", "torque_ULB", "torque_URB"};
+  out.phase_names = fine.phase_names;
+  out.phase_of_row = fine.phase_of_row;
+  return out;
+}
+
+}  // namespace baleka

@@ -1,0 +1,206 @@
+// SPDX-License-Identifier: MIT
+#pragma once
+// What the dissertation's tables 5-8 report about a solution, the contact order read off it, and
+// the best-solution categories A-H of section 5.3 with a selection rule.
+//
+//   baleka::Metrics m = baleka::metrics_of(model, solution);
+//   std::size_t best = baleka::select(rows, baleka::Selection::parse("weighted:A=1,B=1,D=1,G=1"));
+
+#include <algorithm>
+#include <cstdio>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "baleka_solve.hpp"
+
+namespace baleka {
+
+struct Metrics {
+  double final_time = 0;  ///< t[N] [s]
+  double torque_cost = 0;  ///< J_T (eq. 30)
+  double penalty_cost = 0;  ///< J_GP (eq. 29)
+  double peak_torque = 0;  ///< T_P: the torque of largest magnitude, with its sign [N m]
+  double max_knee_deg = 0;  ///< Theta_MKA [deg]
+  double peak_grf_y = 0;  ///< largest GRF_y of either foot [N]
+  double min_speed = 0, max_speed = 0;  ///< range of the body's forward speed [m/s]
+  int nodes = 0;  ///< N
+  bool flight = false;  ///< some node has both feet off the ground (a run)
+};
+
+/// Contact of one foot per node 1..N of a solution: on the ground (within 1 mm) or pushed
+/// (GRF_y above 1 N) at the node's last collocation point.
+inline collo::contact::Schedule contact_of(const Model& model, const collo::Solution& s, int leg) {
+  const int N = s.intervals, K = s.stages;
+  const Eigen::MatrixXd feet = foot_positions(model, s), f = s.forces();
+  collo::contact::Schedule c(N + 1, false);
+  for (int n = 1; n <= N; ++n) {
+    const int k = n * K;
+    c[n] = feet(k, 2 * leg + 1) < 1e-3 || f(k, leg == 0 ? GRF_A : GRF_B) > 1.0;
+  }
+  return c;
+}
+
+/// A schedule for `nodes` nodes from one for another N: node m takes the contact of the node
+/// holding the same fraction of the horizon (its midpoint).
+inline collo::contact::Schedule transfer_schedule(const collo::contact::Schedule& from, int nodes) {
+  COLLO_CHECK(from.size() >= 2 && nodes >= 1,
+              "cannot transfer a schedule of " << from.size() << " entries to N = " << nodes);
+  const int N = static_cast<int>(from.size()) - 1;
+  collo::contact::Schedule to(nodes + 1, false);
+  for (int m = 1; m <= nodes; ++m) {
+    const double middle = (m - 0.5) / nodes;
+    to[m] = from[std::clamp(static_cast<int>(std::ceil(middle * N)), 1, N)];
+  }
+  return to;
+}
+
+/// "AAAA....BB" style: one character per node, '#' in contact, '.' in flight.
+inline std::string schedule_string(const collo::contact::Schedule& s) {
+  std::string out;
+  for (std::size_t n = 1; n < s.size(); ++n) out += s[n] ? '#' : '.';
+  return out;
+}
+
+inline Metrics metrics_of(const Model& model, const collo::Solution& s) {
+  COLLO_CHECK(s.t.size() >= 2 && s.x.cols() == 2 * Model::nq,
+              "metrics need a Baleka II solution (got " << s.x.cols() << " states)");
+  const Parameters& p = model.parameters();
+  const Kinematics& k = model.kinematics();
+  const int N = s.intervals, K = s.stages;
+  Metrics m;
+  m.nodes = N;
+  m.final_time = s.final_time();
+  const Eigen::MatrixXd f = s.forces(), a = s.auxiliary();
+  constexpr double gp_max = 1e-6;
+  m.min_speed = m.max_speed = s.x(0, Model::nq + XB);
+  for (int i = 0; i < s.t.size(); ++i) {
+    m.min_speed = std::min(m.min_speed, s.x(i, Model::nq + XB));
+    m.max_speed = std::max(m.max_speed, s.x(i, Model::nq + XB));
+    for (const LegIndex& leg : {kLegA, kLegB}) {
+      const double knees[2] = {k.knee_left_angle(s.x(i, leg.ul), s.x(i, leg.ll)),
+                               k.knee_right_angle(s.x(i, leg.ur), s.x(i, leg.lr))};
+      for (double knee : knees) m.max_knee_deg = std::max(m.max_knee_deg, knee * 180 / std::numbers::pi);
+    }
+    if (i == 0) continue;
+    for (int j = 0; j < Model::nu; ++j)
+      if (std::abs(s.u(i, j)) > std::abs(m.peak_torque)) m.peak_torque = s.u(i, j);
+    m.peak_grf_y = std::max({m.peak_grf_y, f(i, GRF_A), f(i, GRF_B)});
+  }
+  for (int n = 1; n <= N; ++n) {
+    const int kn = n * K;
+    const double h = s.t[kn] - s.t[(n - 1) * K];
+    m.torque_cost += h * s.u.row(kn).squaredNorm() / (p.gravity * p.total_mass());
+    for (int foot_aux : {AUX_A, AUX_B})
+      for (int j = 2; j < 6; ++j) m.penalty_cost += 1e3 * gp_max * a(kn, foot_aux + j);
+  }
+  const collo::contact::Schedule ca = contact_of(model, s, 0), cb = contact_of(model, s, 1);
+  for (int n = 1; n <= N; ++n) m.flight = m.flight || (!ca[n] && !cb[n]);
+  return m;
+}
+
+// ------------------------------------------------------------------------- best solution
+/// The categories of 5.3: A least time, B least J_T, C least J_GP, D least |T_P|, E least
+/// maximum knee angle, F least peak GRF_y, G least speed variation, H most nodes.
+inline double category_value(const Metrics& m, char category) {
+  switch (category) {
+    case 'A':
+      return m.final_time;
+    case 'B':
+      return m.torque_cost;
+    case 'C':
+      return m.penalty_cost;
+    case 'D':
+      return std::abs(m.peak_torque);
+    case 'E':
+      return m.max_knee_deg;
+    case 'F':
+      return m.peak_grf_y;
+    case 'G':
+      return m.max_speed - m.min_speed;
+    case 'H':
+      return -m.nodes;
+  }
+  COLLO_CHECK(false, "unknown category '" << category << "' (expected A-H)");
+  return 0;
+}
+
+/// A selection rule: one category, or a weighted sum of the per-category ranks.
+struct Selection {
+  std::vector<std::pair<char, double>> weights;  ///< category, weight
+
+  /// "B" (one category) or "weighted:A=1,B=1,D=1,G=1".
+  static Selection parse(const std::string& text) {
+    Selection s;
+    if (text.size() == 1) {
+      (void)category_value(Metrics{}, text[0]);
+      s.weights.emplace_back(text[0], 1.0);
+      return s;
+    }
+    const std::string prefix = "weighted:";
+    COLLO_CHECK(text.rfind(prefix, 0) == 0,
+                "selection '" << text << "' (expected a category A-H or weighted:A=1,B=2,...)");
+    std::stringstream in(text.substr(prefix.size()));
+    std::string item;
+    while (std::getline(in, item, ',')) {
+      COLLO_CHECK(item.size() >= 3 && item[1] == '=',
+                  "selection item '" << item << "' (expected <category>=<weight>)");
+      (void)category_value(Metrics{}, item[0]);
+      char* end = nullptr;
+      const double w = std::strtod(item.c_str() + 2, &end);
+      COLLO_CHECK(end && *end == '\0' && std::isfinite(w) && w >= 0,
+                  "selection weight '" << item.substr(2) << "' (expected a number >= 0)");
+      s.weights.emplace_back(item[0], w);
+    }
+    COLLO_CHECK(!s.weights.empty(), "selection '" << text << "' names no category");
+    return s;
+  }
+  /// The default: the categories the dissertation weighs for its 1.5 and 4.0 m/s choices (5.3.1:
+  /// "best in Category A, B, D, and G"), equally.
+  static Selection standard() { return parse("weighted:A=1,B=1,D=1,G=1"); }
+  std::string describe() const {
+    std::ostringstream out;
+    for (std::size_t i = 0; i < weights.size(); ++i)
+      out << (i ? " + " : "") << weights[i].second << " x rank(" << weights[i].first << ")";
+    return out.str();
+  }
+};
+
+/// Index of the best row (lowest weighted rank sum; ties to the earlier row). Rank 1 is best in
+/// a category; equal values share a rank.
+inline std::size_t select(const std::vector<Metrics>& rows, const Selection& rule,
+                          std::string* reason = nullptr) {
+  COLLO_CHECK(!rows.empty(), "no solutions to select from");
+  std::vector<double> score(rows.size(), 0.0);
+  for (const auto& [category, weight] : rule.weights)
+    for (std::size_t i = 0; i < rows.size(); ++i) {
+      int rank = 1;
+      for (const Metrics& other : rows)
+        if (category_value(other, category) < category_value(rows[i], category) - 1e-12) ++rank;
+      score[i] += weight * rank;
+    }
+  const std::size_t best = static_cast<std::size_t>(
+      std::min_element(score.begin(), score.end()) - score.begin());
+  if (reason) {
+    std::ostringstream out;
+    out << "row " << best + 1 << " has the lowest score " << score[best] << " of "
+        << rule.describe();
+    *reason = out.str();
+  }
+  return best;
+}
+
+inline std::string table_header() {
+  return "  #   t[N] (s)    J_T      J_GP      T_P (N m)  MKA (deg)  GRF_y (N)  Xb' (m/s)     N   "
+         "gait";
+}
+inline std::string table_row(int index, const Metrics& m) {
+  char line[200];
+  std::snprintf(line, sizeof line,
+                "%3d   %7.3f  %7.3f  %9.2e  %9.2f  %9.2f  %9.2f  %5.2f-%-5.2f  %4d   %s", index,
+                m.final_time, m.torque_cost, m.penalty_cost, m.peak_torque, m.max_knee_deg,
+                m.peak_grf_y, m.min_speed, m.max_speed, m.nodes, m.flight ? "run" : "walk");
+  return line;
+}
+
+}  // namespace baleka

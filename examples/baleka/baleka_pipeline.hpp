@@ -1,0 +1,356 @@
+// SPDX-License-Identifier: MIT
+#pragma once
+// The whole locomotion job of one speed, as the `baleka` program runs it: contact-order search,
+// transfer to Radau-2, seeded restarts, best-solution selection, acceleration, deceleration,
+// stitching and the controller export, with progress lines and an output directory that is
+// written completely or not at all.
+
+#include <chrono>
+#include <filesystem>
+#include <fstream>
+#include <iostream>
+#include <mutex>
+#include <nlohmann/json.hpp>
+
+#include "baleka_locomotion.hpp"
+
+namespace baleka {
+
+struct PipelineOptions {
+  double speed = 1.5;                ///< X_bDes [m/s]
+  bool search = true;                ///< BWE contact-order search (else algorithms 1-3's order)
+  int search_nodes = 100;            ///< N of the search
+  int nodes = 50;                    ///< N of the Radau-2 gait
+  int seeds = 2;                     ///< seeded restarts around the transferred gait
+  std::uint64_t seed = 1;            ///< base seed of the restarts
+  int threads = 2;                   ///< restart threads
+  double seed_fraction = 0.05;       ///< perturbation, a fraction of each state's range
+  std::string selection = "weighted:A=1,B=1,D=1,G=1";
+  bool acceleration_phase = true;    ///< solve the acceleration
+  bool deceleration_phase = true;    ///< solve the deceleration
+  bool stitch = true;                ///< stitch and export (needs both transitions)
+  TransitionOptions acceleration{50, 0.6, 0.1, 0.02, 160};
+  TransitionOptions deceleration{50, 0.5, 0.1, 0.02, 160};
+  int cycles = 2;                    ///< full gait cycles in the stitched trajectory
+  double rate_hz = 1000;             ///< controller export rate
+  int max_iterations = 1000;         ///< Ipopt, per stage
+  std::string out_dir;               ///< empty: write nothing
+  bool overwrite = false;            ///< replace an existing output directory
+};
+
+/// Writes a Baleka solution on its collocation grid (time, q, qd, qdd, torques, forces, slip
+/// speeds and penalties, foot positions), atomically.
+inline void write_solution_csv(const std::string& path, const Model& model,
+                               const collo::Solution& s) {
+  static const char* forces[10] = {"lambda_Ax", "lambda_Ay", "lambda_Bx", "lambda_By", "GRF_yA",
+                                   "GRF_x+A",   "GRF_x-A",   "GRF_yB",    "GRF_x+B",   "GRF_x-B"};
+  static const char* aux[6] = {"V_x+", "V_x-", "GP_contact", "GP_friction", "GP_slip+", "GP_slip-"};
+  const std::string tmp = path + ".tmp";
+  {
+    std::ofstream out(tmp);
+    COLLO_CHECK(out.good(), "cannot open '" << tmp << "' for writing");
+    out.precision(12);
+    out << "t,node";
+    const std::vector<std::string> names = state_names();
+    for (const std::string& c : names) out << ',' << c;
+    for (int i = 0; i < Model::nq; ++i) out << ",d" << names[Model::nq + i];
+    for (const std::string& c : torque_names()) out << ',' << c;
+    for (const char* c : forces) out << ',' << c;
+    for (const char* foot : {"A", "B"})
+      for (const char* c : aux) out << ',' << c << foot;
+    out << ",PF_xA,PF_yA,PF_xB,PF_yB\n";
+    const Eigen::MatrixXd feet = foot_positions(model, s);
+    const Eigen::MatrixXd qdd = s.qdd(), f = s.forces(), a = s.auxiliary();
+    constexpr double gp_max = 1e-6;  // penalties are stored as GP / GP_max
+    for (int k = 0; k < s.t.size(); ++k) {
+      out << s.t[k] << ',' << s.node[k];
+      for (int i = 0; i < 24; ++i) out << ',' << s.x(k, i);
+      for (int i = 0; i < 12; ++i) out << ',' << qdd(k, i);
+      for (int i = 0; i < 4; ++i) out << ',' << s.u(k, i);
+      for (int i = 0; i < 10; ++i) out << ',' << f(k, i);
+      for (int i = 0; i < 12; ++i) out << ',' << ((i % 6) >= 2 ? gp_max * a(k, i) : a(k, i));
+      for (int i = 0; i < 4; ++i) out << ',' << feet(k, i);
+      out << '\n';
+    }
+    out.flush();
+    COLLO_CHECK(out.good(), "failed writing '" << tmp << "'");
+  }
+  std::error_code ec;
+  std::filesystem::rename(tmp, path, ec);
+  if (ec) {
+    std::filesystem::remove(tmp);
+    COLLO_CHECK(false, "cannot rename '" << tmp << "' to '" << path << "': " << ec.message());
+  }
+}
+
+/// An output directory built under a temporary name and moved into place by commit(): a run
+/// that fails leaves no half-written directory, and an existing one is never mixed with new
+/// files (it is refused, or replaced whole with `overwrite`).
+class OutputDirectory {
+ public:
+  OutputDirectory(std::string path, bool overwrite) : path_(std::move(path)), overwrite_(overwrite) {
+    namespace fs = std::filesystem;
+    COLLO_CHECK(!path_.empty(), "output directory is empty (expected a path)");
+    COLLO_CHECK(overwrite_ || !fs::exists(path_),
+                "output directory '" << path_
+                                     << "' exists (expected a new path, or --overwrite to replace it)");
+    const fs::path parent = fs::absolute(path_).parent_path();
+    std::error_code ec;
+    fs::create_directories(parent, ec);
+    staging_ = (parent / (fs::path(path_).filename().string() + ".partial")).string();
+    fs::remove_all(staging_, ec);
+    fs::create_directory(staging_, ec);
+    COLLO_CHECK(!ec && fs::is_directory(staging_),
+                "cannot create output directory '" << staging_ << "': " << ec.message());
+  }
+  ~OutputDirectory() {
+    if (!committed_) {
+      std::error_code ec;
+      std::filesystem::remove_all(staging_, ec);
+    }
+  }
+  OutputDirectory(const OutputDirectory&) = delete;
+  OutputDirectory& operator=(const OutputDirectory&) = delete;
+
+  std::string file(const std::string& name) const { return staging_ + "/" + name; }
+  const std::string& path() const { return path_; }
+
+  void commit() {
+    namespace fs = std::filesystem;
+    std::error_code ec;
+    if (fs::exists(path_)) {
+      COLLO_CHECK(overwrite_, "output directory '" << path_ << "' appeared during the run");
+      fs::remove_all(path_, ec);
+      COLLO_CHECK(!ec, "cannot replace '" << path_ << "': " << ec.message());
+    }
+    fs::rename(staging_, path_, ec);
+    COLLO_CHECK(!ec, "cannot move '" << staging_ << "' to '" << path_ << "': " << ec.message());
+    committed_ = true;
+  }
+
+ private:
+  std::string path_, staging_;
+  bool overwrite_;
+  bool committed_ = false;
+};
+
+inline nlohmann::json metrics_json(const Metrics& m) {
+  return {{"t_N", m.final_time},        {"J_T", m.torque_cost},      {"J_GP", m.penalty_cost},
+          {"T_P", m.peak_torque},       {"max_knee_deg", m.max_knee_deg},
+          {"peak_GRF_y", m.peak_grf_y}, {"speed_min", m.min_speed},  {"speed_max", m.max_speed},
+          {"N", m.nodes},               {"gait", m.flight ? "run" : "walk"}};
+}
+
+inline nlohmann::json stages_json(const GaitResult& r) {
+  nlohmann::json j;
+  for (const auto& [name, s] : {std::pair{"stage1", &r.penalty}, std::pair{"stage2", &r.final}})
+    j[name] = {{"status", s->solver_status},     {"iterations", s->iterations},
+               {"objective", s->objective},      {"solve_seconds", s->solve_seconds},
+               {"eval_seconds", s->eval_seconds}, {"worst_violation", s->worst_violation}};
+  return j;
+}
+
+struct PipelineResult {
+  bool ok = false;
+  std::string failure;  ///< the stage that failed and its Ipopt status
+  nlohmann::json summary;
+};
+
+/// Runs the pipeline, printing progress to `log`.
+inline PipelineResult run_pipeline(const PipelineOptions& o, std::ostream& log) {
+  COLLO_CHECK(std::isfinite(o.speed) && o.speed > 0,
+              "speed is " << o.speed << " m/s (expected > 0)");
+  COLLO_CHECK(o.nodes >= 2 && o.search_nodes >= 2,
+              "N is " << std::min(o.nodes, o.search_nodes) << " (expected N >= 2)");
+  COLLO_CHECK(o.seeds >= 0, "seeds is " << o.seeds << " (expected >= 0)");
+  COLLO_CHECK(o.rate_hz > 0, "export rate is " << o.rate_hz << " Hz (expected > 0)");
+  const Selection rule = Selection::parse(o.selection);
+  std::optional<OutputDirectory> out;
+  if (!o.out_dir.empty()) out.emplace(o.out_dir, o.overwrite);
+
+  const auto start = std::chrono::steady_clock::now();
+  const auto elapsed = [&] {
+    return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  };
+  std::mutex log_mutex;
+  const Progress say = [&](const std::string& line) {
+    std::lock_guard<std::mutex> lock(log_mutex);
+    char stamp[32];
+    std::snprintf(stamp, sizeof stamp, "[%7.1f s] ", elapsed());
+    log << stamp << line << std::endl;
+  };
+  const collo::IpoptOptions ipopt = ipopt_options(o.max_iterations);
+  PipelineResult result;
+  nlohmann::json& j = result.summary;
+  j["speed"] = o.speed;
+  j["seed"] = o.seed;
+  j["selection"] = rule.describe();
+
+  // 1. Contact order: BWE search over table 4, or the dissertation's order.
+  GaitOptions gait = radau_setup(o.speed, o.nodes);
+  const GuessPattern dissertation = default_pattern(o.speed, o.nodes);
+  gait.contact_a = dissertation.a;
+  gait.contact_b = dissertation.b;
+  std::string order_source = "the dissertation's order (algorithms 1-3)";
+  if (o.search) {
+    say("contact-order search: Backward Euler, N = " + std::to_string(o.search_nodes) +
+        ", table 4's setups for " + std::to_string(o.speed) + " m/s");
+    const std::vector<Candidate> found = search_contact_order(o.speed, o.search_nodes, ipopt, say);
+    std::vector<Metrics> rows;
+    std::vector<std::size_t> which;
+    nlohmann::json js = nlohmann::json::array();
+    for (std::size_t i = 0; i < found.size(); ++i) {
+      js.push_back({{"label", found[i].label}, {"stages", stages_json(found[i].result)}});
+      if (!found[i].ok()) continue;
+      js.back()["metrics"] = metrics_json(found[i].metrics);
+      rows.push_back(found[i].metrics);
+      which.push_back(i);
+    }
+    j["search"] = js;
+    if (rows.empty()) {
+      say("search: no setup reached Solve_Succeeded; using the dissertation's contact order");
+    } else {
+      say("search results (tables 5's columns):\n" + table_header());
+      for (std::size_t r = 0; r < rows.size(); ++r)
+        say(table_row(static_cast<int>(which[r]) + 1, rows[r]));
+      std::string reason;
+      const std::size_t best = which[select(rows, rule, &reason)];
+      const Model search_model = detail::gait_model(found[best].options);
+      gait.contact_a = transfer_schedule(contact_of(search_model, found[best].result.final, 0), o.nodes);
+      gait.contact_b = transfer_schedule(contact_of(search_model, found[best].result.final, 1), o.nodes);
+      order_source = "search " + std::to_string(best + 1) + " (" + reason + ")";
+      if (out) write_solution_csv(out->file("search.csv"), search_model, found[best].result.final);
+    }
+  }
+  say("contact order from " + order_source + ":\n  foot A " + schedule_string(*gait.contact_a) +
+      "\n  foot B " + schedule_string(*gait.contact_b));
+  j["contact_order"] = {{"source", order_source},
+                        {"A", schedule_string(*gait.contact_a)},
+                        {"B", schedule_string(*gait.contact_b)}};
+
+  // 2. Radau-2 with the contact order, then seeded restarts around it.
+  const Candidate transfer = run_candidate("transfer", gait, ipopt);
+  say("radau2 N = " + std::to_string(o.nodes) + " with the contact order: " +
+      stage_summary(transfer.result));
+  j["transfer"] = stages_json(transfer.result);
+  if (!transfer.ok()) {
+    result.failure = "the Radau-2 gait ended with " + transfer.result.final.solver_status;
+    j["failure"] = result.failure;
+    return result;
+  }
+  std::vector<Candidate> candidates{transfer};
+  if (o.seeds > 0) {
+    say("seeded restarts: " + std::to_string(o.seeds) + " from base seed " +
+        std::to_string(o.seed) + " on " + std::to_string(o.threads) + " threads");
+    auto restarts = collo::run_restarts(o.seeds, o.seed, o.threads, [&](int i, std::uint64_t s) {
+      const collo::Solution guess =
+          perturbed_guess(transfer.result.final, gait, o.seed_fraction, s);
+      GaitOptions isolated = gait;
+      isolated.isolated = true;  // one process per restart: MUMPS is not thread-safe
+      Candidate c = run_candidate("seed " + std::to_string(i + 1), isolated, ipopt, &guess);
+      say("restart " + std::to_string(i + 1) + " (seed " + std::to_string(s) +
+          "): " + stage_summary(c.result));
+      return c;
+    });
+    nlohmann::json jr = nlohmann::json::array();
+    for (auto& r : restarts) {
+      nlohmann::json entry = {{"restart", r.index + 1}, {"seed", r.seed}};
+      if (!r.ok()) {
+        say("restart " + std::to_string(r.index + 1) + " failed: " + r.error);
+        entry["error"] = r.error;
+      } else {
+        entry["stages"] = stages_json(r.value->result);
+        if (r.value->ok()) {
+          entry["metrics"] = metrics_json(r.value->metrics);
+          candidates.push_back(std::move(*r.value));
+        }
+      }
+      jr.push_back(entry);
+    }
+    j["restarts"] = jr;
+  }
+  std::vector<Metrics> rows;
+  for (const Candidate& c : candidates) rows.push_back(c.metrics);
+  say("gait candidates (table 6's columns; 1 = the transfer, then the restarts that succeeded):\n" +
+      table_header());
+  for (std::size_t r = 0; r < rows.size(); ++r) say(table_row(static_cast<int>(r) + 1, rows[r]));
+  std::string reason;
+  const std::size_t best = select(rows, rule, &reason);
+  const Candidate& chosen = candidates[best];
+  say("selected " + chosen.label + ": " + reason);
+  j["gait"] = {{"selected", chosen.label}, {"reason", reason}, {"metrics", metrics_json(chosen.metrics)}};
+  const Model gait_model = detail::gait_model(chosen.options);
+  if (out) write_solution_csv(out->file("gait.csv"), gait_model, chosen.result.final);
+
+  // 3. Acceleration from standby and deceleration to it.
+  const collo::Solution& g = chosen.result.final;
+  const collo::contact::Schedule ca = *chosen.options.contact_a, cb = *chosen.options.contact_b;
+  const int N = chosen.options.nodes;
+  const Model tm = detail::transition_model(o.acceleration.knee_max_deg);
+  GaitResult acc, dec;
+  const auto transition = [&](const char* name, GaitResult& r, auto&& solve_it,
+                              const TransitionOptions& t) {
+    r = solve_it();
+    say(std::string(name) + ": radau2 N = " + std::to_string(t.nodes) + ", TT " +
+        std::to_string(t.duration) + " s: " + stage_summary(r));
+    j[name] = stages_json(r);
+    if (!r.final.success()) {
+      result.failure = std::string(name) + " ended with " + r.final.solver_status;
+      j["failure"] = result.failure;
+      return false;
+    }
+    j[name]["metrics"] = metrics_json(metrics_of(tm, r.final));
+    if (out) write_solution_csv(out->file(std::string(name) + ".csv"), tm, r.final);
+    return true;
+  };
+  if (o.acceleration_phase &&
+      !transition("acceleration", acc, [&] {
+        return accelerate(g.x.row(0).transpose(), ca[1], cb[1], o.acceleration, ipopt);
+      }, o.acceleration))
+    return result;
+  // After whole cycles the legs are in the swapped half's end state.
+  if (o.deceleration_phase &&
+      !transition("deceleration", dec, [&] {
+        return decelerate(swap_legs(g.x.bottomRows(1).transpose()), cb[N], ca[N], o.deceleration,
+                          ipopt);
+      }, o.deceleration))
+    return result;
+
+  if (o.stitch && o.acceleration_phase && o.deceleration_phase) {
+    // 4. Stitch and export.
+    const collo::Trajectory stitched =
+        stitch_locomotion(acc.final, g, o.cycles, dec.final, o.acceleration.relaxation,
+                          o.acceleration.floor);
+    const collo::Trajectory commands = controller_commands(stitched, o.rate_hz);
+    say("stitched: acceleration + " + std::to_string(o.cycles) + " cycles + deceleration, " +
+        std::to_string(stitched.final_time()) + " s, x_b " +
+        std::to_string(stitched.final_state()[XB]) + " m; " + std::to_string(commands.rows()) +
+        " commands at " + std::to_string(o.rate_hz) + " Hz");
+    j["stitched"] = {{"duration", stitched.final_time()},
+                     {"distance", stitched.final_state()[XB]},
+                     {"cycles", o.cycles},
+                     {"rows", stitched.rows()},
+                     {"commands", commands.rows()},
+                     {"rate_hz", o.rate_hz}};
+    if (out) {
+      collo::write_csv(stitched, out->file("stitched.csv"));
+      collo::write_csv(commands, out->file("commands.csv"));
+    }
+  }
+  j["total_seconds"] = elapsed();
+  result.ok = true;
+  if (out) {
+    const std::string path = out->file("summary.json");
+    {
+      std::ofstream f(path + ".tmp");
+      f << j.dump(2) << '\n';
+      COLLO_CHECK(f.good(), "failed writing '" << path << ".tmp'");
+    }
+    std::filesystem::rename(path + ".tmp", path);
+    out->commit();
+    say("outputs in " + out->path() + "/");
+  }
+  return result;
+}
+
+}  // namespace baleka

@@ -1,0 +1,77 @@
+// SPDX-License-Identifier: MIT
+// Solves in child processes: the same answer as in this process, several at once on threads
+// (which Ipopt's MUMPS does not survive in one process), and a crash reported, not inherited.
+
+#include <catch2/catch.hpp>
+#include <collo/multistart.hpp>
+#include <collo/solvers/ipopt.hpp>
+#include <collo/solvers/isolated.hpp>
+#include <cstdlib>
+
+#include "../support/test_policies.hpp"
+
+namespace {
+
+collo::OptimalControlProblem<collo_test::DoubleIntegrator> rest_to_rest(double distance) {
+  collo::OptimalControlProblem problem(collo_test::DoubleIntegrator{}, collo::radau_iia(3),
+                                       collo::Mesh::fixed(10, 2.0));
+  problem.fix_initial_state(Eigen::Vector2d(0, 0));
+  problem.fix_final_state(Eigen::Vector2d(distance, 0));
+  problem.add_cost(collo::ControlEffort(1.0));
+  return problem;
+}
+
+/// x'' = u, but the process aborts as soon as the solver tries a control above 0.1.
+struct AbortingIntegrator {
+  static constexpr int nx = 2, nu = 1;
+  template <class T>
+  void dynamics(const collo::Vector<T, 2>& x, const collo::Vector<T, 1>& u,
+                collo::Vector<T, 2>& xdot) const {
+    if (collo::value(u[0]) > 0.1) std::abort();
+    xdot[0] = x[1];
+    xdot[1] = u[0];
+  }
+};
+
+}  // namespace
+
+TEST_CASE("an isolated solve returns what an ordinary solve returns", "[solvers][isolated]") {
+  const auto problem = rest_to_rest(1.0);
+  const collo::Solution here = collo::solve(problem, collo::IpoptOptions{});
+  const collo::Solution there = collo::solve_isolated(problem, collo::IpoptOptions{});
+  REQUIRE(here.success());
+  REQUIRE(there.success());
+  CHECK(there.solver_status == "Solve_Succeeded");
+  CHECK(there.iterations == here.iterations);
+  CHECK(there.objective == Approx(12.0 / 8.0).epsilon(1e-8));
+  CHECK((there.primal - here.primal).cwiseAbs().maxCoeff() < 1e-12);
+  CHECK(there.evaluations.hessian_calls > 0);  // the child's counts, carried back
+  CHECK(there.x.rows() == here.x.rows());
+}
+
+TEST_CASE("isolated solves run at once on several threads", "[solvers][isolated]") {
+  const auto results = collo::run_restarts(4, 7, 2, [](int i, std::uint64_t) {
+    return collo::solve_isolated(rest_to_rest(1.0 + i), collo::IpoptOptions{});
+  });
+  REQUIRE(results.size() == 4);
+  for (int i = 0; i < 4; ++i) {
+    REQUIRE(results[i].ok());
+    const collo::Solution& s = *results[i].value;
+    CHECK(s.success());
+    // Cost 12 d^2 / T^3 for distance d.
+    CHECK(s.objective == Approx(12.0 * (1.0 + i) * (1.0 + i) / 8.0).epsilon(1e-8));
+  }
+}
+
+TEST_CASE("a solve that crashes is reported with its signal", "[solvers][isolated]") {
+  collo::OptimalControlProblem problem(AbortingIntegrator{}, collo::radau_iia(2),
+                                       collo::Mesh::fixed(5, 2.0));
+  problem.fix_initial_state(Eigen::Vector2d(0, 0));
+  problem.fix_final_state(Eigen::Vector2d(1, 0));
+  problem.add_cost(collo::ControlEffort(1.0));
+  const collo::Solution s = collo::solve_isolated(problem, collo::IpoptOptions{});
+  CHECK_FALSE(s.success());
+  CHECK(s.status == collo::SolveStatus::error);
+  CHECK(s.solver_status == "Solver_Process_Died");
+  CHECK_THAT(s.message, Catch::Contains("signal 6"));
+}
