@@ -9,6 +9,10 @@ packages=(
   # ipopt.pc links -llapack -lblas, but coinor-libipopt-dev does not depend on their -dev
   # packages (only on the runtime libraries), so a fresh machine would fail to link.
   liblapack-dev libblas-dev
+  # OpenBLAS (single-threaded build) takes over libblas.so.3/liblapack.so.3 through Debian's
+  # alternatives: MUMPS's dense kernels run 3-4x faster than on the reference BLAS
+  # (docs/benchmarks.md). Serial, because collo runs parallel restarts as processes.
+  libopenblas0-serial
   catch2 libbenchmark-dev libcli11-dev nlohmann-json3-dev
   clang-format
 )

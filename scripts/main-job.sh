@@ -1,25 +1,31 @@
 #!/usr/bin/env bash
-# The main job: build the examples and solve the cart-pole swing-up, writing out/cartpole.csv.
-# This becomes the Baleka II biped pipeline once that example lands; for now it runs the
-# cart-pole (examples/cartpole).
-#   COLLO_JOBS   parallel build jobs (default 2)
+# The main job: build the Baleka II example and run its whole locomotion pipeline at 1.5 m/s
+# (contact-order search, Radau-2 transfer, seeded restarts, best-solution selection,
+# acceleration, deceleration, stitching, 1 kHz controller export), writing out/.
+#   COLLO_JOBS      parallel build jobs (default 2)
+#   COLLO_OUT       output directory (default out; replaced if it exists)
+#   COLLO_PIPELINE  extra options for `baleka pipeline` (see build/examples/baleka/baleka pipeline --help)
 set -euo pipefail
 cd "$(dirname "${BASH_SOURCE[0]}")/.."
 
 jobs="${COLLO_JOBS:-2}"
+out="${COLLO_OUT:-out}"
 
 bash scripts/install-deps.sh
 
 echo "+ cmake -S . -B build -DCMAKE_BUILD_TYPE=Release -DCOLLO_BUILD_EXAMPLES=ON"
 cmake -S . -B build -DCMAKE_BUILD_TYPE=Release -DCOLLO_BUILD_EXAMPLES=ON
-echo "+ cmake --build build --target cartpole -j${jobs}"
-cmake --build build --target cartpole -j"${jobs}"
+echo "+ cmake --build build --target baleka -j${jobs}"
+cmake --build build --target baleka -j"${jobs}"
 
-mkdir -p out
-echo "+ build/examples/cartpole/cartpole --integrator radau3 --nodes 30 --out out/cartpole.csv"
-build/examples/cartpole/cartpole --integrator radau3 --nodes 30 --out out/cartpole.csv
-if [[ ! -s out/cartpole.csv ]]; then
-  echo "main-job: cartpole did not write out/cartpole.csv" >&2
-  exit 1
-fi
-echo "main-job: wrote out/cartpole.csv"
+# shellcheck disable=SC2086
+echo "+ build/examples/baleka/baleka pipeline --speed 1.5 --out ${out} --overwrite ${COLLO_PIPELINE:-}"
+# shellcheck disable=SC2086
+build/examples/baleka/baleka pipeline --speed 1.5 --out "${out}" --overwrite ${COLLO_PIPELINE:-}
+for f in gait.csv acceleration.csv deceleration.csv stitched.csv commands.csv summary.json; do
+  if [[ ! -s "${out}/${f}" ]]; then
+    echo "main-job: the pipeline did not write ${out}/${f}" >&2
+    exit 1
+  fi
+done
+echo "main-job: outputs in ${out}/ (commands.csv is the 1 kHz controller trajectory)"

@@ -45,7 +45,8 @@ collo_add_test(NAME transcription SOURCES transcription/derivatives.test.cpp
 collo_add_test(NAME trajectory SOURCES trajectory/stitch.test.cpp trajectory/resample.test.cpp
   trajectory/multistart.test.cpp)
 if(TARGET collo::ipopt)
-  collo_add_test(NAME baleka_tests SOURCES examples/baleka.test.cpp LIBRARIES collo::ipopt)
+  collo_add_test(NAME baleka_tests SOURCES examples/baleka.test.cpp
+    examples/baleka_locomotion.test.cpp LIBRARIES collo::ipopt)
   collo_add_test(NAME solvers SOURCES solvers/double_integrator.test.cpp solvers/coupling.test.cpp
     solvers/isolated.test.cpp
     LIBRARIES collo::ipopt)
@@ -73,6 +74,19 @@ if(TARGET baleka)
   collo_add_cli_test(NAME baleka-solver-failure EXIT 1 MATCH "Maximum_Iterations_Exceeded"
     NO_FILE ${CMAKE_CURRENT_BINARY_DIR}/baleka-failed.csv
     COMMAND ${bk} high-drop --nodes 10 --max-iter 2 --out ${CMAKE_CURRENT_BINARY_DIR}/baleka-failed.csv)
+  collo_add_cli_test(NAME baleka-negative-speed EXIT 2 MATCH "speed is -1 m/s \\(expected > 0\\)"
+    COMMAND ${bk} pipeline --speed -1)
+  collo_add_cli_test(NAME baleka-gait-too-few-nodes EXIT 2 MATCH "expected N >= 2"
+    COMMAND ${bk} gait --nodes 1)
+  collo_add_cli_test(NAME baleka-unwritable-out EXIT 2 MATCH "cannot create output directory"
+    COMMAND ${bk} pipeline --out /proc/collo-cannot-write-here/out)
+  collo_add_cli_test(NAME baleka-existing-out EXIT 2 MATCH "exists \\(expected a new path, or --overwrite"
+    COMMAND ${bk} pipeline --out ${CMAKE_CURRENT_SOURCE_DIR})
+  collo_add_cli_test(NAME baleka-bad-selection EXIT 2 MATCH "unknown category 'Z'"
+    COMMAND ${bk} pipeline --select Z)
+  collo_add_cli_test(NAME baleka-pipeline-failure EXIT 1 MATCH "ended with Maximum_Iterations_Exceeded; no results written"
+    NO_FILE ${CMAKE_CURRENT_BINARY_DIR}/baleka-failed-out
+    COMMAND ${bk} pipeline --no-search --nodes 10 --max-iter 2 --out ${CMAKE_CURRENT_BINARY_DIR}/baleka-failed-out)
 endif()
 
 if(TARGET cartpole)

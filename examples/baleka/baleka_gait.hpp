@@ -151,45 +151,44 @@ inline Eigen::Vector2d foot_path(const collo::contact::Schedule& in_contact, dou
 }
 }  // namespace detail
 
-inline collo::Solution kinematic_guess(const Model& model, const GaitOptions& o) {
-  const int N = o.nodes;
-  const GuessPattern pattern = default_pattern(o.speed, N);
-  const collo::contact::Schedule& sa = o.contact_a ? *o.contact_a : pattern.a;
-  const collo::contact::Schedule& sb = o.contact_b ? *o.contact_b : pattern.b;
+/// A guess from paths: the body's (x_b, y_b)(s) and each foot's world position (s) for s in
+/// [0, 1] over a horizon T, with a foot's weight share where `in_contact(leg, node)`. Leg angles
+/// from the inverse kinematics (the foot kept 0.18-0.42 m from the hips), rates and
+/// accelerations from central differences.
+template <class Body, class Foot>
+collo::Solution guess_from_paths(const Model& model, double T, const Body& body, const Foot& foot,
+                                 const collo::contact::Schedule* schedules[2]) {
   const Kinematics& k = model.kinematics();
   const Parameters& p = model.parameters();
   constexpr int nq = Model::nq, M = 200;
-  const double T = o.duration, distance = o.speed * T, yb = 0.33;
+  const int N = static_cast<int>(schedules[0]->size()) - 1;
   collo::Solution g;
   g.t = Eigen::VectorXd::LinSpaced(M + 1, 0.0, T);
   g.x = Eigen::MatrixXd::Zero(M + 1, 2 * nq);
   g.stage = Eigen::MatrixXd::Zero(M + 1, nq + Model::nu + Model::nf + Model::na);
   const LegIndex legs[2] = {kLegA, kLegB};
-  const collo::contact::Schedule* schedules[2] = {&sa, &sb};
   for (int i = 0; i <= M; ++i) {
-    const double s = static_cast<double>(i) / M, xb = distance * s;
-    g.x(i, XB) = xb;
-    g.x(i, YB) = yb;
+    const double s = static_cast<double>(i) / M;
+    const Eigen::Vector2d b = body(s);
+    g.x(i, XB) = b.x();
+    g.x(i, YB) = b.y();
+    const int node = std::clamp(static_cast<int>(std::ceil(s * N)), 1, N);
     int in_contact = 0;
     for (int l = 0; l < 2; ++l) {
-      Eigen::Vector2d rel = detail::foot_path(*schedules[l], s, distance) - Eigen::Vector2d(xb, yb);
-      // Keep the foot within the leg's reach (0.18 .. 0.42 m from the hips).
+      Eigen::Vector2d rel = foot(l, s) - b;
       const double r = rel.norm();
-      rel *= std::clamp(r, 0.18, 0.42) / r;
+      rel *= std::clamp(r, 0.18, 0.42) / std::max(r, 1e-9);
       const LegAngles a = leg_inverse_kinematics(k, rel);
       g.x(i, legs[l].ul) = a.ul;
       g.x(i, legs[l].ll) = a.ll;
       g.x(i, legs[l].ur) = a.ur;
       g.x(i, legs[l].lr) = a.lr;
-      const int node = std::clamp(static_cast<int>(std::ceil(s * N)), 1, N);
       in_contact += (*schedules[l])[node] ? 1 : 0;
     }
-    for (int l = 0; l < 2; ++l) {
-      const int node = std::clamp(static_cast<int>(std::ceil(s * N)), 1, N);
+    for (int l = 0; l < 2; ++l)
       if ((*schedules[l])[node])
         g.stage(i, nq + Model::nu + (l == 0 ? GRF_A : GRF_B)) =
             p.total_mass() * p.gravity / in_contact;
-    }
   }
   const double dt = T / M;
   for (int i = 0; i <= M; ++i) {
@@ -201,6 +200,18 @@ inline collo::Solution kinematic_guess(const Model& model, const GaitOptions& o)
     g.stage.row(i).head(nq) = (g.x.row(hi).tail(nq) - g.x.row(lo).tail(nq)) / ((hi - lo) * dt);
   }
   return g;
+}
+
+inline collo::Solution kinematic_guess(const Model& model, const GaitOptions& o) {
+  const GuessPattern pattern = default_pattern(o.speed, o.nodes);
+  const collo::contact::Schedule& sa = o.contact_a ? *o.contact_a : pattern.a;
+  const collo::contact::Schedule& sb = o.contact_b ? *o.contact_b : pattern.b;
+  const collo::contact::Schedule* schedules[2] = {&sa, &sb};
+  const double distance = o.speed * o.duration;
+  return guess_from_paths(
+      model, o.duration, [&](double s) { return Eigen::Vector2d(distance * s, 0.33); },
+      [&](int leg, double s) { return detail::foot_path(*schedules[leg], s, distance); },
+      schedules);
 }
 
 /// The half-gait problem with the given cost.
@@ -266,6 +277,15 @@ inline Problem make_gait(const Model& model, const GaitOptions& o, Cost cost) {
   return problem;
 }
 
+/// The Solution of a stage that was not run.
+inline collo::Solution skipped_stage() {
+  collo::Solution s;
+  s.status = collo::SolveStatus::success;
+  s.solver_status = "skipped";
+  s.message = "contact order given: J_GP = 0, no penalty stage";
+  return s;
+}
+
 struct GaitResult {
   collo::Solution penalty;  ///< stage 1: J_GP only
   collo::Solution final;    ///< stage 2: J_GP + J_T
@@ -277,13 +297,21 @@ inline GaitResult solve_gait(const GaitOptions& o, const collo::IpoptOptions& ip
                              const collo::IpoptOptions* second_stage = nullptr) {
   const Model model = detail::gait_model(o);
   GaitResult r;
-  Problem first = make_gait(model, o, Cost::penalty);
-  if (guess) first.set_guess(*guess);
   const auto solve = [&](const Problem& p, const collo::IpoptOptions& options) {
     return o.isolated ? collo::solve_isolated(p, options) : collo::solve(p, options);
   };
-  r.penalty = solve(first, ipopt);
   Problem second = make_gait(model, o, Cost::penalty_and_torque);
+  if (o.contact_a && o.contact_b) {
+    // With both contact orders given there are no penalties (J_GP = 0): stage 1 would only look
+    // for a feasible point, which stage 2 does anyway.
+    r.penalty = skipped_stage();
+    if (guess) second.set_guess(*guess);
+    r.final = solve(second, second_stage ? *second_stage : ipopt);
+    return r;
+  }
+  Problem first = make_gait(model, o, Cost::penalty);
+  if (guess) first.set_guess(*guess);
+  r.penalty = solve(first, ipopt);
   if (r.penalty.primal.size() > 0) second.set_guess(r.penalty);
   r.final = solve(second, second_stage ? *second_stage : ipopt);
   return r;

@@ -54,9 +54,14 @@ struct Candidate {
 
 inline std::string stage_summary(const GaitResult& r) {
   char line[200];
-  std::snprintf(line, sizeof line, "%s/%s, %d+%d iterations, %.1f s", r.penalty.solver_status.c_str(),
-                r.final.solver_status.c_str(), r.penalty.iterations, r.final.iterations,
-                r.penalty.solve_seconds + r.final.solve_seconds);
+  if (r.penalty.solver_status == "skipped")
+    std::snprintf(line, sizeof line, "%s, %d iterations, %.1f s (%.1f s in collo)",
+                  r.final.solver_status.c_str(), r.final.iterations, r.final.solve_seconds,
+                  r.final.eval_seconds);
+  else
+    std::snprintf(line, sizeof line, "%s/%s, %d+%d iterations, %.1f s", r.penalty.solver_status.c_str(),
+                  r.final.solver_status.c_str(), r.penalty.iterations, r.final.iterations,
+                  r.penalty.solve_seconds + r.final.solve_seconds);
   return line;
 }
 
@@ -66,6 +71,29 @@ inline Candidate run_candidate(std::string label, const GaitOptions& o,
   Candidate c{std::move(label), o, solve_gait(o, ipopt, guess), {}};
   if (c.result.final.primal.size() > 0 && c.result.final.t.size() > 1)
     c.metrics = metrics_of(detail::gait_model(o), c.result.final);
+  return c;
+}
+
+/// One search solve. Stage 1 (J_GP) has no contact order: the complementarity of eqs. 23-26
+/// finds one. Stage 2 (J_GP + J_T) keeps the order stage 1 found (smooth scheduled contact):
+/// with the complementarity rows kept, stage 2 crawls (Maximum_Iterations_Exceeded at 500
+/// iterations on the 1.5 m/s setup 1, every product degenerate at GP -> 0; docs/baleka.md).
+inline Candidate search_candidate(std::string label, const GaitOptions& o,
+                                  const collo::IpoptOptions& ipopt) {
+  const Model model = detail::gait_model(o);
+  Candidate c{std::move(label), o, {}, {}};
+  Problem first = make_gait(model, o, Cost::penalty);
+  c.result.penalty = collo::solve(first, ipopt);
+  if (!c.result.penalty.success()) {
+    c.result.final = c.result.penalty;
+    return c;
+  }
+  c.options.contact_a = contact_of(model, c.result.penalty, 0);
+  c.options.contact_b = contact_of(model, c.result.penalty, 1);
+  Problem second = make_gait(model, c.options, Cost::penalty_and_torque);
+  second.set_guess(c.result.penalty);
+  c.result.final = collo::solve(second, ipopt);
+  if (c.result.final.success()) c.metrics = metrics_of(model, c.result.final);
   return c;
 }
 
@@ -88,7 +116,7 @@ inline std::vector<Candidate> search_contact_order(double speed, int nodes,
     char label[96];
     std::snprintf(label, sizeof label, "search %zu/%zu: bwe N = %d, TT %.2f s, knees <= %.0f deg",
                   i + 1, setups.size(), nodes, o.duration, o.knee_max_deg);
-    out.push_back(run_candidate(label, o, ipopt));
+    out.push_back(search_candidate(label, o, ipopt));
     if (progress) progress(std::string(label) + ": " + stage_summary(out.back().result));
   }
   return out;
@@ -169,6 +197,53 @@ inline Model transition_model(double knee_max_deg) {
   p.knee_max = knee_max_deg * std::numbers::pi / 180.0;
   return Model(p);
 }
+
+/// World foot positions of a state.
+inline std::array<Eigen::Vector2d, 2> feet_of(const Model& model, const Eigen::VectorXd& x) {
+  const Kinematics& k = model.kinematics();
+  std::array<Eigen::Vector2d, 2> f;
+  int l = 0;
+  for (const LegIndex& leg : {kLegA, kLegB})
+    f[l++] = k.foot(x[XB], x[YB], x[leg.ur], x[leg.lr], x[leg.deflection]);
+  return f;
+}
+
+/// A transition guess: the body moves linearly from `from` to `to`; a foot stays where it is
+/// while in contact before its first flight, moves in an arc during flight, and stays at its end
+/// position after landing.
+inline collo::Solution transition_guess(const Model& model, double T, const Eigen::VectorXd& from,
+                                        const Eigen::VectorXd& to,
+                                        const collo::contact::Schedule* schedules[2]) {
+  const std::array<Eigen::Vector2d, 2> f0 = feet_of(model, from), f1 = feet_of(model, to);
+  const int N = static_cast<int>(schedules[0]->size()) - 1;
+  std::array<double, 2> lift{0, 0}, land{1, 1};
+  for (int l = 0; l < 2; ++l) {
+    const collo::contact::Schedule& c = *schedules[l];
+    int first_flight = -1, last_flight = -1;
+    for (int n = 1; n <= N; ++n)
+      if (!c[n]) {
+        if (first_flight < 0) first_flight = n;
+        last_flight = n;
+      }
+    if (first_flight > 0) {
+      lift[l] = static_cast<double>(first_flight - 1) / N;
+      land[l] = static_cast<double>(last_flight) / N;
+    }
+  }
+  return guess_from_paths(
+      model, T,
+      [&](double s) {
+        return Eigen::Vector2d((1 - s) * from[XB] + s * to[XB], (1 - s) * from[YB] + s * to[YB]);
+      },
+      [&](int l, double s) {
+        const double phase = land[l] > lift[l] ? std::clamp((s - lift[l]) / (land[l] - lift[l]), 0.0, 1.0)
+                                               : (s < 0.5 ? 0.0 : 1.0);
+        Eigen::Vector2d p = (1 - phase) * f0[l] + phase * f1[l];
+        p.y() += 0.05 * std::sin(std::numbers::pi * phase);
+        return p;
+      },
+      schedules);
+}
 }  // namespace detail
 
 /// Acceleration (5.3.2): from standby to the gait's initial state (10 % relaxation, x_b and
@@ -192,22 +267,18 @@ inline GaitResult accelerate(const Eigen::VectorXd& gait_start, bool a_starts_in
   }
   const Eigen::VectorXd x0 = standby_state(model);
   const auto [lo, hi] = relaxed_match(gait_start, t.relaxation, t.floor);
+  // With the contact order given J_GP = 0: one stage, J_T.
   GaitResult r;
-  for (Cost cost : {Cost::penalty, Cost::penalty_and_torque}) {
-    po.cost = cost;
-    Problem problem = make_problem(model, po);
-    problem.fix_initial_state(x0);
-    problem.bound_final_state(lo, hi);
-    Eigen::VectorXd end = gait_start;
-    end[XB] = std::max(0.05, gait_start[Model::nq + XB] * t.duration * 0.5);
-    if (cost == Cost::penalty) {
-      problem.guess_linear(x0, end);
-      r.penalty = collo::solve(problem, ipopt);
-    } else {
-      if (r.penalty.primal.size() > 0) problem.set_guess(r.penalty);
-      r.final = collo::solve(problem, ipopt);
-    }
-  }
+  r.penalty = skipped_stage();
+  po.cost = Cost::penalty_and_torque;
+  Problem problem = make_problem(model, po);
+  problem.fix_initial_state(x0);
+  problem.bound_final_state(lo, hi);
+  Eigen::VectorXd end = gait_start;
+  end[XB] = std::max(0.05, gait_start[Model::nq + XB] * t.duration * 0.5);
+  const collo::contact::Schedule* schedules[2] = {&*po.schedule_a, &*po.schedule_b};
+  problem.set_guess(detail::transition_guess(model, t.duration, x0, end, schedules));
+  r.final = collo::solve(problem, ipopt);
   return r;
 }
 
@@ -238,17 +309,20 @@ inline GaitResult decelerate(const Eigen::VectorXd& gait_end, bool a_ends_in_con
   const Eigen::VectorXd rest = standby_state(model);
   Eigen::VectorXd end = rest;
   end[XB] = std::max(0.05, 0.5 * gait_end[nq + XB] * t.duration);
+  // Two stages although J_GP = 0 here: a feasible point first (no cost), then J_T from it. In one
+  // stage from the guess Ipopt stopped at 400 iterations on the 1.5 m/s deceleration; in two,
+  // the second converged in 69 (docs/baleka.md).
   GaitResult r;
   for (Cost cost : {Cost::penalty, Cost::penalty_and_torque}) {
     po.cost = cost;
     Problem problem = make_problem(model, po);
     problem.bound_initial_state(lo, hi);
     const collo::NodeRange last_fifth = collo::NodeRange::from(static_cast<int>(0.8 * N) + 1);
-    for (int i = 0; i < nq; ++i)
-      problem.bound_state(nq + i, i == XB ? 0.0 : 0.0,
-                          i == XB ? std::numeric_limits<double>::infinity() : 0.0, last_fifth);
+    const double inf = std::numeric_limits<double>::infinity();
+    for (int i = 0; i < nq; ++i) problem.bound_state(nq + i, 0.0, i == XB ? inf : 0.0, last_fifth);
     if (cost == Cost::penalty) {
-      problem.guess_linear(start, end);
+      const collo::contact::Schedule* schedules[2] = {&*po.schedule_a, &*po.schedule_b};
+      problem.set_guess(detail::transition_guess(model, t.duration, start, end, schedules));
       r.penalty = collo::solve(problem, ipopt);
     } else {
       if (r.penalty.primal.size() > 0) problem.set_guess(r.penalty);

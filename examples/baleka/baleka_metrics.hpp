@@ -176,7 +176,9 @@ inline std::size_t select(const std::vector<Metrics>& rows, const Selection& rul
     for (std::size_t i = 0; i < rows.size(); ++i) {
       int rank = 1;
       for (const Metrics& other : rows)
-        if (category_value(other, category) < category_value(rows[i], category) - 1e-12) ++rank;
+        if (category_value(other, category) <
+            category_value(rows[i], category) - 1e-6 * (1 + std::abs(category_value(rows[i], category))))
+          ++rank;
       score[i] += weight * rank;
     }
   const std::size_t best = static_cast<std::size_t>(

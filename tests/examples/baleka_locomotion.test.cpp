@@ -1,0 +1,188 @@
+// SPDX-License-Identifier: MIT
+// Baleka II locomotion (dissertation 5.3) on reduced settings: half gaits that walk and run with
+// the average speed of eq. 34 and the leg-swap periodicity of eq. 35, within the motor model and
+// the knee limits; acceleration and deceleration stitched with them (eq. 32) and exported for a
+// 1 kHz controller; the best-solution categories; bad input.
+
+#include <catch2/catch.hpp>
+
+#include "../../examples/baleka/baleka_locomotion.hpp"
+
+namespace {
+
+using baleka::Model;
+constexpr int nq = Model::nq;
+
+double model_weight_newtons() {
+  const baleka::Parameters p;
+  return p.total_mass() * p.gravity;
+}
+
+baleka::GaitOptions reduced_gait(double speed, int nodes) {
+  baleka::GaitOptions o = baleka::radau_setup(speed, nodes);
+  const baleka::GuessPattern order = baleka::default_pattern(speed, nodes);
+  o.contact_a = order.a;
+  o.contact_b = order.b;
+  return o;
+}
+
+/// Every requirement of the issue on a steady gait solution.
+void check_gait(const baleka::GaitOptions& o, const collo::Solution& s) {
+  const Model model = baleka::detail::gait_model(o);
+  const baleka::Parameters& p = model.parameters();
+  const int last = static_cast<int>(s.t.size()) - 1;
+  // Eq. 34: the average speed is the desired one.
+  CHECK((s.x(last, baleka::XB) - s.x(0, baleka::XB)) / s.final_time() ==
+        Approx(o.speed).epsilon(1e-6));
+  // Eq. 35: each leg's start is the other leg's end.
+  for (const auto& [first, end] : baleka::leg_swap_periodicity())
+    CHECK(s.x(0, first) == Approx(s.x(last, end)).margin(1e-6));
+  const double slope = p.torque_speed_slope(), stall = p.stall_torque();
+  const baleka::Kinematics& k = model.kinematics();
+  const int motors[4] = {baleka::kLegA.ul, baleka::kLegA.ur, baleka::kLegB.ul, baleka::kLegB.ur};
+  for (int i = 1; i <= last; ++i) {
+    for (int m = 0; m < 4; ++m) {
+      const double torque = s.u(i, m), speed = s.x(i, nq + motors[m]);
+      CHECK(std::abs(torque) <= p.torque_limit + 1e-6);
+      CHECK(std::abs(torque - slope * speed) <= stall + 1e-6);
+    }
+    for (const baleka::LegIndex& leg : {baleka::kLegA, baleka::kLegB}) {
+      for (double knee : {k.knee_left_angle(s.x(i, leg.ul), s.x(i, leg.ll)),
+                          k.knee_right_angle(s.x(i, leg.ur), s.x(i, leg.lr))}) {
+        CHECK(knee >= p.knee_min - 1e-6);
+        CHECK(knee <= p.knee_max + 1e-6);
+      }
+    }
+    for (int a = 0; a < 12; ++a)
+      if (a % 6 >= 2) CHECK(1e-6 * s.auxiliary()(i, a) <= 1e-6 + 1e-12);  // GP <= 1e-6
+  }
+}
+
+}  // namespace
+
+TEST_CASE("Baleka 1.5 m/s half gait runs: flight phase, eq. 34-35, motor and knee limits",
+          "[baleka][locomotion]") {
+  const baleka::GaitOptions o = reduced_gait(1.5, 20);
+  const baleka::GaitResult r = baleka::solve_gait(o, baleka::ipopt_options());
+  INFO(r.final.solver_status << " " << r.final.worst_violation);
+  REQUIRE(r.final.solver_status == "Solve_Succeeded");
+  check_gait(o, r.final);
+  const baleka::Metrics m = baleka::metrics_of(baleka::detail::gait_model(o), r.final);
+  CHECK(m.flight);
+  CHECK(m.torque_cost > 0);
+  // The body cannot hold 1.5 m/s without pushing: its speed varies around the average.
+  CHECK(m.min_speed < 1.5);
+  CHECK(m.max_speed > 1.5);
+  // Landing from flight, the feet push harder than the robot's weight.
+  CHECK(m.peak_grf_y > model_weight_newtons());
+}
+
+TEST_CASE("Baleka 0.5 m/s half gait walks: a foot is always on the ground",
+          "[baleka][locomotion]") {
+  const baleka::GaitOptions o = reduced_gait(0.5, 20);
+  const baleka::GaitResult r = baleka::solve_gait(o, baleka::ipopt_options());
+  INFO(r.final.solver_status << " " << r.final.worst_violation);
+  REQUIRE(r.final.solver_status == "Solve_Succeeded");
+  check_gait(o, r.final);
+  CHECK_FALSE(baleka::metrics_of(baleka::detail::gait_model(o), r.final).flight);
+}
+
+TEST_CASE("Baleka acceleration and deceleration stitch with the gait into one trajectory",
+          "[baleka][locomotion]") {
+  const baleka::GaitOptions o = reduced_gait(1.5, 20);
+  const baleka::GaitResult gait = baleka::solve_gait(o, baleka::ipopt_options());
+  REQUIRE(gait.final.success());
+  const collo::Solution& g = gait.final;
+  const int N = o.nodes;
+  baleka::TransitionOptions t{20, 0.6, 0.1, 0.02, 160};
+  const baleka::GaitResult acc =
+      baleka::accelerate(g.x.row(0).transpose(), (*o.contact_a)[1], (*o.contact_b)[1], t,
+                         baleka::ipopt_options());
+  INFO("acceleration: " << acc.final.solver_status << " " << acc.final.worst_violation);
+  REQUIRE(acc.final.solver_status == "Solve_Succeeded");
+  t.duration = 0.5;
+  const baleka::GaitResult dec =
+      baleka::decelerate(baleka::swap_legs(g.x.bottomRows(1).transpose()), (*o.contact_b)[N],
+                         (*o.contact_a)[N], t, baleka::ipopt_options());
+  INFO("deceleration: " << dec.final.solver_status << " " << dec.final.worst_violation);
+  REQUIRE(dec.final.solver_status == "Solve_Succeeded");
+  // The deceleration ends at rest.
+  const int last = static_cast<int>(dec.final.t.size()) - 1;
+  for (int i = 0; i < nq; ++i) CHECK(dec.final.x(last, nq + i) == Approx(0).margin(1e-6));
+  // Acceleration starts at standby.
+  const Eigen::VectorXd standby = baleka::standby_state(Model());
+  for (int i = 0; i < 2 * nq; ++i) CHECK(acc.final.x(0, i) == Approx(standby[i]).margin(1e-9));
+
+  const collo::Trajectory stitched = baleka::stitch_locomotion(acc.final, g, 1, dec.final, 0.1, 0.02);
+  const double expected = acc.final.final_time() + 2 * g.final_time() + dec.final.final_time();
+  CHECK(stitched.final_time() == Approx(expected).epsilon(1e-12));
+  for (int i = 1; i < stitched.rows(); ++i) {
+    CHECK(stitched.t[i] > stitched.t[i - 1]);  // time continuous, no duplicate junction rows
+    CHECK(std::abs(stitched.x(i, baleka::XB) - stitched.x(i - 1, baleka::XB)) < 0.05);
+  }
+  // x_b carried forward: the robot ends ahead of where the gait alone would put it.
+  CHECK(stitched.final_state()[baleka::XB] >
+        acc.final.x(acc.final.t.size() - 1, baleka::XB) + 2 * 1.5 * g.final_time() - 1e-9);
+
+  const collo::Trajectory commands = baleka::controller_commands(stitched, 1000);
+  CHECK(commands.rows() == static_cast<int>(std::floor(stitched.final_time() * 1000 + 1e-9)) + 1);
+  CHECK(commands.x.cols() == 8);
+  CHECK(commands.u.cols() == 4);
+  CHECK(commands.t[1] - commands.t[0] == Approx(1e-3));
+  // Positions at the knots are the stitched positions (the spline interpolates).
+  CHECK(commands.x(0, 0) == Approx(stitched.x(0, baleka::kLegA.ul)).margin(1e-12));
+
+  // Phases whose states do not match are refused, naming the junction.
+  collo::Solution wrong = dec.final;
+  wrong.x.col(baleka::YB).array() += 0.2;
+  CHECK_THROWS_WITH(baleka::stitch_locomotion(acc.final, g, 1, wrong, 0.1, 0.02),
+                    Catch::Contains("deceleration"));
+}
+
+TEST_CASE("Baleka best-solution categories rank and select", "[baleka][locomotion][select]") {
+  baleka::Metrics fast, gentle;
+  fast.final_time = 0.2;
+  fast.torque_cost = 2.0;
+  fast.peak_torque = -30;
+  fast.max_speed = 2.0;
+  fast.min_speed = 1.0;
+  gentle.final_time = 0.4;
+  gentle.torque_cost = 0.5;
+  gentle.peak_torque = 10;
+  gentle.max_speed = 1.6;
+  gentle.min_speed = 1.4;
+  const std::vector<baleka::Metrics> rows = {fast, gentle};
+  CHECK(baleka::select(rows, baleka::Selection::parse("A")) == 0);
+  CHECK(baleka::select(rows, baleka::Selection::parse("B")) == 1);
+  CHECK(baleka::select(rows, baleka::Selection::parse("D")) == 1);  // |T_P| 10 < 30
+  CHECK(baleka::select(rows, baleka::Selection::parse("weighted:A=5,B=1")) == 0);
+  CHECK(baleka::select(rows, baleka::Selection::standard()) == 1);  // wins B, D and G
+  std::string reason;
+  baleka::select(rows, baleka::Selection::standard(), &reason);
+  CHECK_THAT(reason, Catch::Contains("row 2"));
+  CHECK_THROWS_WITH(baleka::Selection::parse("Z"), Catch::Contains("unknown category 'Z'"));
+  CHECK_THROWS_WITH(baleka::Selection::parse("weighted:A=x"), Catch::Contains("weight 'x'"));
+  CHECK_THROWS_WITH(baleka::select({}, baleka::Selection::standard()), Catch::Contains("no solutions"));
+}
+
+TEST_CASE("Baleka contact orders transfer between meshes", "[baleka][locomotion]") {
+  const collo::contact::Schedule s100 = baleka::schedule_between(100, 0.0, 0.75);
+  const collo::contact::Schedule s50 = baleka::transfer_schedule(s100, 50);
+  REQUIRE(s50.size() == 51);
+  int in_contact = 0;
+  for (int n = 1; n <= 50; ++n) in_contact += s50[n] ? 1 : 0;
+  CHECK(in_contact == 37);  // nodes 1..37 of 50 hold fractions below 0.75
+  CHECK(baleka::schedule_string(s50).substr(0, 3) == "###");
+  CHECK(baleka::schedule_string(s50).back() == '.');
+}
+
+TEST_CASE("Baleka gait options are checked by name", "[baleka][locomotion][errors]") {
+  baleka::GaitOptions o = reduced_gait(1.5, 20);
+  o.speed = -1;
+  CHECK_THROWS_WITH(baleka::make_gait(baleka::detail::gait_model(o), o, baleka::Cost::penalty),
+                    Catch::Contains("gait speed is -1"));
+  o = reduced_gait(1.5, 20);
+  o.contact_a = baleka::schedule_between(10, 0, 1);
+  CHECK_THROWS_WITH(baleka::make_gait(baleka::detail::gait_model(o), o, baleka::Cost::penalty),
+                    Catch::Contains("contact schedule has 11 entries"));
+}
