@@ -250,17 +250,12 @@ int main(int argc, char** argv) {
     if (name == "gait") {
       gait.tableau = collo::integrator_from_name(integrator);
       const int N = gait.nodes;
+      COLLO_CHECK(gait_schedule == "none" || gait_schedule == "dissertation",
+                  "--schedule '" << gait_schedule << "' (expected none or dissertation)");
       if (gait_schedule == "dissertation") {
-        if (gait.speed < 1.0) {
-          gait.contact_a = baleka::schedule_between(N, 0.0, 0.9);
-          gait.contact_b = baleka::schedule_between(N, 0.65, 1.0);
-        } else if (gait.speed < 3.0) {
-          gait.contact_a = baleka::schedule_between(N, 0.0, 0.75);
-          gait.contact_b = baleka::schedule_between(N, 0.9, 1.0);
-        } else {
-          gait.contact_a = baleka::schedule_between(N, 0.45, 0.65);
-          gait.contact_b = baleka::schedule_between(N, 2.0, 2.0);
-        }
+        const baleka::GuessPattern order = baleka::default_pattern(gait.speed, N);
+        gait.contact_a = order.a;
+        gait.contact_b = order.b;
       }
       collo::IpoptOptions ipopt = baleka::ipopt_options(max_iter, print_level);
       const auto apply = [](collo::IpoptOptions& ipopt, const std::vector<std::string>& settings) {
@@ -300,9 +295,23 @@ int main(int argc, char** argv) {
                     e.constraints_calls, e.constraints_seconds, e.jacobian_calls,
                     e.jacobian_seconds, e.hessian_calls, e.hessian_seconds);
       }
-      if (!out.empty() && r.final.primal.size())
-        write_trajectory(out, baleka::detail::gait_model(gait), r.final);
-      return r.final.success() ? 0 : 1;
+      if (r.final.success()) {
+        const baleka::Metrics m = baleka::metrics_of(baleka::detail::gait_model(gait), r.final);
+        std::printf("%s\n%s\n", baleka::table_header().c_str(), baleka::table_row(1, m).c_str());
+        if (json) {
+          nlohmann::json j = stage_json(r.final);
+          j["metrics"] = baleka::metrics_json(m);
+          j["penalty_stage"] = stage_json(r.penalty);
+          std::cout << j.dump() << std::endl;
+        }
+      }
+      if (!r.final.success()) {
+        std::cerr << "error: the solver ended with " << r.final.solver_status
+                  << "; no trajectory written\n";
+        return 1;
+      }
+      if (!out.empty()) write_trajectory(out, baleka::detail::gait_model(gait), r.final);
+      return 0;
     }
     const baleka::Task task = name == "high-drop"  ? baleka::Task::high_drop
                               : name == "low-drop" ? baleka::Task::low_drop

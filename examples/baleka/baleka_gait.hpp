@@ -36,12 +36,12 @@ struct GaitOptions {
   bool isolated = false;
 };
 
-/// A contact schedule for N nodes: in contact for n in [first, last) * N ... as the
-/// dissertation's "if n < 0.75 N" conditions read (fractions of N).
+/// A contact schedule for N nodes: in contact for first * N <= n < last * N, as the
+/// dissertation's "if n < 0.75 N" conditions read (fractions of N; last >= 1 includes n = N).
 inline collo::contact::Schedule schedule_between(int nodes, double first, double last) {
   collo::contact::Schedule s(nodes + 1, false);
   for (int n = 1; n <= nodes; ++n) s[n] = n >= first * nodes && n < last * nodes;
-  if (last >= 1.0) s[nodes] = true;
+  if (last >= 1.0 && first < 1.0) s[nodes] = true;  // "n >= 0.9 N" includes n = N
   return s;
 }
 
@@ -106,7 +106,7 @@ struct GuessPattern {
 inline GuessPattern default_pattern(double speed, int nodes) {
   // The dissertation's contact orders (algorithms 1-3) by speed class.
   if (speed < 1.0) return {schedule_between(nodes, 0.0, 0.9), schedule_between(nodes, 0.65, 1.0)};
-  if (speed < 3.0) return {schedule_between(nodes, 0.0, 0.75), schedule_between(nodes, 0.9, 1.0)};
+  if (speed < 2.75) return {schedule_between(nodes, 0.0, 0.75), schedule_between(nodes, 0.9, 1.0)};
   return {schedule_between(nodes, 0.45, 0.65), schedule_between(nodes, 2.0, 2.0)};
 }
 

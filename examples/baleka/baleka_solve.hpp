@@ -28,6 +28,19 @@ inline collo::IpoptOptions ipopt_options(int max_iterations = 1000, int print_le
 inline StagedResult solve_task(const Model& model, Task task, ProblemOptions options,
                                const collo::IpoptOptions& ipopt) {
   StagedResult r;
+  if (task == Task::leg_rotation) {
+    // The feet stay in the air (from 0.7 m they fall about 0.44 m in TT = 0.3 s), so the contact
+    // order is known: flight at every node, J_GP = 0, and one stage. With the complementarity
+    // rows kept (every product degenerate at zero force), Ipopt hit its iteration limit once
+    // the torques were held per node (docs/baleka.md).
+    options.schedule_a = collo::contact::Schedule(options.nodes + 1, false);
+    options.schedule_b = collo::contact::Schedule(options.nodes + 1, false);
+    options.cost = Cost::penalty_and_torque;
+    r.penalty.status = collo::SolveStatus::success;
+    r.penalty.solver_status = "skipped";
+    r.final = collo::solve(make_task(model, task, options), ipopt);
+    return r;
+  }
   options.cost = Cost::penalty;
   r.penalty = collo::solve(make_task(model, task, options), ipopt);
   options.cost = Cost::penalty_and_torque;

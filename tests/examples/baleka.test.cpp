@@ -179,5 +179,8 @@ TEST_CASE("Baleka leg rotation: terminal foot positions within the motor limits"
       if (speed >= 0) CHECK(torque <= p.torque_speed_slope() * speed + p.stall_torque() + 1e-6);
       if (speed < 0) CHECK(torque >= p.torque_speed_slope() * speed - p.stall_torque() - 1e-6);
     }
-  CHECK(s.u.cwiseAbs().maxCoeff() > 1.0);  // the legs were driven
+  // The legs were driven: foot A moved back by at least 0.15 m (from PF_x = 0.1 m), under
+  // torque. Light links on free joints need little: the optimum stays far below 30 N m.
+  CHECK(feet(last, 0) - feet(0, 0) < -0.15 + 1e-6);
+  CHECK(s.u.cwiseAbs().maxCoeff() > 1e-2);
 }
