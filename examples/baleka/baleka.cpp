@@ -27,48 +27,6 @@
 
 namespace {
 
-const char* kCoordinates[12] = {"x_b", "y_b",    "th_ULA", "th_LLA", "th_URA", "th_LRA",
-                                "D_A", "th_ULB", "th_LLB", "th_URB", "th_LRB", "D_B"};
-const char* kTorques[4] = {"T_ULA", "T_URA", "T_ULB", "T_URB"};
-const char* kForces[10] = {"lambda_Ax", "lambda_Ay", "lambda_Bx", "lambda_By", "GRF_yA",
-                           "GRF_x+A",   "GRF_x-A",   "GRF_yB",    "GRF_x+B",   "GRF_x-B"};
-const char* kAux[6] = {"V_x+", "V_x-", "GP_contact", "GP_friction", "GP_slip+", "GP_slip-"};
-
-void write_trajectory(const std::string& path, const baleka::Model& model,
-                      const collo::Solution& s) {
-  const std::string tmp = path + ".tmp";
-  {
-    std::ofstream out(tmp);
-    COLLO_CHECK(out.good(), "cannot open '" << tmp << "' for writing");
-    out.precision(12);
-    out << "t,node";
-    for (const char* c : kCoordinates) out << ',' << c;
-    for (const char* c : kCoordinates) out << ",d" << c;
-    for (const char* c : kCoordinates) out << ",dd" << c;
-    for (const char* c : kTorques) out << ',' << c;
-    for (const char* c : kForces) out << ',' << c;
-    for (const char* foot : {"A", "B"})
-      for (const char* c : kAux) out << ',' << c << foot;
-    out << ",PF_xA,PF_yA,PF_xB,PF_yB\n";
-    const Eigen::MatrixXd feet = baleka::foot_positions(model, s);
-    const Eigen::MatrixXd qdd = s.qdd(), f = s.forces(), a = s.auxiliary();
-    constexpr double gp_max = 1e-6;  // penalties are stored as GP / GP_max
-    for (int k = 0; k < s.t.size(); ++k) {
-      out << s.t[k] << ',' << s.node[k];
-      for (int i = 0; i < 24; ++i) out << ',' << s.x(k, i);
-      for (int i = 0; i < 12; ++i) out << ',' << qdd(k, i);
-      for (int i = 0; i < 4; ++i) out << ',' << s.u(k, i);
-      for (int i = 0; i < 10; ++i) out << ',' << f(k, i);
-      for (int i = 0; i < 12; ++i) out << ',' << ((i % 6) >= 2 ? gp_max * a(k, i) : a(k, i));
-      for (int i = 0; i < 4; ++i) out << ',' << feet(k, i);
-      out << '\n';
-    }
-    out.flush();
-    COLLO_CHECK(out.good(), "failed writing '" << tmp << "'");
-  }
-  std::filesystem::rename(tmp, path);
-}
-
 nlohmann::json stage_json(const collo::Solution& s) {
   return {{"status", s.solver_status},      {"iterations", s.iterations},
           {"objective", s.objective},       {"solve_seconds", s.solve_seconds},
@@ -118,8 +76,9 @@ int main(int argc, char** argv) {
   std::vector<std::string> ipopt2_settings;
   gait_cmd->add_option("--ipopt2", ipopt2_settings, "extra Ipopt option for stage 2 only");
   gait_cmd->add_option("--h-max", gait.h_max, "largest step scale h")->capture_default_str();
-  gait_cmd->add_option("--transition-nodes", gait.transition_nodes,
-                       "nodes i = 1..n of the torque transition (eq. 36)")
+  gait_cmd
+      ->add_option("--transition-nodes", gait.transition_nodes,
+                   "nodes i = 1..n of the torque transition (eq. 36)")
       ->capture_default_str();
   baleka::PipelineOptions pipe;
   bool no_search = false;
@@ -169,7 +128,8 @@ int main(int argc, char** argv) {
   double top_start = 2.0, top_step = 0.5, top_resolution = 0.1;
   int top_nodes = 50;
   CLI::App* topspeed = app.add_subcommand(
-      "topspeed", "highest steady speed: raise the speed until the gait is infeasible, then bisect");
+      "topspeed",
+      "highest steady speed: raise the speed until the gait is infeasible, then bisect");
   topspeed->add_option("--start", top_start, "first speed [m/s]")->capture_default_str();
   topspeed->add_option("--step", top_step, "speed increase [m/s]")->capture_default_str();
   topspeed->add_option("--resolution", top_resolution, "bisection resolution [m/s]")
@@ -179,9 +139,9 @@ int main(int argc, char** argv) {
       ->capture_default_str();
   topspeed->add_flag("--json", json, "print one line of JSON with the result");
   const std::string first = argc > 1 ? argv[1] : "";
-  const std::vector<std::string> commands = {"high-drop",  "low-drop",   "leg-rotation",
-                                             "gait",       "pipeline",   "accelerate",
-                                             "decelerate", "stitch",     "topspeed"};
+  const std::vector<std::string> commands = {"high-drop",  "low-drop", "leg-rotation",
+                                             "gait",       "pipeline", "accelerate",
+                                             "decelerate", "stitch",   "topspeed"};
   if (!first.empty() && first[0] != '-' &&
       std::find(commands.begin(), commands.end(), first) == commands.end()) {
     std::cerr << "error: unknown subcommand '" << argv[1]
@@ -244,7 +204,8 @@ int main(int argc, char** argv) {
       }
       std::printf("top speed: %.3f m/s (infeasible at %.3f m/s)\n", good, bad);
       if (json)
-        std::cout << nlohmann::json{{"top_speed", good}, {"infeasible_at", bad}}.dump() << std::endl;
+        std::cout << nlohmann::json{{"top_speed", good}, {"infeasible_at", bad}}.dump()
+                  << std::endl;
       return good > 0 ? 0 : 1;
     }
     if (name == "gait") {
@@ -259,21 +220,21 @@ int main(int argc, char** argv) {
       }
       collo::IpoptOptions ipopt = baleka::ipopt_options(max_iter, print_level);
       const auto apply = [](collo::IpoptOptions& ipopt, const std::vector<std::string>& settings) {
-      for (const std::string& setting : settings) {
-        const auto eq = setting.find('=');
-        COLLO_CHECK(eq != std::string::npos, "--ipopt '" << setting << "' (expected name=value)");
-        const std::string key = setting.substr(0, eq), val = setting.substr(eq + 1);
-        char* end = nullptr;
-        const double number = std::strtod(val.c_str(), &end);
-        if (end && *end == '\0' && !val.empty()) {
-          if (val.find_first_of(".eE") == std::string::npos)
-            ipopt.integer_options[key] = static_cast<int>(number);
-          else
-            ipopt.numeric_options[key] = number;
-        } else {
-          ipopt.string_options[key] = val;
+        for (const std::string& setting : settings) {
+          const auto eq = setting.find('=');
+          COLLO_CHECK(eq != std::string::npos, "--ipopt '" << setting << "' (expected name=value)");
+          const std::string key = setting.substr(0, eq), val = setting.substr(eq + 1);
+          char* end = nullptr;
+          const double number = std::strtod(val.c_str(), &end);
+          if (end && *end == '\0' && !val.empty()) {
+            if (val.find_first_of(".eE") == std::string::npos)
+              ipopt.integer_options[key] = static_cast<int>(number);
+            else
+              ipopt.numeric_options[key] = number;
+          } else {
+            ipopt.string_options[key] = val;
+          }
         }
-      }
       };
       apply(ipopt, ipopt_settings);
       collo::IpoptOptions ipopt2 = ipopt;
@@ -290,10 +251,11 @@ int main(int argc, char** argv) {
           std::printf("worst violation: %s\n", st->worst_violation.c_str());
       for (const collo::Solution* st : {&r.penalty, &r.final}) {
         const auto& e = st->evaluations;
-        std::printf("evals: f %ld/%.3fs  grad %ld/%.3fs  g %ld/%.3fs  jac %ld/%.3fs  hess %ld/%.3fs\n",
-                    e.objective_calls, e.objective_seconds, e.gradient_calls, e.gradient_seconds,
-                    e.constraints_calls, e.constraints_seconds, e.jacobian_calls,
-                    e.jacobian_seconds, e.hessian_calls, e.hessian_seconds);
+        std::printf(
+            "evals: f %ld/%.3fs  grad %ld/%.3fs  g %ld/%.3fs  jac %ld/%.3fs  hess %ld/%.3fs\n",
+            e.objective_calls, e.objective_seconds, e.gradient_calls, e.gradient_seconds,
+            e.constraints_calls, e.constraints_seconds, e.jacobian_calls, e.jacobian_seconds,
+            e.hessian_calls, e.hessian_seconds);
       }
       if (r.final.success()) {
         const baleka::Metrics m = baleka::metrics_of(baleka::detail::gait_model(gait), r.final);
@@ -310,7 +272,7 @@ int main(int argc, char** argv) {
                   << "; no trajectory written\n";
         return 1;
       }
-      if (!out.empty()) write_trajectory(out, baleka::detail::gait_model(gait), r.final);
+      if (!out.empty()) baleka::write_solution_csv(out, baleka::detail::gait_model(gait), r.final);
       return 0;
     }
     const baleka::Task task = name == "high-drop"  ? baleka::Task::high_drop
@@ -348,7 +310,7 @@ int main(int argc, char** argv) {
                 << "; no trajectory written\n";
       return 1;
     }
-    if (!out.empty()) write_trajectory(out, model, s);
+    if (!out.empty()) baleka::write_solution_csv(out, model, s);
     return 0;
   } catch (const collo::Error& e) {
     std::cerr << "error: " << e.what() << '\n';

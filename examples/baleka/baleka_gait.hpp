@@ -20,13 +20,13 @@
 namespace baleka {
 
 struct GaitOptions {
-  double speed = 1.5;            ///< desired average body speed X_bDes [m/s] (eq. 34)
-  double duration = 0.7;         ///< TT [s]: the horizon is TT * sum(h), h in [h_min, h_max]
-  double knee_max_deg = 160.0;   ///< maximum knee angle [deg] (table 4, algorithms 1-3)
-  double min_body_height = 0.25; ///< Y_b lower bound [m] (algorithms 2-3)
-  double start_foot_x = 0.05;    ///< PF_x of both feet at n = 1 is at most this [m]
-  double flight_clearance = 0.03; ///< PF_y at n = 1 of a foot scheduled in flight there [m]
-  int transition_nodes = 5;      ///< i = 1..this in eq. 36
+  double speed = 1.5;              ///< desired average body speed X_bDes [m/s] (eq. 34)
+  double duration = 0.7;           ///< TT [s]: the horizon is TT * sum(h), h in [h_min, h_max]
+  double knee_max_deg = 160.0;     ///< maximum knee angle [deg] (table 4, algorithms 1-3)
+  double min_body_height = 0.25;   ///< Y_b lower bound [m] (algorithms 2-3)
+  double start_foot_x = 0.05;      ///< PF_x of both feet at n = 1 is at most this [m]
+  double flight_clearance = 0.03;  ///< PF_y at n = 1 of a foot scheduled in flight there [m]
+  int transition_nodes = 5;        ///< i = 1..this in eq. 36
   int nodes = 50;
   collo::ButcherTableau tableau = collo::radau_iia(2);
   double h_min = 0.5, h_max = 1.2;
@@ -87,8 +87,8 @@ inline void check_gait_options(const GaitOptions& o) {
   for (const auto* s : {&o.contact_a, &o.contact_b})
     if (*s)
       COLLO_CHECK(static_cast<int>((*s)->size()) == o.nodes + 1,
-                  "contact schedule has " << (*s)->size() << " entries (expected N + 1 = "
-                                          << o.nodes + 1 << ")");
+                  "contact schedule has " << (*s)->size()
+                                          << " entries (expected N + 1 = " << o.nodes + 1 << ")");
 }
 
 }  // namespace detail
@@ -270,8 +270,8 @@ inline Problem make_gait(const Model& model, const GaitOptions& o, Cost cost) {
                            PI::q(leg.deflection)},
         collo::NodeRange::only(0));
   }
-  problem.bound_state(YB, o.min_body_height, p.boom_pivot_height + p.boom_valid_fraction * p.boom_radius_y);
-
+  problem.bound_state(YB, o.min_body_height,
+                      p.boom_pivot_height + p.boom_valid_fraction * p.boom_radius_y);
 
   problem.set_guess(kinematic_guess(model, o));
   return problem;

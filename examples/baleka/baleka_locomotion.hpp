@@ -59,8 +59,9 @@ inline std::string stage_summary(const GaitResult& r) {
                   r.final.solver_status.c_str(), r.final.iterations, r.final.solve_seconds,
                   r.final.eval_seconds);
   else
-    std::snprintf(line, sizeof line, "%s/%s, %d+%d iterations, %.1f s", r.penalty.solver_status.c_str(),
-                  r.final.solver_status.c_str(), r.penalty.iterations, r.final.iterations,
+    std::snprintf(line, sizeof line, "%s/%s, %d+%d iterations, %.1f s",
+                  r.penalty.solver_status.c_str(), r.final.solver_status.c_str(),
+                  r.penalty.iterations, r.final.iterations,
                   r.penalty.solve_seconds + r.final.solve_seconds);
   return line;
 }
@@ -136,8 +137,7 @@ inline collo::Solution perturbed_guess(const collo::Solution& around, const Gait
     int index;
     double lo, hi;
   };
-  std::vector<Range> ranges = {{XB, 0.0, std::max(1e-3, o.duration * o.speed)},
-                               {YB, 0.25, 0.4}};
+  std::vector<Range> ranges = {{XB, 0.0, std::max(1e-3, o.duration * o.speed)}, {YB, 0.25, 0.4}};
   for (const LegIndex& leg : {kLegA, kLegB}) {
     for (int i : {leg.ul, leg.ll, leg.ur, leg.lr})
       ranges.push_back({i, -1.5 * std::numbers::pi, 1.5 * std::numbers::pi});
@@ -163,8 +163,7 @@ inline std::vector<int> unmatched_states() {
 /// Final (or initial) state bounds that hold `target` within a relative `relaxation` (10 % in
 /// 5.3.2), with at least `floor` of slack, except the unmatched states (left to the problem).
 inline std::pair<Eigen::VectorXd, Eigen::VectorXd> relaxed_match(const Eigen::VectorXd& target,
-                                                                 double relaxation,
-                                                                 double floor) {
+                                                                 double relaxation, double floor) {
   const double inf = std::numeric_limits<double>::infinity();
   Eigen::VectorXd lo = Eigen::VectorXd::Constant(target.size(), -inf);
   Eigen::VectorXd hi = Eigen::VectorXd::Constant(target.size(), inf);
@@ -180,9 +179,9 @@ inline std::pair<Eigen::VectorXd, Eigen::VectorXd> relaxed_match(const Eigen::Ve
 
 struct TransitionOptions {
   int nodes = 50;
-  double duration = 0.6;  ///< TT [s]
+  double duration = 0.6;    ///< TT [s]
   double relaxation = 0.1;  ///< relative state match (5.3.2: 10 %)
-  double floor = 0.02;  ///< absolute slack for states near zero
+  double floor = 0.02;      ///< absolute slack for states near zero
   double knee_max_deg = 160;
 };
 
@@ -196,6 +195,21 @@ inline Model transition_model(double knee_max_deg) {
   Parameters p;
   p.knee_max = knee_max_deg * std::numbers::pi / 180.0;
   return Model(p);
+}
+
+/// Radau-2 on the transition's mesh, with (yet empty) contact orders for both feet.
+inline ProblemOptions transition_problem(const TransitionOptions& t) {
+  COLLO_CHECK(t.nodes >= 2 && t.duration > 0 && t.relaxation >= 0 && t.floor >= 0,
+              "transition options: N " << t.nodes << ", TT " << t.duration << " s, relaxation "
+                                       << t.relaxation << ", floor " << t.floor
+                                       << " (expected N >= 2, TT > 0, relaxation and floor >= 0)");
+  ProblemOptions po;
+  po.tableau = collo::radau_iia(2);
+  po.nodes = t.nodes;
+  po.duration = t.duration;
+  po.schedule_a = collo::contact::Schedule(t.nodes + 1, false);
+  po.schedule_b = collo::contact::Schedule(t.nodes + 1, false);
+  return po;
 }
 
 /// World foot positions of a state.
@@ -236,8 +250,9 @@ inline collo::Solution transition_guess(const Model& model, double T, const Eige
         return Eigen::Vector2d((1 - s) * from[XB] + s * to[XB], (1 - s) * from[YB] + s * to[YB]);
       },
       [&](int l, double s) {
-        const double phase = land[l] > lift[l] ? std::clamp((s - lift[l]) / (land[l] - lift[l]), 0.0, 1.0)
-                                               : (s < 0.5 ? 0.0 : 1.0);
+        const double phase = land[l] > lift[l]
+                                 ? std::clamp((s - lift[l]) / (land[l] - lift[l]), 0.0, 1.0)
+                                 : (s < 0.5 ? 0.0 : 1.0);
         Eigen::Vector2d p = (1 - phase) * f0[l] + phase * f1[l];
         p.y() += 0.05 * std::sin(std::numbers::pi * phase);
         return p;
@@ -254,12 +269,7 @@ inline GaitResult accelerate(const Eigen::VectorXd& gait_start, bool a_starts_in
                              const collo::IpoptOptions& ipopt) {
   const Model model = detail::transition_model(t.knee_max_deg);
   const int N = t.nodes;
-  ProblemOptions po;
-  po.tableau = collo::radau_iia(2);
-  po.nodes = N;
-  po.duration = t.duration;
-  po.schedule_a = collo::contact::Schedule(N + 1, false);
-  po.schedule_b = collo::contact::Schedule(N + 1, false);
+  ProblemOptions po = detail::transition_problem(t);
   for (int n = 1; n <= N; ++n) {
     const bool push = n <= 0.3 * N, land = n > 0.7 * N;
     (*po.schedule_a)[n] = push || (land && a_starts_in_contact);
@@ -292,12 +302,7 @@ inline GaitResult decelerate(const Eigen::VectorXd& gait_end, bool a_ends_in_con
   const Model model = detail::transition_model(t.knee_max_deg);
   const int N = t.nodes;
   constexpr int nq = Model::nq;
-  ProblemOptions po;
-  po.tableau = collo::radau_iia(2);
-  po.nodes = N;
-  po.duration = t.duration;
-  po.schedule_a = collo::contact::Schedule(N + 1, false);
-  po.schedule_b = collo::contact::Schedule(N + 1, false);
+  ProblemOptions po = detail::transition_problem(t);
   for (int n = 1; n <= N; ++n) {
     (*po.schedule_a)[n] = a_ends_in_contact || n > 0.3 * N;
     (*po.schedule_b)[n] = b_ends_in_contact || n > 0.3 * N;
@@ -334,8 +339,8 @@ inline GaitResult decelerate(const Eigen::VectorXd& gait_end, bool a_ends_in_con
 
 // --------------------------------------------------------------------------- stitching
 inline std::vector<std::string> state_names() {
-  static const char* q[12] = {"x_b",    "y_b",    "th_ULA", "th_LLA", "th_URA", "th_LRA",
-                              "D_A",    "th_ULB", "th_LLB", "th_URB", "th_LRB", "D_B"};
+  static const char* q[12] = {"x_b", "y_b",    "th_ULA", "th_LLA", "th_URA", "th_LRA",
+                              "D_A", "th_ULB", "th_LLB", "th_URB", "th_LRB", "D_B"};
   std::vector<std::string> names;
   for (const char* c : q) names.emplace_back(c);
   for (const char* c : q) names.push_back(std::string("d") + c);
@@ -366,8 +371,8 @@ inline collo::PhaseTransform leg_swap_transform() {
 /// matched at every junction within the transitions' relaxation (x_b, deflections excluded).
 inline collo::Trajectory stitch_locomotion(const collo::Solution& acceleration,
                                            const collo::Solution& half_gait, int cycles,
-                                           const collo::Solution& deceleration,
-                                           double relaxation, double floor) {
+                                           const collo::Solution& deceleration, double relaxation,
+                                           double floor) {
   COLLO_CHECK(cycles >= 0, "gait cycles is " << cycles << " (expected >= 0)");
   const std::vector<std::string> names = state_names(), torques = torque_names();
   std::vector<collo::Trajectory> phases;
@@ -378,8 +383,8 @@ inline collo::Trajectory stitch_locomotion(const collo::Solution& acceleration,
   const collo::PhaseTransform swap = leg_swap_transform();
   for (int c = 0; c < cycles; ++c)
     for (int h = 0; h < 2; ++h) {
-      collo::Trajectory next = collo::apply_transform(half, h == 0 ? shift : swap,
-                                                      phases.back().final_state());
+      collo::Trajectory next =
+          collo::apply_transform(half, h == 0 ? shift : swap, phases.back().final_state());
       next.phase_names = {"gait " + std::to_string(c + 1) + (h == 0 ? "a" : "b")};
       phases.push_back(std::move(next));
     }

@@ -17,15 +17,15 @@
 namespace baleka {
 
 struct Metrics {
-  double final_time = 0;  ///< t[N] [s]
-  double torque_cost = 0;  ///< J_T (eq. 30)
+  double final_time = 0;    ///< t[N] [s]
+  double torque_cost = 0;   ///< J_T (eq. 30)
   double penalty_cost = 0;  ///< J_GP (eq. 29)
-  double peak_torque = 0;  ///< T_P: the torque of largest magnitude, with its sign [N m]
+  double peak_torque = 0;   ///< T_P: the torque of largest magnitude, with its sign [N m]
   double max_knee_deg = 0;  ///< Theta_MKA [deg]
-  double peak_grf_y = 0;  ///< largest GRF_y of either foot [N]
+  double peak_grf_y = 0;    ///< largest GRF_y of either foot [N]
   double min_speed = 0, max_speed = 0;  ///< range of the body's forward speed [m/s]
-  int nodes = 0;  ///< N
-  bool flight = false;  ///< some node has both feet off the ground (a run)
+  int nodes = 0;                        ///< N
+  bool flight = false;                  ///< some node has both feet off the ground (a run)
 };
 
 /// Contact of one foot per node 1..N of a solution: on the ground (within 1 mm) or pushed
@@ -80,7 +80,8 @@ inline Metrics metrics_of(const Model& model, const collo::Solution& s) {
     for (const LegIndex& leg : {kLegA, kLegB}) {
       const double knees[2] = {k.knee_left_angle(s.x(i, leg.ul), s.x(i, leg.ll)),
                                k.knee_right_angle(s.x(i, leg.ur), s.x(i, leg.lr))};
-      for (double knee : knees) m.max_knee_deg = std::max(m.max_knee_deg, knee * 180 / std::numbers::pi);
+      for (double knee : knees)
+        m.max_knee_deg = std::max(m.max_knee_deg, knee * 180 / std::numbers::pi);
     }
     if (i == 0) continue;
     for (int j = 0; j < Model::nu; ++j)
@@ -177,12 +178,13 @@ inline std::size_t select(const std::vector<Metrics>& rows, const Selection& rul
       int rank = 1;
       for (const Metrics& other : rows)
         if (category_value(other, category) <
-            category_value(rows[i], category) - 1e-6 * (1 + std::abs(category_value(rows[i], category))))
+            category_value(rows[i], category) -
+                1e-6 * (1 + std::abs(category_value(rows[i], category))))
           ++rank;
       score[i] += weight * rank;
     }
-  const std::size_t best = static_cast<std::size_t>(
-      std::min_element(score.begin(), score.end()) - score.begin());
+  const std::size_t best =
+      static_cast<std::size_t>(std::min_element(score.begin(), score.end()) - score.begin());
   if (reason) {
     std::ostringstream out;
     out << "row " << best + 1 << " has the lowest score " << score[best] << " of "

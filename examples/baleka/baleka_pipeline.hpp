@@ -17,25 +17,25 @@
 namespace baleka {
 
 struct PipelineOptions {
-  double speed = 1.5;                ///< X_bDes [m/s]
-  bool search = true;                ///< BWE contact-order search (else algorithms 1-3's order)
-  int search_nodes = 100;            ///< N of the search
-  int nodes = 50;                    ///< N of the Radau-2 gait
-  int seeds = 2;                     ///< seeded restarts around the transferred gait
-  std::uint64_t seed = 1;            ///< base seed of the restarts
-  int threads = 2;                   ///< restart threads
-  double seed_fraction = 0.05;       ///< perturbation, a fraction of each state's range
+  double speed = 1.5;           ///< X_bDes [m/s]
+  bool search = true;           ///< BWE contact-order search (else algorithms 1-3's order)
+  int search_nodes = 100;       ///< N of the search
+  int nodes = 50;               ///< N of the Radau-2 gait
+  int seeds = 2;                ///< seeded restarts around the transferred gait
+  std::uint64_t seed = 1;       ///< base seed of the restarts
+  int threads = 2;              ///< restart threads
+  double seed_fraction = 0.05;  ///< perturbation, a fraction of each state's range
   std::string selection = "weighted:A=1,B=1,D=1,G=1";
-  bool acceleration_phase = true;    ///< solve the acceleration
-  bool deceleration_phase = true;    ///< solve the deceleration
-  bool stitch = true;                ///< stitch and export (needs both transitions)
+  bool acceleration_phase = true;  ///< solve the acceleration
+  bool deceleration_phase = true;  ///< solve the deceleration
+  bool stitch = true;              ///< stitch and export (needs both transitions)
   TransitionOptions acceleration{50, 0.6, 0.1, 0.02, 160};
   TransitionOptions deceleration{50, 0.5, 0.1, 0.02, 160};
-  int cycles = 2;                    ///< full gait cycles in the stitched trajectory
-  double rate_hz = 1000;             ///< controller export rate
-  int max_iterations = 1000;         ///< Ipopt, per stage
-  std::string out_dir;               ///< empty: write nothing
-  bool overwrite = false;            ///< replace an existing output directory
+  int cycles = 2;             ///< full gait cycles in the stitched trajectory
+  double rate_hz = 1000;      ///< controller export rate
+  int max_iterations = 1000;  ///< Ipopt, per stage
+  std::string out_dir;        ///< empty: write nothing
+  bool overwrite = false;     ///< replace an existing output directory
 };
 
 /// Writes a Baleka solution on its collocation grid (time, q, qd, qdd, torques, forces, slip
@@ -88,12 +88,13 @@ inline void write_solution_csv(const std::string& path, const Model& model,
 /// files (it is refused, or replaced whole with `overwrite`).
 class OutputDirectory {
  public:
-  OutputDirectory(std::string path, bool overwrite) : path_(std::move(path)), overwrite_(overwrite) {
+  OutputDirectory(std::string path, bool overwrite)
+      : path_(std::move(path)), overwrite_(overwrite) {
     namespace fs = std::filesystem;
     COLLO_CHECK(!path_.empty(), "output directory is empty (expected a path)");
     COLLO_CHECK(overwrite_ || !fs::exists(path_),
-                "output directory '" << path_
-                                     << "' exists (expected a new path, or --overwrite to replace it)");
+                "output directory '"
+                    << path_ << "' exists (expected a new path, or --overwrite to replace it)");
     const fs::path parent = fs::absolute(path_).parent_path();
     std::error_code ec;
     fs::create_directories(parent, ec);
@@ -135,17 +136,23 @@ class OutputDirectory {
 };
 
 inline nlohmann::json metrics_json(const Metrics& m) {
-  return {{"t_N", m.final_time},        {"J_T", m.torque_cost},      {"J_GP", m.penalty_cost},
-          {"T_P", m.peak_torque},       {"max_knee_deg", m.max_knee_deg},
-          {"peak_GRF_y", m.peak_grf_y}, {"speed_min", m.min_speed},  {"speed_max", m.max_speed},
-          {"N", m.nodes},               {"gait", m.flight ? "run" : "walk"}};
+  return {{"t_N", m.final_time},
+          {"J_T", m.torque_cost},
+          {"J_GP", m.penalty_cost},
+          {"T_P", m.peak_torque},
+          {"max_knee_deg", m.max_knee_deg},
+          {"peak_GRF_y", m.peak_grf_y},
+          {"speed_min", m.min_speed},
+          {"speed_max", m.max_speed},
+          {"N", m.nodes},
+          {"gait", m.flight ? "run" : "walk"}};
 }
 
 inline nlohmann::json stages_json(const GaitResult& r) {
   nlohmann::json j;
   for (const auto& [name, s] : {std::pair{"stage1", &r.penalty}, std::pair{"stage2", &r.final}})
-    j[name] = {{"status", s->solver_status},     {"iterations", s->iterations},
-               {"objective", s->objective},      {"solve_seconds", s->solve_seconds},
+    j[name] = {{"status", s->solver_status},      {"iterations", s->iterations},
+               {"objective", s->objective},       {"solve_seconds", s->solve_seconds},
                {"eval_seconds", s->eval_seconds}, {"worst_violation", s->worst_violation}};
   return j;
 }
@@ -216,8 +223,10 @@ inline PipelineResult run_pipeline(const PipelineOptions& o, std::ostream& log) 
       std::string reason;
       const std::size_t best = which[select(rows, rule, &reason)];
       const Model search_model = detail::gait_model(found[best].options);
-      gait.contact_a = transfer_schedule(contact_of(search_model, found[best].result.final, 0), o.nodes);
-      gait.contact_b = transfer_schedule(contact_of(search_model, found[best].result.final, 1), o.nodes);
+      gait.contact_a =
+          transfer_schedule(contact_of(search_model, found[best].result.final, 0), o.nodes);
+      gait.contact_b =
+          transfer_schedule(contact_of(search_model, found[best].result.final, 1), o.nodes);
       order_source = "search " + std::to_string(best + 1) + " (" + reason + ")";
       if (out) write_solution_csv(out->file("search.csv"), search_model, found[best].result.final);
     }
@@ -230,8 +239,8 @@ inline PipelineResult run_pipeline(const PipelineOptions& o, std::ostream& log) 
 
   // 2. Radau-2 with the contact order, then seeded restarts around it.
   const Candidate transfer = run_candidate("transfer", gait, ipopt);
-  say("radau2 N = " + std::to_string(o.nodes) + " with the contact order: " +
-      stage_summary(transfer.result));
+  say("radau2 N = " + std::to_string(o.nodes) +
+      " with the contact order: " + stage_summary(transfer.result));
   j["transfer"] = stages_json(transfer.result);
   if (!transfer.ok()) {
     result.failure = "the Radau-2 gait ended with " + transfer.result.final.solver_status;
@@ -278,7 +287,8 @@ inline PipelineResult run_pipeline(const PipelineOptions& o, std::ostream& log) 
   const std::size_t best = select(rows, rule, &reason);
   const Candidate& chosen = candidates[best];
   say("selected " + chosen.label + ": " + reason);
-  j["gait"] = {{"selected", chosen.label}, {"reason", reason}, {"metrics", metrics_json(chosen.metrics)}};
+  j["gait"] = {
+      {"selected", chosen.label}, {"reason", reason}, {"metrics", metrics_json(chosen.metrics)}};
   const Model gait_model = detail::gait_model(chosen.options);
   if (out) write_solution_csv(out->file("gait.csv"), gait_model, chosen.result.final);
 
@@ -304,23 +314,25 @@ inline PipelineResult run_pipeline(const PipelineOptions& o, std::ostream& log) 
     return true;
   };
   if (o.acceleration_phase &&
-      !transition("acceleration", acc, [&] {
-        return accelerate(g.x.row(0).transpose(), ca[1], cb[1], o.acceleration, ipopt);
-      }, o.acceleration))
+      !transition(
+          "acceleration", acc,
+          [&] { return accelerate(g.x.row(0).transpose(), ca[1], cb[1], o.acceleration, ipopt); },
+          o.acceleration))
     return result;
   // After whole cycles the legs are in the swapped half's end state.
-  if (o.deceleration_phase &&
-      !transition("deceleration", dec, [&] {
-        return decelerate(swap_legs(g.x.bottomRows(1).transpose()), cb[N], ca[N], o.deceleration,
-                          ipopt);
-      }, o.deceleration))
+  if (o.deceleration_phase && !transition(
+                                  "deceleration", dec,
+                                  [&] {
+                                    return decelerate(swap_legs(g.x.bottomRows(1).transpose()),
+                                                      cb[N], ca[N], o.deceleration, ipopt);
+                                  },
+                                  o.deceleration))
     return result;
 
   if (o.stitch && o.acceleration_phase && o.deceleration_phase) {
     // 4. Stitch and export.
-    const collo::Trajectory stitched =
-        stitch_locomotion(acc.final, g, o.cycles, dec.final, o.acceleration.relaxation,
-                          o.acceleration.floor);
+    const collo::Trajectory stitched = stitch_locomotion(
+        acc.final, g, o.cycles, dec.final, o.acceleration.relaxation, o.acceleration.floor);
     const collo::Trajectory commands = controller_commands(stitched, o.rate_hz);
     say("stitched: acceleration + " + std::to_string(o.cycles) + " cycles + deceleration, " +
         std::to_string(stitched.final_time()) + " s, x_b " +

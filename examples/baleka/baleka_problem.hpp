@@ -46,8 +46,8 @@ inline collo::contact::Indices foot_indices(int grf, int aux) {
 }
 
 template <class LegT>
-void add_leg_constraints(Problem& problem, const Kinematics& k, const LegT& leg, int t_ul,
-                         int t_ur, bool closure_at_start) {
+void add_leg_constraints(Problem& problem, const Kinematics& k, const LegT& leg, int t_ul, int t_ur,
+                         bool closure_at_start) {
   const Parameters& p = k.p;
   const double inf = std::numeric_limits<double>::infinity();
   // Closed chain (eq. 27): CP_right - CP_left = 0, at every point.

@@ -96,8 +96,8 @@ inline std::string describe_worst_violation(const nlp::SparseNlp& nlp, const Eig
   std::ostringstream out;
   const auto consider = [&](double value, double lower, double upper, auto&& name) {
     const double below = lower - value, above = value - upper;
-    const double v = std::isnan(value) ? std::numeric_limits<double>::infinity()
-                                       : std::max(below, above);
+    const double v =
+        std::isnan(value) ? std::numeric_limits<double>::infinity() : std::max(below, above);
     if (!(v > worst)) return;
     worst = v;
     out.str("");
@@ -125,8 +125,8 @@ struct Solution {
   double objective = std::numeric_limits<double>::quiet_NaN();
   double constraint_violation = std::numeric_limits<double>::quiet_NaN();
   std::string worst_violation;  ///< where the largest violation is (empty when within 1e-6)
-  double solve_seconds = 0;  ///< wall time of the whole solver call
-  double eval_seconds = 0;   ///< part of it spent in collo's callbacks
+  double solve_seconds = 0;     ///< wall time of the whole solver call
+  double eval_seconds = 0;      ///< part of it spent in collo's callbacks
   nlp::EvaluationStats evaluations;
   int variables = 0;
   int constraints = 0;

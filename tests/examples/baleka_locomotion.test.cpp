@@ -95,9 +95,8 @@ TEST_CASE("Baleka acceleration and deceleration stitch with the gait into one tr
   const collo::Solution& g = gait.final;
   const int N = o.nodes;
   baleka::TransitionOptions t{20, 0.6, 0.1, 0.02, 160};
-  const baleka::GaitResult acc =
-      baleka::accelerate(g.x.row(0).transpose(), (*o.contact_a)[1], (*o.contact_b)[1], t,
-                         baleka::ipopt_options());
+  const baleka::GaitResult acc = baleka::accelerate(g.x.row(0).transpose(), (*o.contact_a)[1],
+                                                    (*o.contact_b)[1], t, baleka::ipopt_options());
   INFO("acceleration: " << acc.final.solver_status << " " << acc.final.worst_violation);
   REQUIRE(acc.final.solver_status == "Solve_Succeeded");
   t.duration = 0.5;
@@ -113,7 +112,8 @@ TEST_CASE("Baleka acceleration and deceleration stitch with the gait into one tr
   const Eigen::VectorXd standby = baleka::standby_state(Model());
   for (int i = 0; i < 2 * nq; ++i) CHECK(acc.final.x(0, i) == Approx(standby[i]).margin(1e-9));
 
-  const collo::Trajectory stitched = baleka::stitch_locomotion(acc.final, g, 1, dec.final, 0.1, 0.02);
+  const collo::Trajectory stitched =
+      baleka::stitch_locomotion(acc.final, g, 1, dec.final, 0.1, 0.02);
   const double expected = acc.final.final_time() + 2 * g.final_time() + dec.final.final_time();
   CHECK(stitched.final_time() == Approx(expected).epsilon(1e-12));
   for (int i = 1; i < stitched.rows(); ++i) {
@@ -162,7 +162,8 @@ TEST_CASE("Baleka best-solution categories rank and select", "[baleka][locomotio
   CHECK_THAT(reason, Catch::Contains("row 2"));
   CHECK_THROWS_WITH(baleka::Selection::parse("Z"), Catch::Contains("unknown category 'Z'"));
   CHECK_THROWS_WITH(baleka::Selection::parse("weighted:A=x"), Catch::Contains("weight 'x'"));
-  CHECK_THROWS_WITH(baleka::select({}, baleka::Selection::standard()), Catch::Contains("no solutions"));
+  CHECK_THROWS_WITH(baleka::select({}, baleka::Selection::standard()),
+                    Catch::Contains("no solutions"));
 }
 
 TEST_CASE("Baleka contact orders transfer between meshes", "[baleka][locomotion]") {

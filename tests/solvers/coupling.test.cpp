@@ -136,7 +136,9 @@ TEST_CASE("coupling constraints refuse bad input by name", "[solvers][coupling][
     }
     return std::string("no error");
   };
-  CHECK_THAT(message([&] { problem.add_periodicity({{0, 2}}); }),
+  CHECK_THAT(message([&] {
+               problem.add_periodicity({{0, 2}});
+             }),
              Catch::Contains("periodicity: state index 2"));
   CHECK_THAT(message([&] { problem.add_average_rate(-1, 1.0); }),
              Catch::Contains("average rate: state index -1"));
@@ -144,9 +146,13 @@ TEST_CASE("coupling constraints refuse bad input by name", "[solvers][coupling][
              Catch::Contains("node 0 is out of range"));
   CHECK_THAT(message([&] { problem.link_stage_variables(1, 9, 2, 2); }),
              Catch::Contains("stage variable index 9"));
-  CHECK_THAT(message([&] { problem.add_linear_constraint({0, 0}, {1.0, 1.0}, 0, 0); }),
+  CHECK_THAT(message([&] {
+               problem.add_linear_constraint({0, 0}, {1.0, 1.0}, 0, 0);
+             }),
              Catch::Contains("twice"));
-  CHECK_THAT(message([&] { problem.add_linear_constraint({0}, {1.0, 1.0}, 0, 0); }),
+  CHECK_THAT(message([&] {
+               problem.add_linear_constraint({0}, {1.0, 1.0}, 0, 0);
+             }),
              Catch::Contains("1 variables and 2 coefficients"));
   CHECK_THAT(message([&] { problem.add_linear_constraint({0}, {1.0}, 1, 0); }),
              Catch::Contains("expected lower <= upper"));

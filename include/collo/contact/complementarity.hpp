@@ -23,9 +23,9 @@
 //   auto foot = collo::contact::point<0, 1, 4, 5, 6>(foot_position, indices);
 //   collo::contact::add_complementarity(problem, options, foot_a, foot_b);
 //
-// An optional schedule fixes the contact order per node instead (in contact: PF_y = 0 and
-// V+ = V- = 0; in flight: GRF = 0), which is how a contact order found by one solve is handed to
-// another (dissertation 3.3, 5.3.1).
+// A known contact order replaces all of this with smooth constraints (add_scheduled_contact: in
+// contact PF_y = 0, no slip and the friction cone; in flight GRF = 0), which is how a contact
+// order found by one solve is handed to another (dissertation 3.3, 5.3.1).
 //
 // WARNINGS
 // 1. The complementarity products are nonconvex: give the solver a guess with the feet above
@@ -176,7 +176,8 @@ void add_scheduled_contact(Problem& problem, const Options& options, const Conta
   COLLO_CHECK(static_cast<int>(in_contact.size()) == N + 1,
               "contact schedule has " << in_contact.size() << " entries (expected N + 1 = " << N + 1
                                       << ", entry 0 unused)");
-  COLLO_CHECK(options.friction > 0, "contact friction is " << options.friction << " (expected > 0)");
+  COLLO_CHECK(options.friction > 0,
+              "contact friction is " << options.friction << " (expected > 0)");
   const Indices& ix = c.index;
   const double inf = std::numeric_limits<double>::infinity();
   for (int i : {ix.grf_y, ix.grf_x_pos, ix.grf_x_neg})
@@ -228,41 +229,6 @@ void add_scheduled_contact(Problem& problem, const Options& options, const Conta
                                               Vector<double, 1>(inf), height_reads, run);
     }
     first = last + 1;
-  }
-}
-
-/// Imposes a contact order on one contact point: per node 1..N, in contact (PF_y = 0, no slip)
-/// or in flight (no force).
-template <class Problem, class Contact>
-void impose_schedule(Problem& problem, const Contact& c, const Schedule& in_contact) {
-  using Policy = std::decay_t<decltype(problem.policy())>;
-  const int N = problem.intervals();
-  COLLO_CHECK(static_cast<int>(in_contact.size()) == N + 1,
-              "contact schedule has " << in_contact.size() << " entries (expected N + 1 = " << N + 1
-                                      << ", entry 0 unused)");
-  constexpr int m = Contact::m;
-  std::array<int, m> reads{};
-  constexpr auto coords = Contact::coordinates();
-  for (int i = 0; i < m; ++i) reads[i] = PointIndex<Policy>::q(coords[i]);
-  auto height = [c](const auto& pt, auto& g) {
-    using T = std::decay_t<decltype(g[0])>;
-    Vector<T, m> q;
-    for (int i = 0; i < m; ++i) q[i] = pt.q[Contact::coordinates()[i]];
-    Vector<T, 2> p;
-    c.position(q, p);
-    g[0] = p[1];
-  };
-  for (int node = 1; node <= N; ++node) {
-    const NodeRange only = NodeRange::only(node);
-    if (in_contact[node]) {
-      problem.template add_path_constraint<1>(height, Vector<double, 1>(0.0),
-                                              Vector<double, 1>(0.0), reads, only);
-      problem.bound_auxiliary(c.index.v_pos, 0.0, 0.0, only);
-      problem.bound_auxiliary(c.index.v_neg, 0.0, 0.0, only);
-    } else {
-      for (int i : {c.index.grf_y, c.index.grf_x_pos, c.index.grf_x_neg})
-        problem.bound_force(i, 0.0, 0.0, only);
-    }
   }
 }
 

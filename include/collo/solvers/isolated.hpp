@@ -106,8 +106,8 @@ Solution solve_isolated(const Problem& problem, const Options& options) {
 #else
   const nlp::SparseNlp nlp = problem.transcribe();  // bad input is reported here, in the parent
   int fds[2];
-  COLLO_CHECK(::pipe(fds) == 0, "cannot create a pipe for an isolated solve: "
-                                    << std::strerror(errno));
+  COLLO_CHECK(::pipe(fds) == 0,
+              "cannot create a pipe for an isolated solve: " << std::strerror(errno));
   const pid_t pid = ::fork();
   if (pid < 0) {
     ::close(fds[0]);

@@ -320,14 +320,15 @@ class OptimalControlProblem {
   // ------------------------------------------------- linear coupling constraints
   /// NLP index of point variable `e` (a PointIndex position in [x, w]) at point k (0..N*K).
   int variable_index(int point, int e) const {
-    COLLO_CHECK(point >= 0 && point < layout_.points(),
-                "point " << point << " is out of range (expected 0.." << layout_.points() - 1
-                         << ")");
-    COLLO_CHECK(e >= 0 && e < nx + nw, "point variable " << e << " is out of range (expected 0.."
-                                                         << nx + nw - 1 << ")");
-    COLLO_CHECK(e < nx || point > 0, "point 0 has no stage variables (Radau IIA has no "
-                                     "collocation point at t = 0); asked for point variable "
-                                         << e);
+    COLLO_CHECK(point >= 0 && point < layout_.points(), "point " << point
+                                                                 << " is out of range (expected 0.."
+                                                                 << layout_.points() - 1 << ")");
+    COLLO_CHECK(e >= 0 && e < nx + nw,
+                "point variable " << e << " is out of range (expected 0.." << nx + nw - 1 << ")");
+    COLLO_CHECK(e < nx || point > 0,
+                "point 0 has no stage variables (Radau IIA has no "
+                "collocation point at t = 0); asked for point variable "
+                    << e);
     return point_variable(point, e);
   }
 
@@ -337,7 +338,8 @@ class OptimalControlProblem {
                              double lower, double upper, double final_time_coefficient = 0.0) {
     COLLO_CHECK(variables.size() == coefficients.size(),
                 "linear constraint has " << variables.size() << " variables and "
-                                         << coefficients.size() << " coefficients (expected equal)");
+                                         << coefficients.size()
+                                         << " coefficients (expected equal)");
     COLLO_CHECK(!std::isnan(lower) && !std::isnan(upper) && lower <= upper,
                 "linear constraint bounds are [" << lower << ", " << upper
                                                  << "] (expected lower <= upper)");
@@ -417,15 +419,15 @@ class OptimalControlProblem {
   /// bound_stage_variable). The dissertation's torque transition (eq. 36) is a list of these.
   void link_stage_variables(int node_a, int a, int node_b, int b) {
     for (int node : {node_a, node_b})
-      COLLO_CHECK(node >= 1 && node <= intervals(),
-                  "stage link: node " << node << " is out of range (expected 1.." << intervals()
-                                      << ")");
+      COLLO_CHECK(node >= 1 && node <= intervals(), "stage link: node "
+                                                        << node << " is out of range (expected 1.."
+                                                        << intervals() << ")");
     check_component(a, nw, "stage link: stage variable");
     check_component(b, nw, "stage link: stage variable");
     for (int p = 1; p <= stages(); ++p)
-      add_linear_constraint(
-          {layout_.stage(layout_.point(node_a - 1, p), a), layout_.stage(layout_.point(node_b - 1, p), b)},
-          {1.0, -1.0}, 0.0, 0.0);
+      add_linear_constraint({layout_.stage(layout_.point(node_a - 1, p), a),
+                             layout_.stage(layout_.point(node_b - 1, p), b)},
+                            {1.0, -1.0}, 0.0, 0.0);
   }
 
   // ------------------------------------------------------------------ costs
