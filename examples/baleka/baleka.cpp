@@ -188,25 +188,35 @@ int main(int argc, char** argv) {
         std::fflush(stdout);
         return r.final.success();
       };
-      double good = 0, bad = 0;
+      // Raise the speed until a gait fails, then bisect between the last solved speed (or
+      // start - step, if the first fails) and the failed one. Only a speed that was solved is
+      // reported. A failure is any status but Solve_Succeeded: the result is the highest speed
+      // this solver reaches, a lower bound on what the model can do.
+      double solved = 0, low = std::max(0.0, top_start - top_step), bad = 0;
       for (double v = top_start; v < 20; v += top_step) {
         if (!feasible(v)) {
           bad = v;
           break;
         }
-        good = v;
+        solved = low = v;
       }
-      COLLO_CHECK(bad > 0, "no infeasible speed below 20 m/s");
-      if (good == 0) good = std::max(0.0, top_start - top_step);
-      while (bad - good > top_resolution) {
-        const double mid = 0.5 * (good + bad);
-        (feasible(mid) ? good : bad) = mid;
+      COLLO_CHECK(bad > 0, "no failing speed below 20 m/s");
+      while (bad - low > top_resolution) {
+        const double mid = 0.5 * (low + bad);
+        if (feasible(mid)) {
+          solved = low = mid;
+        } else {
+          bad = mid;
+        }
       }
-      std::printf("top speed: %.3f m/s (infeasible at %.3f m/s)\n", good, bad);
+      if (solved == 0) {
+        std::cerr << "error: no speed solved (the first failure was at " << bad << " m/s)\n";
+        return 1;
+      }
+      std::printf("top speed: %.3f m/s (the gait at %.3f m/s did not solve)\n", solved, bad);
       if (json)
-        std::cout << nlohmann::json{{"top_speed", good}, {"infeasible_at", bad}}.dump()
-                  << std::endl;
-      return good > 0 ? 0 : 1;
+        std::cout << nlohmann::json{{"top_speed", solved}, {"failed_at", bad}}.dump() << std::endl;
+      return 0;
     }
     if (name == "gait") {
       gait.tableau = collo::integrator_from_name(integrator);
