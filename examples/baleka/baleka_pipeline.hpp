@@ -45,10 +45,7 @@ inline void write_solution_csv(const std::string& path, const Model& model,
   static const char* forces[10] = {"lambda_Ax", "lambda_Ay", "lambda_Bx", "lambda_By", "GRF_yA",
                                    "GRF_x+A",   "GRF_x-A",   "GRF_yB",    "GRF_x+B",   "GRF_x-B"};
   static const char* aux[6] = {"V_x+", "V_x-", "GP_contact", "GP_friction", "GP_slip+", "GP_slip-"};
-  const std::string tmp = path + ".tmp";
-  {
-    std::ofstream out(tmp);
-    COLLO_CHECK(out.good(), "cannot open '" << tmp << "' for writing");
+  collo::write_atomically(path, [&](std::ostream& out) {
     out.precision(12);
     out << "t,node";
     const std::vector<std::string> names = state_names();
@@ -72,15 +69,7 @@ inline void write_solution_csv(const std::string& path, const Model& model,
       for (int i = 0; i < 4; ++i) out << ',' << feet(k, i);
       out << '\n';
     }
-    out.flush();
-    COLLO_CHECK(out.good(), "failed writing '" << tmp << "'");
-  }
-  std::error_code ec;
-  std::filesystem::rename(tmp, path, ec);
-  if (ec) {
-    std::filesystem::remove(tmp);
-    COLLO_CHECK(false, "cannot rename '" << tmp << "' to '" << path << "': " << ec.message());
-  }
+  });
 }
 
 /// An output directory built under a temporary name and moved into place by commit(): a run
@@ -352,13 +341,8 @@ inline PipelineResult run_pipeline(const PipelineOptions& o, std::ostream& log) 
   j["total_seconds"] = elapsed();
   result.ok = true;
   if (out) {
-    const std::string path = out->file("summary.json");
-    {
-      std::ofstream f(path + ".tmp");
-      f << j.dump(2) << '\n';
-      COLLO_CHECK(f.good(), "failed writing '" << path << ".tmp'");
-    }
-    std::filesystem::rename(path + ".tmp", path);
+    collo::write_atomically(out->file("summary.json"),
+                            [&](std::ostream& f) { f << j.dump(2) << '\n'; });
     out->commit();
     say("outputs in " + out->path() + "/");
   }

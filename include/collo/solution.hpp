@@ -22,6 +22,7 @@
 #include <string>
 #include <vector>
 
+#include "collo/atomic_file.hpp"
 #include "collo/error.hpp"
 #include "collo/nlp/sparse_nlp.hpp"
 
@@ -163,10 +164,7 @@ struct Solution {
     COLLO_CHECK(
         control_names.empty() || static_cast<int>(control_names.size()) == u.cols(),
         "control_names has size " << control_names.size() << " (expected " << u.cols() << ")");
-    const std::string tmp = path + ".tmp";
-    {
-      std::ofstream out(tmp);
-      COLLO_CHECK(out.good(), "cannot open '" << tmp << "' for writing");
+    write_atomically(path, [&](std::ostream& out) {
       out.precision(17);
       out << "t,node";
       for (int i = 0; i < x.cols(); ++i) {
@@ -195,15 +193,7 @@ struct Solution {
         for (int i = 0; i < aux.cols(); ++i) out << ',' << aux(k, i);
         out << '\n';
       }
-      out.flush();
-      COLLO_CHECK(out.good(), "failed writing '" << tmp << "'");
-    }
-    std::error_code ec;
-    std::filesystem::rename(tmp, path, ec);
-    if (ec) {
-      std::filesystem::remove(tmp);
-      COLLO_CHECK(false, "cannot rename '" << tmp << "' to '" << path << "': " << ec.message());
-    }
+    });
   }
 };
 

@@ -20,6 +20,7 @@
 #include <utility>
 #include <vector>
 
+#include "collo/atomic_file.hpp"
 #include "collo/error.hpp"
 #include "collo/solution.hpp"
 
@@ -138,11 +139,7 @@ inline void write_csv(const Trajectory& trajectory, const std::string& path,
   for (const std::string& name : header) detail::check_csv_name(name, "column name");
   for (const std::string& name : trajectory.phase_names) detail::check_csv_name(name, "phase name");
 
-  const std::string tmp = path + ".tmp";
-  bool written = false;
-  {
-    std::ofstream out(tmp);
-    COLLO_CHECK(out.good(), "cannot open '" << tmp << "' for writing");
+  write_atomically(path, [&](std::ostream& out) {
     out.precision(17);
     for (std::size_t i = 0; i < header.size(); ++i) out << (i ? "," : "") << header[i];
     out << '\n';
@@ -152,20 +149,7 @@ inline void write_csv(const Trajectory& trajectory, const std::string& path,
       for (int i = 0; i < trajectory.controls(); ++i) out << ',' << trajectory.u(k, i);
       out << '\n';
     }
-    out.flush();
-    written = out.good();
-  }
-  std::error_code ec;
-  if (!written) {
-    std::filesystem::remove(tmp, ec);
-    COLLO_CHECK(false, "failed writing '" << tmp << "'");
-  }
-  std::filesystem::rename(tmp, path, ec);
-  if (ec) {
-    const std::string reason = ec.message();
-    std::filesystem::remove(tmp, ec);
-    COLLO_CHECK(false, "cannot rename '" << tmp << "' to '" << path << "': " << reason);
-  }
+  });
 }
 
 }  // namespace collo
