@@ -38,7 +38,7 @@ function(collo_add_test)
   catch_discover_tests(${arg_NAME} TEST_PREFIX "${arg_NAME}:")
 endfunction()
 
-collo_add_test(NAME ad SOURCES ad/jet.test.cpp ad/derivatives.test.cpp)
+collo_add_test(NAME ad SOURCES ad/jet.test.cpp ad/derivatives.test.cpp ad/hessian_jet.test.cpp)
 collo_add_test(NAME integrators SOURCES integrators/radau_iia.test.cpp)
 collo_add_test(NAME transcription SOURCES transcription/derivatives.test.cpp
   transcription/bad_input.test.cpp transcription/structured_dynamics.test.cpp)

@@ -28,9 +28,6 @@
 // 2. The list of coordinates must not repeat an index.
 // 3. A term type states `nonlinear`: false only if its contribution is linear in its inputs
 //    (its Hessian is then skipped).
-// 4. Every term's contribution must be linear in qdd, u and f (as M(q) qdd, B u and A(q)^T f
-//    are): the Hessian (transcription/structured_dynamics.hpp) seeds second derivatives along q
-//    and qd only and takes the entries between two of qdd, u, f to be zero.
 
 #include <Eigen/Core>
 #include <array>

@@ -6,8 +6,8 @@
 //
 //   f(z, parameter, out)     z: Vector<T, W>, parameter: double, out: Vector<T, M>
 //
-// The Jacobian uses Jet<double, W>; the Hessian of the weighted outputs uses the nested
-// Jet<Jet<double, W>, W>. Because W is the width of one instance (one collocation point), not of
+// The Jacobian uses Jet<double, W>; the Hessian of the weighted outputs uses HessianJet<W>
+// (value, gradient and packed Hessian in one flat number). Because W is the width of one instance (one collocation point), not of
 // the whole NLP, the duals stay small; the global arrays are filled by scatter positions that are
 // computed once in structure().
 
@@ -16,6 +16,7 @@
 #include <utility>
 #include <vector>
 
+#include "collo/ad/hessian_jet.hpp"
 #include "collo/ad/jet.hpp"
 #include "collo/model/policy.hpp"
 #include "collo/nlp/component.hpp"
@@ -131,10 +132,9 @@ class AdBlockSet final : public Component {
 
   void add_hessian(const double* x, double sigma, const double* lambda,
                    double* hessian_values) const override {
-    using J1 = Jet<double, W>;
-    using J2 = Jet<J1, W>;
-    Vector<J2, W> z;
-    Vector<J2, M> out;
+    using H = HessianJet<W>;
+    Vector<H, W> z;
+    Vector<H, M> out;
     for (int k = 0; k < instances(); ++k) {
       const Instance& in = instances_[k];
       std::array<double, M> weight;
@@ -147,7 +147,7 @@ class AdBlockSet final : public Component {
       for (int s = 0; s < W; ++s) {
         const double value =
             in.inputs.variable[s] >= 0 ? x[in.inputs.variable[s]] : in.inputs.constant[s];
-        z[s] = J2(J1(value, s), s);
+        z[s] = H(value, s);
       }
       function_(z, in.inputs.parameter, out);
       const int* pos = hessian_positions_.data() + in.hessian_start;
@@ -155,7 +155,7 @@ class AdBlockSet final : public Component {
         for (int b = 0; b <= a; ++b) {
           double h = 0.0;
           for (int m = 0; m < M; ++m)
-            h += weight[m] * out[m].v[in.active_slots[a]].v[in.active_slots[b]];
+            h += weight[m] * out[m].hessian(in.active_slots[a], in.active_slots[b]);
           hessian_values[*pos++] += h;
         }
     }

@@ -3,8 +3,8 @@
 // The dynamics rows of a policy made of local terms (mechanics::LagrangianSystem), differentiated
 // term by term with the width of each term's own variables.
 //
-// A term that reads W variables costs Jet<double, W> for its Jacobian and Jet<Jet<double, W>, W>
-// for its share of the Hessian; the whole point (for Baleka II about 50 variables) is never the
+// A term that reads W variables costs Jet<double, W> for its Jacobian and HessianJet<W> for its
+// share of the Hessian; the whole point (for Baleka II about 50 variables) is never the
 // width. The residual of a point is the sum of its terms' contributions, so the Jacobian and the
 // Hessian are sums too, scattered into positions fixed once in structure().
 
@@ -12,6 +12,7 @@
 #include <tuple>
 #include <vector>
 
+#include "collo/ad/hessian_jet.hpp"
 #include "collo/ad/jet.hpp"
 #include "collo/mechanics/lagrangian_system.hpp"
 #include "collo/nlp/component.hpp"
@@ -123,58 +124,26 @@ class StructuredDynamics final : public nlp::Component {
           pos += pairs;
           return;
         }
-        // The residual is linear in qdd, u and f: second derivatives need an outer dual over
-        // the q and qd inputs only (WN of them), with the inner one over all W inputs; the
-        // entries between two linear inputs are zero. (WN + 1)(W + 1) instead of (W + 1)^2.
-        constexpr int WN = nonlinear_inputs<Term>();
-        using J1 = Jet<double, W>;
-        using J2 = Jet<J1, WN>;
-        constexpr auto order = nonlinear_order<Term>();  // position among the outer seeds, or -1
-        Vector<J2, W> z;
-        for (int c = 0; c < W; ++c) {
-          const J1 inner(x[variable(k, mechanics::point_index<nq, nu>(inputs[c]))], c);
-          z[c] = order[c] >= 0 ? J2(inner, order[c]) : J2(inner);
-        }
-        const auto second = [&](const J2& phi, int a, int b) {
-          if (order[a] >= 0) return phi.v[order[a]].v[b];
-          if (order[b] >= 0) return phi.v[order[b]].v[a];
-          return 0.0;
-        };
-        if constexpr (requires { term.template contracted<J2>(z, weight); }) {
-          const J2 phi = term.template contracted<J2>(z, weight);
-          for (int a = 0; a < W; ++a)
-            for (int b = 0; b <= a; ++b) hessian_values[*pos++] += second(phi, a, b);
+        using H = HessianJet<W>;
+        Vector<H, W> z;
+        for (int c = 0; c < W; ++c)
+          z[c] = H(x[variable(k, mechanics::point_index<nq, nu>(inputs[c]))], c);
+        if constexpr (requires { term.template contracted<H>(z, weight); }) {
+          const H phi = term.template contracted<H>(z, weight);
+          for (int i = 0; i < H::kPairs; ++i) hessian_values[*pos++] += phi.h[i];
         } else {
-          Vector<J2, Term::rows> out;
-          term.template evaluate<J2>(z, out);
-          for (int a = 0; a < W; ++a)
-            for (int b = 0; b <= a; ++b) {
-              double h = 0;
-              for (int r = 0; r < Term::rows; ++r) h += weight[r] * second(out[r], a, b);
-              hessian_values[*pos++] += h;
-            }
+          Vector<H, Term::rows> out;
+          term.template evaluate<H>(z, out);
+          for (int i = 0; i < H::kPairs; ++i) {
+            double h = 0;
+            for (int r = 0; r < Term::rows; ++r) h += weight[r] * out[r].h[i];
+            hessian_values[*pos++] += h;
+          }
         }
       });
   }
 
  private:
-  static constexpr bool is_linear_part(mechanics::Part p) {
-    return p == mechanics::Part::qdd || p == mechanics::Part::u || p == mechanics::Part::f;
-  }
-  template <class Term>
-  static constexpr int nonlinear_inputs() {
-    int n = 0;
-    for (const auto& input : Term::input_map()) n += is_linear_part(input.first) ? 0 : 1;
-    return n < 1 ? 1 : n;  // a Jet needs width >= 1; a term with none has only zero entries
-  }
-  template <class Term>
-  static constexpr std::array<int, Term::inputs> nonlinear_order() {
-    std::array<int, Term::inputs> order{};
-    int n = 0;
-    for (int c = 0; c < Term::inputs; ++c)
-      order[c] = is_linear_part(Term::input_map()[c].first) ? -1 : n++;
-    return order;
-  }
   int row_of(int point, int coordinate) const { return first_row_ + (point - 1) * nq + coordinate; }
   // z = [q, qd, qdd, u, f] is the prefix [x, w] of the point's variables.
   int variable(int point, int e) const {
