@@ -147,8 +147,8 @@ TEST_CASE("HessianJet inside a Jet: a directional second time derivative", "[ad]
   const J2 p = sin(qt[0]) * qt[1];
   const H a = p.v[0].v[0];
   const double s = std::sin(q[0]), c = std::cos(q[0]);
-  CHECK(a.a == Approx(c * q[1] * qdd[0] + s * qdd[1] - s * q[1] * qd[0] * qd[0] +
-                      2 * c * qd[0] * qd[1]));
+  CHECK(a.a ==
+        Approx(c * q[1] * qdd[0] + s * qdd[1] - s * q[1] * qd[0] * qd[0] + 2 * c * qd[0] * qd[1]));
   // d2a / dq0^2 = -c q1 qdd0 - s qdd1 + s q1 qd0^2 - 2 c qd0 qd1
   CHECK(a.hessian(0, 0) ==
         Approx(-c * q[1] * qdd[0] - s * qdd[1] + s * q[1] * qd[0] * qd[0] - 2 * c * qd[0] * qd[1]));

@@ -61,6 +61,9 @@ TEST_CASE("N < 1 and bad meshes are refused", "[transcription][mesh][errors]") {
   CHECK_THROWS_WITH(collo::Mesh::variable(5, 1.0, 1.2, 0.5),
                     Contains("step bounds are [1.2, 0.5]") && Contains("h_min <= h_max"));
   CHECK_THROWS_WITH(collo::Mesh::variable(5, 1.0, -0.1, 0.5), Contains("0 < h_min"));
+  CHECK_THROWS_WITH(collo::Mesh::variable(5, 1.0, 0.5, 1.2, kNaN), Contains("step guess is nan"));
+  CHECK(collo::Mesh::variable(5, 1.0, 0.5, 1.2, 0.7).time_guess() == 0.7);
+  CHECK(collo::Mesh::variable(5, 1.0, 0.5, 1.2, 3.0).time_guess() == 1.2);  // clipped
   CHECK_THROWS_WITH(collo::Mesh::free_final_time(5, 1.0, 2.0, 1.0), Contains("final-time bounds"));
   CHECK_THROWS_WITH(collo::Mesh::free_final_time(5, 3.0, 0.5, 2.0), Contains("guess is 3"));
   CHECK_THROWS_WITH(collo::Mesh::fixed_steps({0.1, 0.0}), Contains("mesh step 1 is 0"));

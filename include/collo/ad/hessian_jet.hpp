@@ -92,8 +92,8 @@ struct HessianJet {
     return *this *= 1.0 / static_cast<double>(s);
   }
 
-  double a;                     ///< value
-  std::array<double, N> g;      ///< gradient
+  double a;                      ///< value
+  std::array<double, N> g;       ///< gradient
   std::array<double, kPairs> h;  ///< Hessian, lower triangle packed by rows
 };
 
@@ -130,8 +130,8 @@ HessianJet<N> chain(const HessianJet<N>& x, double f0, double f1, double f2) {
 
 // f(x, y) with value f0, first partials (fx, fy) and second partials (fxx, fxy, fyy).
 template <int N>
-HessianJet<N> chain(const HessianJet<N>& x, const HessianJet<N>& y, double f0, double fx,
-                    double fy, double fxx, double fxy, double fyy) {
+HessianJet<N> chain(const HessianJet<N>& x, const HessianJet<N>& y, double f0, double fx, double fy,
+                    double fxx, double fxy, double fyy) {
   HessianJet<N> r;
   r.a = f0;
   for (int i = 0; i < N; ++i) r.g[i] = fx * x.g[i] + fy * y.g[i];
@@ -218,18 +218,18 @@ HessianJet<N> operator/(S s, const HessianJet<N>& x) {
 }
 
 // Comparisons: values only.
-#define COLLO_HESSIAN_JET_COMPARISON(op)                               \
-  template <int N>                                                     \
-  bool operator op(const HessianJet<N>& x, const HessianJet<N>& y) {   \
-    return x.a op y.a;                                                 \
-  }                                                                    \
-  template <int N, detail::Arithmetic S>                               \
-  bool operator op(const HessianJet<N>& x, S s) {                      \
-    return x.a op s;                                                   \
-  }                                                                    \
-  template <int N, detail::Arithmetic S>                               \
-  bool operator op(S s, const HessianJet<N>& x) {                      \
-    return s op x.a;                                                   \
+#define COLLO_HESSIAN_JET_COMPARISON(op)                             \
+  template <int N>                                                   \
+  bool operator op(const HessianJet<N>& x, const HessianJet<N>& y) { \
+    return x.a op y.a;                                               \
+  }                                                                  \
+  template <int N, detail::Arithmetic S>                             \
+  bool operator op(const HessianJet<N>& x, S s) {                    \
+    return x.a op s;                                                 \
+  }                                                                  \
+  template <int N, detail::Arithmetic S>                             \
+  bool operator op(S s, const HessianJet<N>& x) {                    \
+    return s op x.a;                                                 \
   }
 COLLO_HESSIAN_JET_COMPARISON(==)
 COLLO_HESSIAN_JET_COMPARISON(!=)
@@ -385,8 +385,7 @@ HessianJet<N> hypot(const HessianJet<N>& x, const HessianJet<N>& y) {
   const double r = std::hypot(x.a, y.a);
   if (r == 0.0) return HessianJet<N>(0.0);  // jet.hpp E5
   const double r3 = r * r * r;
-  return detail::chain(x, y, r, x.a / r, y.a / r, y.a * y.a / r3, -x.a * y.a / r3,
-                       x.a * x.a / r3);
+  return detail::chain(x, y, r, x.a / r, y.a / r, y.a * y.a / r3, -x.a * y.a / r3, x.a * x.a / r3);
 }
 template <int N, detail::Arithmetic S>
 HessianJet<N> hypot(const HessianJet<N>& x, S y) {

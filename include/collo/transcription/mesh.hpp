@@ -11,6 +11,7 @@
 // In every kind the length of interval n is `scale[n] * v`, where v is a decision variable
 // (variable, free final time) or the constant 1 (fixed). The transcription relies on only that.
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <vector>
@@ -38,9 +39,10 @@ class Mesh {
     return Mesh(Kind::fixed, std::move(steps), 1.0, 1.0, 1.0);
   }
 
-  /// Steps hm * h[n] with hm = nominal_duration / N and h[n] in [h_min, h_max], initially 1.
+  /// Steps hm * h[n] with hm = nominal_duration / N and h[n] in [h_min, h_max], initially
+  /// h_guess (1 unless given; clipped into the bounds).
   static Mesh variable(int intervals, double nominal_duration, double h_min = 0.5,
-                       double h_max = 1.2) {
+                       double h_max = 1.2, double h_guess = 1.0) {
     check_intervals(intervals);
     COLLO_CHECK(
         std::isfinite(nominal_duration) && nominal_duration > 0,
@@ -48,8 +50,9 @@ class Mesh {
     COLLO_CHECK(std::isfinite(h_min) && std::isfinite(h_max) && h_min > 0 && h_min <= h_max,
                 "mesh step bounds are [" << h_min << ", " << h_max
                                          << "] (expected 0 < h_min <= h_max, finite)");
+    COLLO_CHECK(std::isfinite(h_guess), "mesh step guess is " << h_guess << " (expected finite)");
     return Mesh(Kind::variable, std::vector<double>(intervals, nominal_duration / intervals), h_min,
-                h_max, 1.0);
+                h_max, std::clamp(h_guess, h_min, h_max));
   }
 
   /// Equal steps T / N with T in [min_duration, max_duration], initially `guess`.
