@@ -59,7 +59,8 @@ int main(int argc, char** argv) {
   std::string gait_schedule = "none";
   CLI::App* gait_cmd = app.add_subcommand("gait", "steady half gait (5.3.1)");
   gait_cmd->add_option("--speed", gait.speed, "desired average speed [m/s]")->capture_default_str();
-  gait_cmd->add_option("--duration", gait.duration, "TT [s]")->capture_default_str();
+  gait_cmd->add_option("--duration", gait.duration,
+                       "TT [s]; default algorithms 1-3's: 0.7 below 2.75 m/s, else 0.4");
   gait_cmd->add_option("--knee-max", gait.knee_max_deg, "maximum knee angle [deg]")
       ->capture_default_str();
   gait_cmd->add_option("--integrator", integrator, "bwe, or radauK")->capture_default_str();
@@ -76,6 +77,8 @@ int main(int argc, char** argv) {
   std::vector<std::string> ipopt2_settings;
   gait_cmd->add_option("--ipopt2", ipopt2_settings, "extra Ipopt option for stage 2 only");
   gait_cmd->add_option("--h-max", gait.h_max, "largest step scale h")->capture_default_str();
+  gait_cmd->add_option("--h-guess", gait.h_guess, "initial step scale h of the guess")
+      ->capture_default_str();
   gait_cmd
       ->add_option("--transition-nodes", gait.transition_nodes,
                    "nodes i = 1..n of the torque transition (eq. 36)")
@@ -98,6 +101,7 @@ int main(int argc, char** argv) {
     sub->add_option("--max-iter", max_iter, "Ipopt iteration limit per stage")
         ->capture_default_str()
         ->check(CLI::PositiveNumber);
+    sub->add_option("--print-level", pipe.print_level, "Ipopt print_level")->capture_default_str();
     sub->add_option("--accel-nodes", pipe.acceleration.nodes, "N of the acceleration")
         ->capture_default_str();
     sub->add_option("--accel-duration", pipe.acceleration.duration, "TT of the acceleration [s]")
@@ -221,6 +225,11 @@ int main(int argc, char** argv) {
     if (name == "gait") {
       gait.tableau = collo::integrator_from_name(integrator);
       const int N = gait.nodes;
+      // TT and the body-height bound follow the speed class as in algorithms 1-3 (at 4 m/s a
+      // 0.7 s guess would carry x_b past the boom's reach, where asin(x_b / R_x) is undefined).
+      const baleka::GaitOptions setup = baleka::radau_setup(gait.speed, N);
+      if (gait_cmd->count("--duration") == 0) gait.duration = setup.duration;
+      gait.min_body_height = setup.min_body_height;
       COLLO_CHECK(gait_schedule == "none" || gait_schedule == "dissertation",
                   "--schedule '" << gait_schedule << "' (expected none or dissertation)");
       if (gait_schedule == "dissertation") {

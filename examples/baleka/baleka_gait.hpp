@@ -30,6 +30,9 @@ struct GaitOptions {
   int nodes = 50;
   collo::ButcherTableau tableau = collo::radau_iia(2);
   double h_min = 0.5, h_max = 1.2;
+  /// Initial steps of the default guess: the gaits of tables 5-6 end near t[N] = 0.5-0.55 TT,
+  /// and a guess at h = 1 carries the body twice as far as the solution (docs/baleka.md).
+  double h_guess = 0.55;
   std::optional<collo::contact::Schedule> contact_a, contact_b;  ///< entries 1..N
   /// Solve in a child process (collo/solvers/isolated.hpp), so that several gaits can be solved
   /// at once: Debian's MUMPS is not thread-safe.
@@ -207,9 +210,10 @@ inline collo::Solution kinematic_guess(const Model& model, const GaitOptions& o)
   const collo::contact::Schedule& sa = o.contact_a ? *o.contact_a : pattern.a;
   const collo::contact::Schedule& sb = o.contact_b ? *o.contact_b : pattern.b;
   const collo::contact::Schedule* schedules[2] = {&sa, &sb};
-  const double distance = o.speed * o.duration;
+  const double horizon = o.duration * std::clamp(o.h_guess, o.h_min, o.h_max);
+  const double distance = o.speed * horizon;
   return guess_from_paths(
-      model, o.duration, [&](double s) { return Eigen::Vector2d(distance * s, 0.33); },
+      model, horizon, [&](double s) { return Eigen::Vector2d(distance * s, 0.33); },
       [&](int leg, double s) { return detail::foot_path(*schedules[leg], s, distance); },
       schedules);
 }
@@ -223,6 +227,7 @@ inline Problem make_gait(const Model& model, const GaitOptions& o, Cost cost) {
   po.duration = o.duration;
   po.h_min = o.h_min;
   po.h_max = o.h_max;
+  po.h_guess = o.h_guess;
   po.cost = cost;
   po.closure_at_start = false;
   po.schedule_a = o.contact_a;
@@ -306,14 +311,14 @@ inline GaitResult solve_gait(const GaitOptions& o, const collo::IpoptOptions& ip
     // for a feasible point, which stage 2 does anyway.
     r.penalty = skipped_stage();
     if (guess) second.set_guess(*guess);
-    r.final = solve(second, second_stage ? *second_stage : ipopt);
+    r.final = solve(second, with_barrier(second_stage ? *second_stage : ipopt, Barrier::monotone));
     return r;
   }
   Problem first = make_gait(model, o, Cost::penalty);
   if (guess) first.set_guess(*guess);
-  r.penalty = solve(first, ipopt);
+  r.penalty = solve(first, with_barrier(ipopt, Barrier::adaptive));
   if (r.penalty.primal.size() > 0) second.set_guess(r.penalty);
-  r.final = solve(second, second_stage ? *second_stage : ipopt);
+  r.final = solve(second, with_barrier(second_stage ? *second_stage : ipopt, Barrier::adaptive));
   return r;
 }
 

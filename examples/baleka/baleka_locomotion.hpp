@@ -84,7 +84,7 @@ inline Candidate search_candidate(std::string label, const GaitOptions& o,
   const Model model = detail::gait_model(o);
   Candidate c{std::move(label), o, {}, {}};
   Problem first = make_gait(model, o, Cost::penalty);
-  c.result.penalty = collo::solve(first, ipopt);
+  c.result.penalty = collo::solve(first, with_barrier(ipopt, Barrier::adaptive));
   if (!c.result.penalty.success()) {
     c.result.final = c.result.penalty;
     return c;
@@ -93,7 +93,7 @@ inline Candidate search_candidate(std::string label, const GaitOptions& o,
   c.options.contact_b = contact_of(model, c.result.penalty, 1);
   Problem second = make_gait(model, c.options, Cost::penalty_and_torque);
   second.set_guess(c.result.penalty);
-  c.result.final = collo::solve(second, ipopt);
+  c.result.final = collo::solve(second, with_barrier(ipopt, Barrier::monotone));
   if (c.result.final.success()) c.metrics = metrics_of(model, c.result.final);
   return c;
 }
@@ -259,6 +259,24 @@ inline collo::Solution transition_guess(const Model& model, double T, const Eige
       },
       schedules);
 }
+
+// A transition (acceleration or deceleration) with its contact order given, so J_GP = 0, in two
+// stages: a feasible point first (no cost), then J_T from it. In one stage from the guess Ipopt
+// stopped at 400 iterations on the 1.5 m/s deceleration and took 378 on the acceleration; in two,
+// with the monotone barrier, docs/baleka.md has the counts.
+template <class MakeProblem>
+GaitResult solve_transition(MakeProblem make, const collo::Solution& guess,
+                            const collo::IpoptOptions& ipopt, Barrier feasibility_barrier) {
+  const collo::IpoptOptions options = with_barrier(ipopt, Barrier::monotone);
+  GaitResult r;
+  Problem feasibility = make(Cost::penalty);
+  feasibility.set_guess(guess);
+  r.penalty = collo::solve(feasibility, with_barrier(ipopt, feasibility_barrier));
+  Problem torque = make(Cost::penalty_and_torque);
+  torque.set_guess(r.penalty.primal.size() > 0 ? r.penalty : guess);
+  r.final = collo::solve(torque, options);
+  return r;
+}
 }  // namespace detail
 
 /// Acceleration (5.3.2): from standby to the gait's initial state (10 % relaxation, x_b and
@@ -277,19 +295,19 @@ inline GaitResult accelerate(const Eigen::VectorXd& gait_start, bool a_starts_in
   }
   const Eigen::VectorXd x0 = standby_state(model);
   const auto [lo, hi] = relaxed_match(gait_start, t.relaxation, t.floor);
-  // With the contact order given J_GP = 0: one stage, J_T.
-  GaitResult r;
-  r.penalty = skipped_stage();
-  po.cost = Cost::penalty_and_torque;
-  Problem problem = make_problem(model, po);
-  problem.fix_initial_state(x0);
-  problem.bound_final_state(lo, hi);
   Eigen::VectorXd end = gait_start;
   end[XB] = std::max(0.05, gait_start[Model::nq + XB] * t.duration * 0.5);
   const collo::contact::Schedule* schedules[2] = {&*po.schedule_a, &*po.schedule_b};
-  problem.set_guess(detail::transition_guess(model, t.duration, x0, end, schedules));
-  r.final = collo::solve(problem, ipopt);
-  return r;
+  const collo::Solution guess = detail::transition_guess(model, t.duration, x0, end, schedules);
+  return detail::solve_transition(
+      [&](Cost cost) {
+        po.cost = cost;
+        Problem problem = make_problem(model, po);
+        problem.fix_initial_state(x0);
+        problem.bound_final_state(lo, hi);
+        return problem;
+      },
+      guess, ipopt, Barrier::adaptive);
 }
 
 /// Deceleration (5.3.3): from the gait's final state (10 % relaxation, x_b and deflections
@@ -314,27 +332,20 @@ inline GaitResult decelerate(const Eigen::VectorXd& gait_end, bool a_ends_in_con
   const Eigen::VectorXd rest = standby_state(model);
   Eigen::VectorXd end = rest;
   end[XB] = std::max(0.05, 0.5 * gait_end[nq + XB] * t.duration);
-  // Two stages although J_GP = 0 here: a feasible point first (no cost), then J_T from it. In one
-  // stage from the guess Ipopt stopped at 400 iterations on the 1.5 m/s deceleration; in two,
-  // the second converged in 69 (docs/baleka.md).
-  GaitResult r;
-  for (Cost cost : {Cost::penalty, Cost::penalty_and_torque}) {
-    po.cost = cost;
-    Problem problem = make_problem(model, po);
-    problem.bound_initial_state(lo, hi);
-    const collo::NodeRange last_fifth = collo::NodeRange::from(static_cast<int>(0.8 * N) + 1);
-    const double inf = std::numeric_limits<double>::infinity();
-    for (int i = 0; i < nq; ++i) problem.bound_state(nq + i, 0.0, i == XB ? inf : 0.0, last_fifth);
-    if (cost == Cost::penalty) {
-      const collo::contact::Schedule* schedules[2] = {&*po.schedule_a, &*po.schedule_b};
-      problem.set_guess(detail::transition_guess(model, t.duration, start, end, schedules));
-      r.penalty = collo::solve(problem, ipopt);
-    } else {
-      if (r.penalty.primal.size() > 0) problem.set_guess(r.penalty);
-      r.final = collo::solve(problem, ipopt);
-    }
-  }
-  return r;
+  const collo::contact::Schedule* schedules[2] = {&*po.schedule_a, &*po.schedule_b};
+  const collo::Solution guess = detail::transition_guess(model, t.duration, start, end, schedules);
+  return detail::solve_transition(
+      [&](Cost cost) {
+        po.cost = cost;
+        Problem problem = make_problem(model, po);
+        problem.bound_initial_state(lo, hi);
+        const collo::NodeRange last_fifth = collo::NodeRange::from(static_cast<int>(0.8 * N) + 1);
+        const double inf = std::numeric_limits<double>::infinity();
+        for (int i = 0; i < nq; ++i)
+          problem.bound_state(nq + i, 0.0, i == XB ? inf : 0.0, last_fifth);
+        return problem;
+      },
+      guess, ipopt, Barrier::monotone);
 }
 
 // --------------------------------------------------------------------------- stitching

@@ -34,6 +34,7 @@ struct PipelineOptions {
   int cycles = 2;             ///< full gait cycles in the stitched trajectory
   double rate_hz = 1000;      ///< controller export rate
   int max_iterations = 1000;  ///< Ipopt, per stage
+  int print_level = 0;        ///< Ipopt's print_level (its iteration log on stdout)
   std::string out_dir;        ///< empty: write nothing
   bool overwrite = false;     ///< replace an existing output directory
 };
@@ -175,7 +176,7 @@ inline PipelineResult run_pipeline(const PipelineOptions& o, std::ostream& log) 
     std::snprintf(stamp, sizeof stamp, "[%7.1f s] ", elapsed());
     log << stamp << line << std::endl;
   };
-  const collo::IpoptOptions ipopt = ipopt_options(o.max_iterations);
+  const collo::IpoptOptions ipopt = ipopt_options(o.max_iterations, o.print_level);
   PipelineResult result;
   nlohmann::json& j = result.summary;
   j["speed"] = o.speed;

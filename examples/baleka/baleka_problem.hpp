@@ -27,6 +27,7 @@ struct ProblemOptions {
   int nodes = 50;
   double duration = 0.3;  ///< TT [s]
   double h_min = 0.5, h_max = 1.2;
+  double h_guess = 1.0;      ///< the steps' initial value (also the guess's time scale)
   bool fixed_steps = false;  ///< true: h = 1 at every node
   Cost cost = Cost::penalty_and_torque;
   /// false when the initial point's closure already follows from other constraints (the gait's
@@ -108,9 +109,9 @@ inline Problem make_problem(const Model& model, const ProblemOptions& o) {
   COLLO_CHECK(o.nodes >= 1, "N is " << o.nodes << " (expected N >= 1)");
   COLLO_CHECK(std::isfinite(o.duration) && o.duration > 0,
               "TT is " << o.duration << " s (expected > 0)");
-  const collo::Mesh mesh = o.fixed_steps
-                               ? collo::Mesh::fixed(o.nodes, o.duration)
-                               : collo::Mesh::variable(o.nodes, o.duration, o.h_min, o.h_max);
+  const collo::Mesh mesh =
+      o.fixed_steps ? collo::Mesh::fixed(o.nodes, o.duration)
+                    : collo::Mesh::variable(o.nodes, o.duration, o.h_min, o.h_max, o.h_guess);
   Problem problem(Policy(model), o.tableau, mesh);
   const Parameters& p = model.parameters();
   const Kinematics& k = model.kinematics();

@@ -14,14 +14,27 @@ struct StagedResult {
   collo::Solution final;    ///< stage 2: J_GP + J_T, warm-started from stage 1
 };
 
-/// Ipopt settings for Baleka: the adaptive barrier update (Ipopt's monotone default stalls on the
-/// complementarity constraints; measured in docs/baleka.md) and the dissertation's 1e-6 tolerance.
+/// Ipopt settings for Baleka: the dissertation's 1e-6 tolerance. The barrier strategy is chosen
+/// per problem by with_barrier() unless the caller sets "mu_strategy" here.
 inline collo::IpoptOptions ipopt_options(int max_iterations = 1000, int print_level = 0) {
   collo::IpoptOptions o;
   o.tol = 1e-6;
   o.max_iter = max_iterations;
   o.print_level = print_level;
-  o.string_options["mu_strategy"] = "adaptive";
+  return o;
+}
+
+/// Ipopt's barrier-parameter update, chosen per problem by measurement (docs/benchmarks.md):
+/// with complementarity (contact order unknown) the monotone default stalls; a gait with a known
+/// contact order (smooth constraints) converges with monotone (1.5 m/s: 83 iterations, 10 s)
+/// where the adaptive update wanders (399-518 iterations, 76 s); the acceleration is the other
+/// way round (adaptive 47 iterations; monotone Infeasible_Problem_Detected after 514).
+enum class Barrier { monotone, adaptive };
+
+/// `o` with that barrier update, unless the caller set "mu_strategy" already.
+inline collo::IpoptOptions with_barrier(collo::IpoptOptions o, Barrier barrier) {
+  o.string_options.try_emplace("mu_strategy",
+                               barrier == Barrier::monotone ? "monotone" : "adaptive");
   return o;
 }
 
@@ -38,15 +51,16 @@ inline StagedResult solve_task(const Model& model, Task task, ProblemOptions opt
     options.cost = Cost::penalty_and_torque;
     r.penalty.status = collo::SolveStatus::success;
     r.penalty.solver_status = "skipped";
-    r.final = collo::solve(make_task(model, task, options), ipopt);
+    r.final = collo::solve(make_task(model, task, options), with_barrier(ipopt, Barrier::adaptive));
     return r;
   }
   options.cost = Cost::penalty;
-  r.penalty = collo::solve(make_task(model, task, options), ipopt);
+  const collo::IpoptOptions complementarity = with_barrier(ipopt, Barrier::adaptive);
+  r.penalty = collo::solve(make_task(model, task, options), complementarity);
   options.cost = Cost::penalty_and_torque;
   Problem second = make_task(model, task, options);
   if (r.penalty.primal.size() > 0) second.set_guess(r.penalty);
-  r.final = collo::solve(second, ipopt);
+  r.final = collo::solve(second, complementarity);
   return r;
 }
 
