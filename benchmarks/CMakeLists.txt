@@ -1,28 +1,51 @@
 find_package(benchmark REQUIRED)
 
-# collo_add_benchmark(NAME <name> SOURCES <files...> [LIBRARIES <targets...>] [NO_MAIN])
+# The whole suite, its results and docs/benchmarks.md: bash scripts/benchmarks.sh
+# (docs/benchmarks.md says what each program measures).
+
+# main() of every benchmark program (bench_main.cpp: --collo_* options, non-zero exit on a
+# failed benchmark).
+add_library(collo_bench_main STATIC bench_main.cpp)
+target_link_libraries(collo_bench_main PUBLIC collo::collo benchmark::benchmark)
+target_compile_options(collo_bench_main PRIVATE ${COLLO_WARNING_FLAGS})
+
+# collo_add_benchmark(NAME <name> SOURCES <files...> [LIBRARIES <targets...>])
 #
-# Builds a Google Benchmark executable linked to collo::collo, LIBRARIES and benchmark_main
-# (NO_MAIN: the sources define main() themselves).
-# Benchmarks are not registered with ctest; run them directly, e.g.
-#   ./build/benchmarks/<name> --benchmark_min_time=0.1
+# Builds a Google Benchmark executable linked to collo::collo, LIBRARIES and collo_bench_main.
+# Run them directly, e.g. ./build/benchmarks/<name> --benchmark_min_time=0.1
 function(collo_add_benchmark)
-  cmake_parse_arguments(PARSE_ARGV 0 arg "NO_MAIN" "NAME" "SOURCES;LIBRARIES")
+  cmake_parse_arguments(PARSE_ARGV 0 arg "" "NAME" "SOURCES;LIBRARIES")
   if(NOT arg_NAME OR NOT arg_SOURCES)
     message(FATAL_ERROR "collo_add_benchmark: NAME and SOURCES are required")
   endif()
   add_executable(${arg_NAME} ${arg_SOURCES})
-  target_link_libraries(${arg_NAME} PRIVATE collo::collo ${arg_LIBRARIES} benchmark::benchmark)
-  if(NOT arg_NO_MAIN)
-    target_link_libraries(${arg_NAME} PRIVATE benchmark::benchmark_main)
-  endif()
+  target_link_libraries(${arg_NAME} PRIVATE collo_bench_main collo::collo ${arg_LIBRARIES})
   target_compile_options(${arg_NAME} PRIVATE ${COLLO_WARNING_FLAGS})
 endfunction()
 
-collo_add_benchmark(NAME bench_cartpole_eval SOURCES cartpole_eval.bench.cpp)
+# Evaluation cost of the cart-pole and cart-pendulum NLPs.
+collo_add_benchmark(NAME bench_eval SOURCES eval.bench.cpp)
+if(TARGET collo::ipopt)
+  # Whole solves of the cart models (Ipopt exact / L-BFGS, NLopt SLSQP where practical).
+  collo_add_benchmark(NAME bench_solve SOURCES solve.bench.cpp
+    LIBRARIES collo::ipopt $<TARGET_NAME_IF_EXISTS:collo::nlopt>)
+  # Baleka II: gait NLP evaluation and gait solves (one translation unit: it compiles slowly).
+  collo_add_benchmark(NAME bench_baleka SOURCES baleka.bench.cpp LIBRARIES collo::ipopt)
+endif()
 
-# A short smoke run of the suite belongs to the test run (numbers are not checked there).
+# A short smoke run of the suite belongs to the test run: the smallest cases only, a fraction of
+# a second each; numbers are not checked, but a failed solve or an empty filter fails the test.
 if(COLLO_BUILD_TESTS)
-  add_test(NAME benchmarks:smoke COMMAND bench_cartpole_eval --benchmark_min_time=0.01
-    --benchmark_filter=/1/50$)
+  add_test(NAME benchmarks:smoke:eval COMMAND bench_eval --benchmark_min_time=0.01
+    "--benchmark_filter=^eval/(cartpole|cartpendulum1)/radau[12]/N:50/")
+  set(smoke_tests benchmarks:smoke:eval)
+  if(TARGET bench_solve)
+    add_test(NAME benchmarks:smoke:solve COMMAND bench_solve --benchmark_min_time=0.01
+      --collo_reference_nodes=50
+      "--benchmark_filter=^solve/(cartpole/bwe/N:25/ipopt(-lbfgs)?|cartpendulum1/radau2/N:25/ipopt)$")
+    add_test(NAME benchmarks:smoke:baleka COMMAND bench_baleka --benchmark_min_time=0.01
+      "--benchmark_filter=^eval/baleka/radau1/N:50/")
+    list(APPEND smoke_tests benchmarks:smoke:solve benchmarks:smoke:baleka)
+  endif()
+  set_tests_properties(${smoke_tests} PROPERTIES LABELS "benchmarks;smoke" TIMEOUT 120)
 endif()
