@@ -19,16 +19,20 @@
 //   ./build/benchmarks/bench_baleka --benchmark_filter='^eval/'
 //   ./build/benchmarks/bench_baleka --benchmark_filter='^baleka_gait/radau2/N:50/ipopt$'
 
-#include "../examples/baleka/baleka_gait.hpp"
+#include "../examples/baleka/baleka_locomotion.hpp"
 #include "bench_support.hpp"
 
 namespace {
 
+// As `baleka gait` sets it up (baleka.cpp): TT and the body-height bound of the speed class.
 baleka::GaitOptions gait_options(const collo::ButcherTableau& tableau, int N) {
   baleka::GaitOptions o;
   o.speed = 1.5;
   o.tableau = tableau;
   o.nodes = N;
+  const baleka::GaitOptions setup = baleka::radau_setup(o.speed, N);
+  o.duration = setup.duration;
+  o.min_body_height = setup.min_body_height;
   const baleka::GuessPattern order = baleka::default_pattern(o.speed, N);
   o.contact_a = order.a;
   o.contact_b = order.b;
