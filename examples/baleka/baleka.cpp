@@ -182,14 +182,31 @@ int main(int argc, char** argv) {
       COLLO_CHECK(top_start > 0 && top_step > 0 && top_resolution > 0,
                   "topspeed needs --start, --step and --resolution > 0");
       const collo::IpoptOptions ipopt = baleka::ipopt_options(max_iter);
+      // Each speed starts from the closest solved gait of the same speed class (the same
+      // contact order and TT), a continuation; otherwise from the kinematic guess.
+      std::map<double, collo::Solution> solved_gaits;
+      const auto speed_class = [](double v) { return v < 1.0 ? 0 : v < 2.75 ? 1 : 2; };
       const auto feasible = [&](double v) {
         baleka::GaitOptions o = baleka::radau_setup(v, top_nodes);
         const baleka::GuessPattern order = baleka::default_pattern(v, top_nodes);
         o.contact_a = order.a;
         o.contact_b = order.b;
-        const baleka::GaitResult r = baleka::solve_gait(o, ipopt);
-        std::printf("%.3f m/s: %s\n", v, baleka::stage_summary(r).c_str());
+        const collo::Solution* guess = nullptr;
+        double guess_speed = 0;
+        for (const auto& [speed, s] : solved_gaits)
+          if (speed_class(speed) == speed_class(v) &&
+              (!guess || std::abs(speed - v) < std::abs(guess_speed - v))) {
+            guess = &s;
+            guess_speed = speed;
+          }
+        const baleka::GaitResult r = baleka::solve_gait(o, ipopt, guess);
+        if (guess)
+          std::printf("%.3f m/s: %s (from the %.3f m/s gait)\n", v,
+                      baleka::stage_summary(r).c_str(), guess_speed);
+        else
+          std::printf("%.3f m/s: %s\n", v, baleka::stage_summary(r).c_str());
         std::fflush(stdout);
+        if (r.final.success()) solved_gaits[v] = r.final;
         return r.final.success();
       };
       // Raise the speed until a gait fails, then bisect between the last solved speed (or

@@ -30,9 +30,10 @@ struct GaitOptions {
   int nodes = 50;
   collo::ButcherTableau tableau = collo::radau_iia(2);
   double h_min = 0.5, h_max = 1.2;
-  /// Initial steps of the default guess: the gaits of tables 5-6 end near t[N] = 0.5-0.55 TT,
-  /// and a guess at h = 1 carries the body twice as far as the solution (docs/baleka.md).
-  double h_guess = 0.55;
+  /// Initial steps of the default guess (its horizon is h_guess * TT). The solved gaits end near
+  /// t[N] = 0.5-0.55 TT, but a guess at h = 0.55 made the 0.5 m/s walk infeasible for Ipopt
+  /// where h = 1 solves it (92 iterations; 1.5 m/s: 76 at 0.55, 83 at 1).
+  double h_guess = 1.0;
   std::optional<collo::contact::Schedule> contact_a, contact_b;  ///< entries 1..N
   /// Solve in a child process (collo/solvers/isolated.hpp), so that several gaits can be solved
   /// at once: Debian's MUMPS is not thread-safe.
