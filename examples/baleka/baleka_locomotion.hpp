@@ -9,6 +9,7 @@
 #include <collo/trajectory/resample.hpp>
 #include <collo/trajectory/stitch.hpp>
 #include <functional>
+#include <mutex>
 
 #include "baleka_gait.hpp"
 #include "baleka_metrics.hpp"
@@ -46,9 +47,10 @@ using Progress = std::function<void(const std::string&)>;
 
 struct Candidate {
   std::string label;
-  GaitOptions options;
+  GaitOptions options;  ///< of the gait in result.final
   GaitResult result;
-  Metrics metrics;
+  Metrics metrics;         ///< of result.final
+  collo::Solution search;  ///< the search's BWE solution that gave the contact order, if any
   bool ok() const { return result.final.success(); }
 };
 
@@ -69,43 +71,53 @@ inline std::string stage_summary(const GaitResult& r) {
 inline Candidate run_candidate(std::string label, const GaitOptions& o,
                                const collo::IpoptOptions& ipopt,
                                const collo::Solution* guess = nullptr) {
-  Candidate c{std::move(label), o, solve_gait(o, ipopt, guess), {}};
+  Candidate c{std::move(label), o, solve_gait(o, ipopt, guess), {}, {}};
   if (c.result.final.primal.size() > 0 && c.result.final.t.size() > 1)
     c.metrics = metrics_of(detail::gait_model(o), c.result.final);
   return c;
 }
 
-/// One search solve. Stage 1 (J_GP) has no contact order: the complementarity of eqs. 23-26
-/// finds one. Stage 2 (J_GP + J_T) keeps the order stage 1 found (smooth scheduled contact):
-/// with the complementarity rows kept, stage 2 crawls (Maximum_Iterations_Exceeded at 500
-/// iterations on the 1.5 m/s setup 1, every product degenerate at GP -> 0; docs/baleka.md).
-inline Candidate search_candidate(std::string label, const GaitOptions& o,
+/// One search setup. Stage 1 (J_GP, Backward Euler with the setup's TT and knee limit) has no
+/// contact order: the complementarity of eqs. 23-26 finds one. Stage 2 (J_T) is the Radau-2 gait
+/// of algorithms 1-3's setup (`radau`) with that order transferred to its N, so the metrics that
+/// rank the setups are those of the gait that is used. Two second stages that keep the search's
+/// BWE mesh did not converge on the 1.5 m/s setups: with complementarity it crawled
+/// (Maximum_Iterations_Exceeded at 500 iterations), with the order as smooth constraints it ran
+/// 1000 iterations (150 s) without converging (docs/baleka.md).
+inline Candidate search_candidate(std::string label, const GaitOptions& o, GaitOptions radau,
+                                  const collo::IpoptOptions& search_ipopt,
                                   const collo::IpoptOptions& ipopt) {
   const Model model = detail::gait_model(o);
-  Candidate c{std::move(label), o, {}, {}};
+  Candidate c{std::move(label), o, {}, {}, {}};
   Problem first = make_gait(model, o, Cost::penalty);
-  c.result.penalty = collo::solve(first, with_barrier(ipopt, Barrier::adaptive));
-  if (!c.result.penalty.success()) {
-    c.result.final = c.result.penalty;
+  c.search = o.isolated
+                 ? collo::solve_isolated(first, with_barrier(search_ipopt, Barrier::adaptive))
+                 : collo::solve(first, with_barrier(search_ipopt, Barrier::adaptive));
+  c.result.penalty = c.search;
+  if (!c.search.success()) {
+    c.result.final = c.search;
     return c;
   }
-  c.options.contact_a = contact_of(model, c.result.penalty, 0);
-  c.options.contact_b = contact_of(model, c.result.penalty, 1);
-  Problem second = make_gait(model, c.options, Cost::penalty_and_torque);
-  second.set_guess(c.result.penalty);
-  c.result.final = collo::solve(second, with_barrier(ipopt, Barrier::monotone));
-  if (c.result.final.success()) c.metrics = metrics_of(model, c.result.final);
+  radau.contact_a = transfer_schedule(contact_of(model, c.search, 0), radau.nodes);
+  radau.contact_b = transfer_schedule(contact_of(model, c.search, 1), radau.nodes);
+  radau.isolated = o.isolated;
+  c.options = radau;
+  c.result.final = solve_gait(radau, ipopt).final;
+  if (c.result.final.success()) c.metrics = metrics_of(detail::gait_model(radau), c.result.final);
   return c;
 }
 
 /// Contact-order search (3.3, 5.3.1): Backward Euler, N nodes (100), h in [0.5, 1.0], no contact
-/// order, over table 4's setups.
-inline std::vector<Candidate> search_contact_order(double speed, int nodes,
+/// order, over table 4's setups, `threads` at a time (then each solve runs in its own process,
+/// as MUMPS is not thread-safe). The candidates come back in table 4's order.
+inline std::vector<Candidate> search_contact_order(double speed, int nodes, int radau_nodes,
+                                                   const collo::IpoptOptions& search_ipopt,
                                                    const collo::IpoptOptions& ipopt,
-                                                   const Progress& progress) {
-  std::vector<Candidate> out;
+                                                   const Progress& progress, int threads = 1) {
   const std::vector<SearchSetup> setups = table4_setups(speed);
-  for (std::size_t i = 0; i < setups.size(); ++i) {
+  const int count = static_cast<int>(setups.size());
+  std::mutex progress_mutex;
+  auto results = collo::run_restarts(count, 0, threads, [&](int i, std::uint64_t) {
     GaitOptions o;
     o.speed = speed;
     o.nodes = nodes;
@@ -114,11 +126,31 @@ inline std::vector<Candidate> search_contact_order(double speed, int nodes,
     o.h_max = 1.0;
     o.duration = setups[i].duration;
     o.knee_max_deg = setups[i].knee_max_deg;
-    char label[96];
-    std::snprintf(label, sizeof label, "search %zu/%zu: bwe N = %d, TT %.2f s, knees <= %.0f deg",
-                  i + 1, setups.size(), nodes, o.duration, o.knee_max_deg);
-    out.push_back(search_candidate(label, o, ipopt));
-    if (progress) progress(std::string(label) + ": " + stage_summary(out.back().result));
+    o.isolated = threads > 1;
+    char label[128];
+    std::snprintf(label, sizeof label,
+                  "search %d/%d: bwe N = %d, TT %.2f s, knees <= %.0f deg, then radau2 N = %d",
+                  i + 1, count, nodes, o.duration, o.knee_max_deg, radau_nodes);
+    Candidate c = search_candidate(label, o, radau_setup(speed, radau_nodes), search_ipopt, ipopt);
+    if (progress) {
+      const std::lock_guard<std::mutex> lock(progress_mutex);
+      progress(std::string(label) + ": " + stage_summary(c.result));
+    }
+    return c;
+  });
+  std::vector<Candidate> out;
+  for (auto& r : results) {
+    if (r.value) {
+      out.push_back(std::move(*r.value));
+      continue;
+    }
+    Candidate failed;
+    failed.label = "search " + std::to_string(r.index + 1) + ": " + r.error;
+    failed.result.final.status = collo::SolveStatus::error;
+    failed.result.final.solver_status = "error";
+    failed.result.final.message = r.error;
+    if (progress) progress(failed.label);
+    out.push_back(std::move(failed));
   }
   return out;
 }
@@ -261,17 +293,20 @@ inline collo::Solution transition_guess(const Model& model, double T, const Eige
 }
 
 // A transition (acceleration or deceleration) with its contact order given, so J_GP = 0, in two
-// stages: a feasible point first (no cost), then J_T from it. In one stage from the guess Ipopt
-// stopped at 400 iterations on the 1.5 m/s deceleration and took 378 on the acceleration; in two,
-// with the monotone barrier, docs/baleka.md has the counts.
+// stages with the monotone barrier: a feasible point first (no cost), then J_T from it. In one
+// stage from the guess Ipopt stopped at 400 iterations on the 1.5 m/s deceleration and took 378
+// on the acceleration (adaptive barrier); docs/baleka.md has the two-stage counts.
 template <class MakeProblem>
 GaitResult solve_transition(MakeProblem make, const collo::Solution& guess,
-                            const collo::IpoptOptions& ipopt, Barrier feasibility_barrier) {
+                            const collo::IpoptOptions& ipopt) {
   const collo::IpoptOptions options = with_barrier(ipopt, Barrier::monotone);
   GaitResult r;
   Problem feasibility = make(Cost::penalty);
   feasibility.set_guess(guess);
-  r.penalty = collo::solve(feasibility, with_barrier(ipopt, feasibility_barrier));
+  // J_T starts from the feasibility stage's last point even when that stage did not converge:
+  // at 1.5 m/s an acceleration whose first stage ended Infeasible_Problem_Detected (adaptive
+  // barrier, 807 iterations) converged from there in 36.
+  r.penalty = collo::solve(feasibility, options);
   Problem torque = make(Cost::penalty_and_torque);
   torque.set_guess(r.penalty.primal.size() > 0 ? r.penalty : guess);
   r.final = collo::solve(torque, options);
@@ -307,7 +342,7 @@ inline GaitResult accelerate(const Eigen::VectorXd& gait_start, bool a_starts_in
         problem.bound_final_state(lo, hi);
         return problem;
       },
-      guess, ipopt, Barrier::adaptive);
+      guess, ipopt);
 }
 
 /// Deceleration (5.3.3): from the gait's final state (10 % relaxation, x_b and deflections
@@ -345,7 +380,7 @@ inline GaitResult decelerate(const Eigen::VectorXd& gait_end, bool a_ends_in_con
           problem.bound_state(nq + i, 0.0, i == XB ? inf : 0.0, last_fifth);
         return problem;
       },
-      guess, ipopt, Barrier::monotone);
+      guess, ipopt);
 }
 
 // --------------------------------------------------------------------------- stitching

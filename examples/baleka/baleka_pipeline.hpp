@@ -11,15 +11,23 @@
 #include <iostream>
 #include <mutex>
 #include <nlohmann/json.hpp>
+#include <optional>
 
 #include "baleka_locomotion.hpp"
 
 namespace baleka {
 
 struct PipelineOptions {
-  double speed = 1.5;           ///< X_bDes [m/s]
-  bool search = true;           ///< BWE contact-order search (else algorithms 1-3's order)
-  int search_nodes = 100;       ///< N of the search
+  double speed = 1.5;      ///< X_bDes [m/s]
+  bool search = true;      ///< BWE contact-order search (else algorithms 1-3's order)
+  int search_nodes = 100;  ///< N of the search
+  /// Ipopt's iteration limit per search stage (BWE and its Radau-2 gait): a setup that does not
+  /// converge is skipped, so the limit bounds the search's time. The Radau-2 gaits that converge
+  /// take 80-130 iterations (docs/baleka.md).
+  int search_max_iterations = 300;
+  /// Ipopt's CPU-time limit per search stage [s]: the iteration limit alone did not bound it
+  /// (two 1.5 m/s setups ran over 7 minutes each, in restoration phases).
+  double search_max_seconds = 60;
   int nodes = 50;               ///< N of the Radau-2 gait
   int seeds = 2;                ///< seeded restarts around the transferred gait
   std::uint64_t seed = 1;       ///< base seed of the restarts
@@ -182,17 +190,35 @@ inline PipelineResult run_pipeline(const PipelineOptions& o, std::ostream& log) 
   j["speed"] = o.speed;
   j["seed"] = o.seed;
   j["selection"] = rule.describe();
+  j["settings"] = {{"nodes", o.nodes},
+                   {"search", o.search},
+                   {"search_nodes", o.search_nodes},
+                   {"search_max_iterations", o.search_max_iterations},
+                   {"search_max_seconds", o.search_max_seconds},
+                   {"seeds", o.seeds},
+                   {"threads", o.threads},
+                   {"seed_fraction", o.seed_fraction},
+                   {"max_iterations", o.max_iterations},
+                   {"cycles", o.cycles},
+                   {"rate_hz", o.rate_hz}};
 
-  // 1. Contact order: BWE search over table 4, or the dissertation's order.
+  // 1. Contact order: BWE search over table 4, each order judged by its Radau-2 gait; or the
+  // dissertation's order.
   GaitOptions gait = radau_setup(o.speed, o.nodes);
   const GuessPattern dissertation = default_pattern(o.speed, o.nodes);
   gait.contact_a = dissertation.a;
   gait.contact_b = dissertation.b;
   std::string order_source = "the dissertation's order (algorithms 1-3)";
+  std::optional<Candidate> searched;
   if (o.search) {
     say("contact-order search: Backward Euler, N = " + std::to_string(o.search_nodes) +
-        ", table 4's setups for " + std::to_string(o.speed) + " m/s");
-    const std::vector<Candidate> found = search_contact_order(o.speed, o.search_nodes, ipopt, say);
+        ", table 4's setups for " + std::to_string(o.speed) +
+        " m/s; each order then solved with Radau-2");
+    collo::IpoptOptions search_ipopt = ipopt;
+    search_ipopt.max_iter = std::min(o.search_max_iterations, o.max_iterations);
+    search_ipopt.max_cpu_time = std::min(o.search_max_seconds, search_ipopt.max_cpu_time);
+    std::vector<Candidate> found =
+        search_contact_order(o.speed, o.search_nodes, o.nodes, search_ipopt, ipopt, say, o.threads);
     std::vector<Metrics> rows;
     std::vector<std::size_t> which;
     nlohmann::json js = nlohmann::json::array();
@@ -207,18 +233,20 @@ inline PipelineResult run_pipeline(const PipelineOptions& o, std::ostream& log) 
     if (rows.empty()) {
       say("search: no setup reached Solve_Succeeded; using the dissertation's contact order");
     } else {
-      say("search results (tables 5's columns):\n" + table_header());
+      say("search results (Radau-2 gaits with each setup's order; tables 5's columns):\n" +
+          table_header());
       for (std::size_t r = 0; r < rows.size(); ++r)
         say(table_row(static_cast<int>(which[r]) + 1, rows[r]));
       std::string reason;
       const std::size_t best = which[select(rows, rule, &reason)];
-      const Model search_model = detail::gait_model(found[best].options);
-      gait.contact_a =
-          transfer_schedule(contact_of(search_model, found[best].result.final, 0), o.nodes);
-      gait.contact_b =
-          transfer_schedule(contact_of(search_model, found[best].result.final, 1), o.nodes);
       order_source = "search " + std::to_string(best + 1) + " (" + reason + ")";
-      if (out) write_solution_csv(out->file("search.csv"), search_model, found[best].result.final);
+      if (out)
+        write_solution_csv(out->file("search.csv"), detail::gait_model(found[best].options),
+                           found[best].search);
+      searched = std::move(found[best]);
+      searched->label = "transfer";
+      gait = searched->options;
+      gait.isolated = false;
     }
   }
   say("contact order from " + order_source + ":\n  foot A " + schedule_string(*gait.contact_a) +
@@ -227,8 +255,9 @@ inline PipelineResult run_pipeline(const PipelineOptions& o, std::ostream& log) 
                         {"A", schedule_string(*gait.contact_a)},
                         {"B", schedule_string(*gait.contact_b)}};
 
-  // 2. Radau-2 with the contact order, then seeded restarts around it.
-  const Candidate transfer = run_candidate("transfer", gait, ipopt);
+  // 2. Radau-2 with the contact order (already solved if it came from the search), then seeded
+  // restarts around it.
+  const Candidate transfer = searched ? *searched : run_candidate("transfer", gait, ipopt);
   say("radau2 N = " + std::to_string(o.nodes) +
       " with the contact order: " + stage_summary(transfer.result));
   j["transfer"] = stages_json(transfer.result);
@@ -288,6 +317,19 @@ inline PipelineResult run_pipeline(const PipelineOptions& o, std::ostream& log) 
   const int N = chosen.options.nodes;
   const Model tm = detail::transition_model(o.acceleration.knee_max_deg);
   GaitResult acc, dec;
+  // A searched contact order whose gait cannot be reached from standby (or left to it) is
+  // dropped for algorithms 1-3's order: at 1.5 m/s search 1's gait (TT 0.3 s) was not reachable
+  // (acceleration Maximum_Iterations_Exceeded) where the dissertation's order's gait is.
+  const auto fall_back = [&]() -> PipelineResult {
+    if (!o.search) return result;
+    say(result.failure + " from the searched contact order; again with algorithms 1-3's order");
+    out.reset();  // removes the staged directory; the second run stages its own
+    PipelineOptions again = o;
+    again.search = false;
+    PipelineResult second = run_pipeline(again, log);
+    second.summary["search_fallback"] = {{"failure", result.failure}, {"search", j["search"]}};
+    return second;
+  };
   const auto transition = [&](const char* name, GaitResult& r, auto&& solve_it,
                               const TransitionOptions& t) {
     r = solve_it();
@@ -308,7 +350,7 @@ inline PipelineResult run_pipeline(const PipelineOptions& o, std::ostream& log) 
           "acceleration", acc,
           [&] { return accelerate(g.x.row(0).transpose(), ca[1], cb[1], o.acceleration, ipopt); },
           o.acceleration))
-    return result;
+    return fall_back();
   // After whole cycles the legs are in the swapped half's end state.
   if (o.deceleration_phase && !transition(
                                   "deceleration", dec,
@@ -317,7 +359,7 @@ inline PipelineResult run_pipeline(const PipelineOptions& o, std::ostream& log) 
                                                       cb[N], ca[N], o.deceleration, ipopt);
                                   },
                                   o.deceleration))
-    return result;
+    return fall_back();
 
   if (o.stitch && o.acceleration_phase && o.deceleration_phase) {
     // 4. Stitch and export.
