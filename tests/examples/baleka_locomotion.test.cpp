@@ -187,3 +187,16 @@ TEST_CASE("Baleka gait options are checked by name", "[baleka][locomotion][error
   CHECK_THROWS_WITH(baleka::make_gait(baleka::detail::gait_model(o), o, baleka::Cost::penalty),
                     Catch::Contains("contact schedule has 11 entries"));
 }
+
+TEST_CASE("Baleka barrier choice: per problem, unless the caller chose", "[baleka][locomotion]") {
+  const collo::IpoptOptions plain = baleka::ipopt_options();
+  CHECK(baleka::with_barrier(plain, baleka::Barrier::monotone).string_options.at("mu_strategy") ==
+        "monotone");
+  CHECK(baleka::with_barrier(plain, baleka::Barrier::adaptive).string_options.at("mu_strategy") ==
+        "adaptive");
+  collo::IpoptOptions chosen = plain;
+  chosen.string_options["mu_strategy"] = "adaptive";
+  CHECK(baleka::with_barrier(chosen, baleka::Barrier::monotone).string_options.at("mu_strategy") ==
+        "adaptive");
+  CHECK_FALSE(plain.string_options.contains("mu_strategy"));
+}
