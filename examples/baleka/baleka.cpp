@@ -118,12 +118,13 @@ int main(int argc, char** argv) {
       sub->add_flag("--no-search", no_search, "skip the BWE search; use algorithms 1-3's order");
       sub->add_option("--search-nodes", pipe.search_nodes, "N of the BWE search")
           ->capture_default_str();
-      sub->add_option("--search-max-iter", pipe.search_max_iterations,
-                      "Ipopt iteration limit per search stage (a setup that hits it is skipped)")
+      sub->add_option(
+             "--search-max-iter", pipe.search_max_iterations,
+             "Ipopt iteration limit of each setup's BWE stage (a setup that hits it is skipped)")
           ->capture_default_str()
           ->check(CLI::PositiveNumber);
       sub->add_option("--search-max-seconds", pipe.search_max_seconds,
-                      "Ipopt CPU-time limit per search stage [s]")
+                      "Ipopt CPU-time limit of each setup's BWE stage [s]")
           ->capture_default_str()
           ->check(CLI::PositiveNumber);
       sub->add_option("--seeds", pipe.seeds, "seeded restarts")->capture_default_str();

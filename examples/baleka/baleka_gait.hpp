@@ -297,6 +297,12 @@ struct GaitResult {
   collo::Solution final;    ///< stage 2: J_GP + J_T
 };
 
+/// One Ipopt solve, in a child process if `isolated` (collo/solvers/isolated.hpp).
+inline collo::Solution solve_stage(const Problem& p, const collo::IpoptOptions& options,
+                                   bool isolated) {
+  return isolated ? collo::solve_isolated(p, options) : collo::solve(p, options);
+}
+
 /// Two-stage solve (5.1.5) from the default guess, or from `guess` if given.
 inline GaitResult solve_gait(const GaitOptions& o, const collo::IpoptOptions& ipopt,
                              const collo::Solution* guess = nullptr,
@@ -304,7 +310,7 @@ inline GaitResult solve_gait(const GaitOptions& o, const collo::IpoptOptions& ip
   const Model model = detail::gait_model(o);
   GaitResult r;
   const auto solve = [&](const Problem& p, const collo::IpoptOptions& options) {
-    return o.isolated ? collo::solve_isolated(p, options) : collo::solve(p, options);
+    return solve_stage(p, options, o.isolated);
   };
   Problem second = make_gait(model, o, Cost::penalty_and_torque);
   if (o.contact_a && o.contact_b) {

@@ -42,15 +42,29 @@ inline GaitOptions radau_setup(double speed, int nodes) {
   return o;
 }
 
+/// The BWE setup of the contact-order search (3.3): N nodes, h in [0.5, 1.0], table 4's TT and
+/// knee limit.
+inline GaitOptions search_setup(double speed, int nodes, const SearchSetup& setup) {
+  GaitOptions o;
+  o.speed = speed;
+  o.nodes = nodes;
+  o.tableau = collo::radau_iia(1);
+  o.h_min = 0.5;
+  o.h_max = 1.0;
+  o.duration = setup.duration;
+  o.knee_max_deg = setup.knee_max_deg;
+  return o;
+}
+
 /// Progress lines ("search 2/5: bwe N = 100, TT 0.6 s: Solve_Succeeded in 12.3 s").
 using Progress = std::function<void(const std::string&)>;
 
 struct Candidate {
   std::string label;
   GaitOptions options;  ///< of the gait in result.final
+  /// For a search candidate, result.penalty is the BWE solution that gave the contact order.
   GaitResult result;
-  Metrics metrics;         ///< of result.final
-  collo::Solution search;  ///< the search's BWE solution that gave the contact order, if any
+  Metrics metrics;  ///< of result.final
   bool ok() const { return result.final.success(); }
 };
 
@@ -71,7 +85,7 @@ inline std::string stage_summary(const GaitResult& r) {
 inline Candidate run_candidate(std::string label, const GaitOptions& o,
                                const collo::IpoptOptions& ipopt,
                                const collo::Solution* guess = nullptr) {
-  Candidate c{std::move(label), o, solve_gait(o, ipopt, guess), {}, {}};
+  Candidate c{std::move(label), o, solve_gait(o, ipopt, guess), {}};
   if (c.result.final.primal.size() > 0 && c.result.final.t.size() > 1)
     c.metrics = metrics_of(detail::gait_model(o), c.result.final);
   return c;
@@ -88,18 +102,16 @@ inline Candidate search_candidate(std::string label, const GaitOptions& o, GaitO
                                   const collo::IpoptOptions& search_ipopt,
                                   const collo::IpoptOptions& ipopt) {
   const Model model = detail::gait_model(o);
-  Candidate c{std::move(label), o, {}, {}, {}};
-  Problem first = make_gait(model, o, Cost::penalty);
-  c.search = o.isolated
-                 ? collo::solve_isolated(first, with_barrier(search_ipopt, Barrier::adaptive))
-                 : collo::solve(first, with_barrier(search_ipopt, Barrier::adaptive));
-  c.result.penalty = c.search;
-  if (!c.search.success()) {
-    c.result.final = c.search;
+  Candidate c{std::move(label), o, {}, {}};
+  const collo::Solution& search = c.result.penalty;
+  c.result.penalty = solve_stage(make_gait(model, o, Cost::penalty),
+                                 with_barrier(search_ipopt, Barrier::adaptive), o.isolated);
+  if (!search.success()) {
+    c.result.final = search;
     return c;
   }
-  radau.contact_a = transfer_schedule(contact_of(model, c.search, 0), radau.nodes);
-  radau.contact_b = transfer_schedule(contact_of(model, c.search, 1), radau.nodes);
+  radau.contact_a = transfer_schedule(contact_of(model, search, 0), radau.nodes);
+  radau.contact_b = transfer_schedule(contact_of(model, search, 1), radau.nodes);
   radau.isolated = o.isolated;
   c.options = radau;
   c.result.final = solve_gait(radau, ipopt).final;
@@ -118,14 +130,7 @@ inline std::vector<Candidate> search_contact_order(double speed, int nodes, int 
   const int count = static_cast<int>(setups.size());
   std::mutex progress_mutex;
   auto results = collo::run_restarts(count, 0, threads, [&](int i, std::uint64_t) {
-    GaitOptions o;
-    o.speed = speed;
-    o.nodes = nodes;
-    o.tableau = collo::radau_iia(1);
-    o.h_min = 0.5;
-    o.h_max = 1.0;
-    o.duration = setups[i].duration;
-    o.knee_max_deg = setups[i].knee_max_deg;
+    GaitOptions o = search_setup(speed, nodes, setups[i]);
     o.isolated = threads > 1;
     char label[128];
     std::snprintf(label, sizeof label,

@@ -21,12 +21,11 @@ struct PipelineOptions {
   double speed = 1.5;      ///< X_bDes [m/s]
   bool search = true;      ///< BWE contact-order search (else algorithms 1-3's order)
   int search_nodes = 100;  ///< N of the search
-  /// Ipopt's iteration limit per search stage (BWE and its Radau-2 gait): a setup that does not
-  /// converge is skipped, so the limit bounds the search's time. The Radau-2 gaits that converge
-  /// take 80-130 iterations (docs/baleka.md).
+  /// Ipopt's iteration limit for each setup's BWE stage (its Radau-2 gait has max_iterations): a
+  /// setup that does not converge is skipped, so the limit bounds the search's time.
   int search_max_iterations = 300;
-  /// Ipopt's CPU-time limit per search stage [s]: the iteration limit alone did not bound it
-  /// (two 1.5 m/s setups ran over 7 minutes each, in restoration phases).
+  /// Ipopt's CPU-time limit for each setup's BWE stage [s]: the iteration limit alone did not bound
+  /// it (two 1.5 m/s setups ran over 7 minutes each, in restoration phases).
   double search_max_seconds = 60;
   int nodes = 50;               ///< N of the Radau-2 gait
   int seeds = 2;                ///< seeded restarts around the transferred gait
@@ -242,7 +241,7 @@ inline PipelineResult run_pipeline(const PipelineOptions& o, std::ostream& log) 
       order_source = "search " + std::to_string(best + 1) + " (" + reason + ")";
       if (out)
         write_solution_csv(out->file("search.csv"), detail::gait_model(found[best].options),
-                           found[best].search);
+                           found[best].result.penalty);
       searched = std::move(found[best]);
       searched->label = "transfer";
       gait = searched->options;

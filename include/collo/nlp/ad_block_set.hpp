@@ -7,9 +7,9 @@
 //   f(z, parameter, out)     z: Vector<T, W>, parameter: double, out: Vector<T, M>
 //
 // The Jacobian uses Jet<double, W>; the Hessian of the weighted outputs uses HessianJet<W>
-// (value, gradient and packed Hessian in one flat number). Because W is the width of one instance (one collocation point), not of
-// the whole NLP, the duals stay small; the global arrays are filled by scatter positions that are
-// computed once in structure().
+// (value, gradient and packed Hessian in one flat number). Because W is the width of one instance
+// (one collocation point), not of the whole NLP, the duals stay small; the global arrays are filled
+// by scatter positions that are computed once in structure().
 
 #include <array>
 #include <cmath>
