@@ -137,3 +137,71 @@ TEST_CASE("termwise dynamics derivatives equal whole-point AD and finite differe
   CHECK(structured.jacobian_pattern().size() < opaque.jacobian_pattern().size());
   CHECK(structured.hessian_pattern().size() <= opaque.hessian_pattern().size());
 }
+
+TEST_CASE("a body's Jacobian and Hessian from q-derivatives equal the full-width ones",
+          "[transcription][structured][derivatives]") {
+  using namespace collo::mechanics;
+  // Three coordinates, a pose nonlinear in each, and an angle: every block of the Hessian of
+  // sum_i w_i r_i (q q, qd q, qd qd, qdd q) is nonzero.
+  const auto link = body<0, 1, 2>(0.7, 0.02, [](const auto& c, auto& pose) {
+    using std::cos;
+    using std::sin;
+    pose.position << c[0] + 0.8 * sin(c[1]) + 0.25 * sin(c[2]) * c[0],
+        -0.8 * cos(c[1]) - 0.25 * cos(c[2] + c[1]);
+    pose.angle = c[2] + 0.3 * sin(c[1]);
+  });
+  using Body = std::decay_t<decltype(link)>;
+  constexpr int W = Body::inputs;
+  std::mt19937 rng(11);
+  std::uniform_real_distribution<double> unit(-1, 1);
+  std::array<double, W> z;
+  for (double& v : z) v = unit(rng);
+  const std::array<double, 3> w{unit(rng), unit(rng), unit(rng)};
+
+  std::array<double, Body::kHessianPairs> structured;
+  link.contracted_hessian(z, w, structured);
+
+  using H = collo::HessianJet<W>;
+  std::array<H, W> zh;
+  for (int c = 0; c < W; ++c) zh[c] = H(z[c], c);
+  const H full = link.contracted<H>(zh, w);
+
+  const double h = 1e-4;
+  const auto phi = [&](std::array<double, W> at) { return link.contracted<double>(at, w); };
+  double worst_ad = 0, worst_fd = 0, largest = 0;
+  for (int i = 0; i < W; ++i)
+    for (int j = 0; j <= i; ++j) {
+      const double s = structured[H::index(i, j)];
+      worst_ad = std::max(worst_ad, std::abs(s - full.hessian(i, j)));
+      std::array<double, W> pp = z, pm = z, mp = z, mm = z;
+      pp[i] += h, pp[j] += h;
+      pm[i] += h, pm[j] -= h;
+      mp[i] -= h, mp[j] += h;
+      mm[i] -= h, mm[j] -= h;
+      const double fd = (phi(pp) - phi(pm) - phi(mp) + phi(mm)) / (4 * h * h);
+      worst_fd = std::max(worst_fd, std::abs(s - fd));
+      largest = std::max(largest, std::abs(s));
+    }
+  CHECK(worst_ad < 1e-12);
+  CHECK(worst_fd < 1e-5);
+  CHECK(largest > 0.1);
+  // The Jacobian from q-derivatives equals the full-width Jet's.
+  std::array<double, 3 * W> jacobian;
+  link.jacobian(z, jacobian);
+  using J = collo::Jet<double, W>;
+  std::array<J, W> zj;
+  for (int c = 0; c < W; ++c) zj[c] = J(z[c], c);
+  collo::Vector<J, 3> rows;
+  link.evaluate<J>(zj, rows);
+  double worst_jacobian = 0, largest_jacobian = 0;
+  for (int r = 0; r < 3; ++r)
+    for (int c = 0; c < W; ++c) {
+      worst_jacobian = std::max(worst_jacobian, std::abs(jacobian[r * W + c] - rows[r].v[c]));
+      largest_jacobian = std::max(largest_jacobian, std::abs(jacobian[r * W + c]));
+    }
+  CHECK(worst_jacobian < 1e-12);
+  CHECK(largest_jacobian > 0.1);
+  // qdd qdd and qdd qd are zero: the residual is linear in qdd.
+  for (int i = 6; i < 9; ++i)
+    for (int j = 3; j <= i; ++j) CHECK(structured[H::index(i, j)] == 0.0);
+}

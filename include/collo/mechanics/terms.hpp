@@ -33,6 +33,7 @@
 #include <array>
 #include <utility>
 
+#include "collo/ad/hessian_jet.hpp"
 #include "collo/ad/jet.hpp"
 #include "collo/model/policy.hpp"
 
@@ -96,9 +97,20 @@ struct Body {
     return a;
   }
 
-  /// sum_i w_i out_i, computed more cheaply than evaluate() (used for Hessians).
+  /// sum_i w_i out_i, computed more cheaply than evaluate().
   template <class S, class Z>
   S contracted(const Z& z, const std::array<double, rows>& w) const;
+
+  /// d out_r / d z_c at rows * inputs entries (row-major), from derivatives in q alone.
+  template <class Z>
+  void jacobian(const Z& z, std::array<double, rows * inputs>& jacobian) const;
+
+  static constexpr int kHessianPairs = inputs * (inputs + 1) / 2;
+  /// The Hessian of contracted() over the 3m inputs, packed as HessianJet<3m> packs it, from
+  /// derivatives in q alone (width m, not 3m): used for Hessians of the Lagrangian.
+  template <class Z>
+  void contracted_hessian(const Z& z, const std::array<double, rows>& w,
+                          std::array<double, kHessianPairs>& hessian) const;
 
   template <class S, class Z>
   void evaluate(const Z& z, Vector<S, rows>& out) const {
@@ -161,6 +173,111 @@ S Body<PoseFn, I...>::contracted(const Z& z, const std::array<double, rows>& w) 
   return mass * (pw.position[0].v[0] * pt.position[0].v[0].v[0] +
                  pw.position[1].v[0] * (pt.position[1].v[0].v[0] + gravity)) +
          inertia * pw.angle.v[0] * pt.angle.v[0].v[0];
+}
+
+template <class PoseFn, int... I>
+template <class Z>
+void Body<PoseFn, I...>::jacobian(const Z& z, std::array<double, rows * inputs>& jacobian) const {
+  // r_i = sum_c mass_c (dp_c/dq_i) (a_c + g_c) with a = J qdd + qd^T H qd, so
+  //   dr_i/dq_j = mass_c (H_ij (a + g) + J_i da/dq_j),  dr_i/dqd_j = mass_c J_i 2 (H qd)_j,
+  //   dr_i/dqdd_j = mass_c J_i J_j,
+  // all from one evaluation of the pose along q + qd t + qdd t^2 / 2 over HessianJet<m> in q.
+  using H = HessianJet<m>;
+  using J1 = Jet<H, 1>;
+  using J2 = Jet<J1, 1>;
+  Vector<J2, m> qt;
+  for (int i = 0; i < m; ++i) {
+    J1 inner(H(z[i], i));
+    inner.v[0] = H(z[m + i]);
+    J2 outer(inner);
+    outer.v[0] = J1(H(z[m + i]));
+    outer.v[0].v[0] = H(z[2 * m + i]);
+    qt[i] = outer;
+  }
+  Pose<J2> pt;
+  pose(qt, pt);
+  jacobian.fill(0.0);
+  const auto add_component = [&](double weight, double gravity_c, const J2& p) {
+    if (weight == 0.0) return;
+    const H& p0 = p.a.a;         // pose: gradient J, Hessian H
+    const H& v = p.v[0].a;       // J qd: gradient H qd
+    const H& acc = p.v[0].v[0];  // acceleration and its q-gradient
+    const double aa = acc.a + gravity_c;
+    for (int i = 0; i < m; ++i) {
+      double* row = jacobian.data() + i * inputs;
+      const double wj = weight * p0.g[i];
+      for (int j = 0; j < m; ++j) {
+        row[j] += weight * p0.hessian(i, j) * aa + wj * acc.g[j];
+        row[m + j] += 2.0 * wj * v.g[j];
+        row[2 * m + j] += wj * p0.g[j];
+      }
+    }
+  };
+  add_component(mass, 0.0, pt.position[0]);
+  add_component(mass, gravity, pt.position[1]);
+  add_component(inertia, 0.0, pt.angle);
+}
+
+template <class PoseFn, int... I>
+template <class Z>
+void Body<PoseFn, I...>::contracted_hessian(const Z& z, const std::array<double, rows>& w,
+                                            std::array<double, kHessianPairs>& hessian) const {
+  // phi = sum_c mass_c d_c (a_c + g_c) over c = x, y, angle, with d = D_w pose (the derivative
+  // along w) and a the acceleration J qdd + qd^T (d2 pose/dq2) qd. phi is linear in qdd and
+  // quadratic in qd, so every block of its Hessian is a product of q-derivatives:
+  //   q q:     d'' (a + g) + d' a'^T + a' d'^T + d a''    (' = d/dq with qd, qdd held)
+  //   qd q:    2 (d' v'^T + d v'')^T,  v = J qd (so v' = H qd, the gradient of a in qd / 2)
+  //   qd qd:   2 d H
+  //   qdd q:   (d' J^T + d H)^T
+  // with HessianJet<m> over q carrying value, gradient and Hessian of each factor.
+  using H = HessianJet<m>;
+  using HW = Jet<H, 1>;
+  Vector<HW, m> qw;
+  for (int i = 0; i < m; ++i) {
+    qw[i] = HW(H(z[i], i));
+    qw[i].v[0] = H(w[i]);
+  }
+  Pose<HW> pw;
+  pose(qw, pw);
+  using J1 = Jet<H, 1>;
+  using J2 = Jet<J1, 1>;
+  Vector<J2, m> qt;
+  for (int i = 0; i < m; ++i) {
+    J1 inner(H(z[i], i));
+    inner.v[0] = H(z[m + i]);
+    J2 outer(inner);
+    outer.v[0] = J1(H(z[m + i]));
+    outer.v[0].v[0] = H(z[2 * m + i]);
+    qt[i] = outer;
+  }
+  Pose<J2> pt;
+  pose(qt, pt);
+
+  hessian.fill(0.0);
+  constexpr auto packed = HessianJet<inputs>::index;
+  const auto add_component = [&](double weight, double gravity_c, const HW& d_w, const J2& p) {
+    if (weight == 0.0) return;
+    const H& d = d_w.v[0];       // D_w pose and its q-derivatives
+    const H& p0 = p.a.a;         // pose: J = p0.g, its Hessian p0.h
+    const H& v = p.v[0].a;       // J qd
+    const H& acc = p.v[0].v[0];  // J qdd + qd^T H qd
+    const double da = d.a, aa = acc.a + gravity_c;
+    for (int i = 0; i < m; ++i)
+      for (int j = 0; j <= i; ++j)
+        hessian[packed(i, j)] += weight * (d.hessian(i, j) * aa + d.g[i] * acc.g[j] +
+                                           acc.g[i] * d.g[j] + da * acc.hessian(i, j));
+    for (int j = 0; j < m; ++j)
+      for (int i = 0; i < m; ++i) {
+        hessian[packed(m + j, i)] += weight * 2.0 * (d.g[i] * v.g[j] + da * v.hessian(i, j));
+        hessian[packed(2 * m + j, i)] += weight * (d.g[i] * p0.g[j] + da * p0.hessian(i, j));
+      }
+    for (int j = 0; j < m; ++j)
+      for (int k = 0; k <= j; ++k)
+        hessian[packed(m + j, m + k)] += weight * 2.0 * da * p0.hessian(j, k);
+  };
+  add_component(mass, 0.0, pw.position[0], pt.position[0]);
+  add_component(mass, gravity, pw.position[1], pt.position[1]);
+  add_component(inertia, 0.0, pw.angle, pt.angle);
 }
 
 template <int... I, class PoseFn>

@@ -94,6 +94,17 @@ class StructuredDynamics final : public nlp::Component {
         using Term = std::decay_t<decltype(term)>;
         using J = Jet<double, Term::inputs>;
         constexpr auto inputs = Term::input_map();
+        if constexpr (requires(std::array<double, Term::rows * Term::inputs> & out) {
+                        term.jacobian(x, out);
+                      }) {
+          std::array<double, Term::inputs> z;
+          for (int c = 0; c < Term::inputs; ++c)
+            z[c] = x[variable(k, mechanics::point_index<nq, nu>(inputs[c]))];
+          std::array<double, Term::rows * Term::inputs> d;
+          term.jacobian(z, d);
+          for (int e = 0; e < Term::rows * Term::inputs; ++e) values[*pos++] += d[e];
+          return;
+        }
         Vector<J, Term::inputs> z;
         for (int c = 0; c < Term::inputs; ++c)
           z[c] = J(x[variable(k, mechanics::point_index<nq, nu>(inputs[c]))], c);
@@ -122,6 +133,17 @@ class StructuredDynamics final : public nlp::Component {
         }
         if (!any || !Term::nonlinear) {
           pos += pairs;
+          return;
+        }
+        if constexpr (requires(std::array<double, pairs> & out) {
+                        term.contracted_hessian(x, weight, out);
+                      }) {
+          std::array<double, W> z;
+          for (int c = 0; c < W; ++c)
+            z[c] = x[variable(k, mechanics::point_index<nq, nu>(inputs[c]))];
+          std::array<double, pairs> h;
+          term.contracted_hessian(z, weight, h);
+          for (int i = 0; i < pairs; ++i) hessian_values[*pos++] += h[i];
           return;
         }
         using H = HessianJet<W>;
