@@ -209,6 +209,7 @@ inline NlpResult solve_nlp(const nlp::SparseNlp& nlp, const IpoptOptions& option
   set_option("max_iter", options.max_iter);
   set_option("max_cpu_time", options.max_cpu_time);
   set_option("linear_solver", options.linear_solver);
+  set_option("honor_original_bounds", std::string(options.honor_original_bounds ? "yes" : "no"));
   set_option("hessian_approximation",
              std::string(options.exact_hessian ? "exact" : "limited-memory"));
   if (options.print_level == 0) set_option("sb", std::string("yes"));  // no banner
