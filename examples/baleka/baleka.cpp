@@ -83,6 +83,10 @@ int main(int argc, char** argv) {
       ->add_option("--transition-nodes", gait.transition_nodes,
                    "nodes i = 1..n of the torque transition (eq. 36)")
       ->capture_default_str();
+  bool legs_only_periodicity = false;
+  gait_cmd->add_flag("--legs-only-periodicity", legs_only_periodicity,
+                     "eq. 35 as written: only the legs' states periodic, not y_b and the body's "
+                     "velocities (to compare with the dissertation)");
   baleka::PipelineOptions pipe;
   bool no_search = false;
   std::map<std::string, CLI::App*> locomotion;
@@ -104,8 +108,11 @@ int main(int argc, char** argv) {
     sub->add_option("--print-level", pipe.print_level, "Ipopt print_level")->capture_default_str();
     sub->add_option("--accel-nodes", pipe.acceleration.nodes, "N of the acceleration")
         ->capture_default_str();
-    sub->add_option("--accel-duration", pipe.acceleration.duration, "TT of the acceleration [s]")
-        ->capture_default_str();
+    sub->add_option("--accel-duration", pipe.acceleration.duration,
+                    "TT of the acceleration [s]; default 0.6 below 2.75 m/s, else 1.0");
+    sub->add_option("--accel-strides", pipe.acceleration.strides,
+                    "single-leg stances after the acceleration's push-off; default 0 (one "
+                    "push) below 2.75 m/s, else 2");
     sub->add_option("--decel-nodes", pipe.deceleration.nodes, "N of the deceleration")
         ->capture_default_str();
     sub->add_option("--decel-duration", pipe.deceleration.duration, "TT of the deceleration [s]")
@@ -179,6 +186,11 @@ int main(int argc, char** argv) {
         pipe.stitch = name == "stitch";
       }
       if (no_search) pipe.search = false;
+      // The acceleration's TT and strides follow the speed class unless given.
+      const baleka::TransitionOptions setup = baleka::acceleration_setup(pipe.speed);
+      CLI::App* sub = locomotion[name];
+      if (sub->count("--accel-duration") == 0) pipe.acceleration.duration = setup.duration;
+      if (sub->count("--accel-strides") == 0) pipe.acceleration.strides = setup.strides;
       const baleka::PipelineResult r = baleka::run_pipeline(pipe, std::cout);
       if (json) std::cout << r.summary.dump() << std::endl;
       if (!r.ok) {
@@ -256,6 +268,7 @@ int main(int argc, char** argv) {
       const baleka::GaitOptions setup = baleka::radau_setup(gait.speed, N);
       if (gait_cmd->count("--duration") == 0) gait.duration = setup.duration;
       gait.min_body_height = setup.min_body_height;
+      gait.periodic_body = !legs_only_periodicity;
       COLLO_CHECK(gait_schedule == "none" || gait_schedule == "dissertation",
                   "--schedule '" << gait_schedule << "' (expected none or dissertation)");
       if (gait_schedule == "dissertation") {

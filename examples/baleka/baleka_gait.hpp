@@ -27,6 +27,10 @@ struct GaitOptions {
   double start_foot_x = 0.05;      ///< PF_x of both feet at n = 1 is at most this [m]
   double flight_clearance = 0.03;  ///< PF_y at n = 1 of a foot scheduled in flight there [m]
   int transition_nodes = 5;        ///< i = 1..this in eq. 36
+  /// Also hold y_b and the body's velocities periodic. Eq. 35 as written pairs only the legs'
+  /// states, but a half gait that ends lower or slower than it began does not repeat; off only
+  /// to compare with the dissertation.
+  bool periodic_body = true;
   int nodes = 50;
   collo::ButcherTableau tableau = collo::radau_iia(2);
   double h_min = 0.5, h_max = 1.2;
@@ -51,7 +55,7 @@ inline collo::contact::Schedule schedule_between(int nodes, double first, double
 
 /// The leg-swap map of eq. 35 plus the body's own periodic states (y_b and the body velocities):
 /// pairs (first-point state, last-point state). x_b and the deflections are excluded.
-inline std::vector<std::pair<int, int>> leg_swap_periodicity() {
+inline std::vector<std::pair<int, int>> leg_swap_periodicity(bool periodic_body = true) {
   std::vector<std::pair<int, int>> pairs;
   const int nq = Model::nq;
   const LegIndex a = kLegA, b = kLegB;
@@ -61,6 +65,7 @@ inline std::vector<std::pair<int, int>> leg_swap_periodicity() {
       pairs.emplace_back(ia + offset, ib + offset);
       pairs.emplace_back(ib + offset, ia + offset);
     }
+  if (!periodic_body) return pairs;
   pairs.emplace_back(YB, YB);
   pairs.emplace_back(nq + XB, nq + XB);
   pairs.emplace_back(nq + YB, nq + YB);
@@ -97,12 +102,14 @@ inline void check_gait_options(const GaitOptions& o) {
 
 }  // namespace detail
 
-/// A kinematic initial guess for the half gait, on a fine uniform grid over [0, TT]: the body
-/// moves at the desired speed at 0.33 m; a foot scheduled in contact stands still on the ground
-/// (under the body at mid-stance) and carries its share of the weight; between stances it moves
-/// along an arc 4 cm high. Leg angles come from the inverse kinematics, rates and accelerations
-/// from differences. Without a schedule, `pattern_a`/`pattern_b` (fractions of the horizon) say
-/// where the guess puts the stances.
+/// The kinematic initial guess of the half gait (kinematic_guess below) is built on a fine
+/// uniform grid over the guessed horizon: the body moves at the desired speed, its height rises
+/// and falls as the guessed ground forces would move it (free fall in flight); a foot scheduled in
+/// contact stands still on the ground under the body at mid-stance and carries its share of the
+/// weight; between stances it moves along an arc 4 cm high, the same path in every half gait up
+/// to the leg swap. Leg angles come from the inverse kinematics, rates and accelerations from
+/// differences. Without a schedule, the pattern below (algorithms 1-3 by speed) says where the
+/// guess puts the stances.
 struct GuessPattern {
   collo::contact::Schedule a, b;
 };
@@ -111,7 +118,12 @@ inline GuessPattern default_pattern(double speed, int nodes) {
   // The dissertation's contact orders (algorithms 1-3) by speed class.
   if (speed < 1.0) return {schedule_between(nodes, 0.0, 0.9), schedule_between(nodes, 0.65, 1.0)};
   if (speed < 2.75) return {schedule_between(nodes, 0.0, 0.75), schedule_between(nodes, 0.9, 1.0)};
-  return {schedule_between(nodes, 0.45, 0.65), schedule_between(nodes, 2.0, 2.0)};
+  // Algorithm 3 puts foot A down for 0.45 N < n < 0.65 N. With the body's height and velocities
+  // periodic that stance cannot carry the weight within the +-0.01 m foot deflection (Ipopt ends
+  // infeasible or at its iteration limit; docs/baleka.md): its vertical impulse must equal the
+  // weight times the half gait. The dissertation's 4.0 m/s gait has a 271 N peak GRF against the
+  // 380 N mean stance force that would need. We widen the stance to 0.35 N <= n < 0.75 N.
+  return {schedule_between(nodes, 0.35, 0.75), schedule_between(nodes, 2.0, 2.0)};
 }
 
 namespace detail {
@@ -159,12 +171,15 @@ inline Eigen::Vector2d foot_path(const collo::contact::Schedule& in_contact, dou
 /// [0, 1] over a horizon T, with a foot's weight share where `in_contact(leg, node)`. Leg angles
 /// from the inverse kinematics (the foot kept 0.18-0.42 m from the hips), rates and
 /// accelerations from central differences.
+/// Intervals of the guesses' fine uniform grid.
+inline constexpr int kGuessSamples = 200;
+
 template <class Body, class Foot>
 collo::Solution guess_from_paths(const Model& model, double T, const Body& body, const Foot& foot,
                                  const collo::contact::Schedule* schedules[2]) {
   const Kinematics& k = model.kinematics();
   const Parameters& p = model.parameters();
-  constexpr int nq = Model::nq, M = 200;
+  constexpr int nq = Model::nq, M = kGuessSamples;
   const int N = static_cast<int>(schedules[0]->size()) - 1;
   collo::Solution g;
   g.t = Eigen::VectorXd::LinSpaced(M + 1, 0.0, T);
@@ -206,6 +221,87 @@ collo::Solution guess_from_paths(const Model& model, double T, const Body& body,
   return g;
 }
 
+namespace detail {
+// Stance intervals in normalised time of a foot over the previous, this and the next half gait:
+// with the legs swapped every half gait, foot A's contact in the halves before and after this
+// one is foot B's schedule in this one (and vice versa). Node n covers s in ((n - 1)/N, n/N];
+// intervals that touch are merged, so a stance across a half-gait boundary is one stance.
+inline std::vector<std::pair<double, double>> cycle_stances(const collo::contact::Schedule& own,
+                                                            const collo::contact::Schedule& other) {
+  const int N = static_cast<int>(own.size()) - 1;
+  std::vector<std::pair<double, double>> stances;
+  for (int half = -1; half <= 1; ++half) {
+    const collo::contact::Schedule& s = half == 0 ? own : other;
+    for (int n = 1; n <= N; ++n) {
+      if (!s[n]) continue;
+      const double first = half + static_cast<double>(n - 1) / N, last = half + double(n) / N;
+      if (!stances.empty() && stances.back().second >= first - 1e-12)
+        stances.back().second = last;
+      else
+        stances.emplace_back(first, last);
+    }
+  }
+  return stances;
+}
+
+// World foot path (x, y) at normalised time s, the body at x_b(s) = distance * s: still on the
+// ground at the body's mid-stance position during a stance, an arc 4 cm high between stances.
+// The path is the same function of time in every half gait up to the leg swap, so the guess
+// meets the periodicity of eq. 35. Empty if the foot never touches the ground.
+inline std::optional<Eigen::Vector2d> periodic_foot_path(
+    const std::vector<std::pair<double, double>>& stances, double s, double distance) {
+  if (stances.empty()) return std::nullopt;
+  const auto spot = [&](const std::pair<double, double>& st) {
+    return distance * 0.5 * (st.first + st.second);
+  };
+  for (const auto& st : stances)
+    if (s >= st.first && s <= st.second) return Eigen::Vector2d(spot(st), 0.0);
+  constexpr double kReach = 0.15, kLift = 0.04;
+  double s0 = -1, x0 = distance * s0 - kReach, s1 = 2, x1 = distance * s1 + kReach;
+  for (const auto& st : stances) {
+    if (st.second < s) s0 = st.second, x0 = spot(st);
+    if (st.first > s && s1 == 2) s1 = st.first, x1 = spot(st);
+  }
+  const double phase = std::clamp((s - s0) / (s1 - s0), 0.0, 1.0);
+  return Eigen::Vector2d(x0 + phase * (x1 - x0), kLift * std::sin(std::numbers::pi * phase) + 0.01);
+}
+
+// Body height over the half gait that the guess's ground forces would produce: the feet in
+// contact carry the weight divided by the fraction of the half gait with a foot down (so that
+// the vertical impulse balances gravity over a period), the body falls freely in flight, and the
+// height is periodic with mean `mean_height`. Samples at s = i / M.
+inline Eigen::VectorXd ballistic_height(const collo::contact::Schedule* schedules[2], double T,
+                                        double gravity, double mean_height, int M) {
+  const int N = static_cast<int>(schedules[0]->size()) - 1;
+  const auto supported = [&](int n) { return (*schedules[0])[n] || (*schedules[1])[n]; };
+  int support_nodes = 0;
+  for (int n = 1; n <= N; ++n) support_nodes += supported(n) ? 1 : 0;
+  Eigen::VectorXd y = Eigen::VectorXd::Zero(M + 1);
+  if (support_nodes == 0 || support_nodes == N) return y.setConstant(mean_height);
+  const double lift = gravity * N / support_nodes;  // upward acceleration while supported
+  const double dt = T / M;
+  double rate = 0;
+  for (int i = 0; i < M; ++i) {
+    const double s = (i + 0.5) / M;
+    const int node = std::clamp(static_cast<int>(std::ceil(s * N)), 1, N);
+    rate += ((supported(node) ? lift : 0.0) - gravity) * dt;
+    y[i + 1] = y[i] + rate * dt;
+  }
+  // Periodic: remove the drift of a zero initial rate, then centre on the mean.
+  for (int i = 0; i <= M; ++i) y[i] -= y[M] * i / M;
+  return y.array() - y.mean() + mean_height;
+}
+}  // namespace detail
+
+/// The weight share that the kinematic guess gives to a supporting foot: the weight divided by
+/// the number of feet down and by the fraction of the half gait with a foot down.
+inline double support_scale(const collo::contact::Schedule& a, const collo::contact::Schedule& b) {
+  const int N = static_cast<int>(a.size()) - 1;
+  int support_nodes = 0;
+  for (int n = 1; n <= N; ++n) support_nodes += a[n] || b[n] ? 1 : 0;
+  return support_nodes == 0 ? 1.0 : static_cast<double>(N) / support_nodes;
+}
+
 inline collo::Solution kinematic_guess(const Model& model, const GaitOptions& o) {
   const GuessPattern pattern = default_pattern(o.speed, o.nodes);
   const collo::contact::Schedule& sa = o.contact_a ? *o.contact_a : pattern.a;
@@ -213,10 +309,27 @@ inline collo::Solution kinematic_guess(const Model& model, const GaitOptions& o)
   const collo::contact::Schedule* schedules[2] = {&sa, &sb};
   const double horizon = o.duration * std::clamp(o.h_guess, o.h_min, o.h_max);
   const double distance = o.speed * horizon;
-  return guess_from_paths(
-      model, horizon, [&](double s) { return Eigen::Vector2d(distance * s, 0.33); },
-      [&](int leg, double s) { return detail::foot_path(*schedules[leg], s, distance); },
+  constexpr int kSamples = kGuessSamples;
+  const double mean_height = std::max(0.33, o.min_body_height + 0.05);
+  const Eigen::VectorXd height = detail::ballistic_height(
+      schedules, horizon, model.parameters().gravity, mean_height, kSamples);
+  const std::vector<std::pair<double, double>> stances[2] = {detail::cycle_stances(sa, sb),
+                                                             detail::cycle_stances(sb, sa)};
+  collo::Solution g = guess_from_paths(
+      model, horizon,
+      [&](double s) {
+        const int i = std::clamp(static_cast<int>(std::lround(s * kSamples)), 0, kSamples);
+        return Eigen::Vector2d(distance * s, height[i]);
+      },
+      [&](int leg, double s) {
+        const std::optional<Eigen::Vector2d> periodic =
+            detail::periodic_foot_path(stances[leg], s, distance);
+        return periodic ? *periodic : detail::foot_path(*schedules[leg], s, distance);
+      },
       schedules);
+  constexpr int nq = Model::nq;
+  for (int grf : {GRF_A, GRF_B}) g.stage.col(nq + Model::nu + grf) *= support_scale(sa, sb);
+  return g;
 }
 
 /// The half-gait problem with the given cost.
@@ -241,7 +354,7 @@ inline Problem make_gait(const Model& model, const GaitOptions& o, Cost cost) {
   constexpr int nq = Model::nq;
 
   problem.add_average_rate(XB, o.speed);
-  problem.add_periodicity(leg_swap_periodicity());
+  problem.add_periodicity(leg_swap_periodicity(o.periodic_body));
   // Eq. 36: T_A[n = i] = T_B[N - i - 1] and T_B[n = i] = T_A[N - i - 1], i = 1..5, kept to
   // i < N - i - 1 so that no pair links a node with itself.
   const int N = o.nodes;

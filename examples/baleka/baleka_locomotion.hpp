@@ -220,6 +220,9 @@ struct TransitionOptions {
   double relaxation = 0.1;  ///< relative state match (5.3.2: 10 %)
   double floor = 0.02;      ///< absolute slack for states near zero
   double knee_max_deg = 160;
+  /// Acceleration only: single-leg stances (A, B, A, ...; the last is B's) between the push-off
+  /// and the end, for gaits too fast to reach in one push. 0: push, flight, land.
+  int strides = 0;
 };
 
 /// Standby (6.4): body at (0, 0.35) m, feet on the ground under the hips, at rest.
@@ -259,40 +262,62 @@ inline std::array<Eigen::Vector2d, 2> feet_of(const Model& model, const Eigen::V
   return f;
 }
 
-/// A transition guess: the body moves linearly from `from` to `to`; a foot stays where it is
-/// while in contact before its first flight, moves in an arc during flight, and stays at its end
-/// position after landing.
+/// A transition guess: the body moves linearly from `from` to `to`; a foot stands still during
+/// each stance (at its start position in a stance from n = 1, at its end position in one to
+/// n = N, under the body's mid-stance position otherwise) and moves on a 5 cm arc in between, from
+/// its start position or to its end position when a flight begins or ends the transition.
 inline collo::Solution transition_guess(const Model& model, double T, const Eigen::VectorXd& from,
                                         const Eigen::VectorXd& to,
                                         const collo::contact::Schedule* schedules[2]) {
   const std::array<Eigen::Vector2d, 2> f0 = feet_of(model, from), f1 = feet_of(model, to);
   const int N = static_cast<int>(schedules[0]->size()) - 1;
-  std::array<double, 2> lift{0, 0}, land{1, 1};
+  const auto body = [&](double s) {
+    return Eigen::Vector2d((1 - s) * from[XB] + s * to[XB], (1 - s) * from[YB] + s * to[YB]);
+  };
+  // Anchors of each foot: (first s, last s, position) of its stances, plus its start and end
+  // positions as zero-length anchors where a flight begins or ends the transition.
+  struct Anchor {
+    double first, last;
+    Eigen::Vector2d at;
+  };
+  std::array<std::vector<Anchor>, 2> anchors;
   for (int l = 0; l < 2; ++l) {
     const collo::contact::Schedule& c = *schedules[l];
-    int first_flight = -1, last_flight = -1;
-    for (int n = 1; n <= N; ++n)
-      if (!c[n]) {
-        if (first_flight < 0) first_flight = n;
-        last_flight = n;
-      }
-    if (first_flight > 0) {
-      lift[l] = static_cast<double>(first_flight - 1) / N;
-      land[l] = static_cast<double>(last_flight) / N;
+    std::vector<Anchor>& a = anchors[l];
+    for (int n = 1; n <= N; ++n) {
+      if (!c[n]) continue;
+      const double first = static_cast<double>(n - 1) / N, last = static_cast<double>(n) / N;
+      if (!a.empty() && a.back().last >= first - 1e-12)
+        a.back().last = last;
+      else
+        a.push_back({first, last, Eigen::Vector2d::Zero()});
     }
+    for (Anchor& st : a) {
+      if (st.first == 0.0)
+        st.at = f0[l];
+      else if (st.last >= 1.0)
+        st.at = f1[l];
+      else
+        st.at = Eigen::Vector2d(body(0.5 * (st.first + st.last)).x(), 0.0);
+    }
+    if (a.empty() || a.front().first > 0.0) a.insert(a.begin(), {0.0, 0.0, f0[l]});
+    if (a.back().last < 1.0) a.push_back({1.0, 1.0, f1[l]});
   }
   return guess_from_paths(
-      model, T,
-      [&](double s) {
-        return Eigen::Vector2d((1 - s) * from[XB] + s * to[XB], (1 - s) * from[YB] + s * to[YB]);
-      },
+      model, T, body,
       [&](int l, double s) {
-        const double phase = land[l] > lift[l]
-                                 ? std::clamp((s - lift[l]) / (land[l] - lift[l]), 0.0, 1.0)
-                                 : (s < 0.5 ? 0.0 : 1.0);
-        Eigen::Vector2d p = (1 - phase) * f0[l] + phase * f1[l];
-        p.y() += 0.05 * std::sin(std::numbers::pi * phase);
-        return p;
+        const std::vector<Anchor>& a = anchors[l];
+        for (const Anchor& st : a)
+          if (s >= st.first && s <= st.last) return st.at;
+        std::size_t next = 1;
+        while (next < a.size() && a[next].first < s) ++next;
+        const Anchor& p = a[next - 1];
+        const Anchor& q = a[std::min(next, a.size() - 1)];
+        const double phase =
+            q.first > p.last ? std::clamp((s - p.last) / (q.first - p.last), 0.0, 1.0) : 1.0;
+        Eigen::Vector2d at = (1 - phase) * p.at + phase * q.at;
+        at.y() += 0.05 * std::sin(std::numbers::pi * phase);
+        return at;
       },
       schedules);
 }
@@ -319,20 +344,57 @@ GaitResult solve_transition(MakeProblem make, const collo::Solution& guess,
 }
 }  // namespace detail
 
+/// The acceleration's TT and strides by speed class. To 0.5 and 1.5 m/s one push-off and flight
+/// reach the gait in TT 0.6 s. To 4 m/s that failed (Infeasible_Problem_Detected with TT 0.6 and
+/// 1.0 s): friction (mu = 0.8) and the motors cannot give 4 m/s in one 30 % push. Two running
+/// strides after the push, in TT 1.0 s, solve it (docs/baleka.md).
+inline TransitionOptions acceleration_setup(double speed) {
+  TransitionOptions t;
+  t.duration = speed < 2.75 ? 0.6 : 1.0;
+  t.strides = speed < 2.75 ? 0 : 2;
+  return t;
+}
+
+/// The acceleration's contact order: both feet push off for the first 30 % of the nodes. Without
+/// strides both are then in flight to 70 % and each foot takes the gait's contact state at n = 1.
+/// With s strides the nodes after the push-off are split into 2 s + 1 equal parts, flight and
+/// single-leg stances alternating (the last stance B's), and the feet end in flight.
+inline std::array<collo::contact::Schedule, 2> acceleration_order(int nodes, int strides,
+                                                                  bool a_starts_in_contact,
+                                                                  bool b_starts_in_contact) {
+  COLLO_CHECK(strides >= 0, "acceleration strides is " << strides << " (expected >= 0)");
+  std::array<collo::contact::Schedule, 2> order{collo::contact::Schedule(nodes + 1, false),
+                                                collo::contact::Schedule(nodes + 1, false)};
+  const int push = static_cast<int>(0.3 * nodes), rest = nodes - push;
+  for (int n = 1; n <= nodes; ++n) {
+    if (n <= push) {
+      order[0][n] = order[1][n] = true;
+    } else if (strides == 0) {
+      const bool land = n > 0.7 * nodes;
+      order[0][n] = land && a_starts_in_contact;
+      order[1][n] = land && b_starts_in_contact;
+    } else {
+      const int part = (n - push - 1) * (2 * strides + 1) / rest;  // equal parts of the rest
+      if (part % 2 == 1) {
+        const int stance = part / 2;  // 0 .. strides - 1; the last one is B's
+        order[(strides - 1 - stance) % 2 == 0 ? 1 : 0][n] = true;
+      }
+    }
+  }
+  return order;
+}
+
 /// Acceleration (5.3.2): from standby to the gait's initial state (10 % relaxation, x_b and
-/// deflections free), Radau-2. Contact order: both feet push off for the first 30 % of the
-/// nodes, both are in flight to 70 %, then each foot takes the gait's contact state at n = 1.
+/// deflections free), Radau-2, with acceleration_order()'s contact order.
 inline GaitResult accelerate(const Eigen::VectorXd& gait_start, bool a_starts_in_contact,
                              bool b_starts_in_contact, const TransitionOptions& t,
                              const collo::IpoptOptions& ipopt) {
   const Model model = detail::transition_model(t.knee_max_deg);
   const int N = t.nodes;
   ProblemOptions po = detail::transition_problem(t);
-  for (int n = 1; n <= N; ++n) {
-    const bool push = n <= 0.3 * N, land = n > 0.7 * N;
-    (*po.schedule_a)[n] = push || (land && a_starts_in_contact);
-    (*po.schedule_b)[n] = push || (land && b_starts_in_contact);
-  }
+  const auto order = acceleration_order(N, t.strides, a_starts_in_contact, b_starts_in_contact);
+  po.schedule_a = order[0];
+  po.schedule_b = order[1];
   const Eigen::VectorXd x0 = standby_state(model);
   const auto [lo, hi] = relaxed_match(gait_start, t.relaxation, t.floor);
   Eigen::VectorXd end = gait_start;

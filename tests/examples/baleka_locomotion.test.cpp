@@ -31,6 +31,7 @@ void check_gait(const baleka::GaitOptions& o, const collo::Solution& s) {
   const Model model = baleka::detail::gait_model(o);
   const baleka::Parameters& p = model.parameters();
   const int last = static_cast<int>(s.t.size()) - 1;
+  CHECK(s.constraint_violation < 1e-6);
   // Eq. 34: the average speed is the desired one.
   CHECK((s.x(last, baleka::XB) - s.x(0, baleka::XB)) / s.final_time() ==
         Approx(o.speed).epsilon(1e-6));
@@ -85,6 +86,48 @@ TEST_CASE("Baleka 0.5 m/s half gait walks: a foot is always on the ground",
   REQUIRE(r.final.solver_status == "Solve_Succeeded");
   check_gait(o, r.final);
   CHECK_FALSE(baleka::metrics_of(baleka::detail::gait_model(o), r.final).flight);
+}
+
+TEST_CASE("Baleka 4.0 m/s half gait runs: one stance per half gait, long flight",
+          "[baleka][locomotion]") {
+  const baleka::GaitOptions o = reduced_gait(4.0, 25);
+  const baleka::GaitResult r = baleka::solve_gait(o, baleka::ipopt_options());
+  INFO(r.final.solver_status << " " << r.final.worst_violation);
+  REQUIRE(r.final.solver_status == "Solve_Succeeded");
+  check_gait(o, r.final);
+  const baleka::Metrics m = baleka::metrics_of(baleka::detail::gait_model(o), r.final);
+  CHECK(m.flight);
+  // Foot A carries the weight alone for 40 % of the nodes: the vertical impulse over the half
+  // gait (y_b periodic) is the weight times its duration, so the mean stance force is well over
+  // the weight.
+  const int nq_u = nq + Model::nu;
+  double impulse = 0;
+  for (int i = 1; i < r.final.t.size(); ++i)
+    impulse += r.final.stage(i, nq_u + baleka::GRF_A) * (r.final.t[i] - r.final.t[i - 1]);
+  CHECK(impulse == Approx(model_weight_newtons() * r.final.final_time()).epsilon(0.15));
+  CHECK(m.peak_grf_y > 2 * model_weight_newtons());
+}
+
+TEST_CASE("Baleka acceleration contact order: push-off, then strides ending in flight",
+          "[baleka][locomotion]") {
+  const auto one_push = baleka::acceleration_order(10, 0, true, false);
+  for (int n = 1; n <= 10; ++n) {
+    CHECK(one_push[0][n] == (n <= 3 || n > 7));  // A lands for the gait's n = 1 contact
+    CHECK(one_push[1][n] == (n <= 3));
+  }
+  // Two strides over the 35 nodes after the push-off: flight, A, flight, B, flight, 7 nodes each.
+  const auto strides = baleka::acceleration_order(50, 2, false, false);
+  std::string a, b;
+  for (int n = 1; n <= 50; ++n) {
+    a += strides[0][n] ? '#' : '.';
+    b += strides[1][n] ? '#' : '.';
+  }
+  CHECK(a ==
+        std::string(15, '#') + std::string(7, '.') + std::string(7, '#') + std::string(21, '.'));
+  CHECK(b ==
+        std::string(15, '#') + std::string(21, '.') + std::string(7, '#') + std::string(7, '.'));
+  CHECK_THROWS_WITH(baleka::acceleration_order(10, -1, false, false),
+                    Catch::Contains("strides is -1"));
 }
 
 TEST_CASE("Baleka acceleration and deceleration stitch with the gait into one trajectory",
