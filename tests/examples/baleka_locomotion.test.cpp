@@ -108,6 +108,35 @@ TEST_CASE("Baleka 4.0 m/s half gait runs: one stance per half gait, long flight"
   CHECK(m.peak_grf_y > 2 * model_weight_newtons());
 }
 
+TEST_CASE("Baleka 4.0 m/s: acceleration with two strides and deceleration solve and stitch",
+          "[baleka][locomotion]") {
+  const baleka::GaitOptions o = reduced_gait(4.0, 25);
+  const baleka::GaitResult gait = baleka::solve_gait(o, baleka::ipopt_options());
+  REQUIRE(gait.final.success());
+  const collo::Solution& g = gait.final;
+  const int N = o.nodes;
+  baleka::TransitionOptions t = baleka::acceleration_setup(4.0);
+  t.nodes = 25;
+  const baleka::GaitResult acc = baleka::accelerate(g.x.row(0).transpose(), (*o.contact_a)[1],
+                                                    (*o.contact_b)[1], t, baleka::ipopt_options());
+  INFO("acceleration: " << acc.final.solver_status << " " << acc.final.worst_violation);
+  REQUIRE(acc.final.solver_status == "Solve_Succeeded");
+  // From rest to within 10 % of the gait's speed.
+  const int end = static_cast<int>(acc.final.t.size()) - 1;
+  CHECK(acc.final.x(end, nq + baleka::XB) >= 0.9 * g.x(0, nq + baleka::XB) - 0.02 - 1e-6);
+  baleka::TransitionOptions d;
+  d.nodes = 25;
+  const baleka::GaitResult dec =
+      baleka::decelerate(baleka::swap_legs(g.x.bottomRows(1).transpose()), (*o.contact_b)[N],
+                         (*o.contact_a)[N], d, baleka::ipopt_options());
+  INFO("deceleration: " << dec.final.solver_status << " " << dec.final.worst_violation);
+  REQUIRE(dec.final.solver_status == "Solve_Succeeded");
+  const collo::Trajectory stitched =
+      baleka::stitch_locomotion(acc.final, g, 1, dec.final, 0.1, 0.02);
+  CHECK(stitched.final_time() ==
+        Approx(acc.final.final_time() + 2 * g.final_time() + dec.final.final_time()));
+}
+
 TEST_CASE("Baleka acceleration contact order: push-off, then strides ending in flight",
           "[baleka][locomotion]") {
   const auto one_push = baleka::acceleration_order(10, 0, true, false);
