@@ -169,8 +169,23 @@ inline Eigen::Vector2d foot_path(const collo::contact::Schedule& in_contact, dou
 
 /// A guess from paths: the body's (x_b, y_b)(s) and each foot's world position (s) for s in
 /// [0, 1] over a horizon T, with a foot's weight share where `in_contact(leg, node)`. Leg angles
-/// from the inverse kinematics (the foot kept 0.18-0.42 m from the hips), rates and
+/// from the inverse kinematics (the foot kept 0.18-0.42 m from the hips, and reachable), rates and
 /// accelerations from central differences.
+/// Leg angles for a guessed foot position relative to the body: the position itself, or, far
+/// ahead or behind where the five-bar cannot reach (a 1.5 s search setup's strides), the nearest
+/// reachable one on the way to below the hips.
+inline LegAngles reachable_leg_angles(const Kinematics& k, Eigen::Vector2d foot) {
+  for (int attempt = 0;; ++attempt) {
+    try {
+      return leg_inverse_kinematics(k, foot);
+    } catch (const collo::Error&) {
+      if (attempt == 20) throw;
+      foot.x() *= 0.8;
+      foot.y() = std::min(foot.y(), -0.18);
+    }
+  }
+}
+
 /// Intervals of the guesses' fine uniform grid.
 inline constexpr int kGuessSamples = 200;
 
@@ -197,7 +212,7 @@ collo::Solution guess_from_paths(const Model& model, double T, const Body& body,
       Eigen::Vector2d rel = foot(l, s) - b;
       const double r = rel.norm();
       rel *= std::clamp(r, 0.18, 0.42) / std::max(r, 1e-9);
-      const LegAngles a = leg_inverse_kinematics(k, rel);
+      const LegAngles a = reachable_leg_angles(k, rel);
       g.x(i, legs[l].ul) = a.ul;
       g.x(i, legs[l].ll) = a.ll;
       g.x(i, legs[l].ur) = a.ur;

@@ -107,7 +107,11 @@ inline Candidate search_candidate(std::string label, const GaitOptions& o, GaitO
   c.result.penalty = solve_stage(make_gait(model, o, Cost::penalty),
                                  with_barrier(search_ipopt, Barrier::adaptive), o.isolated);
   if (!search.success()) {
-    c.result.final = search;
+    // No order to transfer: the Radau-2 gait is not run (reported as such, not as a copy of the
+    // BWE stage, whose time would then count twice).
+    c.result.final.status = search.status;
+    c.result.final.solver_status = "not_run";
+    c.result.final.message = "the BWE stage ended with " + search.solver_status;
     return c;
   }
   radau.contact_a = transfer_schedule(contact_of(model, search, 0), radau.nodes);

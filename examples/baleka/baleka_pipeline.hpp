@@ -25,8 +25,10 @@ struct PipelineOptions {
   /// setup that does not converge is skipped, so the limit bounds the search's time.
   int search_max_iterations = 300;
   /// Ipopt's CPU-time limit for each setup's BWE stage [s]: the iteration limit alone did not bound
-  /// it (two 1.5 m/s setups ran over 7 minutes each, in restoration phases).
-  double search_max_seconds = 60;
+  /// it (two 1.5 m/s setups ran over 7 minutes each, in restoration phases). At 1.5 m/s the
+  /// setups that converge take 60-118 iterations; those with TT >= 1 s ran into a 60 s limit
+  /// after 91-114 without converging, so 40 s loses none that converges.
+  double search_max_seconds = 40;
   int nodes = 50;               ///< N of the Radau-2 gait
   int seeds = 2;                ///< seeded restarts around the transferred gait
   std::uint64_t seed = 1;       ///< base seed of the restarts
@@ -160,8 +162,10 @@ struct PipelineResult {
   nlohmann::json summary;
 };
 
-/// Runs the pipeline, printing progress to `log`.
-inline PipelineResult run_pipeline(const PipelineOptions& o, std::ostream& log) {
+/// Runs the pipeline, printing progress to `log`. `preamble` goes into the summary first (a
+/// rerun's record of why it runs).
+inline PipelineResult run_pipeline(const PipelineOptions& o, std::ostream& log,
+                                   const nlohmann::json& preamble = nlohmann::json::object()) {
   COLLO_CHECK(std::isfinite(o.speed) && o.speed > 0,
               "speed is " << o.speed << " m/s (expected > 0)");
   COLLO_CHECK(o.nodes >= 2 && o.search_nodes >= 2,
@@ -186,6 +190,7 @@ inline PipelineResult run_pipeline(const PipelineOptions& o, std::ostream& log) 
   const collo::IpoptOptions ipopt = ipopt_options(o.max_iterations, o.print_level);
   PipelineResult result;
   nlohmann::json& j = result.summary;
+  j = preamble;
   j["speed"] = o.speed;
   j["seed"] = o.seed;
   j["selection"] = rule.describe();
@@ -209,6 +214,7 @@ inline PipelineResult run_pipeline(const PipelineOptions& o, std::ostream& log) 
   gait.contact_b = dissertation.b;
   std::string order_source = "the dissertation's order (algorithms 1-3)";
   std::optional<Candidate> searched;
+  bool order_from_search = false;  // a table-4 setup's order, not algorithms 1-3's
   if (o.search) {
     say("contact-order search: Backward Euler, N = " + std::to_string(o.search_nodes) +
         ", table 4's setups for " + std::to_string(o.speed) +
@@ -218,6 +224,12 @@ inline PipelineResult run_pipeline(const PipelineOptions& o, std::ostream& log) 
     search_ipopt.max_cpu_time = std::min(o.search_max_seconds, search_ipopt.max_cpu_time);
     std::vector<Candidate> found =
         search_contact_order(o.speed, o.search_nodes, o.nodes, search_ipopt, ipopt, say, o.threads);
+    // Algorithms 1-3 are the dissertation's own tuned result of its search (5.3.1: "the setup
+    // parameters were tuned ..., including the contact order"), so their gait is ranked with the
+    // search's: at 1.5 m/s it beat every searched order, whose accelerations failed twice.
+    found.push_back(run_candidate("algorithms 1-3", gait, ipopt));
+    say("algorithms 1-3's order, radau2 N = " + std::to_string(o.nodes) + ": " +
+        stage_summary(found.back().result));
     std::vector<Metrics> rows;
     std::vector<std::size_t> which;
     nlohmann::json js = nlohmann::json::array();
@@ -232,14 +244,21 @@ inline PipelineResult run_pipeline(const PipelineOptions& o, std::ostream& log) 
     if (rows.empty()) {
       say("search: no setup reached Solve_Succeeded; using the dissertation's contact order");
     } else {
-      say("search results (Radau-2 gaits with each setup's order; tables 5's columns):\n" +
+      say("search results (Radau-2 gaits with each setup's order and with algorithms 1-3's; "
+          "tables 5's columns):\n" +
           table_header());
       for (std::size_t r = 0; r < rows.size(); ++r)
-        say(table_row(static_cast<int>(which[r]) + 1, rows[r]));
+        say(table_row(static_cast<int>(r) + 1, rows[r]) + "   " +
+            (which[r] + 1 == found.size() ? std::string("algorithms 1-3")
+                                          : "setup " + std::to_string(which[r] + 1)));
       std::string reason;
       const std::size_t best = which[select(rows, rule, &reason)];
-      order_source = "search " + std::to_string(best + 1) + " (" + reason + ")";
-      if (out)
+      const bool dissertation_best = best + 1 == found.size();
+      order_from_search = !dissertation_best;
+      order_source = (dissertation_best ? std::string("the dissertation's order (algorithms 1-3)")
+                                        : "search " + std::to_string(best + 1)) +
+                     ", ranked first of the search's (" + reason + ")";
+      if (out && !dissertation_best)
         write_solution_csv(out->file("search.csv"), detail::gait_model(found[best].options),
                            found[best].result.penalty);
       searched = std::move(found[best]);
@@ -320,14 +339,13 @@ inline PipelineResult run_pipeline(const PipelineOptions& o, std::ostream& log) 
   // dropped for algorithms 1-3's order: at 1.5 m/s search 1's gait (TT 0.3 s) was not reachable
   // (acceleration Maximum_Iterations_Exceeded) where the dissertation's order's gait is.
   const auto fall_back = [&]() -> PipelineResult {
-    if (!o.search) return result;
+    if (!order_from_search) return result;
     say(result.failure + " from the searched contact order; again with algorithms 1-3's order");
     out.reset();  // removes the staged directory; the second run stages its own
     PipelineOptions again = o;
     again.search = false;
-    PipelineResult second = run_pipeline(again, log);
-    second.summary["search_fallback"] = {{"failure", result.failure}, {"search", j["search"]}};
-    return second;
+    return run_pipeline(
+        again, log, {{"search_fallback", {{"failure", result.failure}, {"search", j["search"]}}}});
   };
   const auto transition = [&](const char* name, GaitResult& r, auto&& solve_it,
                               const TransitionOptions& t) {
