@@ -84,6 +84,10 @@ if(TARGET baleka)
     COMMAND ${bk} pipeline --out ${CMAKE_CURRENT_SOURCE_DIR})
   collo_add_cli_test(NAME baleka-bad-selection EXIT 2 MATCH "unknown category 'Z'"
     COMMAND ${bk} pipeline --select Z)
+  collo_add_cli_test(NAME baleka-topspeed-bad-step EXIT 2 MATCH "topspeed needs --start, --step and --resolution > 0"
+    COMMAND ${bk} topspeed --step 0)
+  collo_add_cli_test(NAME baleka-negative-accel-strides EXIT 2 MATCH "acceleration strides is -1 \\(expected >= 0\\)"
+    COMMAND ${bk} accelerate --accel-strides -1 --nodes 10 --max-iter 2)
   collo_add_cli_test(NAME baleka-pipeline-failure EXIT 1 MATCH "ended with Maximum_Iterations_Exceeded; no results written"
     NO_FILE ${CMAKE_CURRENT_BINARY_DIR}/baleka-failed-out
     COMMAND ${bk} pipeline --no-search --nodes 10 --max-iter 2 --out ${CMAKE_CURRENT_BINARY_DIR}/baleka-failed-out)

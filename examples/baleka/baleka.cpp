@@ -203,32 +203,42 @@ int main(int argc, char** argv) {
       COLLO_CHECK(top_start > 0 && top_step > 0 && top_resolution > 0,
                   "topspeed needs --start, --step and --resolution > 0");
       const collo::IpoptOptions ipopt = baleka::ipopt_options(max_iter);
-      // Each speed starts from the closest solved gait of the same speed class (the same
-      // contact order and TT), a continuation; otherwise from the kinematic guess.
-      std::map<double, collo::Solution> solved_gaits;
+      // A speed holds if its gait solves with the contact order and setup (TT, body height) of
+      // its speed class, or, at a running speed, with the other running class's: algorithm 2's
+      // order stops at 1.75 m/s, the fast class's reaches further. Each solve starts from the
+      // closest solved gait of the same class (a continuation), else from the kinematic guess.
       const auto speed_class = [](double v) { return v < 1.0 ? 0 : v < 2.75 ? 1 : 2; };
-      const auto feasible = [&](double v) {
-        baleka::GaitOptions o = baleka::radau_setup(v, top_nodes);
-        const baleka::GuessPattern order = baleka::default_pattern(v, top_nodes);
+      const double class_speed[3] = {0.5, 1.5, 4.0};
+      std::map<double, std::pair<int, collo::Solution>> solved_gaits;
+      const auto solve_with = [&](double v, int cls) {
+        baleka::GaitOptions o = baleka::radau_setup(class_speed[cls], top_nodes);
+        o.speed = v;
+        const baleka::GuessPattern order = baleka::default_pattern(class_speed[cls], top_nodes);
         o.contact_a = order.a;
         o.contact_b = order.b;
         const collo::Solution* guess = nullptr;
         double guess_speed = 0;
-        for (const auto& [speed, s] : solved_gaits)
-          if (speed_class(speed) == speed_class(v) &&
-              (!guess || std::abs(speed - v) < std::abs(guess_speed - v))) {
-            guess = &s;
+        for (const auto& [speed, entry] : solved_gaits)
+          if (entry.first == cls && (!guess || std::abs(speed - v) < std::abs(guess_speed - v))) {
+            guess = &entry.second;
             guess_speed = speed;
           }
         const baleka::GaitResult r = baleka::solve_gait(o, ipopt, guess);
-        if (guess)
-          std::printf("%.3f m/s: %s (from the %.3f m/s gait)\n", v,
-                      baleka::stage_summary(r).c_str(), guess_speed);
-        else
-          std::printf("%.3f m/s: %s\n", v, baleka::stage_summary(r).c_str());
+        std::printf("%.3f m/s, %s order: %s", v,
+                    cls == 0   ? "walking"
+                    : cls == 1 ? "1.5 m/s"
+                               : "4.0 m/s",
+                    baleka::stage_summary(r).c_str());
+        if (guess) std::printf(" (from the %.3f m/s gait)", guess_speed);
+        std::printf("\n");
         std::fflush(stdout);
-        if (r.final.success()) solved_gaits[v] = r.final;
+        if (r.final.success()) solved_gaits[v] = {cls, r.final};
         return r.final.success();
+      };
+      const auto feasible = [&](double v) {
+        const int own = speed_class(v);
+        if (solve_with(v, own)) return true;
+        return own >= 1 && solve_with(v, own == 1 ? 2 : 1);
       };
       // Raise the speed until a gait fails, then bisect between the last solved speed (or
       // start - step, if the first fails) and the failed one. Only a speed that was solved is

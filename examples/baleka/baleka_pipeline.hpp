@@ -171,6 +171,8 @@ inline PipelineResult run_pipeline(const PipelineOptions& o, std::ostream& log,
   COLLO_CHECK(o.nodes >= 2 && o.search_nodes >= 2,
               "N is " << std::min(o.nodes, o.search_nodes) << " (expected N >= 2)");
   COLLO_CHECK(o.seeds >= 0, "seeds is " << o.seeds << " (expected >= 0)");
+  COLLO_CHECK(o.acceleration.strides >= 0,
+              "acceleration strides is " << o.acceleration.strides << " (expected >= 0)");
   COLLO_CHECK(o.rate_hz > 0, "export rate is " << o.rate_hz << " Hz (expected > 0)");
   const Selection rule = Selection::parse(o.selection);
   std::optional<OutputDirectory> out;

@@ -161,7 +161,9 @@ TEST_CASE("Baleka acceleration contact order: push-off, then strides ending in f
 
 TEST_CASE("Baleka acceleration and deceleration stitch with the gait into one trajectory",
           "[baleka][locomotion]") {
-  const baleka::GaitOptions o = reduced_gait(1.5, 20);
+  const double speed = GENERATE(0.5, 1.5);
+  CAPTURE(speed);
+  const baleka::GaitOptions o = reduced_gait(speed, 20);
   const baleka::GaitResult gait = baleka::solve_gait(o, baleka::ipopt_options());
   REQUIRE(gait.final.success());
   const collo::Solution& g = gait.final;
@@ -194,7 +196,7 @@ TEST_CASE("Baleka acceleration and deceleration stitch with the gait into one tr
   }
   // x_b carried forward: the robot ends ahead of where the gait alone would put it.
   CHECK(stitched.final_state()[baleka::XB] >
-        acc.final.x(acc.final.t.size() - 1, baleka::XB) + 2 * 1.5 * g.final_time() - 1e-9);
+        acc.final.x(acc.final.t.size() - 1, baleka::XB) + 2 * speed * g.final_time() - 1e-9);
 
   const collo::Trajectory commands = baleka::controller_commands(stitched, 1000);
   CHECK(commands.rows() == static_cast<int>(std::floor(stitched.final_time() * 1000 + 1e-9)) + 1);
@@ -209,6 +211,45 @@ TEST_CASE("Baleka acceleration and deceleration stitch with the gait into one tr
   wrong.x.col(baleka::YB).array() += 0.2;
   CHECK_THROWS_WITH(baleka::stitch_locomotion(acc.final, g, 1, wrong, 0.1, 0.02),
                     Catch::Contains("deceleration"));
+}
+
+TEST_CASE("Baleka contact-order search: complementarity finds an order, Radau-2 judges it",
+          "[baleka][locomotion][search]") {
+  // Table 4's second 1.5 m/s setup (TT 0.6 s, knees <= 150 deg) on small meshes: BWE N = 20
+  // without a contact order, then the Radau-2 gait with the order it found.
+  const baleka::SearchSetup setup = baleka::table4_setups(1.5)[1];
+  const baleka::GaitOptions bwe = baleka::search_setup(1.5, 20, setup);
+  CHECK(bwe.duration == 0.6);
+  CHECK_FALSE(bwe.contact_a.has_value());
+  const baleka::Candidate c =
+      baleka::search_candidate("search", bwe, baleka::radau_setup(1.5, 20),
+                               baleka::ipopt_options(300), baleka::ipopt_options());
+  INFO("bwe: " << c.result.penalty.solver_status << ", radau2: " << c.result.final.solver_status);
+  REQUIRE(c.result.penalty.success());
+  // The Radau-2 gait used the order read off the BWE solution's contact forces.
+  const Model model = baleka::detail::gait_model(bwe);
+  REQUIRE(c.options.contact_a.has_value());
+  CHECK(*c.options.contact_a ==
+        baleka::transfer_schedule(baleka::contact_of(model, c.result.penalty, 0), 20));
+  CHECK(*c.options.contact_b ==
+        baleka::transfer_schedule(baleka::contact_of(model, c.result.penalty, 1), 20));
+  CHECK(c.options.nodes == 20);
+  CHECK(c.options.tableau.name == "radau2");
+  // The Radau-2 gait ran with that order. On this small mesh it ends Infeasible_Problem_Detected
+  // (at N = 50 this setup's order gives a 0.45 s run, docs/baleka.md); whatever its status, it is
+  // reported, and a success must meet every gait requirement.
+  CHECK(c.result.final.iterations > 0);
+  CHECK_FALSE(c.result.final.solver_status.empty());
+  if (c.ok()) check_gait(c.options, c.result.final);
+
+  // A BWE stage that stops early leaves no order: its Radau-2 stage is reported as not run.
+  const baleka::Candidate capped =
+      baleka::search_candidate("capped", bwe, baleka::radau_setup(1.5, 20),
+                               baleka::ipopt_options(2), baleka::ipopt_options());
+  CHECK_FALSE(capped.ok());
+  CHECK(capped.result.penalty.solver_status == "Maximum_Iterations_Exceeded");
+  CHECK(capped.result.final.solver_status == "not_run");
+  CHECK(capped.result.final.iterations == 0);
 }
 
 TEST_CASE("Baleka best-solution categories rank and select", "[baleka][locomotion][select]") {
