@@ -223,12 +223,18 @@ int main(int argc, char** argv) {
             guess = &entry.second;
             guess_speed = speed;
           }
-        const baleka::GaitResult r = baleka::solve_gait(o, ipopt, guess);
-        std::printf("%.3f m/s, %s order: %s", v,
-                    cls == 0   ? "walking"
-                    : cls == 1 ? "1.5 m/s"
-                               : "4.0 m/s",
-                    baleka::stage_summary(r).c_str());
+        const char* order_name = cls == 0 ? "walking" : cls == 1 ? "1.5 m/s" : "4.0 m/s";
+        baleka::GaitResult r;
+        try {
+          r = baleka::solve_gait(o, ipopt, guess);
+        } catch (const collo::Error& e) {
+          // E.g. the 1.5 m/s class's TT of 0.7 s carries a fast guess past the boom's reach.
+          std::printf("%.3f m/s, %s order: not solvable from this setup: %s\n", v, order_name,
+                      e.what());
+          std::fflush(stdout);
+          return false;
+        }
+        std::printf("%.3f m/s, %s order: %s", v, order_name, baleka::stage_summary(r).c_str());
         if (guess) std::printf(" (from the %.3f m/s gait)", guess_speed);
         std::printf("\n");
         std::fflush(stdout);
