@@ -112,11 +112,30 @@ struct Body {
   void contracted_hessian(const Z& z, const std::array<double, rows>& w,
                           std::array<double, kHessianPairs>& hessian) const;
 
+  /// The pose along the motion q + qd t + qdd t^2 / 2 at t = 0, with q_i given by
+  /// `q_seed(i)` (a constant, or a variable of S): the .v[0].v[0] of each part is its
+  /// acceleration, .v[0].a (= .a.v[0]) its rate.
+  template <class S, class Z, class Seed>
+  Pose<Jet<Jet<S, 1>, 1>> pose_along_motion(const Z& z, Seed q_seed) const {
+    using J1 = Jet<S, 1>;
+    using J2 = Jet<J1, 1>;
+    Vector<J2, m> qt;
+    for (int i = 0; i < m; ++i) {
+      J1 inner(q_seed(i));
+      inner.v[0] = S(z[m + i]);
+      J2 outer(inner);
+      outer.v[0] = J1(S(z[m + i]));
+      outer.v[0].v[0] = S(z[2 * m + i]);
+      qt[i] = outer;
+    }
+    Pose<J2> pt;
+    pose(qt, pt);
+    return pt;
+  }
+
   template <class S, class Z>
   void evaluate(const Z& z, Vector<S, rows>& out) const {
     const Vector<S, m> q = detail::segment<S, m>(z, 0);
-    const Vector<S, m> qd = detail::segment<S, m>(z, m);
-    const Vector<S, m> qdd = detail::segment<S, m>(z, 2 * m);
     // Jacobians of position and angle with respect to the body's coordinates.
     using JQ = Jet<S, m>;
     Vector<JQ, m> qj;
@@ -124,19 +143,7 @@ struct Body {
     Pose<JQ> pj;
     pose(qj, pj);
     // Accelerations: second derivative along q + qd t + qdd t^2 / 2 (nested dual in t).
-    using J1 = Jet<S, 1>;
-    using J2 = Jet<J1, 1>;
-    Vector<J2, m> qt;
-    for (int i = 0; i < m; ++i) {
-      J1 inner(q[i]);
-      inner.v[0] = qd[i];
-      J2 outer(inner);
-      outer.v[0] = J1(qd[i]);
-      outer.v[0].v[0] = qdd[i];
-      qt[i] = outer;
-    }
-    Pose<J2> pt;
-    pose(qt, pt);
+    const auto pt = pose_along_motion<S>(z, [&](int i) { return q[i]; });
     const S ax = pt.position[0].v[0].v[0], ay = pt.position[1].v[0].v[0];
     const S alpha = pt.angle.v[0].v[0];
     for (int i = 0; i < m; ++i)
@@ -158,18 +165,7 @@ S Body<PoseFn, I...>::contracted(const Z& z, const std::array<double, rows>& w) 
   }
   Pose<J1> pw;
   pose(qw, pw);
-  using J2 = Jet<J1, 1>;
-  Vector<J2, m> qt;
-  for (int i = 0; i < m; ++i) {
-    J1 inner(S(z[i]));
-    inner.v[0] = S(z[m + i]);
-    J2 outer(inner);
-    outer.v[0] = J1(S(z[m + i]));
-    outer.v[0].v[0] = S(z[2 * m + i]);
-    qt[i] = outer;
-  }
-  Pose<J2> pt;
-  pose(qt, pt);
+  const auto pt = pose_along_motion<S>(z, [&](int i) { return S(z[i]); });
   return mass * (pw.position[0].v[0] * pt.position[0].v[0].v[0] +
                  pw.position[1].v[0] * (pt.position[1].v[0].v[0] + gravity)) +
          inertia * pw.angle.v[0] * pt.angle.v[0].v[0];
@@ -183,19 +179,8 @@ void Body<PoseFn, I...>::jacobian(const Z& z, std::array<double, rows * inputs>&
   //   dr_i/dqdd_j = mass_c J_i J_j,
   // all from one evaluation of the pose along q + qd t + qdd t^2 / 2 over HessianJet<m> in q.
   using H = HessianJet<m>;
-  using J1 = Jet<H, 1>;
-  using J2 = Jet<J1, 1>;
-  Vector<J2, m> qt;
-  for (int i = 0; i < m; ++i) {
-    J1 inner(H(z[i], i));
-    inner.v[0] = H(z[m + i]);
-    J2 outer(inner);
-    outer.v[0] = J1(H(z[m + i]));
-    outer.v[0].v[0] = H(z[2 * m + i]);
-    qt[i] = outer;
-  }
-  Pose<J2> pt;
-  pose(qt, pt);
+  using J2 = Jet<Jet<H, 1>, 1>;
+  const Pose<J2> pt = pose_along_motion<H>(z, [&](int i) { return H(z[i], i); });
   jacobian.fill(0.0);
   const auto add_component = [&](double weight, double gravity_c, const J2& p) {
     if (weight == 0.0) return;
@@ -239,19 +224,8 @@ void Body<PoseFn, I...>::contracted_hessian(const Z& z, const std::array<double,
   }
   Pose<HW> pw;
   pose(qw, pw);
-  using J1 = Jet<H, 1>;
-  using J2 = Jet<J1, 1>;
-  Vector<J2, m> qt;
-  for (int i = 0; i < m; ++i) {
-    J1 inner(H(z[i], i));
-    inner.v[0] = H(z[m + i]);
-    J2 outer(inner);
-    outer.v[0] = J1(H(z[m + i]));
-    outer.v[0].v[0] = H(z[2 * m + i]);
-    qt[i] = outer;
-  }
-  Pose<J2> pt;
-  pose(qt, pt);
+  using J2 = Jet<Jet<H, 1>, 1>;
+  const Pose<J2> pt = pose_along_motion<H>(z, [&](int i) { return H(z[i], i); });
 
   hessian.fill(0.0);
   constexpr auto packed = HessianJet<inputs>::index;
