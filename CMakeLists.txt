@@ -101,9 +101,12 @@ install(FILES
   DESTINATION ${COLLO_INSTALL_CMAKEDIR})
 
 # --- tests / examples / benchmarks ----------------------------------------------------------
-# Examples first: the tests drive the example programs.
+# Examples first: the tests drive the example programs. The tests and benchmarks also link the
+# Baleka example's compiled problem (examples/baleka), so that directory comes with either.
 if(COLLO_BUILD_EXAMPLES)
   add_subdirectory(examples)
+elseif(COLLO_BUILD_TESTS OR COLLO_BUILD_BENCHMARKS)
+  add_subdirectory(examples/baleka)
 endif()
 if(COLLO_BUILD_TESTS)
   enable_testing()

@@ -29,8 +29,9 @@ if(TARGET collo::ipopt)
   # Whole solves of the cart models (Ipopt exact / L-BFGS, NLopt SLSQP where practical).
   collo_add_benchmark(NAME bench_solve SOURCES solve.bench.cpp
     LIBRARIES collo::ipopt $<TARGET_NAME_IF_EXISTS:collo::nlopt>)
-  # Baleka II: gait NLP evaluation and gait solves (one translation unit: it compiles slowly).
-  collo_add_benchmark(NAME bench_baleka SOURCES baleka.bench.cpp LIBRARIES collo::ipopt)
+  # Baleka II: gait NLP evaluation and gait solves.
+  collo_add_benchmark(NAME bench_baleka SOURCES baleka.bench.cpp
+    LIBRARIES baleka_problem collo::ipopt)
 endif()
 
 # A short smoke run of the suite belongs to the test run: the smallest cases only, a fraction of

@@ -1,8 +1,17 @@
-find_package(CLI11 CONFIG REQUIRED)
-find_package(nlohmann_json 3 CONFIG REQUIRED)
+# The Baleka II problem, compiled once for the program, its tests and bench_baleka: the model's
+# dynamics and their derivatives (baleka_instantiation.cpp) and the section 5.1 problem
+# (baleka_problem.cpp). Each file that includes the headers would otherwise instantiate them
+# again, about 40 s of compile time per translation unit (docs/benchmarks.md).
+add_library(baleka_problem STATIC baleka_instantiation.cpp baleka_problem.cpp)
+target_include_directories(baleka_problem PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(baleka_problem PUBLIC collo::collo)
+target_compile_options(baleka_problem PRIVATE ${COLLO_WARNING_FLAGS})
 
-if(TARGET collo::ipopt)
+if(COLLO_BUILD_EXAMPLES AND TARGET collo::ipopt)
+  find_package(CLI11 CONFIG REQUIRED)
+  find_package(nlohmann_json 3 CONFIG REQUIRED)
   add_executable(baleka baleka.cpp)
-  target_link_libraries(baleka PRIVATE collo::ipopt CLI11::CLI11 nlohmann_json::nlohmann_json)
+  target_link_libraries(baleka PRIVATE baleka_problem collo::ipopt CLI11::CLI11
+                                       nlohmann_json::nlohmann_json)
   target_compile_options(baleka PRIVATE ${COLLO_WARNING_FLAGS})
 endif()

@@ -619,33 +619,10 @@ class OptimalControlProblem {
 
   // ---------------------------------------------------------- transcription
   /// The sparse NLP, ready for a solver. Validates bounds and guess and probes the policy.
-  nlp::SparseNlp transcribe() const {
-    nlp::SparseNlp nlp(layout_.variables());
-    for (int i = 0; i < layout_.variables(); ++i) {
-      nlp.variable_lower()[i] = std::max(lower_[i], -nlp::SparseNlp::kInfinity);
-      nlp.variable_upper()[i] = std::min(upper_[i], nlp::SparseNlp::kInfinity);
-    }
-    nlp.initial_guess() = has_guess() ? guess_ : default_guess();
-    probe_policy(nlp.initial_guess());
-
-    nlp.add(std::make_unique<detail::CollocationDefects>(
-                layout_, tableau_, mesh_,
-                [this](int point, int i) {
-                  const auto src = Layout::derivative_of_state(i);
-                  return src.block == PointBlock::state ? layout_.state(point, src.offset)
-                                                        : layout_.stage(point, src.offset);
-                }),
-            "collocation defects");
-    if constexpr (detail::TermwisePolicy<Policy>)
-      nlp.add(std::make_unique<detail::StructuredDynamics<Policy>>(policy_, layout_), "dynamics");
-    else
-      nlp.add(dynamics_component(), "dynamics");
-    for (std::size_t i = 0; i < components_.size(); ++i)
-      nlp.add(components_[i]->clone(), labels_[i]);
-    nlp.finalize();
-    check_finite_at_guess(nlp);
-    return nlp;
-  }
+  /// Defined outside the class, so not inline: an explicit instantiation of the class in one
+  /// source file and an `extern template` declaration elsewhere compile a model's derivatives
+  /// once (docs/architecture.md, "Compile time").
+  nlp::SparseNlp transcribe() const;
 
   /// Turns a solver's answer into trajectories on the collocation grid.
   Solution make_solution(const nlp::SparseNlp& nlp, const NlpResult& result) const {
@@ -724,6 +701,9 @@ class OptimalControlProblem {
     COLLO_CHECK(std::isfinite(f), "the objective is " << f << " at the initial guess");
   }
 
+  // A member template, so that an explicit instantiation of the class does not instantiate this
+  // whole-point fallback (the width of every point variable) for a termwise policy.
+  template <class P = Policy>
   std::unique_ptr<nlp::Component> dynamics_component() const {
     auto local = [policy = policy_](const auto& z, double, auto& out) {
       using T = detail::ScalarOf<decltype(z)>;
@@ -915,6 +895,34 @@ class OptimalControlProblem {
   std::vector<std::string> labels_;
   std::map<std::string, int> component_count_;
 };
+
+template <class Policy>
+nlp::SparseNlp OptimalControlProblem<Policy>::transcribe() const {
+  nlp::SparseNlp nlp(layout_.variables());
+  for (int i = 0; i < layout_.variables(); ++i) {
+    nlp.variable_lower()[i] = std::max(lower_[i], -nlp::SparseNlp::kInfinity);
+    nlp.variable_upper()[i] = std::min(upper_[i], nlp::SparseNlp::kInfinity);
+  }
+  nlp.initial_guess() = has_guess() ? guess_ : default_guess();
+  probe_policy(nlp.initial_guess());
+
+  nlp.add(std::make_unique<detail::CollocationDefects>(
+              layout_, tableau_, mesh_,
+              [this](int point, int i) {
+                const auto src = Layout::derivative_of_state(i);
+                return src.block == PointBlock::state ? layout_.state(point, src.offset)
+                                                      : layout_.stage(point, src.offset);
+              }),
+          "collocation defects");
+  if constexpr (detail::TermwisePolicy<Policy>)
+    nlp.add(std::make_unique<detail::StructuredDynamics<Policy>>(policy_, layout_), "dynamics");
+  else
+    nlp.add(dynamics_component(), "dynamics");
+  for (std::size_t i = 0; i < components_.size(); ++i) nlp.add(components_[i]->clone(), labels_[i]);
+  nlp.finalize();
+  check_finite_at_guess(nlp);
+  return nlp;
+}
 
 template <class Policy, Integrator I>
 OptimalControlProblem(Policy, I, Mesh) -> OptimalControlProblem<Policy>;

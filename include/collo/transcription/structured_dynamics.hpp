@@ -103,15 +103,16 @@ class StructuredDynamics final : public nlp::Component {
           std::array<double, Term::rows * Term::inputs> d;
           term.jacobian(z, d);
           for (int e = 0; e < Term::rows * Term::inputs; ++e) values[*pos++] += d[e];
-          return;
+        } else {
+          // In an else branch, so that a term with its own jacobian() never instantiates this.
+          Vector<J, Term::inputs> z;
+          for (int c = 0; c < Term::inputs; ++c)
+            z[c] = J(x[variable(k, mechanics::point_index<nq, nu>(inputs[c]))], c);
+          Vector<J, Term::rows> out;
+          term.template evaluate<J>(z, out);
+          for (int r = 0; r < Term::rows; ++r)
+            for (int c = 0; c < Term::inputs; ++c) values[*pos++] += out[r].v[c];
         }
-        Vector<J, Term::inputs> z;
-        for (int c = 0; c < Term::inputs; ++c)
-          z[c] = J(x[variable(k, mechanics::point_index<nq, nu>(inputs[c]))], c);
-        Vector<J, Term::rows> out;
-        term.template evaluate<J>(z, out);
-        for (int r = 0; r < Term::rows; ++r)
-          for (int c = 0; c < Term::inputs; ++c) values[*pos++] += out[r].v[c];
       });
   }
 
@@ -144,22 +145,24 @@ class StructuredDynamics final : public nlp::Component {
           std::array<double, pairs> h;
           term.contracted_hessian(z, weight, h);
           for (int i = 0; i < pairs; ++i) hessian_values[*pos++] += h[i];
-          return;
-        }
-        using H = HessianJet<W>;
-        Vector<H, W> z;
-        for (int c = 0; c < W; ++c)
-          z[c] = H(x[variable(k, mechanics::point_index<nq, nu>(inputs[c]))], c);
-        if constexpr (requires { term.template contracted<H>(z, weight); }) {
-          const H phi = term.template contracted<H>(z, weight);
-          for (int i = 0; i < H::kPairs; ++i) hessian_values[*pos++] += phi.h[i];
         } else {
-          Vector<H, Term::rows> out;
-          term.template evaluate<H>(z, out);
-          for (int i = 0; i < H::kPairs; ++i) {
-            double h = 0;
-            for (int r = 0; r < Term::rows; ++r) h += weight[r] * out[r].h[i];
-            hessian_values[*pos++] += h;
+          // The full-width fallback, in an else branch so that it is not instantiated for a term
+          // with its own contracted_hessian() (for Baleka II, a fifth of its compile time).
+          using H = HessianJet<W>;
+          Vector<H, W> z;
+          for (int c = 0; c < W; ++c)
+            z[c] = H(x[variable(k, mechanics::point_index<nq, nu>(inputs[c]))], c);
+          if constexpr (requires { term.template contracted<H>(z, weight); }) {
+            const H phi = term.template contracted<H>(z, weight);
+            for (int i = 0; i < H::kPairs; ++i) hessian_values[*pos++] += phi.h[i];
+          } else {
+            Vector<H, Term::rows> out;
+            term.template evaluate<H>(z, out);
+            for (int i = 0; i < H::kPairs; ++i) {
+              double h = 0;
+              for (int r = 0; r < Term::rows; ++r) h += weight[r] * out[r].h[i];
+              hessian_values[*pos++] += h;
+            }
           }
         }
       });
