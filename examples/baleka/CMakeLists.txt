@@ -6,6 +6,14 @@ add_library(baleka_problem STATIC baleka_instantiation.cpp baleka_problem.cpp)
 target_include_directories(baleka_problem PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(baleka_problem PUBLIC collo::collo)
 target_compile_options(baleka_problem PRIVATE ${COLLO_WARNING_FLAGS})
+# These two files hold every derivative evaluation of the model, and GCC's inliner stops at its
+# unit-growth limit there, leaving the dual numbers' small operators as calls. Raising the limits
+# made the Jacobian 1.8 and the Hessian 1.3 times faster for about 8 s more compile time per file
+# (docs/benchmarks.md, "NLP evaluation cost").
+if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
+  target_compile_options(baleka_problem PRIVATE --param=inline-unit-growth=1000
+                                                --param=large-function-growth=1000)
+endif()
 
 if(COLLO_BUILD_EXAMPLES AND TARGET collo::ipopt)
   find_package(CLI11 CONFIG REQUIRED)

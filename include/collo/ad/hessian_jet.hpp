@@ -116,7 +116,7 @@ namespace detail {
 
 // f(x) for a unary f with f(a) = f0, f'(a) = f1, f''(a) = f2.
 template <int N>
-HessianJet<N> chain(const HessianJet<N>& x, double f0, double f1, double f2) {
+inline HessianJet<N> chain(const HessianJet<N>& x, double f0, double f1, double f2) {
   HessianJet<N> r;
   r.a = f0;
   for (int i = 0; i < N; ++i) r.g[i] = f1 * x.g[i];
@@ -130,8 +130,8 @@ HessianJet<N> chain(const HessianJet<N>& x, double f0, double f1, double f2) {
 
 // f(x, y) with value f0, first partials (fx, fy) and second partials (fxx, fxy, fyy).
 template <int N>
-HessianJet<N> chain(const HessianJet<N>& x, const HessianJet<N>& y, double f0, double fx, double fy,
-                    double fxx, double fxy, double fyy) {
+inline HessianJet<N> chain(const HessianJet<N>& x, const HessianJet<N>& y, double f0, double fx,
+                           double fy, double fxx, double fxy, double fyy) {
   HessianJet<N> r;
   r.a = f0;
   for (int i = 0; i < N; ++i) r.g[i] = fx * x.g[i] + fy * y.g[i];
@@ -147,25 +147,25 @@ HessianJet<N> chain(const HessianJet<N>& x, const HessianJet<N>& y, double f0, d
 
 // Arithmetic.
 template <int N>
-HessianJet<N> operator+(const HessianJet<N>& x) {
+inline HessianJet<N> operator+(const HessianJet<N>& x) {
   return x;
 }
 template <int N>
-HessianJet<N> operator-(const HessianJet<N>& x) {
+inline HessianJet<N> operator-(const HessianJet<N>& x) {
   HessianJet<N> r = x;
   r *= -1.0;
   return r;
 }
 template <int N>
-HessianJet<N> operator+(HessianJet<N> x, const HessianJet<N>& y) {
+inline HessianJet<N> operator+(HessianJet<N> x, const HessianJet<N>& y) {
   return x += y;
 }
 template <int N>
-HessianJet<N> operator-(HessianJet<N> x, const HessianJet<N>& y) {
+inline HessianJet<N> operator-(HessianJet<N> x, const HessianJet<N>& y) {
   return x -= y;
 }
 template <int N>
-HessianJet<N> operator*(const HessianJet<N>& x, const HessianJet<N>& y) {
+inline HessianJet<N> operator*(const HessianJet<N>& x, const HessianJet<N>& y) {
   HessianJet<N> r;
   r.a = x.a * y.a;
   for (int i = 0; i < N; ++i) r.g[i] = x.a * y.g[i] + y.a * x.g[i];
@@ -176,60 +176,60 @@ HessianJet<N> operator*(const HessianJet<N>& x, const HessianJet<N>& y) {
   return r;
 }
 template <int N>
-HessianJet<N> operator/(const HessianJet<N>& x, const HessianJet<N>& y) {
+inline HessianJet<N> operator/(const HessianJet<N>& x, const HessianJet<N>& y) {
   const double inverse = 1.0 / y.a;
   return x * detail::chain(y, inverse, -inverse * inverse, 2.0 * inverse * inverse * inverse);
 }
 
 template <int N, detail::Arithmetic S>
-HessianJet<N> operator+(HessianJet<N> x, S s) {
+inline HessianJet<N> operator+(HessianJet<N> x, S s) {
   return x += s;
 }
 template <int N, detail::Arithmetic S>
-HessianJet<N> operator+(S s, HessianJet<N> x) {
+inline HessianJet<N> operator+(S s, HessianJet<N> x) {
   return x += s;
 }
 template <int N, detail::Arithmetic S>
-HessianJet<N> operator-(HessianJet<N> x, S s) {
+inline HessianJet<N> operator-(HessianJet<N> x, S s) {
   return x -= s;
 }
 template <int N, detail::Arithmetic S>
-HessianJet<N> operator-(S s, const HessianJet<N>& x) {
+inline HessianJet<N> operator-(S s, const HessianJet<N>& x) {
   HessianJet<N> r = -x;
   return r += s;
 }
 template <int N, detail::Arithmetic S>
-HessianJet<N> operator*(HessianJet<N> x, S s) {
+inline HessianJet<N> operator*(HessianJet<N> x, S s) {
   return x *= s;
 }
 template <int N, detail::Arithmetic S>
-HessianJet<N> operator*(S s, HessianJet<N> x) {
+inline HessianJet<N> operator*(S s, HessianJet<N> x) {
   return x *= s;
 }
 template <int N, detail::Arithmetic S>
-HessianJet<N> operator/(HessianJet<N> x, S s) {
+inline HessianJet<N> operator/(HessianJet<N> x, S s) {
   return x /= s;
 }
 template <int N, detail::Arithmetic S>
-HessianJet<N> operator/(S s, const HessianJet<N>& x) {
+inline HessianJet<N> operator/(S s, const HessianJet<N>& x) {
   const double c = static_cast<double>(s), inverse = 1.0 / x.a;
   return detail::chain(x, c * inverse, -c * inverse * inverse,
                        2.0 * c * inverse * inverse * inverse);
 }
 
 // Comparisons: values only.
-#define COLLO_HESSIAN_JET_COMPARISON(op)                             \
-  template <int N>                                                   \
-  bool operator op(const HessianJet<N>& x, const HessianJet<N>& y) { \
-    return x.a op y.a;                                               \
-  }                                                                  \
-  template <int N, detail::Arithmetic S>                             \
-  bool operator op(const HessianJet<N>& x, S s) {                    \
-    return x.a op s;                                                 \
-  }                                                                  \
-  template <int N, detail::Arithmetic S>                             \
-  bool operator op(S s, const HessianJet<N>& x) {                    \
-    return s op x.a;                                                 \
+#define COLLO_HESSIAN_JET_COMPARISON(op)                                    \
+  template <int N>                                                          \
+  inline bool operator op(const HessianJet<N>& x, const HessianJet<N>& y) { \
+    return x.a op y.a;                                                      \
+  }                                                                         \
+  template <int N, detail::Arithmetic S>                                    \
+  inline bool operator op(const HessianJet<N>& x, S s) {                    \
+    return x.a op s;                                                        \
+  }                                                                         \
+  template <int N, detail::Arithmetic S>                                    \
+  inline bool operator op(S s, const HessianJet<N>& x) {                    \
+    return s op x.a;                                                        \
   }
 COLLO_HESSIAN_JET_COMPARISON(==)
 COLLO_HESSIAN_JET_COMPARISON(!=)
@@ -241,92 +241,92 @@ COLLO_HESSIAN_JET_COMPARISON(>=)
 
 // Unary functions: (f, f', f'') at the value.
 template <int N>
-HessianJet<N> sin(const HessianJet<N>& x) {
+inline HessianJet<N> sin(const HessianJet<N>& x) {
   const double s = std::sin(x.a), c = std::cos(x.a);
   return detail::chain(x, s, c, -s);
 }
 template <int N>
-HessianJet<N> cos(const HessianJet<N>& x) {
+inline HessianJet<N> cos(const HessianJet<N>& x) {
   const double s = std::sin(x.a), c = std::cos(x.a);
   return detail::chain(x, c, -s, -c);
 }
 template <int N>
-HessianJet<N> tan(const HessianJet<N>& x) {
+inline HessianJet<N> tan(const HessianJet<N>& x) {
   const double t = std::tan(x.a), d = 1.0 + t * t;
   return detail::chain(x, t, d, 2.0 * t * d);
 }
 template <int N>
-HessianJet<N> asin(const HessianJet<N>& x) {
+inline HessianJet<N> asin(const HessianJet<N>& x) {
   const double s = 1.0 / std::sqrt((1.0 - x.a) * (1.0 + x.a));
   return detail::chain(x, std::asin(x.a), s, x.a * s * s * s);
 }
 template <int N>
-HessianJet<N> acos(const HessianJet<N>& x) {
+inline HessianJet<N> acos(const HessianJet<N>& x) {
   const double s = 1.0 / std::sqrt((1.0 - x.a) * (1.0 + x.a));
   return detail::chain(x, std::acos(x.a), -s, -x.a * s * s * s);
 }
 template <int N>
-HessianJet<N> atan(const HessianJet<N>& x) {
+inline HessianJet<N> atan(const HessianJet<N>& x) {
   const double d = 1.0 / (1.0 + x.a * x.a);
   return detail::chain(x, std::atan(x.a), d, -2.0 * x.a * d * d);
 }
 template <int N>
-HessianJet<N> sinh(const HessianJet<N>& x) {
+inline HessianJet<N> sinh(const HessianJet<N>& x) {
   const double s = std::sinh(x.a), c = std::cosh(x.a);
   return detail::chain(x, s, c, s);
 }
 template <int N>
-HessianJet<N> cosh(const HessianJet<N>& x) {
+inline HessianJet<N> cosh(const HessianJet<N>& x) {
   const double s = std::sinh(x.a), c = std::cosh(x.a);
   return detail::chain(x, c, s, c);
 }
 template <int N>
-HessianJet<N> tanh(const HessianJet<N>& x) {
+inline HessianJet<N> tanh(const HessianJet<N>& x) {
   const double t = std::tanh(x.a), d = 1.0 - t * t;
   return detail::chain(x, t, d, -2.0 * t * d);
 }
 template <int N>
-HessianJet<N> sqrt(const HessianJet<N>& x) {
+inline HessianJet<N> sqrt(const HessianJet<N>& x) {
   const double r = std::sqrt(x.a), d = 0.5 / r;
   return detail::chain(x, r, d, -0.5 * d / x.a);
 }
 template <int N>
-HessianJet<N> cbrt(const HessianJet<N>& x) {
+inline HessianJet<N> cbrt(const HessianJet<N>& x) {
   const double r = std::cbrt(x.a), d = 1.0 / (3.0 * r * r);
   return detail::chain(x, r, d, -2.0 * d / (3.0 * x.a));
 }
 template <int N>
-HessianJet<N> square(const HessianJet<N>& x) {
+inline HessianJet<N> square(const HessianJet<N>& x) {
   return detail::chain(x, x.a * x.a, 2.0 * x.a, 2.0);
 }
 template <int N>
-HessianJet<N> exp(const HessianJet<N>& x) {
+inline HessianJet<N> exp(const HessianJet<N>& x) {
   const double e = std::exp(x.a);
   return detail::chain(x, e, e, e);
 }
 template <int N>
-HessianJet<N> expm1(const HessianJet<N>& x) {
+inline HessianJet<N> expm1(const HessianJet<N>& x) {
   const double e = std::exp(x.a);
   return detail::chain(x, std::expm1(x.a), e, e);
 }
 template <int N>
-HessianJet<N> log(const HessianJet<N>& x) {
+inline HessianJet<N> log(const HessianJet<N>& x) {
   const double d = 1.0 / x.a;
   return detail::chain(x, std::log(x.a), d, -d * d);
 }
 template <int N>
-HessianJet<N> log10(const HessianJet<N>& x) {
+inline HessianJet<N> log10(const HessianJet<N>& x) {
   const double d = 1.0 / (x.a * 2.302585092994045684017991454684364);
   return detail::chain(x, std::log10(x.a), d, -d / x.a);
 }
 template <int N>
-HessianJet<N> log1p(const HessianJet<N>& x) {
+inline HessianJet<N> log1p(const HessianJet<N>& x) {
   const double d = 1.0 / (1.0 + x.a);
   return detail::chain(x, std::log1p(x.a), d, -d * d);
 }
 // abs: sign(a) x, with sign(0) = 0 (jet.hpp E4); the second derivative is 0 away from 0.
 template <int N>
-HessianJet<N> abs(const HessianJet<N>& x) {
+inline HessianJet<N> abs(const HessianJet<N>& x) {
   const double sign = x.a > 0    ? 1.0
                       : x.a < 0  ? -1.0
                       : x.a == 0 ? 0.0
@@ -336,12 +336,12 @@ HessianJet<N> abs(const HessianJet<N>& x) {
   return r;
 }
 template <int N>
-HessianJet<N> fabs(const HessianJet<N>& x) {
+inline HessianJet<N> fabs(const HessianJet<N>& x) {
   return abs(x);
 }
 // pow(x, p) with a constant exponent (jet.hpp E8: 0^0 has derivative 0).
 template <int N, detail::Arithmetic S>
-HessianJet<N> pow(const HessianJet<N>& x, S exponent) {
+inline HessianJet<N> pow(const HessianJet<N>& x, S exponent) {
   const double p = static_cast<double>(exponent);
   if (x.a == 0.0 && p == 0.0) return HessianJet<N>(1.0);
   const double d1 = p * std::pow(x.a, p - 1.0);
@@ -350,14 +350,14 @@ HessianJet<N> pow(const HessianJet<N>& x, S exponent) {
 }
 // pow(b, y) with a constant base.
 template <int N, detail::Arithmetic S>
-HessianJet<N> pow(S base, const HessianJet<N>& y) {
+inline HessianJet<N> pow(S base, const HessianJet<N>& y) {
   const double b = static_cast<double>(base), r = std::pow(b, y.a);
   if (b == 0.0 && y.a > 0.0) return HessianJet<N>(r);
   const double l = std::log(b);
   return detail::chain(y, r, l * r, l * l * r);
 }
 template <int N>
-HessianJet<N> pow(const HessianJet<N>& x, const HessianJet<N>& y) {
+inline HessianJet<N> pow(const HessianJet<N>& x, const HessianJet<N>& y) {
   // x^y = exp(y log x): the partials of a two-argument function.
   const double r = std::pow(x.a, y.a), l = std::log(x.a);
   const double fx = y.a * std::pow(x.a, y.a - 1.0), fy = l * r;
@@ -366,52 +366,52 @@ HessianJet<N> pow(const HessianJet<N>& x, const HessianJet<N>& y) {
   return detail::chain(x, y, r, fx, fy, fxx, fxy, fyy);
 }
 template <int N>
-HessianJet<N> atan2(const HessianJet<N>& y, const HessianJet<N>& x) {
+inline HessianJet<N> atan2(const HessianJet<N>& y, const HessianJet<N>& x) {
   const double r2 = x.a * x.a + y.a * y.a, q = 1.0 / (r2 * r2);
   // d/dy = x / r2, d/dx = -y / r2.
   return detail::chain(y, x, std::atan2(y.a, x.a), x.a / r2, -y.a / r2, -2.0 * x.a * y.a * q,
                        (y.a * y.a - x.a * x.a) * q, 2.0 * x.a * y.a * q);
 }
 template <int N, detail::Arithmetic S>
-HessianJet<N> atan2(const HessianJet<N>& y, S x) {
+inline HessianJet<N> atan2(const HessianJet<N>& y, S x) {
   return atan2(y, HessianJet<N>(x));
 }
 template <int N, detail::Arithmetic S>
-HessianJet<N> atan2(S y, const HessianJet<N>& x) {
+inline HessianJet<N> atan2(S y, const HessianJet<N>& x) {
   return atan2(HessianJet<N>(y), x);
 }
 template <int N>
-HessianJet<N> hypot(const HessianJet<N>& x, const HessianJet<N>& y) {
+inline HessianJet<N> hypot(const HessianJet<N>& x, const HessianJet<N>& y) {
   const double r = std::hypot(x.a, y.a);
   if (r == 0.0) return HessianJet<N>(0.0);  // jet.hpp E5
   const double r3 = r * r * r;
   return detail::chain(x, y, r, x.a / r, y.a / r, y.a * y.a / r3, -x.a * y.a / r3, x.a * x.a / r3);
 }
 template <int N, detail::Arithmetic S>
-HessianJet<N> hypot(const HessianJet<N>& x, S y) {
+inline HessianJet<N> hypot(const HessianJet<N>& x, S y) {
   return hypot(x, HessianJet<N>(y));
 }
 template <int N, detail::Arithmetic S>
-HessianJet<N> hypot(S x, const HessianJet<N>& y) {
+inline HessianJet<N> hypot(S x, const HessianJet<N>& y) {
   return hypot(HessianJet<N>(x), y);
 }
 
 template <int N>
-bool isfinite(const HessianJet<N>& x) {
+inline bool isfinite(const HessianJet<N>& x) {
   bool finite = std::isfinite(x.a);
   for (double v : x.g) finite = finite && std::isfinite(v);
   for (double v : x.h) finite = finite && std::isfinite(v);
   return finite;
 }
 template <int N>
-bool isnan(const HessianJet<N>& x) {
+inline bool isnan(const HessianJet<N>& x) {
   bool nan = std::isnan(x.a);
   for (double v : x.g) nan = nan || std::isnan(v);
   for (double v : x.h) nan = nan || std::isnan(v);
   return nan;
 }
 template <int N>
-bool isinf(const HessianJet<N>& x) {
+inline bool isinf(const HessianJet<N>& x) {
   bool inf = std::isinf(x.a);
   for (double v : x.g) inf = inf || std::isinf(v);
   for (double v : x.h) inf = inf || std::isinf(v);
@@ -419,7 +419,7 @@ bool isinf(const HessianJet<N>& x) {
 }
 
 template <int N>
-std::ostream& operator<<(std::ostream& os, const HessianJet<N>& x) {
+inline std::ostream& operator<<(std::ostream& os, const HessianJet<N>& x) {
   os << '[' << x.a << " ; g";
   for (double v : x.g) os << ' ' << v;
   os << " ; h";

@@ -285,75 +285,75 @@ constexpr inner_scalar_t<T> value(const Jet<T, N>& x) {
 
 // +(a + v) = a + v
 template <class T, int N>
-Jet<T, N> operator+(const Jet<T, N>& f) {
+inline Jet<T, N> operator+(const Jet<T, N>& f) {
   return f;
 }
 
 // -(a + v) = -a - v
 template <class T, int N>
-Jet<T, N> operator-(const Jet<T, N>& f) {
+inline Jet<T, N> operator-(const Jet<T, N>& f) {
   return Jet<T, N>(-f.a, -f.v);
 }
 
 // (a + v) + (b + w) = (a + b) + (v + w)
 template <class T, int N>
-Jet<T, N> operator+(const Jet<T, N>& f, const Jet<T, N>& g) {
+inline Jet<T, N> operator+(const Jet<T, N>& f, const Jet<T, N>& g) {
   return Jet<T, N>(f.a + g.a, f.v + g.v);
 }
 
 // (a + v) + s = (a + s) + v
 template <class T, int N, detail::LowerScalarOf<Jet<T, N>> S>
-Jet<T, N> operator+(const Jet<T, N>& f, const S& s) {
+inline Jet<T, N> operator+(const Jet<T, N>& f, const S& s) {
   return Jet<T, N>(f.a + detail::as_operand<T>(s), f.v);
 }
 
 // s + (a + v) = (s + a) + v
 template <class T, int N, detail::LowerScalarOf<Jet<T, N>> S>
-Jet<T, N> operator+(const S& s, const Jet<T, N>& f) {
+inline Jet<T, N> operator+(const S& s, const Jet<T, N>& f) {
   return Jet<T, N>(detail::as_operand<T>(s) + f.a, f.v);
 }
 
 // (a + v) - (b + w) = (a - b) + (v - w)
 template <class T, int N>
-Jet<T, N> operator-(const Jet<T, N>& f, const Jet<T, N>& g) {
+inline Jet<T, N> operator-(const Jet<T, N>& f, const Jet<T, N>& g) {
   return Jet<T, N>(f.a - g.a, f.v - g.v);
 }
 
 // (a + v) - s = (a - s) + v
 template <class T, int N, detail::LowerScalarOf<Jet<T, N>> S>
-Jet<T, N> operator-(const Jet<T, N>& f, const S& s) {
+inline Jet<T, N> operator-(const Jet<T, N>& f, const S& s) {
   return Jet<T, N>(f.a - detail::as_operand<T>(s), f.v);
 }
 
 // s - (a + v) = (s - a) - v
 template <class T, int N, detail::LowerScalarOf<Jet<T, N>> S>
-Jet<T, N> operator-(const S& s, const Jet<T, N>& f) {
+inline Jet<T, N> operator-(const S& s, const Jet<T, N>& f) {
   return Jet<T, N>(detail::as_operand<T>(s) - f.a, -f.v);
 }
 
 // (a + v) (b + w) = ab + (a w + b v)
 template <class T, int N>
-Jet<T, N> operator*(const Jet<T, N>& f, const Jet<T, N>& g) {
+inline Jet<T, N> operator*(const Jet<T, N>& f, const Jet<T, N>& g) {
   return Jet<T, N>(f.a * g.a, f.a * g.v + f.v * g.a);
 }
 
 // (a + v) s = a s + v s
 template <class T, int N, detail::LowerScalarOf<Jet<T, N>> S>
-Jet<T, N> operator*(const Jet<T, N>& f, const S& s) {
+inline Jet<T, N> operator*(const Jet<T, N>& f, const S& s) {
   const auto& c = detail::as_operand<T>(s);
   return Jet<T, N>(f.a * c, f.v * c);
 }
 
 // s (a + v) = s a + s v
 template <class T, int N, detail::LowerScalarOf<Jet<T, N>> S>
-Jet<T, N> operator*(const S& s, const Jet<T, N>& f) {
+inline Jet<T, N> operator*(const S& s, const Jet<T, N>& f) {
   const auto& c = detail::as_operand<T>(s);
   return Jet<T, N>(c * f.a, c * f.v);
 }
 
 // (a + v) / (b + w) = a/b + (v - (a/b) w) / b
 template <class T, int N>
-Jet<T, N> operator/(const Jet<T, N>& f, const Jet<T, N>& g) {
+inline Jet<T, N> operator/(const Jet<T, N>& f, const Jet<T, N>& g) {
   const T g_inverse = 1 / g.a;
   const T quotient = f.a / g.a;
   return Jet<T, N>(quotient, (f.v - quotient * g.v) * g_inverse);
@@ -361,7 +361,7 @@ Jet<T, N> operator/(const Jet<T, N>& f, const Jet<T, N>& g) {
 
 // (a + v) / s = a/s + v/s
 template <class T, int N, detail::LowerScalarOf<Jet<T, N>> S>
-Jet<T, N> operator/(const Jet<T, N>& f, const S& s) {
+inline Jet<T, N> operator/(const Jet<T, N>& f, const S& s) {
   const auto& c = detail::as_operand<T>(s);
   const auto c_inverse = 1 / c;
   return Jet<T, N>(f.a / c, f.v * c_inverse);
@@ -369,7 +369,7 @@ Jet<T, N> operator/(const Jet<T, N>& f, const S& s) {
 
 // s / (a + v) = s/a - (s/a^2) v
 template <class T, int N, detail::LowerScalarOf<Jet<T, N>> S>
-Jet<T, N> operator/(const S& s, const Jet<T, N>& g) {
+inline Jet<T, N> operator/(const S& s, const Jet<T, N>& g) {
   const auto& c = detail::as_operand<T>(s);
   const T quotient = c / g.a;
   const T minus_quotient_by_a = -quotient / g.a;
@@ -380,18 +380,18 @@ Jet<T, N> operator/(const S& s, const Jet<T, N>& g) {
 // Comparisons: values only (WARNING 1).
 // ---------------------------------------------------------------------------------------
 
-#define COLLO_JET_DEFINE_COMPARISON(op)                         \
-  template <class T, int N>                                     \
-  bool operator op(const Jet<T, N>& f, const Jet<T, N>& g) {    \
-    return f.a op g.a;                                          \
-  }                                                             \
-  template <class T, int N, detail::LowerScalarOf<Jet<T, N>> S> \
-  bool operator op(const Jet<T, N>& f, const S& s) {            \
-    return f.a op s;                                            \
-  }                                                             \
-  template <class T, int N, detail::LowerScalarOf<Jet<T, N>> S> \
-  bool operator op(const S& s, const Jet<T, N>& f) {            \
-    return s op f.a;                                            \
+#define COLLO_JET_DEFINE_COMPARISON(op)                             \
+  template <class T, int N>                                         \
+  inline bool operator op(const Jet<T, N>& f, const Jet<T, N>& g) { \
+    return f.a op g.a;                                              \
+  }                                                                 \
+  template <class T, int N, detail::LowerScalarOf<Jet<T, N>> S>     \
+  inline bool operator op(const Jet<T, N>& f, const S& s) {         \
+    return f.a op s;                                                \
+  }                                                                 \
+  template <class T, int N, detail::LowerScalarOf<Jet<T, N>> S>     \
+  inline bool operator op(const S& s, const Jet<T, N>& f) {         \
+    return s op f.a;                                                \
   }
 
 COLLO_JET_DEFINE_COMPARISON(==)
@@ -411,7 +411,7 @@ COLLO_JET_DEFINE_COMPARISON(>=)
 
 // sin(a + v) = sin(a) + cos(a) v
 template <class T, int N>
-Jet<T, N> sin(const Jet<T, N>& f) {
+inline Jet<T, N> sin(const Jet<T, N>& f) {
   using std::cos;
   using std::sin;
   return Jet<T, N>(sin(f.a), cos(f.a) * f.v);
@@ -419,7 +419,7 @@ Jet<T, N> sin(const Jet<T, N>& f) {
 
 // cos(a + v) = cos(a) - sin(a) v
 template <class T, int N>
-Jet<T, N> cos(const Jet<T, N>& f) {
+inline Jet<T, N> cos(const Jet<T, N>& f) {
   using std::cos;
   using std::sin;
   return Jet<T, N>(cos(f.a), -sin(f.a) * f.v);
@@ -427,7 +427,7 @@ Jet<T, N> cos(const Jet<T, N>& f) {
 
 // tan(a + v) = tan(a) + (1 + tan(a)^2) v
 template <class T, int N>
-Jet<T, N> tan(const Jet<T, N>& f) {
+inline Jet<T, N> tan(const Jet<T, N>& f) {
   using std::tan;
   const T t = tan(f.a);
   return Jet<T, N>(t, (1 + t * t) * f.v);
@@ -435,7 +435,7 @@ Jet<T, N> tan(const Jet<T, N>& f) {
 
 // asin(a + v) = asin(a) + v / sqrt(1 - a^2)      (E3: +inf factor at a = +-1)
 template <class T, int N>
-Jet<T, N> asin(const Jet<T, N>& f) {
+inline Jet<T, N> asin(const Jet<T, N>& f) {
   using std::asin;
   using std::sqrt;
   const T factor = 1 / sqrt((1 - f.a) * (1 + f.a));
@@ -444,7 +444,7 @@ Jet<T, N> asin(const Jet<T, N>& f) {
 
 // acos(a + v) = acos(a) - v / sqrt(1 - a^2)      (E3: -inf factor at a = +-1)
 template <class T, int N>
-Jet<T, N> acos(const Jet<T, N>& f) {
+inline Jet<T, N> acos(const Jet<T, N>& f) {
   using std::acos;
   using std::sqrt;
   const T factor = -1 / sqrt((1 - f.a) * (1 + f.a));
@@ -453,7 +453,7 @@ Jet<T, N> acos(const Jet<T, N>& f) {
 
 // atan(a + v) = atan(a) + v / (1 + a^2)
 template <class T, int N>
-Jet<T, N> atan(const Jet<T, N>& f) {
+inline Jet<T, N> atan(const Jet<T, N>& f) {
   using std::atan;
   const T factor = 1 / (1 + f.a * f.a);
   return Jet<T, N>(atan(f.a), factor * f.v);
@@ -461,7 +461,7 @@ Jet<T, N> atan(const Jet<T, N>& f) {
 
 // atan2(b + w, a + v) = atan2(b, a) + (a w - b v) / (a^2 + b^2)   (E6: NaN at (0, 0))
 template <class T, int N>
-Jet<T, N> atan2(const Jet<T, N>& y, const Jet<T, N>& x) {
+inline Jet<T, N> atan2(const Jet<T, N>& y, const Jet<T, N>& x) {
   using std::atan2;
   const T inverse_radius_squared = 1 / (x.a * x.a + y.a * y.a);
   return Jet<T, N>(atan2(y.a, x.a),
@@ -470,19 +470,19 @@ Jet<T, N> atan2(const Jet<T, N>& y, const Jet<T, N>& x) {
 
 // atan2(b + w, s) = atan2(b, s) + s w / (s^2 + b^2)
 template <class T, int N, detail::LowerScalarOf<Jet<T, N>> S>
-Jet<T, N> atan2(const Jet<T, N>& y, const S& x) {
+inline Jet<T, N> atan2(const Jet<T, N>& y, const S& x) {
   return atan2(y, Jet<T, N>(T(detail::as_operand<T>(x))));
 }
 
 // atan2(s, a + v) = atan2(s, a) - s v / (a^2 + s^2)
 template <class T, int N, detail::LowerScalarOf<Jet<T, N>> S>
-Jet<T, N> atan2(const S& y, const Jet<T, N>& x) {
+inline Jet<T, N> atan2(const S& y, const Jet<T, N>& x) {
   return atan2(Jet<T, N>(T(detail::as_operand<T>(y))), x);
 }
 
 // sinh(a + v) = sinh(a) + cosh(a) v
 template <class T, int N>
-Jet<T, N> sinh(const Jet<T, N>& f) {
+inline Jet<T, N> sinh(const Jet<T, N>& f) {
   using std::cosh;
   using std::sinh;
   return Jet<T, N>(sinh(f.a), cosh(f.a) * f.v);
@@ -490,7 +490,7 @@ Jet<T, N> sinh(const Jet<T, N>& f) {
 
 // cosh(a + v) = cosh(a) + sinh(a) v
 template <class T, int N>
-Jet<T, N> cosh(const Jet<T, N>& f) {
+inline Jet<T, N> cosh(const Jet<T, N>& f) {
   using std::cosh;
   using std::sinh;
   return Jet<T, N>(cosh(f.a), sinh(f.a) * f.v);
@@ -498,7 +498,7 @@ Jet<T, N> cosh(const Jet<T, N>& f) {
 
 // tanh(a + v) = tanh(a) + (1 - tanh(a)^2) v
 template <class T, int N>
-Jet<T, N> tanh(const Jet<T, N>& f) {
+inline Jet<T, N> tanh(const Jet<T, N>& f) {
   using std::tanh;
   const T t = tanh(f.a);
   return Jet<T, N>(t, (1 - t * t) * f.v);
@@ -506,7 +506,7 @@ Jet<T, N> tanh(const Jet<T, N>& f) {
 
 // sqrt(a + v) = sqrt(a) + v / (2 sqrt(a))        (E1: +inf factor at a = 0)
 template <class T, int N>
-Jet<T, N> sqrt(const Jet<T, N>& f) {
+inline Jet<T, N> sqrt(const Jet<T, N>& f) {
   using std::sqrt;
   const T root = sqrt(f.a);
   const T factor = 0.5 / root;
@@ -515,7 +515,7 @@ Jet<T, N> sqrt(const Jet<T, N>& f) {
 
 // cbrt(a + v) = cbrt(a) + v / (3 cbrt(a)^2)      (E2: +inf factor at a = 0)
 template <class T, int N>
-Jet<T, N> cbrt(const Jet<T, N>& f) {
+inline Jet<T, N> cbrt(const Jet<T, N>& f) {
   using std::cbrt;
   const T root = cbrt(f.a);
   const T factor = 1 / (3 * root * root);
@@ -524,7 +524,7 @@ Jet<T, N> cbrt(const Jet<T, N>& f) {
 
 // square(a + v) = a^2 + 2 a v
 template <class T, int N>
-Jet<T, N> square(const Jet<T, N>& f) {
+inline Jet<T, N> square(const Jet<T, N>& f) {
   return Jet<T, N>(f.a * f.a, (2 * f.a) * f.v);
 }
 
@@ -536,7 +536,7 @@ constexpr S square(S x) {
 
 // exp(a + v) = exp(a) + exp(a) v
 template <class T, int N>
-Jet<T, N> exp(const Jet<T, N>& f) {
+inline Jet<T, N> exp(const Jet<T, N>& f) {
   using std::exp;
   const T e = exp(f.a);
   return Jet<T, N>(e, e * f.v);
@@ -544,7 +544,7 @@ Jet<T, N> exp(const Jet<T, N>& f) {
 
 // expm1(a + v) = expm1(a) + exp(a) v
 template <class T, int N>
-Jet<T, N> expm1(const Jet<T, N>& f) {
+inline Jet<T, N> expm1(const Jet<T, N>& f) {
   using std::exp;
   using std::expm1;
   return Jet<T, N>(expm1(f.a), exp(f.a) * f.v);
@@ -552,7 +552,7 @@ Jet<T, N> expm1(const Jet<T, N>& f) {
 
 // log(a + v) = log(a) + v / a                    (E7)
 template <class T, int N>
-Jet<T, N> log(const Jet<T, N>& f) {
+inline Jet<T, N> log(const Jet<T, N>& f) {
   using std::log;
   const T factor = 1 / f.a;
   return Jet<T, N>(log(f.a), factor * f.v);
@@ -560,7 +560,7 @@ Jet<T, N> log(const Jet<T, N>& f) {
 
 // log10(a + v) = log10(a) + v / (a ln 10)
 template <class T, int N>
-Jet<T, N> log10(const Jet<T, N>& f) {
+inline Jet<T, N> log10(const Jet<T, N>& f) {
   using std::log10;
   const T factor = 1 / (f.a * 2.302585092994045684017991454684364);
   return Jet<T, N>(log10(f.a), factor * f.v);
@@ -568,7 +568,7 @@ Jet<T, N> log10(const Jet<T, N>& f) {
 
 // log1p(a + v) = log1p(a) + v / (1 + a)
 template <class T, int N>
-Jet<T, N> log1p(const Jet<T, N>& f) {
+inline Jet<T, N> log1p(const Jet<T, N>& f) {
   using std::log1p;
   const T factor = 1 / (1 + f.a);
   return Jet<T, N>(log1p(f.a), factor * f.v);
@@ -576,7 +576,7 @@ Jet<T, N> log1p(const Jet<T, N>& f) {
 
 // pow(a + v, p) = a^p + p a^(p-1) v              (E8: factor 0 at a = 0, p = 0)
 template <class T, int N, detail::LowerScalarOf<Jet<T, N>> S>
-Jet<T, N> pow(const Jet<T, N>& f, const S& p) {
+inline Jet<T, N> pow(const Jet<T, N>& f, const S& p) {
   using std::pow;
   const auto& c = detail::as_operand<T>(p);
   const T factor = (f.a == 0 && c == 0) ? T(0) : T(c * pow(f.a, c - 1));
@@ -585,7 +585,7 @@ Jet<T, N> pow(const Jet<T, N>& f, const S& p) {
 
 // pow(s, a + v) = s^a + log(s) s^a v             (E8: factor 0 at s = 0, a > 0)
 template <class T, int N, detail::LowerScalarOf<Jet<T, N>> S>
-Jet<T, N> pow(const S& s, const Jet<T, N>& g) {
+inline Jet<T, N> pow(const S& s, const Jet<T, N>& g) {
   using std::log;
   using std::pow;
   const auto& c = detail::as_operand<T>(s);
@@ -596,7 +596,7 @@ Jet<T, N> pow(const S& s, const Jet<T, N>& g) {
 
 // pow(a + v, b + w) = a^b + b a^(b-1) v + log(a) a^b w   (E8)
 template <class T, int N>
-Jet<T, N> pow(const Jet<T, N>& f, const Jet<T, N>& g) {
+inline Jet<T, N> pow(const Jet<T, N>& f, const Jet<T, N>& g) {
   using std::log;
   using std::pow;
   const T result = pow(f.a, g.a);
@@ -607,7 +607,7 @@ Jet<T, N> pow(const Jet<T, N>& f, const Jet<T, N>& g) {
 
 // abs(a + v) = |a| + sign(a) v, with sign(0) = 0  (E4)
 template <class T, int N>
-Jet<T, N> abs(const Jet<T, N>& f) {
+inline Jet<T, N> abs(const Jet<T, N>& f) {
   using std::abs;
   using Inner = inner_scalar_t<T>;
   const Inner sign = f.a > 0    ? Inner(1)
@@ -619,13 +619,13 @@ Jet<T, N> abs(const Jet<T, N>& f) {
 
 // fabs(a + v) = abs(a + v)
 template <class T, int N>
-Jet<T, N> fabs(const Jet<T, N>& f) {
+inline Jet<T, N> fabs(const Jet<T, N>& f) {
   return abs(f);
 }
 
 // hypot(a + v, b + w) = h + (a v + b w) / h with h = hypot(a, b); derivative 0 at h = 0 (E5)
 template <class T, int N>
-Jet<T, N> hypot(const Jet<T, N>& x, const Jet<T, N>& y) {
+inline Jet<T, N> hypot(const Jet<T, N>& x, const Jet<T, N>& y) {
   using std::hypot;
   const T h = hypot(x.a, y.a);
   if (h == 0) {
@@ -636,13 +636,13 @@ Jet<T, N> hypot(const Jet<T, N>& x, const Jet<T, N>& y) {
 
 // hypot(a + v, s) = hypot(a, s) + a v / hypot(a, s)
 template <class T, int N, detail::LowerScalarOf<Jet<T, N>> S>
-Jet<T, N> hypot(const Jet<T, N>& x, const S& y) {
+inline Jet<T, N> hypot(const Jet<T, N>& x, const S& y) {
   return hypot(x, Jet<T, N>(T(detail::as_operand<T>(y))));
 }
 
 // hypot(s, b + w) = hypot(s, b) + b w / hypot(s, b)
 template <class T, int N, detail::LowerScalarOf<Jet<T, N>> S>
-Jet<T, N> hypot(const S& x, const Jet<T, N>& y) {
+inline Jet<T, N> hypot(const S& x, const Jet<T, N>& y) {
   return hypot(Jet<T, N>(T(detail::as_operand<T>(x))), y);
 }
 
@@ -652,7 +652,7 @@ Jet<T, N> hypot(const S& x, const Jet<T, N>& y) {
 
 /// True iff the value and every derivative component are finite.
 template <class T, int N>
-bool isfinite(const Jet<T, N>& f) {
+inline bool isfinite(const Jet<T, N>& f) {
   using std::isfinite;
   bool result = isfinite(f.a);
   for (int i = 0; i < N; ++i) {
@@ -663,7 +663,7 @@ bool isfinite(const Jet<T, N>& f) {
 
 /// True iff the value or any derivative component is NaN.
 template <class T, int N>
-bool isnan(const Jet<T, N>& f) {
+inline bool isnan(const Jet<T, N>& f) {
   using std::isnan;
   bool result = isnan(f.a);
   for (int i = 0; i < N; ++i) {
@@ -674,7 +674,7 @@ bool isnan(const Jet<T, N>& f) {
 
 /// True iff the value or any derivative component is infinite.
 template <class T, int N>
-bool isinf(const Jet<T, N>& f) {
+inline bool isinf(const Jet<T, N>& f) {
   using std::isinf;
   bool result = isinf(f.a);
   for (int i = 0; i < N; ++i) {
@@ -685,7 +685,7 @@ bool isinf(const Jet<T, N>& f) {
 
 /// Prints `[a ; v0, v1, ...]` (nested Jets print recursively).
 template <class T, int N>
-std::ostream& operator<<(std::ostream& os, const Jet<T, N>& f) {
+inline std::ostream& operator<<(std::ostream& os, const Jet<T, N>& f) {
   os << '[' << f.a << " ;";
   for (int i = 0; i < N; ++i) {
     os << (i == 0 ? " " : ", ") << f.v[i];
