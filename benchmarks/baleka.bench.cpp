@@ -11,10 +11,11 @@
 //   baleka_gait/radau2/N:50/ipopt                             run on their own by
 //   baleka_gait/radau2/N:50/ipopt-lbfgs                       scripts/benchmarks.sh
 //
-// The gait solves use the CLI's settings (baleka::ipopt_options(): tol 1e-6, 1000 iterations;
-// solve_gait's barrier strategy); the L-BFGS one gets 3000 iterations and
-// --collo_baleka_lbfgs_max_seconds (default 900) of CPU time. A solve that does not reach
-// Solve_Succeeded is a benchmark error.
+// The gait solves use the CLI's settings (baleka::ipopt_options(): tol 1e-6; solve_gait's barrier
+// strategy) with Ipopt's own 3000-iteration limit instead of the CLI's 1000, which guards the
+// pipeline: the benchmark measures how long a solve takes to converge (the BWE N = 100 gait needed
+// 1151 iterations on 2026-12-15). The L-BFGS one also gets --collo_baleka_lbfgs_max_seconds
+// (default 900) of CPU time. A solve that does not reach Solve_Succeeded is a benchmark error.
 //
 //   ./build/benchmarks/bench_baleka --benchmark_filter='^eval/'
 //   ./build/benchmarks/bench_baleka --benchmark_filter='^baleka_gait/radau2/N:50/ipopt$'
@@ -57,10 +58,9 @@ void register_gait(const std::string& integrator, int N, bool exact_hessian) {
       name.c_str(),
       [name, integrator, N, exact_hessian](benchmark::State& state) {
         const baleka::GaitOptions o = gait_options(collo::integrator_from_name(integrator), N);
-        collo::IpoptOptions ipopt = baleka::ipopt_options();
+        collo::IpoptOptions ipopt = baleka::ipopt_options(3000);
         if (!exact_hessian) {
           ipopt.exact_hessian = false;
-          ipopt.max_iter = 3000;
           ipopt.max_cpu_time = collo_bench::options().baleka_lbfgs_max_seconds;
         }
         collo_bench::run_solve(state, name, [&] { return baleka::solve_gait(o, ipopt).final; });

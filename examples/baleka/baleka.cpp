@@ -20,6 +20,7 @@
 #include <iostream>
 #include <map>
 #include <nlohmann/json.hpp>
+#include <sstream>
 
 #include "baleka_gait.hpp"
 #include "baleka_pipeline.hpp"
@@ -38,6 +39,9 @@ nlohmann::json stage_json(const collo::Solution& s) {
 
 int main(int argc, char** argv) {
   CLI::App app{"Baleka II validation tasks (dissertation 5.2) by direct collocation"};
+  // The fast-run class's threshold, as the defaults below depend on it (baleka::speed_class).
+  const std::string below_fast =
+      " below " + (std::ostringstream() << baleka::kFastRunSpeed).str() + " m/s";
   app.require_subcommand(1);
   std::string integrator = "radau2", out;
   int nodes = 0, max_iter = 1000, print_level = 0;
@@ -60,7 +64,7 @@ int main(int argc, char** argv) {
   CLI::App* gait_cmd = app.add_subcommand("gait", "steady half gait (5.3.1)");
   gait_cmd->add_option("--speed", gait.speed, "desired average speed [m/s]")->capture_default_str();
   gait_cmd->add_option("--duration", gait.duration,
-                       "TT [s]; default algorithms 1-3's: 0.7 below 2.75 m/s, else 0.4");
+                       "TT [s]; default algorithms 1-3's: 0.7" + below_fast + ", else 0.4");
   gait_cmd->add_option("--knee-max", gait.knee_max_deg, "maximum knee angle [deg]")
       ->capture_default_str();
   gait_cmd->add_option("--integrator", integrator, "bwe, or radauK")->capture_default_str();
@@ -109,10 +113,11 @@ int main(int argc, char** argv) {
     sub->add_option("--accel-nodes", pipe.acceleration.nodes, "N of the acceleration")
         ->capture_default_str();
     sub->add_option("--accel-duration", pipe.acceleration.duration,
-                    "TT of the acceleration [s]; default 0.6 below 2.75 m/s, else 1.0");
+                    "TT of the acceleration [s]; default 0.6" + below_fast + ", else 1.0");
     sub->add_option("--accel-strides", pipe.acceleration.strides,
                     "single-leg stances after the acceleration's push-off; default 0 (one "
-                    "push) below 2.75 m/s, else 2");
+                    "push)" +
+                        below_fast + ", else 2");
     sub->add_option("--decel-nodes", pipe.deceleration.nodes, "N of the deceleration")
         ->capture_default_str();
     sub->add_option("--decel-duration", pipe.deceleration.duration, "TT of the deceleration [s]")
@@ -207,13 +212,13 @@ int main(int argc, char** argv) {
       // its speed class, or, at a running speed, with the other running class's: algorithm 2's
       // order stops at 1.75 m/s, the fast class's reaches further. Each solve starts from the
       // closest solved gait of the same class (a continuation), else from the kinematic guess.
-      const auto speed_class = [](double v) { return v < 1.0 ? 0 : v < 2.75 ? 1 : 2; };
-      const double class_speed[3] = {0.5, 1.5, 4.0};
-      std::map<double, std::pair<int, collo::Solution>> solved_gaits;
-      const auto solve_with = [&](double v, int cls) {
-        baleka::GaitOptions o = baleka::radau_setup(class_speed[cls], top_nodes);
+      using baleka::SpeedClass;
+      std::map<double, std::pair<SpeedClass, collo::Solution>> solved_gaits;
+      const auto solve_with = [&](double v, SpeedClass cls) {
+        baleka::GaitOptions o = baleka::radau_setup(baleka::class_speed(cls), top_nodes);
         o.speed = v;
-        const baleka::GuessPattern order = baleka::default_pattern(class_speed[cls], top_nodes);
+        const baleka::GuessPattern order =
+            baleka::default_pattern(baleka::class_speed(cls), top_nodes);
         o.contact_a = order.a;
         o.contact_b = order.b;
         const collo::Solution* guess = nullptr;
@@ -223,7 +228,9 @@ int main(int argc, char** argv) {
             guess = &entry.second;
             guess_speed = speed;
           }
-        const char* order_name = cls == 0 ? "walking" : cls == 1 ? "1.5 m/s" : "4.0 m/s";
+        const char* order_name = cls == SpeedClass::walk  ? "walking"
+                                 : cls == SpeedClass::run ? "1.5 m/s"
+                                                          : "4.0 m/s";
         baleka::GaitResult r;
         try {
           r = baleka::solve_gait(o, ipopt, guess);
@@ -242,9 +249,10 @@ int main(int argc, char** argv) {
         return r.final.success();
       };
       const auto feasible = [&](double v) {
-        const int own = speed_class(v);
+        const SpeedClass own = baleka::speed_class(v);
         if (solve_with(v, own)) return true;
-        return own >= 1 && solve_with(v, own == 1 ? 2 : 1);
+        return own != SpeedClass::walk &&
+               solve_with(v, own == SpeedClass::run ? SpeedClass::fast_run : SpeedClass::run);
       };
       // Raise the speed until a gait fails, then bisect between the last solved speed (or
       // start - step, if the first fails) and the failed one. Only a speed that was solved is

@@ -9,6 +9,8 @@
 //   o.contact_b = baleka::schedule_between(o.nodes, 0.9, 1.0);
 //   baleka::GaitResult r = baleka::solve_gait(o, baleka::ipopt_options());
 
+#include <algorithm>
+#include <functional>
 #include <optional>
 #include <string>
 
@@ -102,6 +104,23 @@ inline void check_gait_options(const GaitOptions& o) {
 
 }  // namespace detail
 
+/// The dissertation's speed classes (algorithms 1-3, table 4): a walk below 1 m/s, a run below
+/// 2.75 m/s (set up at 1.5 m/s) and a fast run from 2.75 m/s (set up at 4.0 m/s). Each class has
+/// its own contact order, TT, body-height bound, search setups and acceleration.
+enum class SpeedClass { walk, run, fast_run };
+inline constexpr double kRunSpeed = 1.0, kFastRunSpeed = 2.75;
+
+inline SpeedClass speed_class(double speed) {
+  return speed < kRunSpeed       ? SpeedClass::walk
+         : speed < kFastRunSpeed ? SpeedClass::run
+                                 : SpeedClass::fast_run;
+}
+
+/// The speed each class was set up at in the dissertation.
+inline double class_speed(SpeedClass c) {
+  return c == SpeedClass::walk ? 0.5 : c == SpeedClass::run ? 1.5 : 4.0;
+}
+
 /// The kinematic initial guess of the half gait (kinematic_guess below) is built on a fine
 /// uniform grid over the guessed horizon: the body moves at the desired speed, its height rises
 /// and falls as the guessed ground forces would move it (free fall in flight); a foot scheduled in
@@ -116,8 +135,11 @@ struct GuessPattern {
 
 inline GuessPattern default_pattern(double speed, int nodes) {
   // The dissertation's contact orders (algorithms 1-3) by speed class.
-  if (speed < 1.0) return {schedule_between(nodes, 0.0, 0.9), schedule_between(nodes, 0.65, 1.0)};
-  if (speed < 2.75) return {schedule_between(nodes, 0.0, 0.75), schedule_between(nodes, 0.9, 1.0)};
+  const SpeedClass c = speed_class(speed);
+  if (c == SpeedClass::walk)
+    return {schedule_between(nodes, 0.0, 0.9), schedule_between(nodes, 0.65, 1.0)};
+  if (c == SpeedClass::run)
+    return {schedule_between(nodes, 0.0, 0.75), schedule_between(nodes, 0.9, 1.0)};
   // Algorithm 3 puts foot A down for 0.45 N < n < 0.65 N. With the body's height and velocities
   // periodic that stance cannot carry the weight within the +-0.01 m foot deflection (Ipopt ends
   // infeasible or at its iteration limit; docs/baleka.md): its vertical impulse must equal the
@@ -236,6 +258,15 @@ collo::Solution guess_from_paths(const Model& model, double T, const Body& body,
   return g;
 }
 
+/// The weight share that the kinematic guess gives to a supporting foot: the weight divided by
+/// the number of feet down and by the fraction of the half gait with a foot down.
+inline double support_scale(const collo::contact::Schedule& a, const collo::contact::Schedule& b) {
+  const int N = static_cast<int>(a.size()) - 1;
+  int support_nodes = 0;
+  for (int n = 1; n <= N; ++n) support_nodes += a[n] || b[n] ? 1 : 0;
+  return support_nodes == 0 ? 1.0 : static_cast<double>(N) / support_nodes;
+}
+
 namespace detail {
 // Stance intervals in normalised time of a foot over the previous, this and the next half gait:
 // with the legs swapped every half gait, foot A's contact in the halves before and after this
@@ -282,18 +313,19 @@ inline std::optional<Eigen::Vector2d> periodic_foot_path(
 }
 
 // Body height over the half gait that the guess's ground forces would produce: the feet in
-// contact carry the weight divided by the fraction of the half gait with a foot down (so that
-// the vertical impulse balances gravity over a period), the body falls freely in flight, and the
-// height is periodic with mean `mean_height`. Samples at s = i / M.
-inline Eigen::VectorXd ballistic_height(const collo::contact::Schedule* schedules[2], double T,
-                                        double gravity, double mean_height, int M) {
-  const int N = static_cast<int>(schedules[0]->size()) - 1;
-  const auto supported = [&](int n) { return (*schedules[0])[n] || (*schedules[1])[n]; };
-  int support_nodes = 0;
-  for (int n = 1; n <= N; ++n) support_nodes += supported(n) ? 1 : 0;
+// contact carry the weight times support_scale() (so that the vertical impulse balances gravity
+// over a period), the body falls freely in flight, and the height is periodic with mean
+// `mean_height`. Samples at s = i / M.
+inline Eigen::VectorXd ballistic_height(const collo::contact::Schedule& a,
+                                        const collo::contact::Schedule& b, double T, double gravity,
+                                        double mean_height, int M) {
+  const int N = static_cast<int>(a.size()) - 1;
+  const auto supported = [&](int n) { return a[n] || b[n]; };
   Eigen::VectorXd y = Eigen::VectorXd::Zero(M + 1);
-  if (support_nodes == 0 || support_nodes == N) return y.setConstant(mean_height);
-  const double lift = gravity * N / support_nodes;  // upward acceleration while supported
+  if (std::none_of(a.begin() + 1, a.end(), std::identity{}) &&
+      std::none_of(b.begin() + 1, b.end(), std::identity{}))
+    return y.setConstant(mean_height);
+  const double lift = gravity * support_scale(a, b);  // upward acceleration while supported
   const double dt = T / M;
   double rate = 0;
   for (int i = 0; i < M; ++i) {
@@ -308,15 +340,6 @@ inline Eigen::VectorXd ballistic_height(const collo::contact::Schedule* schedule
 }
 }  // namespace detail
 
-/// The weight share that the kinematic guess gives to a supporting foot: the weight divided by
-/// the number of feet down and by the fraction of the half gait with a foot down.
-inline double support_scale(const collo::contact::Schedule& a, const collo::contact::Schedule& b) {
-  const int N = static_cast<int>(a.size()) - 1;
-  int support_nodes = 0;
-  for (int n = 1; n <= N; ++n) support_nodes += a[n] || b[n] ? 1 : 0;
-  return support_nodes == 0 ? 1.0 : static_cast<double>(N) / support_nodes;
-}
-
 inline collo::Solution kinematic_guess(const Model& model, const GaitOptions& o) {
   const GuessPattern pattern = default_pattern(o.speed, o.nodes);
   const collo::contact::Schedule& sa = o.contact_a ? *o.contact_a : pattern.a;
@@ -326,8 +349,8 @@ inline collo::Solution kinematic_guess(const Model& model, const GaitOptions& o)
   const double distance = o.speed * horizon;
   constexpr int kSamples = kGuessSamples;
   const double mean_height = std::max(0.33, o.min_body_height + 0.05);
-  const Eigen::VectorXd height = detail::ballistic_height(
-      schedules, horizon, model.parameters().gravity, mean_height, kSamples);
+  const Eigen::VectorXd height =
+      detail::ballistic_height(sa, sb, horizon, model.parameters().gravity, mean_height, kSamples);
   const std::vector<std::pair<double, double>> stances[2] = {detail::cycle_stances(sa, sb),
                                                              detail::cycle_stances(sb, sa)};
   collo::Solution g = guess_from_paths(

@@ -23,8 +23,9 @@ struct SearchSetup {
 
 /// Table 4's setups for the speed class of `speed` (0.5, 1.5 or 4.0 m/s, nearest).
 inline std::vector<SearchSetup> table4_setups(double speed) {
-  if (speed < 1.0) return {{0.4, 150}, {0.6, 160}, {0.7, 145}, {1.0, 145}, {1.4, 150}};
-  if (speed < 2.75) return {{0.3, 145}, {0.6, 150}, {1.0, 160}, {1.2, 150}, {1.5, 160}};
+  const SpeedClass c = speed_class(speed);
+  if (c == SpeedClass::walk) return {{0.4, 150}, {0.6, 160}, {0.7, 145}, {1.0, 145}, {1.4, 150}};
+  if (c == SpeedClass::run) return {{0.3, 145}, {0.6, 150}, {1.0, 160}, {1.2, 150}, {1.5, 160}};
   return {{0.4, 160}, {0.6, 160}};
 }
 
@@ -37,8 +38,9 @@ inline GaitOptions radau_setup(double speed, int nodes) {
   o.h_min = 0.5;
   o.h_max = 1.2;
   o.knee_max_deg = 160;
-  o.duration = speed < 2.75 ? 0.7 : 0.4;
-  o.min_body_height = speed < 1.0 ? 0.25 : speed < 2.75 ? 0.27 : 0.25;
+  const SpeedClass c = speed_class(speed);
+  o.duration = c == SpeedClass::fast_run ? 0.4 : 0.7;
+  o.min_body_height = c == SpeedClass::run ? 0.27 : 0.25;
   return o;
 }
 
@@ -354,8 +356,9 @@ GaitResult solve_transition(MakeProblem make, const collo::Solution& guess,
 /// strides after the push, in TT 1.0 s, solve it (docs/baleka.md).
 inline TransitionOptions acceleration_setup(double speed) {
   TransitionOptions t;
-  t.duration = speed < 2.75 ? 0.6 : 1.0;
-  t.strides = speed < 2.75 ? 0 : 2;
+  const bool fast = speed_class(speed) == SpeedClass::fast_run;
+  t.duration = fast ? 1.0 : 0.6;
+  t.strides = fast ? 2 : 0;
   return t;
 }
 

@@ -5,6 +5,7 @@
 // 1 kHz controller; the best-solution categories; bad input.
 
 #include <catch2/catch.hpp>
+#include <cmath>
 
 #include "../../examples/baleka/baleka_locomotion.hpp"
 
@@ -157,6 +158,27 @@ TEST_CASE("Baleka acceleration contact order: push-off, then strides ending in f
         std::string(15, '#') + std::string(21, '.') + std::string(7, '#') + std::string(7, '.'));
   CHECK_THROWS_WITH(baleka::acceleration_order(10, -1, false, false),
                     Catch::Contains("strides is -1"));
+}
+
+TEST_CASE("Baleka speed classes: algorithms 1-3's thresholds drive every class default",
+          "[baleka][locomotion]") {
+  using baleka::SpeedClass;
+  CHECK(baleka::speed_class(0.99) == SpeedClass::walk);
+  CHECK(baleka::speed_class(1.0) == SpeedClass::run);
+  CHECK(baleka::speed_class(2.74) == SpeedClass::run);
+  CHECK(baleka::speed_class(2.75) == SpeedClass::fast_run);
+  for (SpeedClass c : {SpeedClass::walk, SpeedClass::run, SpeedClass::fast_run})
+    CHECK(baleka::speed_class(baleka::class_speed(c)) == c);
+  // Just below and at the fast-run threshold: TT, body height, search setups, acceleration.
+  const double below = std::nextafter(baleka::kFastRunSpeed, 0.0), at = baleka::kFastRunSpeed;
+  CHECK(baleka::radau_setup(below, 50).duration == 0.7);
+  CHECK(baleka::radau_setup(at, 50).duration == 0.4);
+  CHECK(baleka::radau_setup(below, 50).min_body_height == 0.27);
+  CHECK(baleka::radau_setup(0.5, 50).min_body_height == 0.25);
+  CHECK(baleka::table4_setups(below).size() == 5);
+  CHECK(baleka::table4_setups(at).size() == 2);
+  CHECK(baleka::acceleration_setup(below).strides == 0);
+  CHECK(baleka::acceleration_setup(at).strides == 2);
 }
 
 TEST_CASE("Baleka acceleration and deceleration stitch with the gait into one trajectory",
