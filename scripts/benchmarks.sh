@@ -259,11 +259,18 @@ if wants compile; then
     timed ctest ctest --test-dir "${compile_dir}" --output-on-failure --no-tests=error -j2 || rc=$?
     note_status compile ctest "${rc}"
     rc=0
-    # One program at a time: its own object files only (collo is header-only).
+    # One program at a time: its own object files and those of the project's libraries it links
+    # (collo is header-only; the Baleka programs link the example's baleka_problem).
     for target in cartpole cartpendulum baleka bench_eval bench_solve bench_baleka; do
       dir="$(find "${compile_dir}" -type d -name "${target}.dir" | head -n 1)"
       [[ -n "${dir}" ]] || continue
       find "${dir}" -name '*.o' -delete
+      if [[ "${target}" == baleka || "${target}" == bench_baleka ]]; then
+        for library in baleka_problem baleka_cli; do
+          find "${compile_dir}" -type d -name "${library}.dir" -exec find {} -name '*.o' -delete \;
+        done
+        find "${compile_dir}" -name libbaleka_problem.a -delete
+      fi
       timed "target:${target}" cmake --build "${compile_dir}" --target "${target}" -j"${jobs}" \
         >/dev/null || rc=$?
     done

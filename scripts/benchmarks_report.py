@@ -530,7 +530,8 @@ class Report:
                          "ok" if all(t[k][1] == 0 for k in ("configure", "build", "ctest"))
                          else "**failed**"])
         for key in sorted(k for k in t if k.startswith("target:")):
-            rows.append(row(key, f"`{key[7:]}` alone (compile + link, one translation unit)"))
+            rows.append(row(key, f"`{key[7:]}` alone (compile + link, with the project "
+                                 f"libraries it links), -j{jobs}"))
         rows.append(row("tests", f"the tests alone (every object under tests/), -j{jobs}"))
         rows = [r for r in rows if r]
         return "\n".join([self.provenance("compile", commands=True), "",

@@ -18,8 +18,11 @@ endif()
 if(COLLO_BUILD_EXAMPLES AND TARGET collo::ipopt)
   find_package(CLI11 CONFIG REQUIRED)
   find_package(nlohmann_json 3 CONFIG REQUIRED)
-  add_executable(baleka baleka.cpp)
-  target_link_libraries(baleka PRIVATE baleka_problem collo::ipopt CLI11::CLI11
-                                       nlohmann_json::nlohmann_json)
-  target_compile_options(baleka PRIVATE ${COLLO_WARNING_FLAGS})
+  # The program's own file is an object library that does not depend on baleka_problem, so that
+  # a parallel build compiles it beside the library instead of after it.
+  add_library(baleka_cli OBJECT baleka.cpp)
+  target_link_libraries(baleka_cli PRIVATE collo::ipopt CLI11::CLI11 nlohmann_json::nlohmann_json)
+  target_compile_options(baleka_cli PRIVATE ${COLLO_WARNING_FLAGS})
+  add_executable(baleka $<TARGET_OBJECTS:baleka_cli>)
+  target_link_libraries(baleka PRIVATE baleka_problem collo::ipopt)
 endif()
