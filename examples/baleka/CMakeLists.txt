@@ -8,7 +8,7 @@ target_link_libraries(baleka_problem PUBLIC collo::collo)
 target_compile_options(baleka_problem PRIVATE ${COLLO_WARNING_FLAGS})
 # These two files hold every derivative evaluation of the model, and GCC's inliner stops at its
 # unit-growth limit there, leaving the dual numbers' small operators as calls. Raising the limits
-# made the Jacobian 1.8 and the Hessian 1.3 times faster for about 8 s more compile time per file
+# made the Jacobian about 1.6 and the Hessian about 1.25 times faster for about 8 s more compile time per file
 # (docs/benchmarks.md, "NLP evaluation cost").
 if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
   target_compile_options(baleka_problem PRIVATE --param=inline-unit-growth=1000

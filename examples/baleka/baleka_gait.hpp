@@ -10,7 +10,6 @@
 //   baleka::GaitResult r = baleka::solve_gait(o, baleka::ipopt_options());
 
 #include <algorithm>
-#include <functional>
 #include <optional>
 #include <string>
 
@@ -260,11 +259,14 @@ collo::Solution guess_from_paths(const Model& model, double T, const Body& body,
 
 /// The weight share that the kinematic guess gives to a supporting foot: the weight divided by
 /// the number of feet down and by the fraction of the half gait with a foot down.
+inline int supported_nodes(const collo::contact::Schedule& a, const collo::contact::Schedule& b) {
+  int count = 0;
+  for (std::size_t n = 1; n < a.size(); ++n) count += a[n] || b[n] ? 1 : 0;
+  return count;
+}
 inline double support_scale(const collo::contact::Schedule& a, const collo::contact::Schedule& b) {
-  const int N = static_cast<int>(a.size()) - 1;
-  int support_nodes = 0;
-  for (int n = 1; n <= N; ++n) support_nodes += a[n] || b[n] ? 1 : 0;
-  return support_nodes == 0 ? 1.0 : static_cast<double>(N) / support_nodes;
+  const int support = supported_nodes(a, b);
+  return support == 0 ? 1.0 : static_cast<double>(a.size() - 1) / support;
 }
 
 namespace detail {
@@ -322,9 +324,7 @@ inline Eigen::VectorXd ballistic_height(const collo::contact::Schedule& a,
   const int N = static_cast<int>(a.size()) - 1;
   const auto supported = [&](int n) { return a[n] || b[n]; };
   Eigen::VectorXd y = Eigen::VectorXd::Zero(M + 1);
-  if (std::none_of(a.begin() + 1, a.end(), std::identity{}) &&
-      std::none_of(b.begin() + 1, b.end(), std::identity{}))
-    return y.setConstant(mean_height);
+  if (supported_nodes(a, b) == 0) return y.setConstant(mean_height);
   const double lift = gravity * support_scale(a, b);  // upward acceleration while supported
   const double dt = T / M;
   double rate = 0;

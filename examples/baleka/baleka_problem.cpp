@@ -68,7 +68,6 @@ Problem make_problem(const Model& model, const ProblemOptions& o) {
   Problem problem(Policy(model), o.tableau, mesh);
   const Parameters& p = model.parameters();
   const Kinematics& k = model.kinematics();
-  const double inf = std::numeric_limits<double>::infinity();
 
   // Boom model range (appendix A's arcsines), deflections.
   const double x_limit = p.boom_valid_fraction * p.boom_radius_x;
@@ -112,7 +111,6 @@ Problem make_problem(const Model& model, const ProblemOptions& o) {
         std::array<int, 4>{detail::PI::u(0), detail::PI::u(1), detail::PI::u(2), detail::PI::u(3)},
         Problem::Quadrature::node_points);
   }
-  (void)inf;
   return problem;
 }
 
