@@ -205,3 +205,80 @@ TEST_CASE("a body's Jacobian and Hessian from q-derivatives equal the full-width
   for (int i = 6; i < 9; ++i)
     for (int j = 3; j <= i; ++j) CHECK(structured[H::index(i, j)] == 0.0);
 }
+
+namespace {
+
+// A point force's structured Jacobian and contracted Hessian against the full-width duals of its
+// evaluate() and contracted(), and the Hessian against second differences of contracted().
+template <class Force>
+void check_point_force(const Force& force, unsigned seed) {
+  constexpr int W = Force::inputs, R = Force::rows;
+  std::mt19937 rng(seed);
+  std::uniform_real_distribution<double> unit(-1, 1);
+  std::array<double, W> z;
+  for (double& v : z) v = unit(rng);
+  std::array<double, R> w;
+  for (double& v : w) v = unit(rng);
+
+  std::array<double, Force::kHessianPairs> structured;
+  force.contracted_hessian(z, w, structured);
+  using H = collo::HessianJet<W>;
+  std::array<H, W> zh;
+  for (int c = 0; c < W; ++c) zh[c] = H(z[c], c);
+  const H full = force.template contracted<H>(zh, w);
+  const auto phi = [&](std::array<double, W> at) {
+    return force.template contracted<double>(at, w);
+  };
+  const double h = 1e-4;
+  double worst_ad = 0, worst_fd = 0, largest = 0;
+  for (int i = 0; i < W; ++i)
+    for (int j = 0; j <= i; ++j) {
+      const double s = structured[H::index(i, j)];
+      worst_ad = std::max(worst_ad, std::abs(s - full.hessian(i, j)));
+      std::array<double, W> pp = z, pm = z, mp = z, mm = z;
+      pp[i] += h, pp[j] += h;
+      pm[i] += h, pm[j] -= h;
+      mp[i] -= h, mp[j] += h;
+      mm[i] -= h, mm[j] -= h;
+      const double fd = (phi(pp) - phi(pm) - phi(mp) + phi(mm)) / (4 * h * h);
+      worst_fd = std::max(worst_fd, std::abs(s - fd));
+      largest = std::max(largest, std::abs(s));
+    }
+  CHECK(worst_ad < 1e-12);
+  CHECK(worst_fd < 1e-5);
+  CHECK(largest > 0.1);
+  // The forces enter linearly: their block of the Hessian is zero.
+  for (int i = Force::m; i < W; ++i)
+    for (int j = Force::m; j <= i; ++j) CHECK(structured[H::index(i, j)] == 0.0);
+
+  std::array<double, R * W> jacobian;
+  force.jacobian(z, jacobian);
+  using J = collo::Jet<double, W>;
+  std::array<J, W> zj;
+  for (int c = 0; c < W; ++c) zj[c] = J(z[c], c);
+  collo::Vector<J, R> rows;
+  force.template evaluate<J>(zj, rows);
+  double worst_jacobian = 0, largest_jacobian = 0;
+  for (int r = 0; r < R; ++r)
+    for (int c = 0; c < W; ++c) {
+      worst_jacobian = std::max(worst_jacobian, std::abs(jacobian[r * W + c] - rows[r].v[c]));
+      largest_jacobian = std::max(largest_jacobian, std::abs(jacobian[r * W + c]));
+    }
+  CHECK(worst_jacobian < 1e-12);
+  CHECK(largest_jacobian > 0.1);
+}
+
+}  // namespace
+
+TEST_CASE("a point force's Jacobian and Hessian from q-derivatives equal the full-width ones",
+          "[transcription][structured][derivatives]") {
+  using namespace collo::mechanics;
+  const auto tip = [](const auto& c, auto& p) {
+    using std::cos;
+    using std::sin;
+    p << c[0] + 0.8 * sin(c[1]) + 0.5 * sin(c[2]) * c[0], -0.8 * cos(c[1]) - 0.5 * cos(c[2] + c[1]);
+  };
+  SECTION("both components") { check_point_force(point_force<0, 1, 0, 1, 2>(tip, 1.7), 3); }
+  SECTION("x only, as a reaction") { check_point_force(point_force<1, -1, 0, 1, 2>(tip, -1.0), 5); }
+  SECTION("y only") { check_point_force(point_force<-1, 0, 0, 1, 2>(tip), 9); }
+}

@@ -373,6 +373,18 @@ struct PointForce {
     return -scale * (p[0].v[0] * fx + p[1].v[0] * fy);
   }
 
+  /// d out_r / d z_c at rows * inputs entries (row-major), from one pass over HessianJet<m>.
+  template <class Z>
+  void jacobian(const Z& z, std::array<double, rows * inputs>& jacobian) const;
+
+  static constexpr int kHessianPairs = inputs * (inputs + 1) / 2;
+  /// The Hessian of contracted() over the inputs, packed as HessianJet<inputs> packs it, with
+  /// derivatives in q alone (width m): the forces enter linearly, so their rows are first
+  /// derivatives of the point and their block is zero.
+  template <class Z>
+  void contracted_hessian(const Z& z, const std::array<double, rows>& w,
+                          std::array<double, kHessianPairs>& hessian) const;
+
   template <class S, class Z>
   void evaluate(const Z& z, Vector<S, rows>& out) const {
     using JQ = Jet<S, m>;
@@ -386,6 +398,64 @@ struct PointForce {
     for (int i = 0; i < m; ++i) out[i] = -scale * (p[0].v[i] * fx + p[1].v[i] * fy);
   }
 };
+
+template <class PointFn, int FX, int FY, int... I>
+template <class Z>
+void PointForce<PointFn, FX, FY, I...>::jacobian(
+    const Z& z, std::array<double, rows * inputs>& jacobian) const {
+  // r_i = -s sum_k (dp_k/dq_i) f_k: dr_i/dq_j = -s sum_k f_k d2p_k/dq_i dq_j, dr_i/df_k =
+  // -s dp_k/dq_i.
+  using H = HessianJet<m>;
+  Vector<H, m> qh;
+  for (int i = 0; i < m; ++i) qh[i] = H(z[i], i);
+  Vector<H, 2> p;
+  point(qh, p);
+  const std::array<int, 2> force{FX, FY};
+  std::array<double, 2> f{0.0, 0.0};
+  std::array<int, 2> column{-1, -1};
+  for (int k = 0, c = m; k < 2; ++k)
+    if (force[k] >= 0) {
+      column[k] = c;
+      f[k] = z[c++];
+    }
+  for (int i = 0; i < m; ++i) {
+    double* row = jacobian.data() + i * inputs;
+    for (int j = 0; j < m; ++j)
+      row[j] = -scale * (f[0] * p[0].hessian(i, j) + f[1] * p[1].hessian(i, j));
+    for (int k = 0; k < 2; ++k)
+      if (column[k] >= 0) row[column[k]] = -scale * p[k].g[i];
+  }
+}
+
+template <class PointFn, int FX, int FY, int... I>
+template <class Z>
+void PointForce<PointFn, FX, FY, I...>::contracted_hessian(
+    const Z& z, const std::array<double, rows>& w,
+    std::array<double, kHessianPairs>& hessian) const {
+  // phi = -s sum_k f_k D_w p_k(q), D_w the derivative along w: its q q block is
+  // -s sum_k f_k (D_w p_k)'', its f_k q block -s (D_w p_k)', its f f block zero.
+  using H = HessianJet<m>;
+  using HW = Jet<H, 1>;
+  Vector<HW, m> qw;
+  for (int i = 0; i < m; ++i) {
+    qw[i] = HW(H(z[i], i));
+    qw[i].v[0] = H(w[i]);
+  }
+  Vector<HW, 2> p;
+  point(qw, p);
+  hessian.fill(0.0);
+  constexpr auto packed = HessianJet<inputs>::index;
+  const std::array<int, 2> force{FX, FY};
+  for (int k = 0, c = m; k < 2; ++k) {
+    if (force[k] < 0) continue;
+    const H& d = p[k].v[0];
+    const double fk = z[c];
+    for (int i = 0; i < m; ++i)
+      for (int j = 0; j <= i; ++j) hessian[packed(i, j)] += -scale * fk * d.hessian(i, j);
+    for (int j = 0; j < m; ++j) hessian[packed(c, j)] = -scale * d.g[j];
+    ++c;
+  }
+}
 
 template <int FX, int FY, int... I, class PointFn>
 PointForce<PointFn, FX, FY, I...> point_force(PointFn point, double scale = 1.0) {
