@@ -41,7 +41,8 @@ endfunction()
 collo_add_test(NAME ad SOURCES ad/jet.test.cpp ad/derivatives.test.cpp ad/hessian_jet.test.cpp)
 collo_add_test(NAME integrators SOURCES integrators/radau_iia.test.cpp)
 collo_add_test(NAME transcription SOURCES transcription/derivatives.test.cpp
-  transcription/bad_input.test.cpp transcription/structured_dynamics.test.cpp)
+  transcription/bad_input.test.cpp transcription/structured_dynamics.test.cpp
+  contact/complementarity.test.cpp)
 collo_add_test(NAME trajectory SOURCES trajectory/stitch.test.cpp trajectory/resample.test.cpp
   trajectory/multistart.test.cpp)
 if(TARGET collo::ipopt)

@@ -62,6 +62,37 @@ TEST_CASE("second-order NLP derivatives match finite differences", "[transcripti
   collo_test::check_derivatives(problem.transcribe(), 31u * K + kind);
 }
 
+namespace {
+
+// x0^2 x1 as a path constraint that supplies its own weighted Hessian and counts its calls.
+struct CountedProduct {
+  int* calls;
+  template <class P, class G>
+  void operator()(const P& p, G& g) const {
+    g[0] = p.x[0] * p.x[0] * p.x[1];
+  }
+  void weighted_hessian(const std::array<double, 2>& z, const std::array<double, 1>& w,
+                        std::array<double, 3>& h) const {
+    ++*calls;
+    h = {w[0] * 2 * z[1], w[0] * 2 * z[0], 0.0};  // (0, 0), (1, 0), (1, 1)
+  }
+};
+
+}  // namespace
+
+TEST_CASE("a path constraint's own weighted Hessian replaces the AD one",
+          "[transcription][derivatives]") {
+  int calls = 0;
+  collo::OptimalControlProblem<collo_test::DoubleIntegrator> problem(
+      collo_test::DoubleIntegrator{}, collo::radau_iia(2), collo::Mesh::fixed(3, 1.0));
+  problem.add_path_constraint<1>(CountedProduct{&calls}, Eigen::Matrix<double, 1, 1>(-5),
+                                 Eigen::Matrix<double, 1, 1>(5), std::array<int, 2>{0, 1});
+  problem.guess_linear(Eigen::Vector2d(0.1, 0.2), Eigen::Vector2d(1, 3));
+  const auto nlp = problem.transcribe();
+  collo_test::check_derivatives(nlp, 3u);
+  CHECK(calls > 0);
+}
+
 TEST_CASE("transcription sizes follow the layout", "[transcription][layout]") {
   const int K = GENERATE(1, 2, 4);
   const int N = 7;

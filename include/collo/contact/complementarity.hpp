@@ -36,6 +36,7 @@
 #include <limits>
 #include <vector>
 
+#include "collo/ad/hessian_jet.hpp"
 #include "collo/ad/jet.hpp"
 #include "collo/error.hpp"
 #include "collo/transcription/node_range.hpp"
@@ -95,6 +96,114 @@ void kinematics(const Contact& c, const P& pt, T& px, T& py, T& vx) {
   vx = p[0].v[0];
 }
 
+/// The point's position along its velocity, p(q + qd t), over HessianJet<m> in q, from
+/// z = [q, qd, ...]: .a is the position with its q-gradient and q-Hessian, .v[0] the velocity
+/// J(q) qd with its q-derivatives. The velocity is linear in qd with d/dqd = J, so these are all
+/// the second derivatives a contact row has in q and qd.
+template <class Contact, std::size_t W>
+Vector<Jet<HessianJet<Contact::m>, 1>, 2> position_along_velocity(const Contact& c,
+                                                                  const std::array<double, W>& z) {
+  constexpr int m = Contact::m;
+  using H = HessianJet<m>;
+  using J = Jet<H, 1>;
+  Vector<J, m> q;
+  for (int i = 0; i < m; ++i) {
+    q[i] = J(H(z[i], i));
+    q[i].v[0] = H(z[m + i]);
+  }
+  Vector<J, 2> p;
+  c.position(q, p);
+  return p;
+}
+
+/// Adds the q q block of wy PF_y + wx V_x and the qd q block of wx V_x to h, packed as
+/// HessianJet<W> packs it for W inputs [q, qd, ...], from p = position_along_velocity().
+template <int m, std::size_t P, class PJ>
+void add_position_velocity_hessian(const PJ& p, double wy, double wx, std::array<double, P>& h) {
+  constexpr auto at = HessianJet<2 * m>::index;  // the same packing for every width
+  for (int i = 0; i < m; ++i)
+    for (int j = 0; j <= i; ++j)
+      h[at(i, j)] += wy * p[1].a.hessian(i, j) + wx * p[0].v[0].hessian(i, j);
+  // d2 V_x / dqd_i dq_j = d2 PF_x / dq_i dq_j.
+  for (int i = 0; i < m; ++i)
+    for (int j = 0; j < m; ++j) h[at(m + i, j)] += wx * p[0].a.hessian(i, j);
+}
+
+/// The rows of eqs. 24-26 and the ground for one contact point, over the reads of reads():
+/// [q, qd, GRF_y, GRF_x+, GRF_x-, V+, V-, GP...].
+template <class Contact>
+struct ComplementarityRows {
+  static constexpr int m = Contact::m;
+  static constexpr int W = 2 * m + 9, M = 7;
+  Contact c;
+  double mu, gp_max;
+
+  template <class P, class G>
+  void operator()(const P& pt, G& g) const {
+    using T = std::decay_t<decltype(g[0])>;
+    const Indices& k = c.index;
+    T px, py, vx;
+    kinematics(c, pt, px, py, vx);
+    const T fy = pt.f[k.grf_y], fp = pt.f[k.grf_x_pos], fn = pt.f[k.grf_x_neg];
+    const T vp = pt.a[k.v_pos], vn = pt.a[k.v_neg];
+    const T cone = mu * fy - fp - fn;
+    g[0] = vx - (vp - vn);                                   // (24)
+    g[1] = cone;                                             // (25) >= 0
+    g[2] = py * fy - gp_max * pt.a[k.gp_contact];            // (26) <= 0
+    g[3] = (vp + vn) * cone - gp_max * pt.a[k.gp_friction];  // (26) <= 0
+    g[4] = vp * fp - gp_max * pt.a[k.gp_slip_pos];           // (26) <= 0
+    g[5] = vn * fn - gp_max * pt.a[k.gp_slip_neg];           // (26) <= 0
+    g[6] = py;                                               // above ground
+  }
+
+  /// The Hessian of sum_r w_r g_r with HessianJet<m> in q instead of HessianJet<2m + 9>: the
+  /// forces, slip speeds and penalties enter at most bilinearly.
+  void weighted_hessian(const std::array<double, W>& z, const std::array<double, M>& w,
+                        std::array<double, W*(W + 1) / 2>& h) const {
+    h.fill(0.0);
+    const auto p = position_along_velocity(c, z);
+    constexpr int fy = 2 * m, fp = fy + 1, fn = fy + 2, vp = fy + 3, vn = fy + 4;
+    constexpr auto at = HessianJet<W>::index;
+    add_position_velocity_hessian<m>(p, w[2] * z[fy] + w[6], w[0], h);
+    for (int j = 0; j < m; ++j) h[at(fy, j)] += w[2] * p[1].a.g[j];  // PF_y GRF_y
+    // (V+ + V-)(mu GRF_y - GRF_x+ - GRF_x-), V+ GRF_x+, V- GRF_x-
+    for (int v : {vp, vn}) {
+      h[at(v, fy)] += w[3] * mu;
+      h[at(v, fp)] -= w[3];
+      h[at(v, fn)] -= w[3];
+    }
+    h[at(vp, fp)] += w[4];
+    h[at(vn, fn)] += w[5];
+  }
+};
+
+/// In contact (add_scheduled_contact): PF_y = 0, V_x = 0 and the friction cone (25), over
+/// [q, qd, GRF_y, GRF_x+, GRF_x-].
+template <class Contact>
+struct StanceRows {
+  static constexpr int m = Contact::m;
+  static constexpr int W = 2 * m + 3, M = 3;
+  Contact c;
+  double mu;
+
+  template <class P, class G>
+  void operator()(const P& pt, G& g) const {
+    using T = std::decay_t<decltype(g[0])>;
+    T px, py, vx;
+    kinematics(c, pt, px, py, vx);
+    g[0] = py;
+    g[1] = vx;
+    g[2] = mu * pt.f[c.index.grf_y] - pt.f[c.index.grf_x_pos] - pt.f[c.index.grf_x_neg];
+  }
+
+  /// The Hessian of sum_r w_r g_r with HessianJet<m> in q instead of HessianJet<2m + 3>.
+  void weighted_hessian(const std::array<double, W>& z, const std::array<double, M>& w,
+                        std::array<double, W*(W + 1) / 2>& h) const {
+    h.fill(0.0);
+    add_position_velocity_hessian<m>(position_along_velocity(c, z), w[0], w[1], h);
+  }
+};
+
 template <class Policy, class Contact>
 std::array<int, 2 * Contact::m + 9> reads(const Contact& c) {
   using PI = PointIndex<Policy>;
@@ -128,23 +237,7 @@ void add_complementarity(Problem& problem, const Options& options, const Contact
   for (int i : {ix.gp_contact, ix.gp_friction, ix.gp_slip_pos, ix.gp_slip_neg})
     problem.bound_auxiliary(i, 0.0, 1.0);
 
-  const double mu = options.friction, gp_max = options.max_penalty;
-  auto rows = [c, mu, gp_max](const auto& pt, auto& g) {
-    using T = std::decay_t<decltype(g[0])>;
-    const Indices& k = c.index;
-    T px, py, vx;
-    detail::kinematics(c, pt, px, py, vx);
-    const T fy = pt.f[k.grf_y], fp = pt.f[k.grf_x_pos], fn = pt.f[k.grf_x_neg];
-    const T vp = pt.a[k.v_pos], vn = pt.a[k.v_neg];
-    const T cone = mu * fy - fp - fn;
-    g[0] = vx - (vp - vn);                                   // (24)
-    g[1] = cone;                                             // (25) >= 0
-    g[2] = py * fy - gp_max * pt.a[k.gp_contact];            // (26) <= 0
-    g[3] = (vp + vn) * cone - gp_max * pt.a[k.gp_friction];  // (26) <= 0
-    g[4] = vp * fp - gp_max * pt.a[k.gp_slip_pos];           // (26) <= 0
-    g[5] = vn * fn - gp_max * pt.a[k.gp_slip_neg];           // (26) <= 0
-    g[6] = py;                                               // above ground
-  };
+  const detail::ComplementarityRows<Contact> rows{c, options.friction, options.max_penalty};
   Vector<double, 7> lower, upper;
   lower << 0, 0, -inf, -inf, -inf, -inf, 0;
   upper << 0, inf, 0, 0, 0, 0, inf;
@@ -198,15 +291,7 @@ void add_scheduled_contact(Problem& problem, const Options& options, const Conta
   std::array<int, m> height_reads{};
   for (int i = 0; i < m; ++i) height_reads[i] = PI::q(coords[i]);
 
-  const double mu = options.friction;
-  auto stance = [c, mu](const auto& pt, auto& g) {
-    using T = std::decay_t<decltype(g[0])>;
-    T px, py, vx;
-    detail::kinematics(c, pt, px, py, vx);
-    g[0] = py;
-    g[1] = vx;
-    g[2] = mu * pt.f[c.index.grf_y] - pt.f[c.index.grf_x_pos] - pt.f[c.index.grf_x_neg];
-  };
+  const detail::StanceRows<Contact> stance{c, options.friction};
   auto height = [c](const auto& pt, auto& g) {
     using T = std::decay_t<decltype(g[0])>;
     Vector<T, m> q;

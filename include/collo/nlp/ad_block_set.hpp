@@ -7,7 +7,14 @@
 //   f(z, parameter, out)     z: Vector<T, W>, parameter: double, out: Vector<T, M>
 //
 // The Jacobian uses Jet<double, W>; the Hessian of the weighted outputs uses HessianJet<W>
-// (value, gradient and packed Hessian in one flat number). Because W is the width of one instance
+// (value, gradient and packed Hessian in one flat number), unless f has a member
+//
+//   f.weighted_hessian(z, parameter, w, h)   z: std::array<double, W>, w: std::array<double, M>,
+//                                            h: std::array<double, W (W + 1) / 2>
+//
+// that writes the Hessian of sum_m w_m out_m packed as HessianJet<W> packs it: a function that
+// knows its structure (inputs that enter linearly, say) computes it with narrower duals. It must
+// equal the AD Hessian; test it against that. Because W is the width of one instance
 // (one collocation point), not of the whole NLP, the duals stay small; the global arrays are filled
 // by scatter positions that are computed once in structure().
 
@@ -132,18 +139,61 @@ class AdBlockSet final : public Component {
 
   void add_hessian(const double* x, double sigma, const double* lambda,
                    double* hessian_values) const override {
+    if constexpr (kStructuredHessian)
+      add_structured_hessian(x, sigma, lambda, hessian_values);
+    else
+      add_ad_hessian(x, sigma, lambda, hessian_values);
+  }
+
+  const F& function() const { return function_; }
+
+ private:
+  static constexpr int kPairs = W * (W + 1) / 2;
+  static constexpr bool kStructuredHessian =
+      requires(const F& f, const std::array<double, W>& z, const std::array<double, M>& w,
+               std::array<double, kPairs>& h) {
+    f.weighted_hessian(z, 0.0, w, h);
+  };
+
+  /// The instance's weights (sigma for a cost, else its rows' multipliers); false if all zero.
+  bool weights(int k, double sigma, const double* lambda, std::array<double, M>& weight) const {
+    bool any = false;
+    for (int m = 0; m < M; ++m) {
+      weight[m] = cost_ ? sigma : lambda[first_row_ + k * M + m];
+      any = any || weight[m] != 0.0;
+    }
+    return any;
+  }
+
+  void add_structured_hessian(const double* x, double sigma, const double* lambda,
+                              double* hessian_values) const {
+    std::array<double, W> z;
+    std::array<double, M> weight;
+    std::array<double, kPairs> packed;
+    for (int k = 0; k < instances(); ++k) {
+      const Instance& in = instances_[k];
+      if (!weights(k, sigma, lambda, weight)) continue;
+      for (int s = 0; s < W; ++s)
+        z[s] = in.inputs.variable[s] >= 0 ? x[in.inputs.variable[s]] : in.inputs.constant[s];
+      function_.weighted_hessian(z, in.inputs.parameter, weight, packed);
+      const int* pos = hessian_positions_.data() + in.hessian_start;
+      // Active slots ascend, so slot a >= slot b: the packed lower triangle's order.
+      for (int a = 0; a < in.active; ++a)
+        for (int b = 0; b <= a; ++b)
+          hessian_values[*pos++] +=
+              packed[HessianJet<W>::index(in.active_slots[a], in.active_slots[b])];
+    }
+  }
+
+  void add_ad_hessian(const double* x, double sigma, const double* lambda,
+                      double* hessian_values) const {
     using H = HessianJet<W>;
     Vector<H, W> z;
     Vector<H, M> out;
     for (int k = 0; k < instances(); ++k) {
       const Instance& in = instances_[k];
       std::array<double, M> weight;
-      bool any = false;
-      for (int m = 0; m < M; ++m) {
-        weight[m] = cost_ ? sigma : lambda[first_row_ + k * M + m];
-        any = any || weight[m] != 0.0;
-      }
-      if (!any) continue;
+      if (!weights(k, sigma, lambda, weight)) continue;
       for (int s = 0; s < W; ++s) {
         const double value =
             in.inputs.variable[s] >= 0 ? x[in.inputs.variable[s]] : in.inputs.constant[s];
@@ -161,9 +211,6 @@ class AdBlockSet final : public Component {
     }
   }
 
-  const F& function() const { return function_; }
-
- private:
   struct Instance {
     BlockInputs<W> inputs;
     std::array<int, W> active_slots;

@@ -251,7 +251,11 @@ class OptimalControlProblem {
   /// PointIndex): it is differentiated with their width W instead of the whole point's. g still
   /// receives a whole Point<T>; the entries it does not declare hold NaN, so reading one shows as
   /// a non-finite value, which transcribe() reports. A g that reads states only is also imposed at
-  /// node 0.
+  /// node 0. A g that knows its structure may also provide
+  ///   g.weighted_hessian(z, w, h)   z: std::array<double, W> (the reads, in order),
+  ///                                 w: std::array<double, M>, h: std::array<double, W (W+1)/2>
+  /// writing the Hessian of sum_m w_m g_m packed as HessianJet<W> packs it; it replaces the AD
+  /// Hessian, which it must equal (collo::contact's rows do this).
   template <int M, std::size_t W, class G>
   void add_path_constraint(G g, const Vector<double, M>& lower, const Vector<double, M>& upper,
                            const std::array<int, W>& reads, NodeRange nodes = NodeRange::all()) {
@@ -260,11 +264,9 @@ class OptimalControlProblem {
       COLLO_CHECK(reads[i] >= 0 && reads[i] < nx + nw, "path constraint reads point variable "
                                                            << reads[i] << " (expected 0.."
                                                            << nx + nw - 1 << ")");
-    auto local = [g = std::move(g), slots = slot_table(reads)](const auto& z, double, auto& out) {
-      g(Layout::view(z.data(), slots.data()), out);
-    };
-    auto set = std::make_shared<nlp::AdBlockSet<static_cast<int>(W), M, decltype(local)>>(
-        local, lower, upper);
+    ReadsFunction<G> local{std::move(g), slot_table(reads)};
+    auto set = std::make_shared<nlp::AdBlockSet<static_cast<int>(W), M, ReadsFunction<G>>>(
+        std::move(local), lower, upper);
     // A constraint on states alone also holds at the initial point (node 0).
     const bool states_only = std::all_of(reads.begin(), reads.end(), [](int e) { return e < nx; });
     for_points(nodes, !states_only, [&](int k) {
@@ -681,6 +683,24 @@ class OptimalControlProblem {
   const Eigen::VectorXd& variable_upper() const { return upper_; }
 
  private:
+  // A function of the point variables a constraint declares, as an AD block calls it: z holds
+  // them in the order of the declaration. It forwards g's own weighted_hessian, if g has one.
+  template <class G>
+  struct ReadsFunction {
+    G g;
+    std::array<int, nx + nw> slots;
+    template <class Z, class Out>
+    void operator()(const Z& z, double, Out& out) const {
+      g(Layout::view(z.data(), slots.data()), out);
+    }
+    template <std::size_t W, std::size_t M, std::size_t P>
+    void weighted_hessian(const std::array<double, W>& z, double, const std::array<double, M>& w,
+                          std::array<double, P>& h) const requires requires(const G& f) {
+      f.weighted_hessian(z, w, h);
+    }
+    { g.weighted_hessian(z, w, h); }
+  };
+
   template <class Set>
   void add_component(std::shared_ptr<Set> set, const char* kind) {
     components_.push_back(std::move(set));
