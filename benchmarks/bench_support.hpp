@@ -5,14 +5,16 @@
 // one transcribed NLP and the counters of a whole solve.
 //
 // Benchmark names are paths, parsed by scripts/benchmarks_report.py:
-//   eval/<model>/<integrator>/N:<N>/<constraints|jacobian|hessian>
+//   eval/<model>/<integrator>/N:<N>/<constraints|jacobian|hessian|jacobian_and_hessian>
 //   solve/<model>/<integrator>/N:<N>/<ipopt|ipopt-lbfgs|nlopt-slsqp>
 //   baleka_gait/<integrator>/N:<N>/<ipopt|ipopt-lbfgs>
 
 #include <benchmark/benchmark.h>
 
 #include <algorithm>
+#include <array>
 #include <chrono>
+#include <cmath>
 #include <collo/collo.hpp>
 #include <cstdio>
 #include <cstdlib>
@@ -97,7 +99,11 @@ inline void fail(benchmark::State& state, const std::string& name, const std::st
 /// A transcribed NLP and the point its functions are evaluated at.
 struct EvalPoint {
   collo::nlp::SparseNlp nlp;
-  Eigen::VectorXd x, lambda;
+  /// Two points a hair apart, taken in turn, so that no call reuses what the one before it
+  /// kept for the same point (the dynamics share each body's motion between the Jacobian and
+  /// the Hessian at one point).
+  std::array<Eigen::VectorXd, 2> x;
+  Eigen::VectorXd lambda;
   double transcribe_seconds = 0;
 };
 
@@ -117,26 +123,31 @@ inline EvalPoint& eval_point(const std::string& key,
   cached = std::make_unique<EvalPoint>(EvalPoint{std::move(nlp), {}, {}, seconds});
   cached_key = key;
   EvalPoint& p = *cached;
-  p.x = p.nlp.initial_guess();
+  p.x[0] = p.nlp.initial_guess();
   p.lambda.resize(p.nlp.constraints());
   std::mt19937 rng(42);
   std::uniform_real_distribution<double> unit(-1, 1);
   if (perturb)
-    for (int i = 0; i < p.x.size(); ++i) p.x[i] += 0.1 * unit(rng);
+    for (int i = 0; i < p.x[0].size(); ++i) p.x[0][i] += 0.1 * unit(rng);
+  p.x[1] = p.x[0];
+  for (int i = 0; i < p.x[1].size(); ++i) p.x[1][i] += 1e-9 * (1 + std::abs(p.x[1][i]));
   for (int i = 0; i < p.lambda.size(); ++i) p.lambda[i] = unit(rng);
   return p;
 }
 
-/// Registers eval/<model>/<integrator>/N:<N>/{constraints,jacobian,hessian} for the NLP that
-/// `make` transcribes, evaluated at its initial guess (perturbed by up to 0.1 if `perturb`) and
-/// random multipliers. `points` = N K collocation points, for the per-point counter.
+/// Registers eval/<model>/<integrator>/N:<N>/{constraints,jacobian,hessian,jacobian_and_hessian}
+/// for the NLP that `make` transcribes, evaluated at its initial guess (perturbed by up to 0.1 if
+/// `perturb`) and random multipliers. jacobian_and_hessian is what Ipopt asks for at each
+/// iterate: the Jacobian, then the Hessian at the same point. `points` = N K collocation points,
+/// for the per-point counter.
 inline void register_eval(const std::string& model, const std::string& integrator, int N, int K,
                           std::function<collo::nlp::SparseNlp()> make, bool perturb) {
   const std::string key = "eval/" + model + "/" + integrator + "/N:" + std::to_string(N);
-  enum class Function { constraints, jacobian, hessian };
+  enum class Function { constraints, jacobian, hessian, jacobian_and_hessian };
   for (const auto& [name, function] :
        {std::pair{"constraints", Function::constraints}, std::pair{"jacobian", Function::jacobian},
-        std::pair{"hessian", Function::hessian}}) {
+        std::pair{"hessian", Function::hessian},
+        std::pair{"jacobian_and_hessian", Function::jacobian_and_hessian}}) {
     const Function f = function;
     const std::string full_name = key + "/" + name;
     benchmark::RegisterBenchmark(full_name.c_str(), [full_name, key, make, perturb, f, N,
@@ -152,13 +163,22 @@ inline void register_eval(const std::string& model, const std::string& integrato
       Eigen::VectorXd out(f == Function::constraints ? nlp.constraints()
                           : f == Function::jacobian  ? nlp.jacobian_pattern().size()
                                                      : nlp.hessian_pattern().size());
+      Eigen::VectorXd jacobian(nlp.jacobian_pattern().size());
+      int turn = 0;
       for (auto _ : state) {
-        if (f == Function::constraints)
-          nlp.constraint_values(p->x.data(), out.data());
-        else if (f == Function::jacobian)
-          nlp.jacobian_values(p->x.data(), out.data());
-        else
-          nlp.hessian_values(p->x.data(), 1.0, p->lambda.data(), out.data());
+        const double* x = p->x[turn].data();
+        turn = 1 - turn;
+        if (f == Function::constraints) {
+          nlp.constraint_values(x, out.data());
+        } else if (f == Function::jacobian) {
+          nlp.jacobian_values(x, out.data());
+        } else if (f == Function::hessian) {
+          nlp.hessian_values(x, 1.0, p->lambda.data(), out.data());
+        } else {
+          nlp.jacobian_values(x, jacobian.data());
+          nlp.hessian_values(x, 1.0, p->lambda.data(), out.data());
+          benchmark::DoNotOptimize(jacobian.data());
+        }
         benchmark::DoNotOptimize(out.data());
         benchmark::ClobberMemory();
       }

@@ -279,24 +279,29 @@ class Report:
         cases.insert(cases.index(("baleka", 5, 50)) + 1, ("baleka", 1, 100))
         for model, K, N in cases:
             key = f"eval/{model}/radau{K}/N:{N}"
-            c, j, h = (runs.get(f"{key}/{f}") for f in ("constraints", "jacobian", "hessian"))
+            c, j, h, jh = (runs.get(f"{key}/{f}") for f in
+                           ("constraints", "jacobian", "hessian", "jacobian_and_hessian"))
             if not (c or j or h):
                 continue
             any_run = next(r for r in (c, j, h) if r)
             if not any_run.ok:
-                rows.append([MODEL_TITLE[model], K, N, failure(any_run)] + [""] * 5)
+                rows.append([MODEL_TITLE[model], K, N, failure(any_run)] + [""] * 7)
                 continue
             rows.append([MODEL_TITLE[model], K, N, fmt_num(any_run["variables"])] +
-                        [fmt_time(r["per_point"]) if r and r.ok else "-" for r in (c, j, h)] +
-                        [fmt_time(h.real_seconds) if h and h.ok else "-",
-                         fmt_time(any_run.get("transcribe_s"))])
+                        [fmt_time(r["per_point"]) if r and r.ok else "-" for r in (c, j, h, jh)] +
+                        [fmt_time(r.real_seconds) if r and r.ok else "-" for r in (h, jh)] +
+                        [fmt_time(any_run.get("transcribe_s"))])
         files = [f for f in ("eval.json", "baleka_eval.json") if f in self.r.files]
         return "\n".join([
             self.provenance("eval", files, commands=False), "",
             "Per collocation point (time / N·K). Cart models at a perturbed guess, Baleka II at "
-            "its kinematic guess (1.5 m/s, the dissertation's contact order).", "",
+            "its kinematic guess (1.5 m/s, the dissertation's contact order). `Jacobian + "
+            "Hessian` is what Ipopt asks for at each iterate, the two at one point: for a model "
+            "of bodies (cart-pendulum, Baleka II) the Hessian reuses the bodies' motion the "
+            "Jacobian computed, so it costs less than the two apart.", "",
             table(["model", "K", "N", "variables", "constraints", "Jacobian", "Hessian",
-                   "Hessian (whole NLP)", "transcription"], rows)])
+                   "Jacobian + Hessian", "Hessian (whole NLP)", "Jacobian + Hessian (whole NLP)",
+                   "transcription"], rows)])
 
     def solve_rows(self, runs, model, accuracy):
         rows = []

@@ -138,6 +138,37 @@ TEST_CASE("termwise dynamics derivatives equal whole-point AD and finite differe
   CHECK(structured.hessian_pattern().size() <= opaque.hessian_pattern().size());
 }
 
+TEST_CASE("the bodies' motion shared by the Jacobian and the Hessian never goes stale",
+          "[transcription][structured][derivatives]") {
+  // The dynamics keep each body's motion from one call for the next at the same point: a call
+  // at another point must recompute it, whichever of the two comes first.
+  using Policy = collo::mechanics::LagrangianSystem<Arm>;
+  const auto reused = make_nlp<Policy>(2);
+  std::mt19937 rng(23);
+  std::uniform_real_distribution<double> unit(-1, 1);
+  const auto near_guess = [&] {
+    Eigen::VectorXd x = reused.initial_guess();
+    for (int i = 0; i < x.size(); ++i) x[i] += 0.5 * unit(rng);
+    return x;
+  };
+  const Eigen::VectorXd x1 = near_guess(), x2 = near_guess();
+  Eigen::VectorXd lambda(reused.constraints());
+  for (int i = 0; i < lambda.size(); ++i) lambda[i] = unit(rng);
+  const auto fresh_jacobian = [&](const Eigen::VectorXd& x) {
+    return dense_jacobian(make_nlp<Policy>(2), x);
+  };
+  const auto fresh_hessian = [&](const Eigen::VectorXd& x) {
+    return dense_hessian(make_nlp<Policy>(2), x, lambda);
+  };
+  // Jacobian at x1, then Hessian at x2, then both again at x1 in the other order.
+  CHECK((dense_jacobian(reused, x1) - fresh_jacobian(x1)).cwiseAbs().maxCoeff() == 0.0);
+  const Eigen::MatrixXd H2 = dense_hessian(reused, x2, lambda);
+  CHECK((H2 - fresh_hessian(x2)).cwiseAbs().maxCoeff() == 0.0);
+  CHECK((H2 - fresh_hessian(x1)).cwiseAbs().maxCoeff() > 1e-3);
+  CHECK((dense_hessian(reused, x1, lambda) - fresh_hessian(x1)).cwiseAbs().maxCoeff() == 0.0);
+  CHECK((dense_jacobian(reused, x2) - fresh_jacobian(x2)).cwiseAbs().maxCoeff() == 0.0);
+}
+
 TEST_CASE("a body's Jacobian and Hessian from q-derivatives equal the full-width ones",
           "[transcription][structured][derivatives]") {
   using namespace collo::mechanics;

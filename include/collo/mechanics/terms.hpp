@@ -101,16 +101,34 @@ struct Body {
   template <class S, class Z>
   S contracted(const Z& z, const std::array<double, rows>& w) const;
 
+  /// What the Jacobian and the Hessian both need: for x, y and the angle, the pose, its rate
+  /// J qd and its acceleration J qdd + qd^T H qd, each with its q-derivatives. A caller that
+  /// evaluates both at one point computes it once (detail::StructuredDynamics does).
+  struct Motion {
+    std::array<HessianJet<m>, 3> pose, rate, acceleration;
+  };
+  template <class Z>
+  Motion motion(const Z& z) const;
+
   /// d out_r / d z_c at rows * inputs entries (row-major), from derivatives in q alone.
   template <class Z>
-  void jacobian(const Z& z, std::array<double, rows * inputs>& jacobian) const;
+  void jacobian(const Z& z, std::array<double, rows * inputs>& jacobian) const {
+    jacobian_from(motion(z), jacobian);
+  }
+  void jacobian_from(const Motion& motion, std::array<double, rows * inputs>& jacobian) const;
 
   static constexpr int kHessianPairs = inputs * (inputs + 1) / 2;
   /// The Hessian of contracted() over the 3m inputs, packed as HessianJet<3m> packs it, from
   /// derivatives in q alone (width m, not 3m): used for Hessians of the Lagrangian.
   template <class Z>
   void contracted_hessian(const Z& z, const std::array<double, rows>& w,
-                          std::array<double, kHessianPairs>& hessian) const;
+                          std::array<double, kHessianPairs>& hessian) const {
+    contracted_hessian_from(z, motion(z), w, hessian);
+  }
+  /// As above, with motion(z) given.
+  template <class Z>
+  void contracted_hessian_from(const Z& z, const Motion& motion, const std::array<double, rows>& w,
+                               std::array<double, kHessianPairs>& hessian) const;
 
   /// The pose along the motion q + qd t + qdd t^2 / 2 at t = 0, with q_i given by
   /// `q_seed(i)` (a constant, or a variable of S): the .v[0].v[0] of each part is its
@@ -173,21 +191,37 @@ S Body<PoseFn, I...>::contracted(const Z& z, const std::array<double, rows>& w) 
 
 template <class PoseFn, int... I>
 template <class Z>
-void Body<PoseFn, I...>::jacobian(const Z& z, std::array<double, rows * inputs>& jacobian) const {
-  // r_i = sum_c mass_c (dp_c/dq_i) (a_c + g_c) with a = J qdd + qd^T H qd, so
-  //   dr_i/dq_j = mass_c (H_ij (a + g) + J_i da/dq_j),  dr_i/dqd_j = mass_c J_i 2 (H qd)_j,
-  //   dr_i/dqdd_j = mass_c J_i J_j,
-  // all from one evaluation of the pose along q + qd t + qdd t^2 / 2 over HessianJet<m> in q.
+auto Body<PoseFn, I...>::motion(const Z& z) const -> Motion {
+  // One evaluation of the pose along q + qd t + qdd t^2 / 2 over HessianJet<m> in q.
   using H = HessianJet<m>;
   using J2 = Jet<Jet<H, 1>, 1>;
   const Pose<J2> pt = pose_along_motion<H>(z, [&](int i) { return H(z[i], i); });
+  Motion out;
+  const std::array<const J2*, 3> parts{&pt.position[0], &pt.position[1], &pt.angle};
+  for (int c = 0; c < 3; ++c) {
+    out.pose[c] = parts[c]->a.a;
+    out.rate[c] = parts[c]->v[0].a;
+    out.acceleration[c] = parts[c]->v[0].v[0];
+  }
+  return out;
+}
+
+template <class PoseFn, int... I>
+void Body<PoseFn, I...>::jacobian_from(const Motion& motion,
+                                       std::array<double, rows * inputs>& jacobian) const {
+  // r_i = sum_c mass_c (dp_c/dq_i) (a_c + g_c) with a = J qdd + qd^T H qd, so
+  //   dr_i/dq_j = mass_c (H_ij (a + g) + J_i da/dq_j),  dr_i/dqd_j = mass_c J_i 2 (H qd)_j,
+  //   dr_i/dqdd_j = mass_c J_i J_j.
+  using H = HessianJet<m>;
   jacobian.fill(0.0);
-  const auto add_component = [&](double weight, double gravity_c, const J2& p) {
-    if (weight == 0.0) return;
-    const H& p0 = p.a.a;         // pose: gradient J, Hessian H
-    const H& v = p.v[0].a;       // J qd: gradient H qd
-    const H& acc = p.v[0].v[0];  // acceleration and its q-gradient
-    const double aa = acc.a + gravity_c;
+  const std::array<double, 3> weights{mass, mass, inertia}, gravities{0.0, gravity, 0.0};
+  for (int c = 0; c < 3; ++c) {
+    const double weight = weights[c];
+    if (weight == 0.0) continue;
+    const H& p0 = motion.pose[c];           // pose: gradient J, Hessian H
+    const H& v = motion.rate[c];            // J qd: gradient H qd
+    const H& acc = motion.acceleration[c];  // acceleration and its q-gradient
+    const double aa = acc.a + gravities[c];
     for (int i = 0; i < m; ++i) {
       double* row = jacobian.data() + i * inputs;
       const double wj = weight * p0.g[i];
@@ -197,16 +231,14 @@ void Body<PoseFn, I...>::jacobian(const Z& z, std::array<double, rows * inputs>&
         row[2 * m + j] += wj * p0.g[j];
       }
     }
-  };
-  add_component(mass, 0.0, pt.position[0]);
-  add_component(mass, gravity, pt.position[1]);
-  add_component(inertia, 0.0, pt.angle);
+  }
 }
 
 template <class PoseFn, int... I>
 template <class Z>
-void Body<PoseFn, I...>::contracted_hessian(const Z& z, const std::array<double, rows>& w,
-                                            std::array<double, kHessianPairs>& hessian) const {
+void Body<PoseFn, I...>::contracted_hessian_from(const Z& z, const Motion& motion,
+                                                 const std::array<double, rows>& w,
+                                                 std::array<double, kHessianPairs>& hessian) const {
   // phi = sum_c mass_c d_c (a_c + g_c) over c = x, y, angle, with d = D_w pose (the derivative
   // along w) and a the acceleration J qdd + qd^T (d2 pose/dq2) qd. phi is linear in qdd and
   // quadratic in qd, so every block of its Hessian is a product of q-derivatives:
@@ -224,18 +256,19 @@ void Body<PoseFn, I...>::contracted_hessian(const Z& z, const std::array<double,
   }
   Pose<HW> pw;
   pose(qw, pw);
-  using J2 = Jet<Jet<H, 1>, 1>;
-  const Pose<J2> pt = pose_along_motion<H>(z, [&](int i) { return H(z[i], i); });
 
   hessian.fill(0.0);
   constexpr auto packed = HessianJet<inputs>::index;
-  const auto add_component = [&](double weight, double gravity_c, const HW& d_w, const J2& p) {
-    if (weight == 0.0) return;
-    const H& d = d_w.v[0];       // D_w pose and its q-derivatives
-    const H& p0 = p.a.a;         // pose: J = p0.g, its Hessian p0.h
-    const H& v = p.v[0].a;       // J qd
-    const H& acc = p.v[0].v[0];  // J qdd + qd^T H qd
-    const double da = d.a, aa = acc.a + gravity_c;
+  const std::array<double, 3> weights{mass, mass, inertia}, gravities{0.0, gravity, 0.0};
+  const std::array<const HW*, 3> directional{&pw.position[0], &pw.position[1], &pw.angle};
+  for (int c = 0; c < 3; ++c) {
+    const double weight = weights[c];
+    if (weight == 0.0) continue;
+    const H& d = directional[c]->v[0];      // D_w pose and its q-derivatives
+    const H& p0 = motion.pose[c];           // pose: J = p0.g, its Hessian p0.h
+    const H& v = motion.rate[c];            // J qd
+    const H& acc = motion.acceleration[c];  // J qdd + qd^T H qd
+    const double da = d.a, aa = acc.a + gravities[c];
     for (int i = 0; i < m; ++i)
       for (int j = 0; j <= i; ++j)
         hessian[packed(i, j)] += weight * (d.hessian(i, j) * aa + d.g[i] * acc.g[j] +
@@ -248,10 +281,7 @@ void Body<PoseFn, I...>::contracted_hessian(const Z& z, const std::array<double,
     for (int j = 0; j < m; ++j)
       for (int k = 0; k <= j; ++k)
         hessian[packed(m + j, m + k)] += weight * 2.0 * da * p0.hessian(j, k);
-  };
-  add_component(mass, 0.0, pw.position[0], pt.position[0]);
-  add_component(mass, gravity, pw.position[1], pt.position[1]);
-  add_component(inertia, 0.0, pw.angle, pt.angle);
+  }
 }
 
 template <int... I, class PoseFn>

@@ -7,9 +7,18 @@
 // share of the Hessian; the whole point (for Baleka II about 50 variables) is never the
 // width. The residual of a point is the sum of its terms' contributions, so the Jacobian and the
 // Hessian are sums too, scattered into positions fixed once in structure().
+//
+// A term with a Motion (mechanics::Body: its pose, rate and acceleration with their
+// q-derivatives) shares it between the Jacobian and the Hessian: Ipopt evaluates both at each
+// iterate, and the Motion computed by the first is kept per point, with the inputs it was
+// computed at, for the second. A cached Motion is used only when those inputs are bitwise the
+// same, so the derivatives never depend on the order of the calls. The cache makes evaluating
+// one NLP from two threads at once unsafe (Ipopt does not).
 
+#include <cstring>
 #include <map>
 #include <tuple>
+#include <utility>
 #include <vector>
 
 #include "collo/ad/hessian_jet.hpp"
@@ -24,6 +33,29 @@ template <class Policy>
 concept TermwisePolicy = requires(const Policy& p) {
   p.terms();
   Policy::nz;
+};
+
+template <class Term>
+concept HasMotion = requires {
+  typename Term::Motion;
+};
+
+/// A term's Motion per point, and the inputs it was computed at.
+template <class Term>
+struct MotionCache {
+  std::vector<std::array<double, Term::inputs>> inputs;
+  std::vector<typename Term::Motion> motion;
+  std::vector<unsigned char> valid;
+};
+struct NoMotionCache {};
+template <class Term>
+using MotionCacheOf = std::conditional_t<HasMotion<Term>, MotionCache<Term>, NoMotionCache>;
+
+template <class Terms>
+struct MotionCaches;
+template <class... Term>
+struct MotionCaches<std::tuple<Term...>> {
+  using type = std::tuple<MotionCacheOf<Term>...>;
 };
 
 template <TermwisePolicy Policy>
@@ -52,6 +84,13 @@ class StructuredDynamics final : public nlp::Component {
     jacobian_begin_ = jacobian.size();
     jacobian_positions_.clear();
     hessian_positions_.clear();
+    for_each_term_and_cache([&](const auto&, auto& cache) {
+      if constexpr (requires { cache.valid; }) {
+        cache.inputs.resize(layout_.points());
+        cache.motion.resize(layout_.points());
+        cache.valid.assign(layout_.points(), 0);
+      }
+    });
     for (int k = 1; k < layout_.points(); ++k) {
       std::map<std::pair<int, int>, int> local;
       for_each_term([&](const auto& term) {
@@ -90,7 +129,7 @@ class StructuredDynamics final : public nlp::Component {
     std::fill(values + jacobian_begin_, values + jacobian_end_, 0.0);
     const int* pos = jacobian_positions_.data();
     for (int k = 1; k < layout_.points(); ++k)
-      for_each_term([&](const auto& term) {
+      for_each_term_and_cache([&](const auto& term, auto& cache) {
         using Term = std::decay_t<decltype(term)>;
         using J = Jet<double, Term::inputs>;
         constexpr auto inputs = Term::input_map();
@@ -101,7 +140,10 @@ class StructuredDynamics final : public nlp::Component {
           for (int c = 0; c < Term::inputs; ++c)
             z[c] = x[variable(k, mechanics::point_index<nq, nu>(inputs[c]))];
           std::array<double, Term::rows * Term::inputs> d;
-          term.jacobian(z, d);
+          if constexpr (HasMotion<Term>)
+            term.jacobian_from(motion_at(term, cache, k, z), d);
+          else
+            term.jacobian(z, d);
           for (int e = 0; e < Term::rows * Term::inputs; ++e) values[*pos++] += d[e];
         } else {
           // In an else branch, so that a term with its own jacobian() never instantiates this.
@@ -120,7 +162,7 @@ class StructuredDynamics final : public nlp::Component {
                    double* hessian_values) const override {
     const int* pos = hessian_positions_.data();
     for (int k = 1; k < layout_.points(); ++k)
-      for_each_term([&](const auto& term) {
+      for_each_term_and_cache([&](const auto& term, auto& cache) {
         using Term = std::decay_t<decltype(term)>;
         constexpr int W = Term::inputs;
         constexpr auto inputs = Term::input_map();
@@ -143,7 +185,10 @@ class StructuredDynamics final : public nlp::Component {
           for (int c = 0; c < W; ++c)
             z[c] = x[variable(k, mechanics::point_index<nq, nu>(inputs[c]))];
           std::array<double, pairs> h;
-          term.contracted_hessian(z, weight, h);
+          if constexpr (HasMotion<Term>)
+            term.contracted_hessian_from(z, motion_at(term, cache, k, z), weight, h);
+          else
+            term.contracted_hessian(z, weight, h);
           for (int i = 0; i < pairs; ++i) hessian_values[*pos++] += h[i];
         } else {
           // The full-width fallback, in an else branch so that it is not instantiated for a term
@@ -178,10 +223,32 @@ class StructuredDynamics final : public nlp::Component {
   void for_each_term(F&& f) const {
     std::apply([&](const auto&... term) { (f(term), ...); }, terms_);
   }
+  template <class F>
+  void for_each_term_and_cache(F&& f) const {
+    [&]<std::size_t... i>(std::index_sequence<i...>) {
+      (f(std::get<i>(terms_), std::get<i>(motion_caches_)), ...);
+    }
+    (std::make_index_sequence<std::tuple_size_v<Terms>>{});
+  }
 
+  /// The term's Motion at point k for inputs z: the cached one if z is bitwise what it was
+  /// computed at, else computed and cached.
+  template <class Term>
+  const typename Term::Motion& motion_at(const Term& term, MotionCache<Term>& cache, int k,
+                                         const std::array<double, Term::inputs>& z) const {
+    if (!cache.valid[k] || std::memcmp(cache.inputs[k].data(), z.data(), sizeof z) != 0) {
+      cache.motion[k] = term.motion(z);
+      cache.inputs[k] = z;
+      cache.valid[k] = 1;
+    }
+    return cache.motion[k];
+  }
+
+  using Terms = std::decay_t<decltype(std::declval<const Policy&>().terms())>;
   Policy policy_;
   // Built once: terms() returns fresh copies of every term (and what they capture).
-  std::decay_t<decltype(std::declval<const Policy&>().terms())> terms_;
+  Terms terms_;
+  mutable typename MotionCaches<Terms>::type motion_caches_;
   VariableLayout layout_;
   int first_row_ = 0;
   int jacobian_begin_ = 0, jacobian_end_ = 0;
