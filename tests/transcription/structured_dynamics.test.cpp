@@ -169,81 +169,15 @@ TEST_CASE("the bodies' motion shared by the Jacobian and the Hessian never goes 
   CHECK((dense_jacobian(reused, x2) - fresh_jacobian(x2)).cwiseAbs().maxCoeff() == 0.0);
 }
 
-TEST_CASE("a body's Jacobian and Hessian from q-derivatives equal the full-width ones",
-          "[transcription][structured][derivatives]") {
-  using namespace collo::mechanics;
-  // Three coordinates, a pose nonlinear in each, and an angle: every block of the Hessian of
-  // sum_i w_i r_i (q q, qd q, qd qd, qdd q) is nonzero.
-  const auto link = body<0, 1, 2>(0.7, 0.02, [](const auto& c, auto& pose) {
-    using std::cos;
-    using std::sin;
-    pose.position << c[0] + 0.8 * sin(c[1]) + 0.25 * sin(c[2]) * c[0],
-        -0.8 * cos(c[1]) - 0.25 * cos(c[2] + c[1]);
-    pose.angle = c[2] + 0.3 * sin(c[1]);
-  });
-  using Body = std::decay_t<decltype(link)>;
-  constexpr int W = Body::inputs;
-  std::mt19937 rng(11);
-  std::uniform_real_distribution<double> unit(-1, 1);
-  std::array<double, W> z;
-  for (double& v : z) v = unit(rng);
-  const std::array<double, 3> w{unit(rng), unit(rng), unit(rng)};
-
-  std::array<double, Body::kHessianPairs> structured;
-  link.contracted_hessian(z, w, structured);
-
-  using H = collo::HessianJet<W>;
-  std::array<H, W> zh;
-  for (int c = 0; c < W; ++c) zh[c] = H(z[c], c);
-  const H full = link.contracted<H>(zh, w);
-
-  const double h = 1e-4;
-  const auto phi = [&](std::array<double, W> at) { return link.contracted<double>(at, w); };
-  double worst_ad = 0, worst_fd = 0, largest = 0;
-  for (int i = 0; i < W; ++i)
-    for (int j = 0; j <= i; ++j) {
-      const double s = structured[H::index(i, j)];
-      worst_ad = std::max(worst_ad, std::abs(s - full.hessian(i, j)));
-      std::array<double, W> pp = z, pm = z, mp = z, mm = z;
-      pp[i] += h, pp[j] += h;
-      pm[i] += h, pm[j] -= h;
-      mp[i] -= h, mp[j] += h;
-      mm[i] -= h, mm[j] -= h;
-      const double fd = (phi(pp) - phi(pm) - phi(mp) + phi(mm)) / (4 * h * h);
-      worst_fd = std::max(worst_fd, std::abs(s - fd));
-      largest = std::max(largest, std::abs(s));
-    }
-  CHECK(worst_ad < 1e-12);
-  CHECK(worst_fd < 1e-5);
-  CHECK(largest > 0.1);
-  // The Jacobian from q-derivatives equals the full-width Jet's.
-  std::array<double, 3 * W> jacobian;
-  link.jacobian(z, jacobian);
-  using J = collo::Jet<double, W>;
-  std::array<J, W> zj;
-  for (int c = 0; c < W; ++c) zj[c] = J(z[c], c);
-  collo::Vector<J, 3> rows;
-  link.evaluate<J>(zj, rows);
-  double worst_jacobian = 0, largest_jacobian = 0;
-  for (int r = 0; r < 3; ++r)
-    for (int c = 0; c < W; ++c) {
-      worst_jacobian = std::max(worst_jacobian, std::abs(jacobian[r * W + c] - rows[r].v[c]));
-      largest_jacobian = std::max(largest_jacobian, std::abs(jacobian[r * W + c]));
-    }
-  CHECK(worst_jacobian < 1e-12);
-  CHECK(largest_jacobian > 0.1);
-  // qdd qdd and qdd qd are zero: the residual is linear in qdd.
-  for (int i = 6; i < 9; ++i)
-    for (int j = 3; j <= i; ++j) CHECK(structured[H::index(i, j)] == 0.0);
-}
-
 namespace {
 
-// A point force's structured Jacobian and contracted Hessian against the full-width duals of its
-// evaluate() and contracted(), and the Hessian against second differences of contracted().
-template <class Force>
-void check_point_force(const Force& force, unsigned seed) {
-  constexpr int W = Force::inputs, R = Force::rows;
+// A term's own Jacobian and contracted Hessian against the full-width duals of its evaluate()
+// and contracted(), and the Hessian against second differences of contracted(). The Hessian's
+// entries (i, j) with i >= zero_row and zero_column <= j <= i must be zero: inputs that enter
+// linearly (a body's qdd, a point force's forces).
+template <class Term>
+void check_term_derivatives(const Term& term, unsigned seed, int zero_row, int zero_column) {
+  constexpr int W = Term::inputs, R = Term::rows;
   std::mt19937 rng(seed);
   std::uniform_real_distribution<double> unit(-1, 1);
   std::array<double, W> z;
@@ -251,14 +185,14 @@ void check_point_force(const Force& force, unsigned seed) {
   std::array<double, R> w;
   for (double& v : w) v = unit(rng);
 
-  std::array<double, Force::kHessianPairs> structured;
-  force.contracted_hessian(z, w, structured);
+  std::array<double, Term::kHessianPairs> structured;
+  term.contracted_hessian(z, w, structured);
   using H = collo::HessianJet<W>;
   std::array<H, W> zh;
   for (int c = 0; c < W; ++c) zh[c] = H(z[c], c);
-  const H full = force.template contracted<H>(zh, w);
+  const H full = term.template contracted<H>(zh, w);
   const auto phi = [&](std::array<double, W> at) {
-    return force.template contracted<double>(at, w);
+    return term.template contracted<double>(at, w);
   };
   const double h = 1e-4;
   double worst_ad = 0, worst_fd = 0, largest = 0;
@@ -278,17 +212,16 @@ void check_point_force(const Force& force, unsigned seed) {
   CHECK(worst_ad < 1e-12);
   CHECK(worst_fd < 1e-5);
   CHECK(largest > 0.1);
-  // The forces enter linearly: their block of the Hessian is zero.
-  for (int i = Force::m; i < W; ++i)
-    for (int j = Force::m; j <= i; ++j) CHECK(structured[H::index(i, j)] == 0.0);
+  for (int i = zero_row; i < W; ++i)
+    for (int j = zero_column; j <= i; ++j) CHECK(structured[H::index(i, j)] == 0.0);
 
   std::array<double, R * W> jacobian;
-  force.jacobian(z, jacobian);
+  term.jacobian(z, jacobian);
   using J = collo::Jet<double, W>;
   std::array<J, W> zj;
   for (int c = 0; c < W; ++c) zj[c] = J(z[c], c);
   collo::Vector<J, R> rows;
-  force.template evaluate<J>(zj, rows);
+  term.template evaluate<J>(zj, rows);
   double worst_jacobian = 0, largest_jacobian = 0;
   for (int r = 0; r < R; ++r)
     for (int c = 0; c < W; ++c) {
@@ -301,6 +234,22 @@ void check_point_force(const Force& force, unsigned seed) {
 
 }  // namespace
 
+TEST_CASE("a body's Jacobian and Hessian from q-derivatives equal the full-width ones",
+          "[transcription][structured][derivatives]") {
+  using namespace collo::mechanics;
+  // Three coordinates, a pose nonlinear in each, and an angle: every block of the Hessian of
+  // sum_i w_i r_i (q q, qd q, qd qd, qdd q) is nonzero; qdd qd and qdd qdd are zero (linear in
+  // qdd).
+  const auto link = body<0, 1, 2>(0.7, 0.02, [](const auto& c, auto& pose) {
+    using std::cos;
+    using std::sin;
+    pose.position << c[0] + 0.8 * sin(c[1]) + 0.25 * sin(c[2]) * c[0],
+        -0.8 * cos(c[1]) - 0.25 * cos(c[2] + c[1]);
+    pose.angle = c[2] + 0.3 * sin(c[1]);
+  });
+  check_term_derivatives(link, 11, 6, 3);
+}
+
 TEST_CASE("a point force's Jacobian and Hessian from q-derivatives equal the full-width ones",
           "[transcription][structured][derivatives]") {
   using namespace collo::mechanics;
@@ -309,7 +258,11 @@ TEST_CASE("a point force's Jacobian and Hessian from q-derivatives equal the ful
     using std::sin;
     p << c[0] + 0.8 * sin(c[1]) + 0.5 * sin(c[2]) * c[0], -0.8 * cos(c[1]) - 0.5 * cos(c[2] + c[1]);
   };
-  SECTION("both components") { check_point_force(point_force<0, 1, 0, 1, 2>(tip, 1.7), 3); }
-  SECTION("x only, as a reaction") { check_point_force(point_force<1, -1, 0, 1, 2>(tip, -1.0), 5); }
-  SECTION("y only") { check_point_force(point_force<-1, 0, 0, 1, 2>(tip), 9); }
+  SECTION("both components") {
+    check_term_derivatives(point_force<0, 1, 0, 1, 2>(tip, 1.7), 3, 3, 3);
+  }
+  SECTION("x only, as a reaction") {
+    check_term_derivatives(point_force<1, -1, 0, 1, 2>(tip, -1.0), 5, 3, 3);
+  }
+  SECTION("y only") { check_term_derivatives(point_force<-1, 0, 0, 1, 2>(tip), 9, 3, 3); }
 }

@@ -39,6 +39,7 @@
 #include "collo/ad/hessian_jet.hpp"
 #include "collo/ad/jet.hpp"
 #include "collo/error.hpp"
+#include "collo/mechanics/terms.hpp"
 #include "collo/transcription/node_range.hpp"
 #include "collo/transcription/point_layout.hpp"
 
@@ -104,15 +105,8 @@ template <class Contact, std::size_t W>
 Vector<Jet<HessianJet<Contact::m>, 1>, 2> position_along_velocity(const Contact& c,
                                                                   const std::array<double, W>& z) {
   constexpr int m = Contact::m;
-  using H = HessianJet<m>;
-  using J = Jet<H, 1>;
-  Vector<J, m> q;
-  for (int i = 0; i < m; ++i) {
-    q[i] = J(H(z[i], i));
-    q[i].v[0] = H(z[m + i]);
-  }
-  Vector<J, 2> p;
-  c.position(q, p);
+  Vector<Jet<HessianJet<m>, 1>, 2> p;
+  c.position(mechanics::seeded_along<m>(z, z.data() + m), p);
   return p;
 }
 

@@ -69,6 +69,22 @@ Vector<S, M> segment(const Z& z, int offset) {
 
 }  // namespace detail
 
+/// q_i = z_i as the variables of HessianJet<m>, each with a derivative d_i along a direction:
+/// a function of these gives its value with q-gradient and q-Hessian (.a) and its derivative
+/// along d with the same q-derivatives (.v[0]).
+template <int m, class Z, class D>
+Vector<Jet<HessianJet<m>, 1>, m> seeded_along(const Z& z, const D& d) {
+  using H = HessianJet<m>;
+  Vector<Jet<H, 1>, m> q;
+  for (int i = 0; i < m; ++i) {
+    q[i] = Jet<H, 1>(H(z[i], i));
+    q[i].v[0] = H(d[i]);
+  }
+  return q;
+}
+
+namespace detail {}  // namespace detail
+
 /// A rigid body, or a rotor (mass 0), whose pose depends on coordinates I...
 template <class PoseFn, int... I>
 struct Body {
@@ -249,13 +265,8 @@ void Body<PoseFn, I...>::contracted_hessian_from(const Z& z, const Motion& motio
   // with HessianJet<m> over q carrying value, gradient and Hessian of each factor.
   using H = HessianJet<m>;
   using HW = Jet<H, 1>;
-  Vector<HW, m> qw;
-  for (int i = 0; i < m; ++i) {
-    qw[i] = HW(H(z[i], i));
-    qw[i].v[0] = H(w[i]);
-  }
   Pose<HW> pw;
-  pose(qw, pw);
+  pose(seeded_along<m>(z, w), pw);
 
   hessian.fill(0.0);
   constexpr auto packed = HessianJet<inputs>::index;
@@ -465,14 +476,8 @@ void PointForce<PointFn, FX, FY, I...>::contracted_hessian(
   // phi = -s sum_k f_k D_w p_k(q), D_w the derivative along w: its q q block is
   // -s sum_k f_k (D_w p_k)'', its f_k q block -s (D_w p_k)', its f f block zero.
   using H = HessianJet<m>;
-  using HW = Jet<H, 1>;
-  Vector<HW, m> qw;
-  for (int i = 0; i < m; ++i) {
-    qw[i] = HW(H(z[i], i));
-    qw[i].v[0] = H(w[i]);
-  }
-  Vector<HW, 2> p;
-  point(qw, p);
+  Vector<Jet<H, 1>, 2> p;
+  point(seeded_along<m>(z, w), p);
   hessian.fill(0.0);
   constexpr auto packed = HessianJet<inputs>::index;
   const std::array<int, 2> force{FX, FY};
