@@ -45,6 +45,7 @@ int main(int argc, char** argv) {
   app.require_subcommand(1);
   std::string integrator = "radau2", out;
   int nodes = 0, max_iter = 1000, print_level = 0;
+  int feasibility_iter = baleka::TransitionOptions{}.feasibility_max_iterations;
   bool json = false, fixed_steps = false;
   for (const char* name : {"high-drop", "low-drop", "leg-rotation"}) {
     CLI::App* sub = app.add_subcommand(name, std::string("validation task ") + name);
@@ -118,6 +119,11 @@ int main(int argc, char** argv) {
                     "single-leg stances after the acceleration's push-off; default 0 (one "
                     "push)" +
                         below_fast + ", else 2");
+    sub->add_option("--feasibility-iter", feasibility_iter,
+                    "iteration limit of each transition's first stage (a feasible point; J_T "
+                    "then starts from where it stopped)")
+        ->capture_default_str()
+        ->check(CLI::PositiveNumber);
     sub->add_option("--decel-nodes", pipe.deceleration.nodes, "N of the deceleration")
         ->capture_default_str();
     sub->add_option("--decel-duration", pipe.deceleration.duration, "TT of the deceleration [s]")
@@ -183,6 +189,8 @@ int main(int argc, char** argv) {
     const std::string name = app.get_subcommands().front()->get_name();
     if (locomotion.count(name)) {
       pipe.max_iterations = max_iter;
+      pipe.acceleration.feasibility_max_iterations = feasibility_iter;
+      pipe.deceleration.feasibility_max_iterations = feasibility_iter;
       if (name != "pipeline") {
         pipe.search = false;
         pipe.seeds = 0;

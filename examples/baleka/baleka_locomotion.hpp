@@ -229,6 +229,11 @@ struct TransitionOptions {
   /// Acceleration only: single-leg stances (A, B, A, ...; the last is B's) between the push-off
   /// and the end, for gaits too fast to reach in one push. 0: push, flight, land.
   int strides = 0;
+  /// Iteration limit of the first stage, which only has to come near the feasible set: J_T
+  /// starts from its last point whether or not it converged. At 1.5 m/s the acceleration's first
+  /// stage ran to 1000 iterations (61 s) without converging, and J_T then reached 0.857728 in
+  /// 36; stopped at 50, 150 or 300 iterations, J_T reached the same 0.857728 in 53, 54 and 41.
+  int feasibility_max_iterations = 150;
 };
 
 /// Standby (6.4): body at (0, 0.35) m, feet on the ground under the hips, at rest.
@@ -334,15 +339,20 @@ inline collo::Solution transition_guess(const Model& model, double T, const Eige
 // on the acceleration (adaptive barrier); docs/baleka.md has the two-stage counts.
 template <class MakeProblem>
 GaitResult solve_transition(MakeProblem make, const collo::Solution& guess,
-                            const collo::IpoptOptions& ipopt) {
+                            const TransitionOptions& t, const collo::IpoptOptions& ipopt) {
+  COLLO_CHECK(t.feasibility_max_iterations >= 1, "the transition's feasibility stage limit is "
+                                                     << t.feasibility_max_iterations
+                                                     << " iterations (expected >= 1)");
   const collo::IpoptOptions options = with_barrier(ipopt, Barrier::monotone);
+  collo::IpoptOptions feasibility_options = options;
+  feasibility_options.max_iter = std::min(options.max_iter, t.feasibility_max_iterations);
   GaitResult r;
   Problem feasibility = make(Cost::penalty);
   feasibility.set_guess(guess);
   // J_T starts from the feasibility stage's last point even when that stage did not converge:
   // at 1.5 m/s an acceleration whose first stage ended Infeasible_Problem_Detected (adaptive
   // barrier, 807 iterations) converged from there in 36.
-  r.penalty = collo::solve(feasibility, options);
+  r.penalty = collo::solve(feasibility, feasibility_options);
   Problem torque = make(Cost::penalty_and_torque);
   torque.set_guess(r.penalty.primal.size() > 0 ? r.penalty : guess);
   r.final = collo::solve(torque, options);
@@ -416,7 +426,7 @@ inline GaitResult accelerate(const Eigen::VectorXd& gait_start, bool a_starts_in
         problem.bound_final_state(lo, hi);
         return problem;
       },
-      guess, ipopt);
+      guess, t, ipopt);
 }
 
 /// Deceleration (5.3.3): from the gait's final state (10 % relaxation, x_b and deflections
@@ -454,7 +464,7 @@ inline GaitResult decelerate(const Eigen::VectorXd& gait_end, bool a_ends_in_con
           problem.bound_state(nq + i, 0.0, i == XB ? inf : 0.0, last_fifth);
         return problem;
       },
-      guess, ipopt);
+      guess, t, ipopt);
 }
 
 // --------------------------------------------------------------------------- stitching

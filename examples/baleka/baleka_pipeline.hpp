@@ -205,6 +205,9 @@ inline PipelineResult run_pipeline(const PipelineOptions& o, std::ostream& log,
                    {"threads", o.threads},
                    {"seed_fraction", o.seed_fraction},
                    {"max_iterations", o.max_iterations},
+                   {"feasibility_max_iterations",
+                    {{"acceleration", o.acceleration.feasibility_max_iterations},
+                     {"deceleration", o.deceleration.feasibility_max_iterations}}},
                    {"cycles", o.cycles},
                    {"rate_hz", o.rate_hz}};
 

@@ -195,6 +195,7 @@ TEST_CASE("Baleka acceleration and deceleration stitch with the gait into one tr
                                                     (*o.contact_b)[1], t, baleka::ipopt_options());
   INFO("acceleration: " << acc.final.solver_status << " " << acc.final.worst_violation);
   REQUIRE(acc.final.solver_status == "Solve_Succeeded");
+  CHECK(acc.penalty.iterations <= t.feasibility_max_iterations);
   t.duration = 0.5;
   const baleka::GaitResult dec =
       baleka::decelerate(baleka::swap_legs(g.x.bottomRows(1).transpose()), (*o.contact_b)[N],
@@ -321,6 +322,12 @@ TEST_CASE("Baleka gait options are checked by name", "[baleka][locomotion][error
   o.contact_a = baleka::schedule_between(10, 0, 1);
   CHECK_THROWS_WITH(baleka::make_gait(baleka::detail::gait_model(o), o, baleka::Cost::penalty),
                     Catch::Contains("contact schedule has 11 entries"));
+  baleka::TransitionOptions t;
+  t.nodes = 10;
+  t.feasibility_max_iterations = 0;
+  CHECK_THROWS_WITH(
+      baleka::accelerate(baleka::standby_state(Model()), true, true, t, baleka::ipopt_options()),
+      Catch::Contains("feasibility stage limit is 0 iterations"));
 }
 
 TEST_CASE("Baleka barrier choice: per problem, unless the caller chose", "[baleka][locomotion]") {
