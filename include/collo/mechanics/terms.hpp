@@ -382,6 +382,8 @@ struct PointForce {
                 "collo: a point force's coordinate list repeats an index");
   static constexpr int m = sizeof...(I);
   static constexpr int nforce = (FX >= 0) + (FY >= 0);
+  /// The input slot of f_FX and of f_FY (after the m coordinates), -1 for an absent component.
+  static constexpr std::array<int, 2> force_slot{FX >= 0 ? m : -1, FY >= 0 ? m + (FX >= 0) : -1};
   static constexpr int inputs = m + nforce;
   static constexpr int rows = m;
   static constexpr bool nonlinear = true;
@@ -393,9 +395,8 @@ struct PointForce {
     std::array<std::pair<Part, int>, inputs> a{};
     constexpr std::array<int, m> c{I...};
     for (int i = 0; i < m; ++i) a[i] = {Part::q, c[i]};
-    int k = m;
-    if (FX >= 0) a[k++] = {Part::f, FX};
-    if (FY >= 0) a[k++] = {Part::f, FY};
+    if (FX >= 0) a[force_slot[0]] = {Part::f, FX};
+    if (FY >= 0) a[force_slot[1]] = {Part::f, FY};
     return a;
   }
   template <class S, class Z>
@@ -408,9 +409,8 @@ struct PointForce {
     }
     Vector<J1, 2> p;
     point(qw, p);
-    int k = m;
-    const S fx = FX >= 0 ? S(z[k++]) : S(0.0);
-    const S fy = FY >= 0 ? S(z[k]) : S(0.0);
+    const S fx = FX >= 0 ? S(z[force_slot[0]]) : S(0.0);
+    const S fy = FY >= 0 ? S(z[force_slot[1]]) : S(0.0);
     return -scale * (p[0].v[0] * fx + p[1].v[0] * fy);
   }
 
@@ -433,9 +433,8 @@ struct PointForce {
     for (int i = 0; i < m; ++i) qj[i] = JQ(z[i], i);
     Vector<JQ, 2> p;
     point(qj, p);
-    int k = m;
-    const S fx = FX >= 0 ? S(z[k++]) : S(0.0);
-    const S fy = FY >= 0 ? S(z[k]) : S(0.0);
+    const S fx = FX >= 0 ? S(z[force_slot[0]]) : S(0.0);
+    const S fy = FY >= 0 ? S(z[force_slot[1]]) : S(0.0);
     for (int i = 0; i < m; ++i) out[i] = -scale * (p[0].v[i] * fx + p[1].v[i] * fy);
   }
 };
@@ -451,20 +450,14 @@ void PointForce<PointFn, FX, FY, I...>::jacobian(
   for (int i = 0; i < m; ++i) qh[i] = H(z[i], i);
   Vector<H, 2> p;
   point(qh, p);
-  const std::array<int, 2> force{FX, FY};
-  std::array<double, 2> f{0.0, 0.0};
-  std::array<int, 2> column{-1, -1};
-  for (int k = 0, c = m; k < 2; ++k)
-    if (force[k] >= 0) {
-      column[k] = c;
-      f[k] = z[c++];
-    }
+  const std::array<double, 2> f{FX >= 0 ? double(z[force_slot[0]]) : 0.0,
+                                FY >= 0 ? double(z[force_slot[1]]) : 0.0};
   for (int i = 0; i < m; ++i) {
     double* row = jacobian.data() + i * inputs;
     for (int j = 0; j < m; ++j)
       row[j] = -scale * (f[0] * p[0].hessian(i, j) + f[1] * p[1].hessian(i, j));
     for (int k = 0; k < 2; ++k)
-      if (column[k] >= 0) row[column[k]] = -scale * p[k].g[i];
+      if (force_slot[k] >= 0) row[force_slot[k]] = -scale * p[k].g[i];
   }
 }
 
@@ -480,15 +473,14 @@ void PointForce<PointFn, FX, FY, I...>::contracted_hessian(
   point(seeded_along<m>(z, w), p);
   hessian.fill(0.0);
   constexpr auto packed = HessianJet<inputs>::index;
-  const std::array<int, 2> force{FX, FY};
-  for (int k = 0, c = m; k < 2; ++k) {
-    if (force[k] < 0) continue;
+  for (int k = 0; k < 2; ++k) {
+    const int c = force_slot[k];
+    if (c < 0) continue;
     const H& d = p[k].v[0];
     const double fk = z[c];
     for (int i = 0; i < m; ++i)
       for (int j = 0; j <= i; ++j) hessian[packed(i, j)] += -scale * fk * d.hessian(i, j);
     for (int j = 0; j < m; ++j) hessian[packed(c, j)] = -scale * d.g[j];
-    ++c;
   }
 }
 

@@ -93,7 +93,7 @@ class StructuredDynamics final : public nlp::Component {
     });
     for (int k = 1; k < layout_.points(); ++k) {
       std::map<std::pair<int, int>, int> local;
-      for_each_term([&](const auto& term) {
+      for_each_term_and_cache([&](const auto& term, auto&) {
         using Term = std::decay_t<decltype(term)>;
         constexpr auto inputs = Term::input_map();
         constexpr auto coords = Term::coordinates();
@@ -218,10 +218,6 @@ class StructuredDynamics final : public nlp::Component {
   // z = [q, qd, qdd, u, f] is the prefix [x, w] of the point's variables.
   int variable(int point, int e) const {
     return e < 2 * nq ? layout_.state(point, e) : layout_.stage(point, e - 2 * nq);
-  }
-  template <class F>
-  void for_each_term(F&& f) const {
-    std::apply([&](const auto&... term) { (f(term), ...); }, terms_);
   }
   template <class F>
   void for_each_term_and_cache(F&& f) const {
