@@ -15,6 +15,10 @@ packages=(
   libopenblas0-serial
   catch2 libbenchmark-dev libcli11-dev nlohmann-json3-dev
   clang-format
+  # MuJoCo 2.2.2: the physical simulation of the Baleka example (optional CMake dependency).
+  libmujoco-dev
+  # Plots of every run (scripts/baleka_plots.py) and the headless-browser test of the animation.
+  python3-matplotlib chromium
 )
 
 missing=()
