@@ -34,9 +34,7 @@ baleka::GaitOptions gait_options(const collo::ButcherTableau& tableau, int N) {
   const baleka::GaitOptions setup = baleka::radau_setup(o.speed, N);
   o.duration = setup.duration;
   o.min_body_height = setup.min_body_height;
-  const baleka::GuessPattern order = baleka::default_pattern(o.speed, N);
-  o.contact_a = order.a;
-  o.contact_b = order.b;
+  baleka::use_dissertation_order(o, baleka::speed_class(o.speed));
   return o;
 }
 

@@ -92,6 +92,19 @@ if(TARGET baleka)
   collo_add_cli_test(NAME baleka-pipeline-failure EXIT 1 MATCH "ended with Maximum_Iterations_Exceeded; no results written"
     NO_FILE ${CMAKE_CURRENT_BINARY_DIR}/baleka-failed-out
     COMMAND ${bk} pipeline --no-search --nodes 10 --max-iter 2 --out ${CMAKE_CURRENT_BINARY_DIR}/baleka-failed-out)
+  # Run lengths, rotor model and touchdown limits are refused before any solve.
+  collo_add_cli_test(NAME baleka-negative-cycles EXIT 2 MATCH "run length is -1 cycles"
+    COMMAND ${bk} stitch --cycles -1)
+  collo_add_cli_test(NAME baleka-negative-distance EXIT 2 MATCH "run length is -5 m"
+    COMMAND ${bk} stitch --distance -5)
+  collo_add_cli_test(NAME baleka-distance-and-cycles EXIT 2 MATCH "excludes"
+    COMMAND ${bk} pipeline --distance 10 --cycles 2)
+  collo_add_cli_test(NAME baleka-bad-rotor EXIT 2 MATCH "--rotor-inertia"
+    COMMAND ${bk} gait --rotor-inertia heavy)
+  collo_add_cli_test(NAME baleka-bad-touchdown-speed EXIT 2 MATCH "--touchdown-speed"
+    COMMAND ${bk} gait --touchdown-speed -1)
+  collo_add_cli_test(NAME baleka-touchdown-without-order EXIT 2 MATCH "needs both feet's contact orders"
+    COMMAND ${bk} gait --touchdown-speed 0.5 --nodes 10)
 endif()
 
 if(TARGET cartpole)

@@ -88,11 +88,24 @@ int main(int argc, char** argv) {
       ->add_option("--transition-nodes", gait.transition_nodes,
                    "nodes i = 1..n of the torque transition (eq. 36)")
       ->capture_default_str();
+  const auto add_touchdown_options = [](CLI::App* sub, baleka::TouchdownLimits& limits) {
+    sub->add_option("--touchdown-speed", limits.max_foot_speed,
+                    "largest downward foot speed before each scheduled stance [m/s] (default: "
+                    "no limit)")
+        ->check(CLI::PositiveNumber);
+    sub->add_option("--grf-rate", limits.max_grf_rate,
+                    "largest rate of change of GRF_y between collocation points [N/s] (default: "
+                    "no limit)")
+        ->check(CLI::PositiveNumber);
+  };
+  add_touchdown_options(gait_cmd, gait.touchdown);
   bool legs_only_periodicity = false;
   gait_cmd->add_flag("--legs-only-periodicity", legs_only_periodicity,
                      "eq. 35 as written: only the legs' states periodic, not y_b and the body's "
                      "velocities (to compare with the dissertation)");
   baleka::PipelineOptions pipe;
+  double run_distance = pipe.run_length.value, run_duration = 0;
+  int run_cycles = 0;
   bool no_search = false;
   std::map<std::string, CLI::App*> locomotion;
   for (const char* name : {"pipeline", "accelerate", "decelerate", "stitch"}) {
@@ -128,9 +141,19 @@ int main(int argc, char** argv) {
         ->capture_default_str();
     sub->add_option("--decel-duration", pipe.deceleration.duration, "TT of the deceleration [s]")
         ->capture_default_str();
-    sub->add_option("--cycles", pipe.cycles, "full gait cycles in the stitched trajectory")
-        ->capture_default_str();
+    CLI::Option* distance =
+        sub->add_option("--distance", run_distance,
+                        "length of the stitched run [m]: as many gait cycles as it takes (default "
+                        "one full rotation of the boom, 2 pi Rx)")
+            ->capture_default_str();
+    CLI::Option* duration = sub->add_option(
+        "--duration", run_duration, "length of the stitched run [s], instead of --distance");
+    CLI::Option* cycles = sub->add_option(
+        "--cycles", run_cycles, "full gait cycles in the stitched run, instead of --distance");
+    distance->excludes(duration)->excludes(cycles);
+    duration->excludes(cycles);
     sub->add_option("--rate", pipe.rate_hz, "controller export rate [Hz]")->capture_default_str();
+    add_touchdown_options(sub, pipe.touchdown);
     sub->add_flag("--json", json, "print the JSON summary as one line at the end");
     if (std::string(name) == "pipeline") {
       sub->add_flag("--no-search", no_search, "skip the BWE search; use algorithms 1-3's order");
@@ -169,6 +192,13 @@ int main(int argc, char** argv) {
   topspeed->add_option("--max-iter", max_iter, "Ipopt iteration limit per stage")
       ->capture_default_str();
   topspeed->add_flag("--json", json, "print one line of JSON with the result");
+  std::string rotor_inertia = "reflected";
+  for (CLI::App* sub : app.get_subcommands([](CLI::App*) { return true; }))
+    sub->add_option("--rotor-inertia", rotor_inertia,
+                    "reflected (N_GR^2 I, the physical rotor) or printed (eq. 8's N_GR I, to "
+                    "compare with the dissertation)")
+        ->check(CLI::IsMember({"reflected", "printed"}))
+        ->capture_default_str();
   const std::string first = argc > 1 ? argv[1] : "";
   const std::vector<std::string> commands = {"high-drop",  "low-drop", "leg-rotation",
                                              "gait",       "pipeline", "accelerate",
@@ -187,6 +217,9 @@ int main(int argc, char** argv) {
   }
   try {
     const std::string name = app.get_subcommands().front()->get_name();
+    baleka::Parameters parameters;
+    parameters.reflected_rotor_inertia = rotor_inertia == "reflected";
+    gait.parameters = pipe.parameters = parameters;
     if (locomotion.count(name)) {
       pipe.max_iterations = max_iter;
       pipe.acceleration.feasibility_max_iterations = feasibility_iter;
@@ -202,6 +235,12 @@ int main(int argc, char** argv) {
       // The acceleration's TT and strides follow the speed class unless given.
       const baleka::TransitionOptions setup = baleka::acceleration_setup(pipe.speed);
       CLI::App* sub = locomotion[name];
+      using Kind = baleka::RunLength::Kind;
+      pipe.run_length = sub->count("--duration") ? baleka::RunLength{Kind::duration, run_duration}
+                        : sub->count("--cycles")
+                            ? baleka::RunLength{Kind::cycles, static_cast<double>(run_cycles)}
+                            : baleka::RunLength{Kind::distance, run_distance};
+      pipe.run_length.check();
       if (sub->count("--accel-duration") == 0) pipe.acceleration.duration = setup.duration;
       if (sub->count("--accel-strides") == 0) pipe.acceleration.strides = setup.strides;
       const baleka::PipelineResult r = baleka::run_pipeline(pipe, std::cout);
@@ -224,11 +263,9 @@ int main(int argc, char** argv) {
       std::map<double, std::pair<SpeedClass, collo::Solution>> solved_gaits;
       const auto solve_with = [&](double v, SpeedClass cls) {
         baleka::GaitOptions o = baleka::radau_setup(baleka::class_speed(cls), top_nodes);
+        o.parameters = parameters;
         o.speed = v;
-        const baleka::GuessPattern order =
-            baleka::default_pattern(baleka::class_speed(cls), top_nodes);
-        o.contact_a = order.a;
-        o.contact_b = order.b;
+        baleka::use_dissertation_order(o, cls);
         const collo::Solution* guess = nullptr;
         double guess_speed = 0;
         for (const auto& [speed, entry] : solved_gaits)
@@ -304,9 +341,7 @@ int main(int argc, char** argv) {
       COLLO_CHECK(gait_schedule == "none" || gait_schedule == "dissertation",
                   "--schedule '" << gait_schedule << "' (expected none or dissertation)");
       if (gait_schedule == "dissertation") {
-        const baleka::GuessPattern order = baleka::default_pattern(gait.speed, N);
-        gait.contact_a = order.a;
-        gait.contact_b = order.b;
+        baleka::use_dissertation_order(gait, baleka::speed_class(gait.speed));
       }
       collo::IpoptOptions ipopt = baleka::ipopt_options(max_iter, print_level);
       const auto apply = [](collo::IpoptOptions& ipopt, const std::vector<std::string>& settings) {
@@ -368,7 +403,7 @@ int main(int argc, char** argv) {
     const baleka::Task task = name == "high-drop"  ? baleka::Task::high_drop
                               : name == "low-drop" ? baleka::Task::low_drop
                                                    : baleka::Task::leg_rotation;
-    const baleka::Model model;
+    const baleka::Model model(parameters);
     baleka::ProblemOptions options;
     options.tableau = collo::integrator_from_name(integrator);
     options.nodes = nodes > 0 ? nodes : baleka::setup_of(task).nodes;
@@ -385,6 +420,14 @@ int main(int argc, char** argv) {
       j["variables"] = s.variables;
       j["constraints"] = s.constraints;
       j["penalty_stage"] = stage_json(r.penalty);
+      if (task == baleka::Task::low_drop && s.success()) {
+        const baleka::Impact im = baleka::impact_of(model, s);
+        j["impact"] = {
+            {"touchdown_time", im.touchdown_time},    {"peak_GRF_y", im.peak_grf_y},
+            {"peak_GRF_y_10ms", im.peak_grf_y_10ms},  {"impulse", im.impulse},
+            {"impact_seconds", im.impact_seconds},    {"body_speed_before", im.body_speed_before},
+            {"body_speed_after", im.body_speed_after}};
+      }
       std::cout << j.dump() << std::endl;
     } else {
       for (const auto& [label, stage] :
@@ -394,6 +437,17 @@ int main(int argc, char** argv) {
                     stage->solve_seconds, stage->eval_seconds);
       std::printf("size                   %d variables, %d constraints, t[N] = %.4f s\n",
                   s.variables, s.constraints, s.final_time());
+      for (const collo::Solution* st : {&r.penalty, &r.final})
+        if (!st->worst_violation.empty())
+          std::printf("worst violation: %s\n", st->worst_violation.c_str());
+      if (task == baleka::Task::low_drop && s.success()) {
+        const baleka::Impact im = baleka::impact_of(model, s);
+        std::printf(
+            "impact                 touchdown at %.4f s, GRF_y peak %.1f N per foot (10 ms mean "
+            "%.1f N), impulse %.3f N s (both feet), Y_b' %.3f -> %.3f m/s over %.1f ms\n",
+            im.touchdown_time, im.peak_grf_y, im.peak_grf_y_10ms, im.impulse, im.body_speed_before,
+            im.body_speed_after, 1e3 * im.impact_seconds);
+      }
     }
     if (!s.success()) {
       std::cerr << "error: the solver ended with " << s.solver_status

@@ -43,6 +43,26 @@ struct GaitOptions {
   /// Solve in a child process (collo/solvers/isolated.hpp), so that several gaits can be solved
   /// at once: Debian's MUMPS is not thread-safe.
   bool isolated = false;
+  /// The robot (its knee_max is replaced by knee_max_deg).
+  Parameters parameters{};
+  TouchdownLimits touchdown{};  ///< off by default
+
+  /// Conditions at n = 1 as one of algorithms 1-3 states them (dissertation_order()): whose
+  /// deflection and its rate are zero, and how high each foot is at least [m]. Without them, the
+  /// generic rule: every foot not scheduled in contact at n = 1 has zero deflection, and one
+  /// scheduled in flight there is at least flight_clearance high (5.3.1's BWE setup).
+  struct StartConditions {
+    std::array<bool, 2> zero_deflection;  ///< feet A, B
+    std::array<double, 2> min_height;     ///< PF_y of feet A, B at n = 1 [m]
+  };
+  std::optional<StartConditions> start;
+  /// A foot held at least `height` above the ground at the nodes first * N < n < last * N
+  /// (algorithm 3's PF_YB > 0.03 m while foot A is down).
+  struct Clearance {
+    int foot;  ///< 0: A, 1: B
+    double first, last, height;
+  };
+  std::vector<Clearance> clearances;
 };
 
 /// A contact schedule for N nodes: in contact for first * N <= n < last * N, as the
@@ -83,7 +103,7 @@ inline Eigen::VectorXd swap_legs(const Eigen::VectorXd& x) {
 
 namespace detail {
 inline Model gait_model(const GaitOptions& o) {
-  Parameters p;
+  Parameters p = o.parameters;
   p.knee_max = o.knee_max_deg * std::numbers::pi / 180.0;
   return Model(p);
 }
@@ -145,6 +165,30 @@ inline GuessPattern default_pattern(double speed, int nodes) {
   // weight times the half gait. The dissertation's 4.0 m/s gait has a 271 N peak GRF against the
   // 380 N mean stance force that would need. We widen the stance to 0.35 N <= n < 0.75 N.
   return {schedule_between(nodes, 0.35, 0.75), schedule_between(nodes, 2.0, 2.0)};
+}
+
+/// Algorithms 1-3 for a speed class, line by line where the code can follow them
+/// (docs/baleka.md, "Algorithms 1-3, line by line"): the class's contact order, and at n = 1
+/// the deflection and foot height conditions the algorithm states.
+///   1 (walk):     Delta_B = Delta_B' = 0, PF_YB > 0.05 m
+///   2 (run):      Delta_B = Delta_B' = 0, PF_YB > 0.03 m
+///   3 (fast run): Delta_A = Delta_A' = 0, and PF_YB > 0.03 m for 0.45 N < n < 0.65 N
+/// Two departures, both measured on the 4.0 m/s gait (N = 25): algorithm 3 leaves Delta_B free,
+/// and the solver then started foot B's sole at Delta_B' = -928 m/s, its momentum carrying half
+/// the weight's impulse over the half gait, so Delta_B = Delta_B' = 0 too; and every foot starts
+/// on or above the ground (PF_y >= 0 at n = 1; foot B started 13 mm below it).
+inline void use_dissertation_order(GaitOptions& o, SpeedClass c) {
+  const GuessPattern order = default_pattern(class_speed(c), o.nodes);
+  o.contact_a = order.a;
+  o.contact_b = order.b;
+  o.clearances.clear();
+  if (c == SpeedClass::fast_run) {
+    o.start = GaitOptions::StartConditions{{true, true}, {0.0, 0.0}};
+    o.clearances.push_back({1, 0.45, 0.65, 0.03});
+  } else {
+    o.start =
+        GaitOptions::StartConditions{{false, true}, {0.0, c == SpeedClass::walk ? 0.05 : 0.03}};
+  }
 }
 
 namespace detail {
@@ -384,6 +428,7 @@ inline Problem make_gait(const Model& model, const GaitOptions& o, Cost cost) {
   po.closure_at_start = false;
   po.schedule_a = o.contact_a;
   po.schedule_b = o.contact_b;
+  po.touchdown = o.touchdown;
   Problem problem = make_problem(model, po);
   const Kinematics k = model.kinematics();
   const Parameters& p = model.parameters();
@@ -404,28 +449,45 @@ inline Problem make_gait(const Model& model, const GaitOptions& o, Cost cost) {
     problem.link_stage_variables(i, kStageU + T_URB, N - i - 1, kStageU + T_URA);
   }
 
-  // Initial conditions at n = 1 (5.3.1): x_b = 0, feet x <= 0.05 m; deflections and their rates
-  // zero for every foot that is not scheduled in contact there (all feet without a schedule).
+  // Initial conditions at n = 1 (5.3.1): x_b = 0, feet x <= 0.05 m; the deflections and foot
+  // heights of o.start, or of the generic rule (see GaitOptions::start).
   problem.fix_initial_state(XB, 0.0);
   const std::optional<collo::contact::Schedule>* schedules[2] = {&o.contact_a, &o.contact_b};
   const LegIndex legs[2] = {kLegA, kLegB};
+  const auto foot_of = [k](const LegIndex& leg) {
+    return [k, leg](const auto& pt, auto& g) {
+      const auto& q = pt.q;
+      g = k.foot(q[XB], q[YB], q[leg.ur], q[leg.lr], q[leg.deflection]);
+    };
+  };
+  const auto foot_reads = [](const LegIndex& leg) {
+    return std::array<int, 5>{PI::q(XB), PI::q(YB), PI::q(leg.ur), PI::q(leg.lr),
+                              PI::q(leg.deflection)};
+  };
   for (int l = 0; l < 2; ++l) {
     const LegIndex leg = legs[l];
     const bool starts_in_contact = *schedules[l] && (**schedules[l])[1];
-    if (!starts_in_contact) {
+    const bool zero_deflection = o.start ? o.start->zero_deflection[l] : !starts_in_contact;
+    if (zero_deflection) {
       problem.fix_initial_state(leg.deflection, 0.0);
       problem.fix_initial_state(nq + leg.deflection, 0.0);
     }
-    const double clearance = *schedules[l] && !starts_in_contact ? o.flight_clearance : -inf;
-    problem.add_path_constraint<2>(
-        [k, leg](const auto& pt, auto& g) {
-          const auto& q = pt.q;
-          g = k.foot(q[XB], q[YB], q[leg.ur], q[leg.lr], q[leg.deflection]);
-        },
-        Eigen::Vector2d(-inf, clearance), Eigen::Vector2d(o.start_foot_x, inf),
-        std::array<int, 5>{PI::q(XB), PI::q(YB), PI::q(leg.ur), PI::q(leg.lr),
-                           PI::q(leg.deflection)},
-        collo::NodeRange::only(0));
+    const double clearance = o.start                               ? o.start->min_height[l]
+                             : *schedules[l] && !starts_in_contact ? o.flight_clearance
+                                                                   : -inf;
+    problem.add_path_constraint<2>(foot_of(leg), Eigen::Vector2d(-inf, clearance),
+                                   Eigen::Vector2d(o.start_foot_x, inf), foot_reads(leg),
+                                   collo::NodeRange::only(0));
+  }
+  for (const GaitOptions::Clearance& c : o.clearances) {
+    COLLO_CHECK(c.foot == 0 || c.foot == 1, "clearance foot is " << c.foot << " (expected 0 or 1)");
+    // Nodes strictly inside (first N, last N), as the algorithms' "n > 0.45 N and n < 0.65 N".
+    const int first = static_cast<int>(std::floor(c.first * N)) + 1;
+    const int last = static_cast<int>(std::ceil(c.last * N)) - 1;
+    if (first > last) continue;
+    problem.add_path_constraint<2>(foot_of(legs[c.foot]), Eigen::Vector2d(-inf, c.height),
+                                   Eigen::Vector2d(inf, inf), foot_reads(legs[c.foot]),
+                                   collo::NodeRange{first, last});
   }
   problem.bound_state(YB, o.min_body_height,
                       p.boom_pivot_height + p.boom_valid_fraction * p.boom_radius_y);

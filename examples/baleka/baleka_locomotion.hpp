@@ -131,18 +131,24 @@ inline Candidate search_candidate(std::string label, const GaitOptions& o, GaitO
 inline std::vector<Candidate> search_contact_order(double speed, int nodes, int radau_nodes,
                                                    const collo::IpoptOptions& search_ipopt,
                                                    const collo::IpoptOptions& ipopt,
-                                                   const Progress& progress, int threads = 1) {
+                                                   const Progress& progress, int threads = 1,
+                                                   const Parameters& parameters = {},
+                                                   const TouchdownLimits& touchdown = {}) {
   const std::vector<SearchSetup> setups = table4_setups(speed);
   const int count = static_cast<int>(setups.size());
   std::mutex progress_mutex;
   auto results = collo::run_restarts(count, 0, threads, [&](int i, std::uint64_t) {
     GaitOptions o = search_setup(speed, nodes, setups[i]);
+    o.parameters = parameters;
     o.isolated = threads > 1;
     char label[128];
     std::snprintf(label, sizeof label,
                   "search %d/%d: bwe N = %d, TT %.2f s, knees <= %.0f deg, then radau2 N = %d",
                   i + 1, count, nodes, o.duration, o.knee_max_deg, radau_nodes);
-    Candidate c = search_candidate(label, o, radau_setup(speed, radau_nodes), search_ipopt, ipopt);
+    GaitOptions radau = radau_setup(speed, radau_nodes);
+    radau.parameters = parameters;
+    radau.touchdown = touchdown;
+    Candidate c = search_candidate(label, o, radau, search_ipopt, ipopt);
     if (progress) {
       const std::lock_guard<std::mutex> lock(progress_mutex);
       progress(std::string(label) + ": " + stage_summary(c.result));
@@ -175,7 +181,7 @@ inline collo::Solution perturbed_guess(const collo::Solution& around, const Gait
                                        double fraction, std::uint64_t seed) {
   collo::Solution g = around;
   g.primal.resize(0);  // interpolate, do not copy the NLP vector
-  const Parameters p;
+  const Parameters& p = o.parameters;
   struct Range {
     int index;
     double lo, hi;
@@ -234,6 +240,9 @@ struct TransitionOptions {
   /// stage ran to 1000 iterations (61 s) without converging, and J_T then reached 0.857728 in
   /// 36; stopped at 50, 150 or 300 iterations, J_T reached the same 0.857728 in 53, 54 and 41.
   int feasibility_max_iterations = 150;
+  /// The robot (its knee_max is replaced by knee_max_deg).
+  Parameters parameters{};
+  TouchdownLimits touchdown{};  ///< off by default
 };
 
 /// Standby (6.4): body at (0, 0.35) m, feet on the ground under the hips, at rest.
@@ -242,9 +251,9 @@ inline Eigen::VectorXd standby_state(const Model& model) {
 }
 
 namespace detail {
-inline Model transition_model(double knee_max_deg) {
-  Parameters p;
-  p.knee_max = knee_max_deg * std::numbers::pi / 180.0;
+inline Model transition_model(const TransitionOptions& t) {
+  Parameters p = t.parameters;
+  p.knee_max = t.knee_max_deg * std::numbers::pi / 180.0;
   return Model(p);
 }
 
@@ -260,6 +269,7 @@ inline ProblemOptions transition_problem(const TransitionOptions& t) {
   po.duration = t.duration;
   po.schedule_a = collo::contact::Schedule(t.nodes + 1, false);
   po.schedule_b = collo::contact::Schedule(t.nodes + 1, false);
+  po.touchdown = t.touchdown;
   return po;
 }
 
@@ -406,7 +416,7 @@ inline std::array<collo::contact::Schedule, 2> acceleration_order(int nodes, int
 inline GaitResult accelerate(const Eigen::VectorXd& gait_start, bool a_starts_in_contact,
                              bool b_starts_in_contact, const TransitionOptions& t,
                              const collo::IpoptOptions& ipopt) {
-  const Model model = detail::transition_model(t.knee_max_deg);
+  const Model model = detail::transition_model(t);
   const int N = t.nodes;
   ProblemOptions po = detail::transition_problem(t);
   const auto order = acceleration_order(N, t.strides, a_starts_in_contact, b_starts_in_contact);
@@ -436,7 +446,7 @@ inline GaitResult accelerate(const Eigen::VectorXd& gait_start, bool a_starts_in
 inline GaitResult decelerate(const Eigen::VectorXd& gait_end, bool a_ends_in_contact,
                              bool b_ends_in_contact, const TransitionOptions& t,
                              const collo::IpoptOptions& ipopt) {
-  const Model model = detail::transition_model(t.knee_max_deg);
+  const Model model = detail::transition_model(t);
   const int N = t.nodes;
   constexpr int nq = Model::nq;
   ProblemOptions po = detail::transition_problem(t);

@@ -19,14 +19,121 @@ namespace baleka {
 struct Metrics {
   double final_time = 0;    ///< t[N] [s]
   double torque_cost = 0;   ///< J_T (eq. 30)
-  double penalty_cost = 0;  ///< J_GP (eq. 29)
+  double penalty_cost = 0;  ///< J_GP (eq. 29, at every collocation point as the problem has it)
   double peak_torque = 0;   ///< T_P: the torque of largest magnitude, with its sign [N m]
   double max_knee_deg = 0;  ///< Theta_MKA [deg]
   double peak_grf_y = 0;    ///< largest GRF_y of either foot [N]
   double min_speed = 0, max_speed = 0;  ///< range of the body's forward speed [m/s]
   int nodes = 0;                        ///< N
   bool flight = false;                  ///< some node has both feet off the ground (a run)
+  /// Touchdown (docs/baleka.md, "Touchdown forces"), over the stances of stances_of():
+  double peak_grf_window = 0;      ///< largest GRF_y averaged over 10 ms [N]
+  double max_impulse = 0;          ///< largest vertical impulse of one stance [N s]
+  double max_touchdown_speed = 0;  ///< largest downward foot speed at a touchdown [m/s]
 };
+
+/// One stance of one foot: consecutive collocation points with GRF_y above 1 N. Each point k of
+/// interval n stands for a slot of length b_j h_n of the interval (Radau IIA's weights, in point
+/// order), so GRF_y is read as piecewise constant and its integral is the integrator's own
+/// quadrature.
+struct Stance {
+  int foot = 0;               ///< 0: A, 1: B
+  double start = 0, end = 0;  ///< slot start of the first point, slot end of the last [s]
+  double impulse = 0;         ///< integral of GRF_y [N s]
+  double peak = 0;            ///< largest GRF_y at a point [N]
+  double peak_window = 0;     ///< largest mean of GRF_y over the window [N]
+  /// Downward foot speed at the last point before the stance [m/s]; NaN for a stance that
+  /// begins at the horizon's start (it landed before it).
+  double touchdown_speed = std::numeric_limits<double>::quiet_NaN();
+};
+
+namespace detail {
+/// Largest mean of a piecewise-constant f (value[i] on [breaks[i], breaks[i + 1]), 0 outside)
+/// over a window of length w: the mean is piecewise linear in the window's start, so its
+/// maximum has the window's start or end at a break.
+inline double max_window_mean(const std::vector<double>& breaks, const std::vector<double>& value,
+                              double w) {
+  const auto integral_to = [&](double s) {  // integral of f from breaks[0] to s
+    double sum = 0;
+    for (std::size_t i = 0; i < value.size(); ++i) {
+      if (s <= breaks[i]) break;
+      sum += value[i] * (std::min(s, breaks[i + 1]) - breaks[i]);
+    }
+    return sum;
+  };
+  double best = 0;
+  for (double b : breaks)
+    for (double start : {b, b - w})
+      best = std::max(best, integral_to(start + w) - integral_to(start));
+  return best / w;
+}
+}  // namespace detail
+
+/// Vertical foot speeds (PF_yA', PF_yB') at every point of a solution [m/s].
+inline Eigen::MatrixXd foot_vertical_speeds(const Model& model, const collo::Solution& s) {
+  const Kinematics& k = model.kinematics();
+  Eigen::MatrixXd v(s.x.rows(), 2);
+  using J = collo::Jet<double, 1>;
+  for (int i = 0; i < s.x.rows(); ++i) {
+    int l = 0;
+    for (const LegIndex& leg : {kLegA, kLegB}) {
+      J q[5];
+      const int index[5] = {XB, YB, leg.ur, leg.lr, leg.deflection};
+      for (int c = 0; c < 5; ++c) {
+        q[c] = J(s.x(i, index[c]));
+        q[c].v[0] = s.x(i, Model::nq + index[c]);
+      }
+      v(i, l++) = k.foot(q[0], q[1], q[2], q[3], q[4])[1].v[0];
+    }
+  }
+  return v;
+}
+
+/// The stances of both feet in a Radau IIA solution (K = 1 is Backward Euler), with their
+/// impulse, peak, `window`-averaged peak [s] and touchdown speed.
+inline std::vector<Stance> stances_of(const Model& model, const collo::Solution& s,
+                                      double window = 0.01) {
+  COLLO_CHECK(window > 0, "stance window is " << window << " s (expected > 0)");
+  const int N = s.intervals, K = s.stages;
+  const Eigen::VectorXd b = collo::radau_iia(K).b;
+  const Eigen::MatrixXd f = s.forces(), speed = foot_vertical_speeds(model, s);
+  // Slot of every point k >= 1: [slot_start[k], slot_start[k] + slot[k]).
+  std::vector<double> slot_start(s.t.size(), 0.0), slot(s.t.size(), 0.0);
+  for (int n = 0; n < N; ++n) {
+    const double t0 = s.t[n * K], h = s.t[(n + 1) * K] - t0;
+    double at = t0;
+    for (int j = 1; j <= K; ++j) {
+      slot_start[n * K + j] = at;
+      slot[n * K + j] = b[j - 1] * h;
+      at += b[j - 1] * h;
+    }
+  }
+  std::vector<Stance> stances;
+  for (int foot = 0; foot < 2; ++foot) {
+    const int column = foot == 0 ? GRF_A : GRF_B;
+    for (int k = 1; k < s.t.size();) {
+      if (f(k, column) <= 1.0) {
+        ++k;
+        continue;
+      }
+      Stance st;
+      st.foot = foot;
+      st.start = slot_start[k];
+      std::vector<double> breaks{slot_start[k]}, values;
+      if (k > 1) st.touchdown_speed = -speed(k - 1, foot);
+      for (; k < s.t.size() && f(k, column) > 1.0; ++k) {
+        st.impulse += f(k, column) * slot[k];
+        st.peak = std::max(st.peak, f(k, column));
+        values.push_back(f(k, column));
+        breaks.push_back(slot_start[k] + slot[k]);
+      }
+      st.end = breaks.back();
+      st.peak_window = detail::max_window_mean(breaks, values, window);
+      stances.push_back(st);
+    }
+  }
+  return stances;
+}
 
 /// Contact of one foot per node 1..N of a solution: on the ground (within 1 mm) or pushed
 /// (GRF_y above 1 N) at the node's last collocation point.
@@ -92,17 +199,69 @@ inline Metrics metrics_of(const Model& model, const collo::Solution& s) {
     const int kn = n * K;
     const double h = s.t[kn] - s.t[(n - 1) * K];
     m.torque_cost += h * s.u.row(kn).squaredNorm() / (p.gravity * p.total_mass());
-    for (int foot_aux : {AUX_A, AUX_B})
-      for (int j = 2; j < 6; ++j) m.penalty_cost += 1e3 * gp_max * a(kn, foot_aux + j);
+    for (int point = kn - K + 1; point <= kn; ++point)
+      for (int foot_aux : {AUX_A, AUX_B})
+        for (int j = 2; j < 6; ++j) m.penalty_cost += 1e3 * gp_max * a(point, foot_aux + j);
   }
   const collo::contact::Schedule ca = contact_of(model, s, 0), cb = contact_of(model, s, 1);
   for (int n = 1; n <= N; ++n) m.flight = m.flight || (!ca[n] && !cb[n]);
+  for (const Stance& st : stances_of(model, s)) {
+    m.peak_grf_window = std::max(m.peak_grf_window, st.peak_window);
+    m.max_impulse = std::max(m.max_impulse, st.impulse);
+    if (std::isfinite(st.touchdown_speed))
+      m.max_touchdown_speed = std::max(m.max_touchdown_speed, st.touchdown_speed);
+  }
   return m;
+}
+
+/// A drop's touchdown (the low drop of 5.2.2): both feet land together.
+struct Impact {
+  double touchdown_time = 0;   ///< [s], the last flight point's time plus its height over speed
+  double peak_grf_y = 0;       ///< largest GRF_y of one foot at a point [N]
+  double peak_grf_y_10ms = 0;  ///< largest 10 ms mean of one foot's GRF_y [N]
+  double impulse = 0;          ///< both feet's vertical impulse over their first stance [N s]
+  double impact_seconds =
+      0;  ///< from the last flight point to the end of the first stance interval
+  double body_speed_before = 0, body_speed_after = 0;  ///< Y_b' there [m/s]
+};
+
+/// The first touchdown of a solution in which both feet land (throws if a foot never does).
+inline Impact impact_of(const Model& model, const collo::Solution& s) {
+  const std::vector<Stance> stances = stances_of(model, s);
+  const Eigen::MatrixXd feet = foot_positions(model, s), speed = foot_vertical_speeds(model, s);
+  const int K = s.stages;
+  Impact im;
+  bool landed[2] = {false, false};
+  int first_contact = std::numeric_limits<int>::max();
+  for (const Stance& st : stances) {
+    if (landed[st.foot]) continue;
+    landed[st.foot] = true;
+    im.peak_grf_y = std::max(im.peak_grf_y, st.peak);
+    im.peak_grf_y_10ms = std::max(im.peak_grf_y_10ms, st.peak_window);
+    im.impulse += st.impulse;
+    for (int k = 1; k < s.t.size(); ++k)
+      if (s.t[k] > st.start) {
+        first_contact = std::min(first_contact, k);
+        break;
+      }
+  }
+  COLLO_CHECK(landed[0] && landed[1],
+              "impact: foot " << (landed[0] ? "B" : "A") << " never touches the ground");
+  const int before = first_contact - 1;
+  const int after = ((first_contact - 1) / K + 1) * K;  // end of the first contact interval
+  const double height = feet(before, 1), down = -speed(before, 0);
+  im.touchdown_time = s.t[before] + (down > 0 ? height / down : 0.0);
+  im.impact_seconds = s.t[after] - s.t[before];
+  im.body_speed_before = s.x(before, Model::nq + YB);
+  im.body_speed_after = s.x(after, Model::nq + YB);
+  return im;
 }
 
 // ------------------------------------------------------------------------- best solution
 /// The categories of 5.3: A least time, B least J_T, C least J_GP, D least |T_P|, E least
-/// maximum knee angle, F least peak GRF_y, G least speed variation, H most nodes.
+/// maximum knee angle, F least peak GRF_y (averaged over 10 ms: a one-point peak is a touchdown
+/// impulse whose height depends on the step, docs/baleka.md), G least speed variation, H most
+/// nodes.
 inline double category_value(const Metrics& m, char category) {
   switch (category) {
     case 'A':
@@ -116,7 +275,7 @@ inline double category_value(const Metrics& m, char category) {
     case 'E':
       return m.max_knee_deg;
     case 'F':
-      return m.peak_grf_y;
+      return m.peak_grf_window;
     case 'G':
       return m.max_speed - m.min_speed;
     case 'H':
@@ -195,15 +354,16 @@ inline std::size_t select(const std::vector<Metrics>& rows, const Selection& rul
 }
 
 inline std::string table_header() {
-  return "  #   t[N] (s)    J_T      J_GP      T_P (N m)  MKA (deg)  GRF_y (N)  Xb' (m/s)     N   "
-         "gait";
+  return "  #   t[N] (s)    J_T      J_GP      T_P (N m)  MKA (deg)  GRF_y (N)  10 ms (N)  "
+         "Xb' (m/s)     N   gait";
 }
 inline std::string table_row(int index, const Metrics& m) {
-  char line[200];
+  char line[220];
   std::snprintf(line, sizeof line,
-                "%3d   %7.3f  %7.3f  %9.2e  %9.2f  %9.2f  %9.2f  %5.2f-%-5.2f  %4d   %s", index,
-                m.final_time, m.torque_cost, m.penalty_cost, m.peak_torque, m.max_knee_deg,
-                m.peak_grf_y, m.min_speed, m.max_speed, m.nodes, m.flight ? "run" : "walk");
+                "%3d   %7.3f  %7.3f  %9.2e  %9.2f  %9.2f  %9.2f  %9.2f  %5.2f-%-5.2f  %4d   %s",
+                index, m.final_time, m.torque_cost, m.penalty_cost, m.peak_torque, m.max_knee_deg,
+                m.peak_grf_y, m.peak_grf_window, m.min_speed, m.max_speed, m.nodes,
+                m.flight ? "run" : "walk");
   return line;
 }
 

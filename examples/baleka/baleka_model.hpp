@@ -200,7 +200,10 @@ class Model {
                                  },
                                  g),
                              // Appendix A: the boom's CoM follows the body at ratios kx, ky; it
-                             // pitches with asin((y_b - y0) / Ry) and swings with asin(x_b / Rx).
+                             // pitches with asin((y_b - y0) / Ry). It swings round its pivot with
+                             // yaw x_b / Rx: x_b is the arc length the body has run, so the
+                             // equations of motion do not depend on x_b (appendix A's
+                             // asin(x_b / Rx) is undefined past |x_b| = Rx, docs/baleka.md).
                              body<XB, YB>(
                                  p.boom_mass, p.boom_inertia,
                                  [=](const auto& c, auto& pose) {
@@ -212,9 +215,8 @@ class Model {
                              body<XB>(
                                  0.0, p.boom_inertia,
                                  [=](const auto& c, auto& pose) {
-                                   using std::asin;
                                    pose.position << 0.0 * c[0], 0.0 * c[0];
-                                   pose.angle = asin(c[0] / rx);
+                                   pose.angle = c[0] / rx;
                                  },
                                  g)};
     return std::tuple_cat(global,

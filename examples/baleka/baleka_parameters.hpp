@@ -32,18 +32,22 @@ struct Parameters {
   double boom_radius_y = 2.493;        ///< pivot to body CoM, pitch (L_boom_y + L_y) [m]
   double boom_pivot_height = 0.101;    ///< L_y_offset [m]
   double boom_com_from_pivot = 1.149;  ///< [m]
-  /// Fraction of the boom radius within which appendix A's small-arc formulas are used.
+  /// Fraction of the boom's pitch radius within which appendix A's pitch asin((y_b - y0) / Ry) is
+  /// used (the yaw is the arc length x_b / Rx, valid at every x_b).
   double boom_valid_fraction = 0.8;
 
   // Motors (tables 2-3, eqs. 8, 20-22).
-  double gear_ratio = 9.0;               ///< N_GR
-  double rotor_inertia = 181877e-9;      ///< [kg m^2] (181877 g mm^2)
-  bool reflected_rotor_inertia = false;  ///< false: eq. 8 as printed (N_GR I); true: N_GR^2 I
-  double torque_limit = 30.0;            ///< T_Des [N m]
-  double rated_torque = 15.0;            ///< T_rated [N m]
-  double rated_speed_rpm = 222.0;        ///< output speed at rated torque [rpm]
-  double supply_voltage = 24.0;          ///< [V]
-  double kv = 100.0;                     ///< [rpm/V], motor side
+  double gear_ratio = 9.0;           ///< N_GR
+  double rotor_inertia = 181877e-9;  ///< [kg m^2] (181877 g mm^2)
+  /// true: the rotor spins at N_GR times its link's rate and stores 1/2 I (N_GR w)^2, a reflected
+  /// inertia N_GR^2 I (docs/baleka.md, "Rotor inertia"); false: eq. 8 as printed, N_GR I (9 times
+  /// smaller), to compare with the dissertation.
+  bool reflected_rotor_inertia = true;
+  double torque_limit = 30.0;      ///< T_Des [N m]
+  double rated_torque = 15.0;      ///< T_rated [N m]
+  double rated_speed_rpm = 222.0;  ///< output speed at rated torque [rpm]
+  double supply_voltage = 24.0;    ///< [V]
+  double kv = 100.0;               ///< [rpm/V], motor side
 
   // Hip and foot geometry (not in the dissertation; docs/baleka.md).
   double hip_half_spacing = 0.06;                        ///< XB0 [m]
@@ -79,6 +83,7 @@ struct Parameters {
   double rated_speed() const { return rated_speed_rpm * (2 * std::numbers::pi / 60); }
   double torque_speed_slope() const { return rated_torque / (rated_speed() - no_load_speed()); }
   double stall_torque() const { return -torque_speed_slope() * no_load_speed(); }
+  /// The rotor's inertia as the upper link sees it [kg m^2] (1.47e-2 reflected, 1.64e-3 printed).
   double rotor_reflected_inertia() const {
     return (reflected_rotor_inertia ? gear_ratio * gear_ratio : gear_ratio) * rotor_inertia;
   }

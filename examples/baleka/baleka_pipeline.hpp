@@ -12,10 +12,54 @@
 #include <mutex>
 #include <nlohmann/json.hpp>
 #include <optional>
+#include <sstream>
 
 #include "baleka_locomotion.hpp"
 
 namespace baleka {
+
+/// The length of a stitched run (acceleration, steady gait cycles, deceleration).
+struct RunLength {
+  enum class Kind { distance, duration, cycles };
+  Kind kind = Kind::distance;
+  double value = 0;  ///< [m], [s] or whole cycles
+
+  static RunLength full_rotation(const Parameters& p) {
+    return {Kind::distance, 2 * std::numbers::pi * p.boom_radius_x};
+  }
+  const char* unit() const {
+    return kind == Kind::distance ? "m" : kind == Kind::duration ? "s" : "cycles";
+  }
+  void check() const {
+    COLLO_CHECK(
+        std::isfinite(value) && value >= 0 && (kind != Kind::cycles || value == std::floor(value)),
+        "run length is " << value << " " << unit() << " (expected a finite value >= 0"
+                         << (kind == Kind::cycles ? ", a whole number)" : ")"));
+  }
+  std::string describe() const {
+    std::ostringstream s;
+    s << value << " " << unit();
+    return s.str();
+  }
+};
+
+/// Full gait cycles (two half gaits) that make a run of acceleration, cycles and deceleration at
+/// least `length` long: ceil((length - acceleration - deceleration) / cycle), at least 0, in
+/// distance (x_b travelled) or time.
+inline int cycles_for(const RunLength& length, const collo::Solution& acceleration,
+                      const collo::Solution& half_gait, const collo::Solution& deceleration) {
+  length.check();
+  if (length.kind == RunLength::Kind::cycles) return static_cast<int>(length.value);
+  const auto span = [&](const collo::Solution& s) {
+    return length.kind == RunLength::Kind::distance ? s.x(s.x.rows() - 1, XB) - s.x(0, XB)
+                                                    : s.t[s.t.size() - 1] - s.t[0];
+  };
+  const double cycle = 2 * span(half_gait);
+  COLLO_CHECK(cycle > 0, "a gait cycle covers " << cycle << " " << length.unit()
+                                                << " (expected > 0 to reach a run length)");
+  const double rest = length.value - span(acceleration) - span(deceleration);
+  return rest <= 0 ? 0 : static_cast<int>(std::ceil(rest / cycle - 1e-9));
+}
 
 struct PipelineOptions {
   double speed = 1.5;      ///< X_bDes [m/s]
@@ -38,14 +82,19 @@ struct PipelineOptions {
   bool acceleration_phase = true;  ///< solve the acceleration
   bool deceleration_phase = true;  ///< solve the deceleration
   bool stitch = true;              ///< stitch and export (needs both transitions)
-  TransitionOptions acceleration{50, 0.6, 0.1, 0.02, 160};
-  TransitionOptions deceleration{50, 0.5, 0.1, 0.02, 160};
-  int cycles = 2;             ///< full gait cycles in the stitched trajectory
+  TransitionOptions acceleration{.nodes = 50, .duration = 0.6};
+  TransitionOptions deceleration{.nodes = 50, .duration = 0.5};
+  /// How long the stitched run is: a distance [m] (the default, one full rotation of the boom,
+  /// 2 pi Rx, as the dissertation's runs of 6.5), a duration [s], or a number of full gait cycles;
+  /// the first two stitch as many cycles as it takes to reach them.
+  RunLength run_length = RunLength::full_rotation(Parameters{});
   double rate_hz = 1000;      ///< controller export rate
   int max_iterations = 1000;  ///< Ipopt, per stage
   int print_level = 0;        ///< Ipopt's print_level (its iteration log on stdout)
   std::string out_dir;        ///< empty: write nothing
   bool overwrite = false;     ///< replace an existing output directory
+  Parameters parameters;      ///< the robot, for every solve (knee limits per stage)
+  TouchdownLimits touchdown;  ///< for the gaits and transitions (off by default)
 };
 
 /// Writes a Baleka solution on its collocation grid (time, q, qd, qdd, torques, forces, slip
@@ -141,6 +190,9 @@ inline nlohmann::json metrics_json(const Metrics& m) {
           {"T_P", m.peak_torque},
           {"max_knee_deg", m.max_knee_deg},
           {"peak_GRF_y", m.peak_grf_y},
+          {"peak_GRF_y_10ms", m.peak_grf_window},
+          {"max_impulse", m.max_impulse},
+          {"max_touchdown_speed", m.max_touchdown_speed},
           {"speed_min", m.min_speed},
           {"speed_max", m.max_speed},
           {"N", m.nodes},
@@ -164,8 +216,11 @@ struct PipelineResult {
 
 /// Runs the pipeline, printing progress to `log`. `preamble` goes into the summary first (a
 /// rerun's record of why it runs).
-inline PipelineResult run_pipeline(const PipelineOptions& o, std::ostream& log,
+inline PipelineResult run_pipeline(const PipelineOptions& options, std::ostream& log,
                                    const nlohmann::json& preamble = nlohmann::json::object()) {
+  PipelineOptions o = options;
+  o.acceleration.parameters = o.deceleration.parameters = o.parameters;
+  o.acceleration.touchdown = o.deceleration.touchdown = o.touchdown;
   COLLO_CHECK(std::isfinite(o.speed) && o.speed > 0,
               "speed is " << o.speed << " m/s (expected > 0)");
   COLLO_CHECK(o.nodes >= 2 && o.search_nodes >= 2,
@@ -174,6 +229,7 @@ inline PipelineResult run_pipeline(const PipelineOptions& o, std::ostream& log,
   COLLO_CHECK(o.acceleration.strides >= 0,
               "acceleration strides is " << o.acceleration.strides << " (expected >= 0)");
   COLLO_CHECK(o.rate_hz > 0, "export rate is " << o.rate_hz << " Hz (expected > 0)");
+  o.run_length.check();
   const Selection rule = Selection::parse(o.selection);
   std::optional<OutputDirectory> out;
   if (!o.out_dir.empty()) out.emplace(o.out_dir, o.overwrite);
@@ -196,27 +252,29 @@ inline PipelineResult run_pipeline(const PipelineOptions& o, std::ostream& log,
   j["speed"] = o.speed;
   j["seed"] = o.seed;
   j["selection"] = rule.describe();
-  j["settings"] = {{"nodes", o.nodes},
-                   {"search", o.search},
-                   {"search_nodes", o.search_nodes},
-                   {"search_max_iterations", o.search_max_iterations},
-                   {"search_max_seconds", o.search_max_seconds},
-                   {"seeds", o.seeds},
-                   {"threads", o.threads},
-                   {"seed_fraction", o.seed_fraction},
-                   {"max_iterations", o.max_iterations},
-                   {"feasibility_max_iterations",
-                    {{"acceleration", o.acceleration.feasibility_max_iterations},
-                     {"deceleration", o.deceleration.feasibility_max_iterations}}},
-                   {"cycles", o.cycles},
-                   {"rate_hz", o.rate_hz}};
+  j["settings"] = {
+      {"nodes", o.nodes},
+      {"rotor_inertia", o.parameters.reflected_rotor_inertia ? "reflected" : "printed"},
+      {"search", o.search},
+      {"search_nodes", o.search_nodes},
+      {"search_max_iterations", o.search_max_iterations},
+      {"search_max_seconds", o.search_max_seconds},
+      {"seeds", o.seeds},
+      {"threads", o.threads},
+      {"seed_fraction", o.seed_fraction},
+      {"max_iterations", o.max_iterations},
+      {"feasibility_max_iterations",
+       {{"acceleration", o.acceleration.feasibility_max_iterations},
+        {"deceleration", o.deceleration.feasibility_max_iterations}}},
+      {"run_length", o.run_length.describe()},
+      {"rate_hz", o.rate_hz}};
 
   // 1. Contact order: BWE search over table 4, each order judged by its Radau-2 gait; or the
   // dissertation's order.
   GaitOptions gait = radau_setup(o.speed, o.nodes);
-  const GuessPattern dissertation = default_pattern(o.speed, o.nodes);
-  gait.contact_a = dissertation.a;
-  gait.contact_b = dissertation.b;
+  gait.parameters = o.parameters;
+  gait.touchdown = o.touchdown;
+  use_dissertation_order(gait, speed_class(o.speed));
   std::string order_source = "the dissertation's order (algorithms 1-3)";
   std::optional<Candidate> searched;
   bool order_from_search = false;  // a table-4 setup's order, not algorithms 1-3's
@@ -228,7 +286,8 @@ inline PipelineResult run_pipeline(const PipelineOptions& o, std::ostream& log,
     search_ipopt.max_iter = std::min(o.search_max_iterations, o.max_iterations);
     search_ipopt.max_cpu_time = std::min(o.search_max_seconds, search_ipopt.max_cpu_time);
     std::vector<Candidate> found =
-        search_contact_order(o.speed, o.search_nodes, o.nodes, search_ipopt, ipopt, say, o.threads);
+        search_contact_order(o.speed, o.search_nodes, o.nodes, search_ipopt, ipopt, say, o.threads,
+                             o.parameters, o.touchdown);
     // Algorithms 1-3 are the dissertation's own tuned result of its search (5.3.1: "the setup
     // parameters were tuned ..., including the contact order"), so their gait is ranked with the
     // search's: at 1.5 m/s it beat every searched order, whose accelerations failed twice.
@@ -338,7 +397,7 @@ inline PipelineResult run_pipeline(const PipelineOptions& o, std::ostream& log,
   const collo::Solution& g = chosen.result.final;
   const collo::contact::Schedule ca = *chosen.options.contact_a, cb = *chosen.options.contact_b;
   const int N = chosen.options.nodes;
-  const Model tm = detail::transition_model(o.acceleration.knee_max_deg);
+  const Model tm = detail::transition_model(o.acceleration);
   GaitResult acc, dec;
   // A searched contact order whose gait cannot be reached from standby (or left to it) is
   // dropped for algorithms 1-3's order: at 1.5 m/s search 1's gait (TT 0.3 s) was not reachable
@@ -385,16 +444,18 @@ inline PipelineResult run_pipeline(const PipelineOptions& o, std::ostream& log,
 
   if (o.stitch && o.acceleration_phase && o.deceleration_phase) {
     // 4. Stitch and export.
+    const int cycles = cycles_for(o.run_length, acc.final, g, dec.final);
     const collo::Trajectory stitched = stitch_locomotion(
-        acc.final, g, o.cycles, dec.final, o.acceleration.relaxation, o.acceleration.floor);
+        acc.final, g, cycles, dec.final, o.acceleration.relaxation, o.acceleration.floor);
     const collo::Trajectory commands = controller_commands(stitched, o.rate_hz);
-    say("stitched: acceleration + " + std::to_string(o.cycles) + " cycles + deceleration, " +
-        std::to_string(stitched.final_time()) + " s, x_b " +
+    say("stitched: acceleration + " + std::to_string(cycles) + " cycles + deceleration (" +
+        o.run_length.describe() + " asked), " + std::to_string(stitched.final_time()) + " s, x_b " +
         std::to_string(stitched.final_state()[XB]) + " m; " + std::to_string(commands.rows()) +
         " commands at " + std::to_string(o.rate_hz) + " Hz");
     j["stitched"] = {{"duration", stitched.final_time()},
                      {"distance", stitched.final_state()[XB]},
-                     {"cycles", o.cycles},
+                     {"cycles", cycles},
+                     {"run_length", o.run_length.describe()},
                      {"rows", stitched.rows()},
                      {"commands", commands.rows()},
                      {"rate_hz", o.rate_hz}};

@@ -69,9 +69,7 @@ Problem make_problem(const Model& model, const ProblemOptions& o) {
   const Parameters& p = model.parameters();
   const Kinematics& k = model.kinematics();
 
-  // Boom model range (appendix A's arcsines), deflections.
-  const double x_limit = p.boom_valid_fraction * p.boom_radius_x;
-  problem.bound_state(XB, -x_limit, x_limit);
+  // Boom model range (appendix A's pitch arcsine; x_b is an arc length, unbounded), deflections.
   problem.bound_state(YB, p.boom_pivot_height - p.boom_valid_fraction * p.boom_radius_y,
                       p.boom_pivot_height + p.boom_valid_fraction * p.boom_radius_y);
   for (const LegIndex& leg : {kLegA, kLegB})
@@ -95,6 +93,42 @@ Problem make_problem(const Model& model, const ProblemOptions& o) {
     collo::contact::add_scheduled_contact(problem, contact, foot_b(model), *o.schedule_b);
   else
     collo::contact::add_complementarity(problem, contact, foot_b(model));
+
+  o.touchdown.check();
+  if (std::isfinite(o.touchdown.max_grf_rate))
+    for (int grf : {GRF_A, GRF_B})
+      collo::add_rate_limit(problem, Model::nq + Model::nu + grf, o.touchdown.max_grf_rate);
+  if (std::isfinite(o.touchdown.max_foot_speed)) {
+    COLLO_CHECK(o.schedule_a && o.schedule_b,
+                "a touchdown foot-speed limit needs both feet's contact orders (complementarity "
+                "has no known touchdown)");
+    const std::pair<const LegIndex*, const collo::contact::Schedule*> feet[2] = {
+        {&kLegA, &*o.schedule_a}, {&kLegB, &*o.schedule_b}};
+    for (const auto& [leg_ptr, schedule] : feet) {
+      const LegIndex leg = *leg_ptr;
+      const auto foot_speed = [k, leg](const auto& pt, auto& g) {
+        using T = std::decay_t<decltype(g[0])>;
+        using J = collo::Jet<T, 1>;
+        J q[5];
+        const int index[5] = {XB, YB, leg.ur, leg.lr, leg.deflection};
+        for (int i = 0; i < 5; ++i) {
+          q[i] = J(pt.q[index[i]]);
+          q[i].v[0] = pt.qd[index[i]];
+        }
+        g[0] = k.foot(q[0], q[1], q[2], q[3], q[4])[1].v[0];
+      };
+      for (int n = 2; n <= o.nodes; ++n)
+        if ((*schedule)[n] && !(*schedule)[n - 1])
+          problem.add_path_constraint<1>(
+              foot_speed, collo::Vector<double, 1>(-o.touchdown.max_foot_speed),
+              collo::Vector<double, 1>(std::numeric_limits<double>::infinity()),
+              std::array<int, 10>{detail::PI::q(XB), detail::PI::q(YB), detail::PI::q(leg.ur),
+                                  detail::PI::q(leg.lr), detail::PI::q(leg.deflection),
+                                  detail::PI::qd(XB), detail::PI::qd(YB), detail::PI::qd(leg.ur),
+                                  detail::PI::qd(leg.lr), detail::PI::qd(leg.deflection)},
+              collo::NodeRange::only(n - 1));
+    }
+  }
 
   // One torque per node, as the dissertation's model indexes T by node: J_T at the node points
   // then counts every torque. With a torque per collocation point, the points inside an interval

@@ -4,7 +4,7 @@
 // constraints of the dissertation's section 5.1 and the costs of 5.1.5.
 //
 //   bounds       knees 10-170 deg, |D| <= 0.01 m, |forces| <= 10 TM g (eq. 19), |T| <= 30 N m,
-//                |x_b| inside the boom model's valid range, h in [0.5, 1.2]
+//                the boom's pitch inside its valid range (x_b is unbounded), h in [0.5, 1.2]
 //   constraints  closed chains (eq. 27), foot below body (eq. 28), motor torque-speed line
 //                (eqs. 20-22), through-contact complementarity (eqs. 23-26)
 //   costs        J_GP = rho sum GP (eq. 29); J_T = sum hm h[n] |T|^2 / (g TM) (eq. 30), both at
@@ -22,6 +22,24 @@ using Problem = collo::OptimalControlProblem<Policy>;
 
 enum class Cost { penalty, penalty_and_torque };
 
+/// Touchdown limits (docs/baleka.md, "Touchdown forces"): off (infinite) by default. Without
+/// them a gait's foot lands at speed and the solver stops it with one node's impulse at the
+/// eq. 19 force bound.
+struct TouchdownLimits {
+  /// Largest downward foot speed [m/s] at the points of the interval before each scheduled
+  /// stance (needs a contact order).
+  double max_foot_speed = std::numeric_limits<double>::infinity();
+  /// Largest rate of change of GRF_y [N/s] between consecutive collocation points.
+  double max_grf_rate = std::numeric_limits<double>::infinity();
+
+  bool any() const { return std::isfinite(max_foot_speed) || std::isfinite(max_grf_rate); }
+  void check() const {
+    COLLO_CHECK(max_foot_speed > 0 && max_grf_rate > 0,
+                "touchdown limits: foot speed " << max_foot_speed << " m/s, GRF rate "
+                                                << max_grf_rate << " N/s (expected > 0)");
+  }
+};
+
 struct ProblemOptions {
   collo::ButcherTableau tableau = collo::radau_iia(2);
   int nodes = 50;
@@ -37,6 +55,7 @@ struct ProblemOptions {
   /// A contact order per foot (entries 1..N): the smooth scheduled contact of
   /// collo::contact::add_scheduled_contact instead of the complementarity of eqs. 23-26.
   std::optional<collo::contact::Schedule> schedule_a, schedule_b;
+  TouchdownLimits touchdown;
 };
 
 namespace detail {

@@ -41,13 +41,15 @@ inline collo::IpoptOptions with_barrier(collo::IpoptOptions o, Barrier barrier) 
 inline StagedResult solve_task(const Model& model, Task task, ProblemOptions options,
                                const collo::IpoptOptions& ipopt) {
   StagedResult r;
-  if (task == Task::leg_rotation) {
-    // The feet stay in the air (from 0.7 m they fall about 0.44 m in TT = 0.3 s), so the contact
-    // order is known: flight at every node, J_GP = 0, and one stage. With the complementarity
-    // rows kept (every product degenerate at zero force), Ipopt hit its iteration limit once
-    // the torques were held per node (docs/baleka.md).
-    options.schedule_a = collo::contact::Schedule(options.nodes + 1, false);
-    options.schedule_b = collo::contact::Schedule(options.nodes + 1, false);
+  if (task == Task::leg_rotation || task == Task::low_drop) {
+    // The contact order is known, so J_GP = 0 and one stage. Leg rotation: the feet stay in the
+    // air (from 0.7 m they fall about 0.44 m in TT = 0.3 s); with the complementarity rows kept
+    // (every product degenerate at zero force), Ipopt hit its iteration limit once the torques
+    // were held per node (docs/baleka.md). Low drop: flight, then the impact (make_task).
+    if (task == Task::leg_rotation) {
+      options.schedule_a = collo::contact::Schedule(options.nodes + 1, false);
+      options.schedule_b = collo::contact::Schedule(options.nodes + 1, false);
+    }
     options.cost = Cost::penalty_and_torque;
     r.penalty.status = collo::SolveStatus::success;
     r.penalty.solver_status = "skipped";

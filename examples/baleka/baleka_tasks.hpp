@@ -12,6 +12,9 @@ namespace baleka {
 
 enum class Task { high_drop, low_drop, leg_rotation };
 
+/// Nodes of the low drop after the touchdown (feet on the ground).
+inline constexpr int kImpactNodes = 2;
+
 struct TaskSetup {
   const char* name;
   double body_height;  ///< y_b at release [m]
@@ -43,16 +46,27 @@ inline Eigen::VectorXd initial_state(const Model& model, const TaskSetup& setup)
 inline Problem make_task(const Model& model, Task task, ProblemOptions options) {
   const TaskSetup setup = setup_of(task);
   options.duration = setup.duration;
+  if (task == Task::low_drop) {
+    // Through touchdown into the impact: the feet fall freely, then stand on the ground (no slip,
+    // forces in the friction cone) over the last kImpactNodes nodes; the free steps (eq. 13)
+    // place the touchdown. With zero torque the motor joints are free and a five-bar leg carries
+    // no static load, so after the impact the legs fold and the body falls on: a horizon pinned
+    // to TT would end with the knees and sole springs past their limits. A few nodes after
+    // touchdown it is feasible, and the impulse that stops the feet is the impact of 5.2.2
+    // (docs/baleka.md, "Low drop"). Complementarity found the same touchdown with Backward Euler
+    // but did not converge reliably through the impact (Radau-2, N = 20: iteration limit).
+    options.schedule_a = collo::contact::Schedule(options.nodes + 1, false);
+    for (int n = std::max(1, options.nodes - kImpactNodes + 1); n <= options.nodes; ++n)
+      (*options.schedule_a)[n] = true;
+    options.schedule_b = options.schedule_a;
+  }
   Problem problem = make_problem(model, options);
   const Eigen::VectorXd x0 = initial_state(model, setup);
   problem.fix_initial_state(x0);
   problem.guess_linear(x0, x0);
-  // With zero torque the motor joints are free, so a five-bar leg transmits no vertical load:
-  // nothing can stop the body after the feet land, and a horizon pinned to TT is infeasible
-  // (Ipopt: Infeasible_Problem_Detected). The free steps (h in [0.5, 1.2]) let the horizon end at
-  // the landing instead; docs/baleka.md discusses it.
   if (!setup.torque_free)
     problem.bound_controls(Eigen::VectorXd::Zero(4), Eigen::VectorXd::Zero(4));
+
   if (task == Task::leg_rotation) {
     // Terminal requirement of 5.2.3: PF_xA < -0.05 m and PF_xB > 0.05 m.
     const Kinematics k = model.kinematics();

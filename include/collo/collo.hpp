@@ -20,3 +20,4 @@
 #include "collo/transcription/mesh.hpp"
 #include "collo/transcription/node_range.hpp"
 #include "collo/transcription/problem.hpp"
+#include "collo/transcription/rate_limit.hpp"

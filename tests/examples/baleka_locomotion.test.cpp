@@ -7,7 +7,7 @@
 #include <catch2/catch.hpp>
 #include <cmath>
 
-#include "../../examples/baleka/baleka_locomotion.hpp"
+#include "../../examples/baleka/baleka_pipeline.hpp"
 
 namespace {
 
@@ -21,9 +21,7 @@ double model_weight_newtons() {
 
 baleka::GaitOptions reduced_gait(double speed, int nodes) {
   baleka::GaitOptions o = baleka::radau_setup(speed, nodes);
-  const baleka::GuessPattern order = baleka::default_pattern(speed, nodes);
-  o.contact_a = order.a;
-  o.contact_b = order.b;
+  baleka::use_dissertation_order(o, baleka::speed_class(speed));
   return o;
 }
 
@@ -32,7 +30,8 @@ void check_gait(const baleka::GaitOptions& o, const collo::Solution& s) {
   const Model model = baleka::detail::gait_model(o);
   const baleka::Parameters& p = model.parameters();
   const int last = static_cast<int>(s.t.size()) - 1;
-  CHECK(s.constraint_violation < 1e-6);
+  // Ipopt's tol 1e-6 bounds the scaled KKT error; unscaled rows may be a little above it.
+  CHECK(s.constraint_violation < 1e-5);
   // Eq. 34: the average speed is the desired one.
   CHECK((s.x(last, baleka::XB) - s.x(0, baleka::XB)) / s.final_time() ==
         Approx(o.speed).epsilon(1e-6));
@@ -190,7 +189,7 @@ TEST_CASE("Baleka acceleration and deceleration stitch with the gait into one tr
   REQUIRE(gait.final.success());
   const collo::Solution& g = gait.final;
   const int N = o.nodes;
-  baleka::TransitionOptions t{20, 0.6, 0.1, 0.02, 160};
+  baleka::TransitionOptions t{.nodes = 20, .duration = 0.6};
   const baleka::GaitResult acc = baleka::accelerate(g.x.row(0).transpose(), (*o.contact_a)[1],
                                                     (*o.contact_b)[1], t, baleka::ipopt_options());
   INFO("acceleration: " << acc.final.solver_status << " " << acc.final.worst_violation);
@@ -341,4 +340,100 @@ TEST_CASE("Baleka barrier choice: per problem, unless the caller chose", "[balek
   CHECK(baleka::with_barrier(chosen, baleka::Barrier::monotone).string_options.at("mu_strategy") ==
         "adaptive");
   CHECK_FALSE(plain.string_options.contains("mu_strategy"));
+}
+
+TEST_CASE("Baleka touchdown metrics on a stance computed by hand", "[baleka][metrics]") {
+  // Backward Euler, N = 10 steps of 4 ms: each point holds its force over its step. Foot A lands
+  // at point 4 with 800 N, then 200 N for two steps; the body (and so the foot) falls at 2 m/s.
+  const baleka::Model m;
+  collo::Solution s;
+  s.intervals = 10;
+  s.stages = 1;
+  s.nq = nq;
+  s.nu = Model::nu;
+  s.nf = Model::nf;
+  s.na = Model::na;
+  s.t = Eigen::VectorXd::LinSpaced(11, 0.0, 0.04);
+  const Eigen::VectorXd rest = baleka::rest_state(m.kinematics(), 0.0, 0.5, 0.0, 0.2);
+  s.x = rest.transpose().replicate(11, 1);
+  s.x.col(nq + baleka::YB).setConstant(-2.0);
+  s.stage = Eigen::MatrixXd::Zero(11, nq + Model::nu + Model::nf + Model::na);
+  const int grf_a = nq + Model::nu + baleka::GRF_A;
+  s.stage(4, grf_a) = 800;
+  s.stage(5, grf_a) = 200;
+  s.stage(6, grf_a) = 200;
+  const std::vector<baleka::Stance> stances = baleka::stances_of(m, s);
+  REQUIRE(stances.size() == 1);
+  const baleka::Stance& st = stances[0];
+  CHECK(st.foot == 0);
+  CHECK(st.start == Approx(0.012));  // point 4's step is [12, 16] ms
+  CHECK(st.end == Approx(0.024));
+  CHECK(st.impulse == Approx((800 + 200 + 200) * 0.004));
+  CHECK(st.peak == Approx(800));
+  // Best 10 ms window: [12, 22] ms, (800 * 4 + 200 * 4 + 200 * 2) / 10 = 440 N.
+  CHECK(st.peak_window == Approx(440));
+  CHECK(st.touchdown_speed == Approx(2.0));  // the foot moves with the body here
+  const baleka::Metrics metrics = baleka::metrics_of(m, s);
+  CHECK(metrics.peak_grf_window == Approx(440));
+  CHECK(metrics.max_impulse == Approx(4.8));
+  // A window longer than the stance averages its whole impulse.
+  CHECK(baleka::stances_of(m, s, 0.1)[0].peak_window == Approx(4.8 / 0.1));
+  // Radau-2: the points of one interval split it 3/4, 1/4 (the weights b); a constant force's
+  // impulse is force times the interval whatever the split.
+  collo::Solution r = s;
+  r.intervals = 5;
+  r.stages = 2;
+  r.stage.col(grf_a).setZero();
+  r.stage(3, grf_a) = r.stage(4, grf_a) = 100;  // interval 2: [8, 16] ms
+  const baleka::Stance rs = baleka::stances_of(m, r)[0];
+  CHECK(rs.impulse == Approx(100 * 0.008));
+  CHECK(rs.start == Approx(0.008));
+}
+
+TEST_CASE("Baleka algorithms 1-3: the start conditions as each algorithm states them",
+          "[baleka][locomotion]") {
+  baleka::GaitOptions o;
+  o.nodes = 50;
+  baleka::use_dissertation_order(o, baleka::SpeedClass::walk);
+  REQUIRE(o.start);
+  CHECK(o.start->min_height[1] == 0.05);  // algorithm 1, line 6: PF_YB > 0.05
+  CHECK_FALSE(o.start->zero_deflection[0]);
+  CHECK(o.start->zero_deflection[1]);  // line 5: Delta_B = 0
+  CHECK((*o.contact_a)[1]);            // line 8: foot A down for n < 0.9 N
+  CHECK(o.clearances.empty());
+  baleka::use_dissertation_order(o, baleka::SpeedClass::run);
+  CHECK(o.start->min_height[1] == 0.03);  // algorithm 2, line 6
+  baleka::use_dissertation_order(o, baleka::SpeedClass::fast_run);
+  CHECK(o.start->zero_deflection[0]);  // algorithm 3, line 5: Delta_A = 0
+  REQUIRE(o.clearances.size() == 1);   // lines 9-10: PF_YB > 0.03 for 0.45 N < n < 0.65 N
+  CHECK(o.clearances[0].foot == 1);
+  CHECK(o.clearances[0].height == 0.03);
+}
+
+TEST_CASE("Baleka run length: as many gait cycles as a distance or a duration needs",
+          "[baleka][locomotion]") {
+  // Phases as straight lines: acceleration 1 m in 0.6 s, half gait 0.5 m in 0.35 s,
+  // deceleration 0.4 m in 0.5 s.
+  const auto phase = [](double distance, double duration) {
+    collo::Solution s;
+    s.t = Eigen::Vector2d(0.0, duration);
+    s.x = Eigen::MatrixXd::Zero(2, 24);
+    s.x(1, baleka::XB) = distance;
+    return s;
+  };
+  const collo::Solution acc = phase(1.0, 0.6), half = phase(0.5, 0.35), dec = phase(0.4, 0.5);
+  using Kind = baleka::RunLength::Kind;
+  // (10 - 1.4) / 1.0 = 8.6: 9 cycles reach it, 8 do not.
+  CHECK(baleka::cycles_for({Kind::distance, 10.0}, acc, half, dec) == 9);
+  CHECK(baleka::cycles_for({Kind::distance, 2.4}, acc, half, dec) == 1);
+  CHECK(baleka::cycles_for({Kind::distance, 1.0}, acc, half, dec) == 0);
+  // (20 - 1.1) / 0.7 = 27.
+  CHECK(baleka::cycles_for({Kind::duration, 20.0}, acc, half, dec) == 27);
+  CHECK(baleka::cycles_for({Kind::cycles, 3}, acc, half, dec) == 3);
+  const baleka::RunLength rotation = baleka::RunLength::full_rotation(baleka::Parameters{});
+  CHECK(rotation.value == Approx(2 * M_PI * 2.575));
+  CHECK_THROWS_WITH(baleka::cycles_for({Kind::cycles, -1}, acc, half, dec),
+                    Catch::Contains("run length is -1 cycles"));
+  CHECK_THROWS_WITH(baleka::cycles_for({Kind::distance, 5}, acc, phase(0.0, 0.3), dec),
+                    Catch::Contains("a gait cycle covers 0 m"));
 }

@@ -163,3 +163,46 @@ TEST_CASE("warm start from a solution converges at once", "[solvers][ipopt][warm
   REQUIRE(s.success());
   CHECK(s.objective == Approx(kOptimum).epsilon(1e-3));
 }
+
+TEST_CASE("rate limit: inactive above the optimum's slope, held exactly below it",
+          "[solvers][ipopt][rate_limit]") {
+  // The optimum's control u = 6/T^2 - 12 t/T^3 falls at 12/T^3 = 1.5 /s: a limit of 2 /s leaves it
+  // alone, a limit of 1 /s must hold between every pair of consecutive points and cost more.
+  using Policy = collo_test::DoubleIntegrator;
+  const int K = GENERATE(1, 2);
+  const bool variable = GENERATE(false, true);
+  CAPTURE(K, variable);
+  const collo::ButcherTableau tableau = collo::radau_iia(K);
+  const int N = 20;
+  for (double rate : {2.0, 1.0}) {
+    CAPTURE(rate);
+    collo::OptimalControlProblem<Policy> problem(
+        Policy{}, tableau,
+        variable ? collo::Mesh::variable(N, kT, 1.0, 1.0) : collo::Mesh::fixed(N, kT));
+    problem.fix_initial_state(Eigen::Vector2d(0, 0));
+    problem.fix_final_state(Eigen::Vector2d(1, 0));
+    problem.add_cost(collo::ControlEffort(1.0));
+    const int u = collo::PointIndex<Policy>::u(0) - Policy::nx;  // among the stage variables
+    collo::add_rate_limit(problem, u, rate);
+    const collo::Solution s = collo::solve(problem, collo::IpoptOptions{});
+    REQUIRE(s.solver_status == "Solve_Succeeded");
+    const collo::Solution free =
+        solve_double_integrator<Policy>(tableau, N, collo::Mesh::fixed(N, kT));
+    double steepest = 0;
+    for (int k = 2; k < s.t.size(); ++k) {
+      const double slope = std::abs(s.u(k, 0) - s.u(k - 1, 0)) / (s.t[k] - s.t[k - 1]);
+      CHECK(slope <= rate + 1e-6);
+      steepest = std::max(steepest, slope);
+    }
+    if (rate > 1.5) {
+      CHECK(s.objective == Approx(free.objective).epsilon(1e-6));
+    } else {
+      CHECK(steepest == Approx(rate).epsilon(1e-4));  // the limit binds
+      CHECK(s.objective > free.objective * 1.01);
+    }
+  }
+  collo::OptimalControlProblem<Policy> problem(Policy{}, tableau, collo::Mesh::fixed(N, kT));
+  CHECK_THROWS_WITH(collo::add_rate_limit(problem, 0, -1.0), Catch::Contains("rate limit is -1"));
+  CHECK_THROWS_WITH(collo::add_rate_limit(problem, 99, 1.0),
+                    Catch::Contains("stage variable 99 is out of range"));
+}

@@ -12,7 +12,10 @@
 //   V+ GRF_x+ <= GP_slip+,     V- GRF_x- <= GP_slip-,     0 <= GP <= GP_max     (26)
 //   PF_y >= 0
 //
-// and the cost rho * sum GP over the interval ends (eq. 29). The penalty variables are stored
+// and the cost rho * sum GP (eq. 29) over every collocation point, where the products of eq. 26
+// are relaxed: eq. 29 sums the node points only, which leaves an interior point's GP free of
+// cost for Radau-K, K >= 2 (Options::penalty_at_every_point = false restores that; Backward
+// Euler's points are its nodes, so both agree there). The penalty variables are stored
 // scaled, gp = GP / GP_max in [0, 1], and V+, V- are bounded by a slip-speed limit: both keep the
 // NLP well scaled for an interior-point solver (an unscaled GP in [0, 1e-6] with weight 1e3 sat at
 // the barrier's centre of its tiny box and stalled Ipopt); the mathematics is unchanged. The forces
@@ -72,6 +75,9 @@ struct Options {
   double penalty_weight = 1e3;  ///< rho (dissertation: 1e3)
   double max_force = std::numeric_limits<double>::infinity();  ///< GRF bound (eq. 19)
   double max_slip_speed = 20.0;  ///< bound on V+, V- [m/s] (keeps them bounded in flight)
+  /// true: J_GP sums GP at every collocation point, where eq. 26 relaxes the products; false:
+  /// at the interval ends only, as eq. 29 is printed.
+  bool penalty_at_every_point = true;
 };
 
 /// A per-node contact order: in_contact[node] for nodes 1..N (index 0 unused).
@@ -245,7 +251,8 @@ void add_complementarity(Problem& problem, const Options& options, const Contact
         return pt.a[ix.gp_contact] + pt.a[ix.gp_friction] + pt.a[ix.gp_slip_pos] +
                pt.a[ix.gp_slip_neg];
       },
-      options.penalty_weight * options.max_penalty, gp, /*interval_ends_only=*/true);
+      options.penalty_weight * options.max_penalty, gp,
+      /*interval_ends_only=*/!options.penalty_at_every_point);
 }
 
 /// A known contact order, without complementarity: per node 1..N, in contact the point is on

@@ -1,0 +1,65 @@
+// SPDX-License-Identifier: MIT
+#pragma once
+// A bound on how fast a stage variable (a control, force or auxiliary variable) may change
+// between consecutive collocation points:
+//
+//   |w_k - w_{k-1}| <= max_rate (t_k - t_{k-1}),   k = 2 .. N K
+//
+// t_k - t_{k-1} = step_n (c_j - c_{j-1}) within interval n (c_0 = 0: the first point of an
+// interval follows the previous interval's last one), with step_n = scale(n) * v and v the mesh's
+// time variable, so each side is one linear row even on a variable mesh. Use it for an actuator's
+// slew rate or a contact force's loading rate:
+//
+//   collo::add_rate_limit(problem, collo::PointIndex<Policy>::f(GRF_Y) - 2 * nq, 4e4);
+//
+// Point 0 has no stage variables (Radau IIA has no collocation point at t = 0), so the first
+// point's value is not limited against anything.
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+#include "collo/error.hpp"
+#include "collo/transcription/node_range.hpp"
+
+namespace collo {
+
+/// Adds the two rows of |w_k - w_{k-1}| <= max_rate (t_k - t_{k-1}) for stage variable
+/// `stage_index` (a position among the stage variables w, as for bound_stage_variable) at every
+/// pair of consecutive collocation points whose later point lies in `nodes`.
+template <class Problem>
+void add_rate_limit(Problem& problem, int stage_index, double max_rate,
+                    NodeRange nodes = NodeRange::all()) {
+  COLLO_CHECK(std::isfinite(max_rate) && max_rate > 0,
+              "rate limit is " << max_rate << " (expected a finite value > 0)");
+  const auto& layout = problem.layout();
+  COLLO_CHECK(stage_index >= 0 && stage_index < layout.nw,
+              "rate limit: stage variable " << stage_index << " is out of range (expected 0.."
+                                            << layout.nw - 1 << ")");
+  const auto& mesh = problem.mesh();
+  const auto& c = problem.tableau().c;
+  const int K = problem.stages();
+  const int last = std::min(nodes.last, problem.intervals());
+  for (int n = 0; n < problem.intervals(); ++n) {
+    if (n + 1 < nodes.first || n + 1 > last) continue;
+    for (int j = 1; j <= K; ++j) {
+      const int point = layout.point(n, j);
+      if (point < 2) continue;
+      const double fraction = c[j - 1] - (j == 1 ? 0.0 : c[j - 2]);
+      const int now = layout.stage(point, stage_index),
+                before = layout.stage(point - 1, stage_index);
+      const int tv = mesh.time_variable_of(n);
+      const double dt = max_rate * mesh.scale(n) * fraction;  // times v, the time variable
+      if (tv < 0) {
+        problem.add_linear_constraint({now, before}, {1.0, -1.0}, -dt, dt);
+      } else {
+        const double inf = std::numeric_limits<double>::infinity();
+        const int v = layout.time(tv);
+        problem.add_linear_constraint({now, before, v}, {1.0, -1.0, -dt}, -inf, 0.0);
+        problem.add_linear_constraint({now, before, v}, {1.0, -1.0, dt}, 0.0, inf);
+      }
+    }
+  }
+}
+
+}  // namespace collo
