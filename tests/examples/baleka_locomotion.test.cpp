@@ -357,6 +357,9 @@ TEST_CASE("Baleka touchdown metrics on a stance computed by hand", "[baleka][met
   const Eigen::VectorXd rest = baleka::rest_state(m.kinematics(), 0.0, 0.5, 0.0, 0.2);
   s.x = rest.transpose().replicate(11, 1);
   s.x.col(nq + baleka::YB).setConstant(-2.0);
+  s.u = Eigen::MatrixXd::Zero(11, Model::nu);
+  s.node.assign(11, 0);
+  for (int k = 1; k <= 10; ++k) s.node[k] = k;
   s.stage = Eigen::MatrixXd::Zero(11, nq + Model::nu + Model::nf + Model::na);
   const int grf_a = nq + Model::nu + baleka::GRF_A;
   s.stage(4, grf_a) = 800;

@@ -164,45 +164,50 @@ TEST_CASE("warm start from a solution converges at once", "[solvers][ipopt][warm
   CHECK(s.objective == Approx(kOptimum).epsilon(1e-3));
 }
 
-TEST_CASE("rate limit: inactive above the optimum's slope, held exactly below it",
+TEST_CASE("rate limit: the time-optimal double integrator with a slew-rate limit",
           "[solvers][ipopt][rate_limit]") {
-  // The optimum's control u = 6/T^2 - 12 t/T^3 falls at 12/T^3 = 1.5 /s: a limit of 2 /s leaves it
-  // alone, a limit of 1 /s must hold between every pair of consecutive points and cost more.
+  // Rest to rest over a distance of 1 with |u| <= 1: bang-bang, T = 2. With |u'| <= R as well the
+  // optimum is a trapezoid: u = 1 for a seconds, a ramp to -1 over 2/R, u = -1 for a seconds, so
+  // T = 2a + 2/R with a^2 + 2a/R + 2/(3R^2) = 1 (the distance), a = -1/R + sqrt(1 + 1/(3R^2)).
   using Policy = collo_test::DoubleIntegrator;
   const int K = GENERATE(1, 2);
-  const bool variable = GENERATE(false, true);
-  CAPTURE(K, variable);
-  const collo::ButcherTableau tableau = collo::radau_iia(K);
-  const int N = 20;
-  for (double rate : {2.0, 1.0}) {
-    CAPTURE(rate);
-    collo::OptimalControlProblem<Policy> problem(
-        Policy{}, tableau,
-        variable ? collo::Mesh::variable(N, kT, 1.0, 1.0) : collo::Mesh::fixed(N, kT));
-    problem.fix_initial_state(Eigen::Vector2d(0, 0));
-    problem.fix_final_state(Eigen::Vector2d(1, 0));
-    problem.add_cost(collo::ControlEffort(1.0));
-    const int u = collo::PointIndex<Policy>::u(0) - Policy::nx;  // among the stage variables
-    collo::add_rate_limit(problem, u, rate);
-    const collo::Solution s = collo::solve(problem, collo::IpoptOptions{});
-    REQUIRE(s.solver_status == "Solve_Succeeded");
-    const collo::Solution free =
-        solve_double_integrator<Policy>(tableau, N, collo::Mesh::fixed(N, kT));
-    double steepest = 0;
-    for (int k = 2; k < s.t.size(); ++k) {
-      const double slope = std::abs(s.u(k, 0) - s.u(k - 1, 0)) / (s.t[k] - s.t[k - 1]);
-      CHECK(slope <= rate + 1e-6);
-      steepest = std::max(steepest, slope);
-    }
-    if (rate > 1.5) {
-      CHECK(s.objective == Approx(free.objective).epsilon(1e-6));
-    } else {
-      CHECK(steepest == Approx(rate).epsilon(1e-4));  // the limit binds
-      CHECK(s.objective > free.objective * 1.01);
-    }
+  CAPTURE(K);
+  const double R = 2.0;
+  const int N = 60;
+  collo::OptimalControlProblem<Policy> problem(Policy{}, collo::radau_iia(K),
+                                               collo::Mesh::free_final_time(N, 2.5, 1.0, 5.0));
+  problem.fix_initial_state(Eigen::Vector2d(0, 0));
+  problem.fix_final_state(Eigen::Vector2d(1, 0));
+  problem.bound_controls(Eigen::VectorXd::Constant(1, -1.0), Eigen::VectorXd::Constant(1, 1.0));
+  problem.add_final_time_cost();
+  const int u = collo::PointIndex<Policy>::u(0) - Policy::nx;  // among the stage variables
+  collo::add_rate_limit(problem, u, R);
+  const collo::Solution s = collo::solve(problem, collo::IpoptOptions{});
+  REQUIRE(s.solver_status == "Solve_Succeeded");
+  const double a = -1 / R + std::sqrt(1 + 1 / (3 * R * R));
+  CHECK(s.final_time() == Approx(2 * a + 2 / R).epsilon(0.01));
+  CHECK(s.final_time() > 2.05);  // slower than bang-bang
+  double steepest = 0;
+  for (int k = 2; k < s.t.size(); ++k) {
+    const double slope = std::abs(s.u(k, 0) - s.u(k - 1, 0)) / (s.t[k] - s.t[k - 1]);
+    CHECK(slope <= R * (1 + 1e-6) + 1e-6);
+    steepest = std::max(steepest, slope);
   }
-  collo::OptimalControlProblem<Policy> problem(Policy{}, tableau, collo::Mesh::fixed(N, kT));
-  CHECK_THROWS_WITH(collo::add_rate_limit(problem, 0, -1.0), Catch::Contains("rate limit is -1"));
-  CHECK_THROWS_WITH(collo::add_rate_limit(problem, 99, 1.0),
+  CHECK(steepest == Approx(R).epsilon(1e-3));  // the limit binds on the ramp
+  // On a fixed mesh, a limit above the min-effort optimum's slope (12/T^3 = 1.5 /s) changes
+  // nothing.
+  collo::OptimalControlProblem<Policy> effort(Policy{}, collo::radau_iia(K),
+                                              collo::Mesh::fixed(20, kT));
+  effort.fix_initial_state(Eigen::Vector2d(0, 0));
+  effort.fix_final_state(Eigen::Vector2d(1, 0));
+  effort.add_cost(collo::ControlEffort(1.0));
+  collo::add_rate_limit(effort, u, 2.0);
+  const collo::Solution e = collo::solve(effort, collo::IpoptOptions{});
+  REQUIRE(e.solver_status == "Solve_Succeeded");
+  const collo::Solution free =
+      solve_double_integrator<Policy>(collo::radau_iia(K), 20, collo::Mesh::fixed(20, kT));
+  CHECK(e.objective == Approx(free.objective).epsilon(1e-6));
+  CHECK_THROWS_WITH(collo::add_rate_limit(effort, 0, -1.0), Catch::Contains("rate limit is -1"));
+  CHECK_THROWS_WITH(collo::add_rate_limit(effort, 99, 1.0),
                     Catch::Contains("stage variable 99 is out of range"));
 }
