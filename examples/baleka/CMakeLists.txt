@@ -23,6 +23,8 @@ if(COLLO_BUILD_EXAMPLES AND TARGET collo::ipopt)
   add_library(baleka_cli OBJECT baleka.cpp)
   target_link_libraries(baleka_cli PRIVATE collo::ipopt CLI11::CLI11 nlohmann_json::nlohmann_json)
   target_compile_options(baleka_cli PRIVATE ${COLLO_WARNING_FLAGS})
+  # Where the program finds scripts/baleka_plots.py (plots and animation of every run).
+  target_compile_definitions(baleka_cli PRIVATE BALEKA_SCRIPTS_DIR="${PROJECT_SOURCE_DIR}/scripts")
   add_executable(baleka $<TARGET_OBJECTS:baleka_cli>)
   target_link_libraries(baleka PRIVATE baleka_problem collo::ipopt)
 endif()

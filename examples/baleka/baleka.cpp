@@ -25,6 +25,7 @@
 #include "baleka_gait.hpp"
 #include "baleka_pipeline.hpp"
 #include "baleka_solve.hpp"
+#include "baleka_visuals.hpp"
 
 namespace {
 
@@ -47,6 +48,16 @@ int main(int argc, char** argv) {
   int nodes = 0, max_iter = 1000, print_level = 0;
   int feasibility_iter = baleka::TransitionOptions{}.feasibility_max_iterations;
   bool json = false, fixed_steps = false;
+  // Plots and animation of every run that writes its outputs (baleka_visuals.hpp).
+  baleka::VisualsOptions visuals;
+  const auto add_visuals_flags = [&](CLI::App* sub) {
+    sub->add_flag(
+        "--no-plots", [&](std::int64_t) { visuals.plots = false; },
+        "do not write the plots (PNG, SVG) beside the outputs");
+    sub->add_flag(
+        "--no-animation", [&](std::int64_t) { visuals.animation = false; },
+        "do not write animation.html beside the outputs");
+  };
   for (const char* name : {"high-drop", "low-drop", "leg-rotation"}) {
     CLI::App* sub = app.add_subcommand(name, std::string("validation task ") + name);
     sub->add_option("--integrator", integrator, "bwe, or radauK (K = 1..20)")
@@ -59,6 +70,7 @@ int main(int argc, char** argv) {
         ->capture_default_str()
         ->check(CLI::PositiveNumber);
     sub->add_option("--print-level", print_level, "Ipopt print_level")->capture_default_str();
+    add_visuals_flags(sub);
   }
   baleka::GaitOptions gait;
   std::string gait_schedule = "none";
@@ -77,6 +89,7 @@ int main(int argc, char** argv) {
   gait_cmd->add_option("--max-iter", max_iter, "Ipopt iteration limit per stage")
       ->capture_default_str();
   gait_cmd->add_option("--print-level", print_level, "Ipopt print_level")->capture_default_str();
+  add_visuals_flags(gait_cmd);
   std::vector<std::string> ipopt_settings;
   gait_cmd->add_option("--ipopt", ipopt_settings, "extra Ipopt option name=value (repeatable)");
   std::vector<std::string> ipopt2_settings;
@@ -132,6 +145,7 @@ int main(int argc, char** argv) {
         ->capture_default_str();
     sub->add_option("--rate", pipe.rate_hz, "controller export rate [Hz]")->capture_default_str();
     sub->add_flag("--json", json, "print the JSON summary as one line at the end");
+    add_visuals_flags(sub);
     if (std::string(name) == "pipeline") {
       sub->add_flag("--no-search", no_search, "skip the BWE search; use algorithms 1-3's order");
       sub->add_option("--search-nodes", pipe.search_nodes, "N of the BWE search")
@@ -210,6 +224,8 @@ int main(int argc, char** argv) {
         std::cerr << "error: " << r.failure << "; no results written\n";
         return 1;
       }
+      if (!pipe.out_dir.empty())
+        baleka::write_visuals(pipe.out_dir, baleka::Parameters{}, visuals, std::cout);
       return 0;
     }
     if (name == "topspeed") {
@@ -362,7 +378,11 @@ int main(int argc, char** argv) {
                   << "; no trajectory written\n";
         return 1;
       }
-      if (!out.empty()) baleka::write_solution_csv(out, baleka::detail::gait_model(gait), r.final);
+      if (!out.empty()) {
+        const baleka::Model model = baleka::detail::gait_model(gait);
+        baleka::write_solution_csv(out, model, r.final);
+        baleka::write_visuals(out, model.parameters(), visuals, std::cout);
+      }
       return 0;
     }
     const baleka::Task task = name == "high-drop"  ? baleka::Task::high_drop
@@ -400,7 +420,10 @@ int main(int argc, char** argv) {
                 << "; no trajectory written\n";
       return 1;
     }
-    if (!out.empty()) baleka::write_solution_csv(out, model, s);
+    if (!out.empty()) {
+      baleka::write_solution_csv(out, model, s);
+      baleka::write_visuals(out, model.parameters(), visuals, std::cout);
+    }
     return 0;
   } catch (const collo::Error& e) {
     std::cerr << "error: " << e.what() << '\n';

@@ -240,6 +240,10 @@ inline PipelineResult run_pipeline(const PipelineOptions& o, std::ostream& log,
     nlohmann::json js = nlohmann::json::array();
     for (std::size_t i = 0; i < found.size(); ++i) {
       js.push_back({{"label", found[i].label}, {"stages", stages_json(found[i].result)}});
+      if (found[i].options.contact_a && found[i].options.contact_b) {  // fig. 28 of each order
+        js.back()["A"] = schedule_string(*found[i].options.contact_a);
+        js.back()["B"] = schedule_string(*found[i].options.contact_b);
+      }
       if (!found[i].ok()) continue;
       js.back()["metrics"] = metrics_json(found[i].metrics);
       rows.push_back(found[i].metrics);
