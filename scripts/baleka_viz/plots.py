@@ -17,7 +17,7 @@ MAX_POINTS = 2500  # per line: a 20 s simulation at 1 kHz is decimated, a plan n
 plt.rcParams.update({
     "font.size": 9, "axes.titlesize": 10, "axes.labelsize": 9, "legend.fontsize": 8,
     "axes.grid": True, "grid.alpha": 0.3, "svg.fonttype": "none", "figure.dpi": 100,
-    "savefig.bbox": "tight", "lines.linewidth": S.PLAN_WIDTH,
+    "lines.linewidth": S.PLAN_WIDTH,
 })
 
 
@@ -73,7 +73,11 @@ class Writer:
         self.dpi = dpi
         self.files = []
 
-    def save(self, fig, name):
+    def save(self, fig, name, **margins):
+        # Fixed margins: a "tight" bounding box draws every figure twice (half the time).
+        layout = dict(left=0.1, right=0.98, bottom=0.07, top=0.92, hspace=0.22, wspace=0.3)
+        layout.update(margins)
+        fig.subplots_adjust(**layout)
         for fmt in self.formats:
             path = os.path.join(self.directory, f"{name}.{fmt}")
             fig.savefig(path, dpi=self.dpi)
@@ -155,7 +159,7 @@ def torques(run, w):
         _legend(ax, ncol=3, loc="lower right")
     axes[-1].set_xlabel("t [s]")
     fig.suptitle(f"{run.title()}: motor torques")
-    w.save(fig, "torques")
+    w.save(fig, "torques", bottom=0.1, top=0.9)
 
 
 def torque_speed(run, w):
@@ -195,7 +199,8 @@ def torque_speed(run, w):
     for j in range(n, rows * cols):
         axes[j // cols][j % cols].set_visible(False)
     fig.suptitle(f"{run.title()}: torque-speed curves")
-    w.save(fig, "torque_speed")
+    w.save(fig, "torque_speed", bottom=0.1 if rows == 1 else 0.07, top=0.88 if rows == 1 else 0.92,
+           hspace=0.35)
 
 
 def grf(run, w):
@@ -251,8 +256,7 @@ def feet(run, w):
         _legend(ax, ncol=2)
     axes[0].sharex(axes[1])
     fig.suptitle(f"{run.title()}: foot positions")
-    fig.tight_layout()
-    w.save(fig, "feet")
+    w.save(fig, "feet", hspace=0.45)
 
 
 def _orders(run):
@@ -298,7 +302,8 @@ def contact_order(run, w):
     ax.set_xlabel("node n (filled: foot in contact)")
     ax.grid(False)
     ax.set_title(f"{run.title()}: contact order (fig. 28)")
-    w.save(fig, "contact_order")
+    h = fig.get_figheight()
+    w.save(fig, "contact_order", left=0.33, bottom=0.45 / h, top=1 - 0.35 / h)
     return True
 
 
@@ -331,8 +336,7 @@ def phase_plots(run, w):
     for ax in axes:
         _legend(ax)
     fig.suptitle(f"{run.title()}: phase plots")
-    fig.tight_layout()
-    w.save(fig, "phase_plots")
+    w.save(fig, "phase_plots", left=0.07, bottom=0.13, top=0.86, wspace=0.35)
 
 
 def plan_vs_sim(run, w):
