@@ -94,6 +94,24 @@ if(TARGET baleka)
     COMMAND ${bk} pipeline --no-search --nodes 10 --max-iter 2 --out ${CMAKE_CURRENT_BINARY_DIR}/baleka-failed-out)
 endif()
 
+# --- plots and animation of a run (scripts/baleka_plots.py): Debian's Python with matplotlib,
+# and the animation in headless Chromium. Each group exits 77 (skipped) when its dependency is
+# missing, except under CI=true, where it fails (scripts/install-deps.sh installs both).
+set(COLLO_VISUALS_PYTHON /usr/bin/python3 CACHE FILEPATH "Python with matplotlib for the plot tests")
+if(EXISTS "${COLLO_VISUALS_PYTHON}")
+  foreach(group plots bad_input browser program)
+    add_test(NAME visuals:${group}
+      COMMAND ${COLLO_VISUALS_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/visuals/test_visuals.py ${group})
+    set_tests_properties(visuals:${group} PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 900
+      LABELS visuals)
+  endforeach()
+  if(TARGET baleka)
+    set_tests_properties(visuals:program PROPERTIES ENVIRONMENT "BALEKA=$<TARGET_FILE:baleka>")
+  endif()
+else()
+  message(STATUS "collo: plot tests not registered (no ${COLLO_VISUALS_PYTHON})")
+endif()
+
 if(TARGET cartpole)
   set(cp $<TARGET_FILE:cartpole>)
   collo_add_cli_test(NAME cartpole-solves EXIT 0 MATCH "\"status\":\"Solve_Succeeded\""

@@ -222,7 +222,12 @@
     status.speed = speed;
     writeStatus();
   }
-  function setTime(t) { time = Math.min(Math.max(Number(t), D.t0), D.t1); draw(); }
+  function setTime(t) {
+    const v = Number(t);
+    if (!Number.isFinite(v)) return;  // e.g. ?t=abc: keep the current time
+    time = Math.min(Math.max(v, D.t0), D.t1);
+    draw();
+  }
   function tick(now) {
     if (!playing) return;
     if (last !== null) {

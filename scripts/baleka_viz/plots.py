@@ -1,6 +1,7 @@
 # SPDX-License-Identifier: MIT
 """The dissertation's figures (chapters 5 and 6) from a run, as PNG and SVG."""
 
+import multiprocessing as mp
 import os
 
 import matplotlib
@@ -12,7 +13,7 @@ import numpy as np  # noqa: E402
 from . import style as S  # noqa: E402
 from .runs import contact_from_table, phase_kind  # noqa: E402
 
-MAX_POINTS = 2500  # per line: a 20 s simulation at 1 kHz is decimated, a plan never is
+MAX_POINTS = 1500  # per line: a 20 s simulation at 1 kHz is decimated, a plan never is
 
 plt.rcParams.update({
     "font.size": 9, "axes.titlesize": 10, "axes.labelsize": 9, "legend.fontsize": 8,
@@ -374,13 +375,32 @@ FIGURES = [states, rates, torques, torque_speed, grf, feet, contact_order, phase
            plan_vs_sim]
 
 
-def write_all(run, directory, formats=("png", "svg"), dpi=100, only=None):
+_JOB = None  # (run, directory, formats, dpi) for the forked workers
+
+
+def _draw(name):
+    run, directory, formats, dpi = _JOB
     w = Writer(directory, formats, dpi)
-    for fig in FIGURES:
-        if only and fig.__name__ not in only:
-            continue
-        fig(run, w)
+    next(f for f in FIGURES if f.__name__ == name)(run, w)
     return w.files
+
+
+def write_all(run, directory, formats=("png", "svg"), dpi=100, only=None, jobs=2):
+    """Draws every figure (or those named in `only`) into `directory`; returns the files. With
+    jobs > 1 the figures are drawn by that many forked processes (saving them is most of the
+    time: about 0.2 s a file)."""
+    global _JOB
+    names = [f.__name__ for f in FIGURES if not only or f.__name__ in only]
+    _JOB = (run, directory, formats, dpi)
+    try:
+        if jobs > 1 and len(names) > 1 and "fork" in mp.get_all_start_methods():
+            with mp.get_context("fork").Pool(min(jobs, len(names))) as pool:
+                lists = pool.map(_draw, names, chunksize=1)
+        else:
+            lists = [_draw(n) for n in names]
+    finally:
+        _JOB = None
+    return [f for files in lists for f in files]
 
 
 __all__ = ["write_all", "FIGURES", "phase_kind"]

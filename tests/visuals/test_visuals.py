@@ -344,10 +344,13 @@ class Browser(unittest.TestCase):
                "--window-size=1000,760", *mode, url]
         p = subprocess.run(cmd, capture_output=True, text=True, timeout=120)
         self.assertEqual(p.returncode, 0, p.stderr[-2000:])
-        # The page's console: nothing it logged may be an error.
-        console = [ln for ln in p.stderr.splitlines() if "CONSOLE" in ln]
-        self.assertEqual([ln for ln in console if "rror" in ln or "Uncaught" in ln], [],
-                         "the page logged errors")
+        # The page's console (Chromium logs every message as INFO:CONSOLE, errors included):
+        # the page logs nothing, so any line is a fault.
+        console = [ln for ln in p.stderr.splitlines() if ":CONSOLE" in ln]
+        if getattr(self, "expect_console", False):
+            self.console = console
+        else:
+            self.assertEqual(console, [], "the page logged messages")
         return p.stdout
 
     def status(self, query):
@@ -418,6 +421,25 @@ class Browser(unittest.TestCase):
         fa, fb = self.marker_centre(ia, FOOT_RGB["A"]), self.marker_centre(ib, FOOT_RGB["A"])
         self.assertGreater(math.hypot(fa[0] - fb[0], fa[1] - fb[1]), 2.0)
 
+    def test_a_broken_page_is_caught(self):
+        """The checks above can fail: a page whose script throws reports it in #status and on
+        the console."""
+        broken = os.path.join(self.run_dir, "broken.html")
+        with open(self.page) as f:
+            page = f.read()
+        with open(broken, "w") as f:
+            f.write(page.replace("</body>", "<script>window.baleka.setTime(NaN); nope();"
+                                            "</script></body>"))
+        self.expect_console = True
+        try:
+            dom = self.chromium(f"file://{broken}?t=0.1", "--dump-dom")
+        finally:
+            self.expect_console = False
+        start = dom.index('<pre id="status">') + len('<pre id="status">')
+        s = json.loads(dom[start:dom.index("</pre>", start)].replace("&quot;", '"'))
+        self.assertTrue(any("nope" in e for e in s["errors"]), s["errors"])
+        self.assertTrue(any("nope" in ln for ln in self.console), self.console)
+
     def test_plan_and_simulation_together(self):
         sim = make_sim(self.run_dir, os.path.join(self.run_dir, "sim"))
         rc, out, err = run_script(sim, "--no-plots")
@@ -436,7 +458,56 @@ class Browser(unittest.TestCase):
                                delta=1.0)
 
 
-GROUPS = {"plots": [Plots], "bad_input": [BadInput], "browser": [Browser]}
+class Program(unittest.TestCase):
+    """The program writes model.json, the plots and the animation with its run, and a failure
+    to plot does not fail a solved run."""
+
+    BALEKA = os.environ.get("BALEKA", "")
+
+    def setUp(self):
+        if not os.path.isfile(self.BALEKA):
+            self.skipTest("BALEKA (the program) not given")
+        self.tmp = tempfile.mkdtemp(prefix="baleka-program-")
+
+    def tearDown(self):
+        shutil.rmtree(self.tmp, ignore_errors=True)
+
+    def baleka(self, *args, env=None):
+        e = dict(os.environ, **(env or {}))
+        return subprocess.run([self.BALEKA, *args], capture_output=True, text=True, timeout=300,
+                              env=e)
+
+    def test_task_writes_its_visuals(self):
+        out = os.path.join(self.tmp, "high-drop.csv")
+        p = self.baleka("high-drop", "--nodes", "10", "--out", out)
+        self.assertEqual(p.returncode, 0, p.stderr)
+        stem = os.path.join(self.tmp, "high-drop")
+        self.assertIn(f"plots in {stem}-plots/", p.stdout)
+        self.assertIn(f"animation in {stem}-animation.html", p.stdout)
+        with open(stem + ".model.json") as f:
+            model = json.load(f)
+        self.assertEqual(model["motor"]["torque_limit"], 30.0)
+        for name in FIGURES:
+            self.assertTrue(os.path.isfile(os.path.join(stem + "-plots", name + ".png")), name)
+        self.assertTrue(os.path.isfile(stem + "-animation.html"))
+
+    def test_no_plots_no_animation(self):
+        out = os.path.join(self.tmp, "low.csv")
+        p = self.baleka("high-drop", "--nodes", "10", "--out", out, "--no-plots",
+                        "--no-animation")
+        self.assertEqual(p.returncode, 0, p.stderr)
+        self.assertEqual(sorted(os.listdir(self.tmp)), ["low.csv", "low.model.json"])
+
+    def test_missing_script_is_reported_and_the_run_stands(self):
+        out = os.path.join(self.tmp, "hd.csv")
+        p = self.baleka("high-drop", "--nodes", "10", "--out", out,
+                        env={"BALEKA_PLOTS_SCRIPT": "/nonexistent/baleka_plots.py"})
+        self.assertEqual(p.returncode, 0, p.stderr)
+        self.assertIn("the plotting script '/nonexistent/baleka_plots.py' is missing", p.stderr)
+        self.assertTrue(os.path.isfile(out))
+
+
+GROUPS = {"plots": [Plots], "bad_input": [BadInput], "browser": [Browser], "program": [Program]}
 
 
 def missing_dependency(group):
