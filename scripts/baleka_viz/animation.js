@@ -65,6 +65,13 @@
       return [sx(pts[k]), sy(pts[k + 1])];
     };
     ctx.globalAlpha = faint ? 0.3 : 1;
+    // Body first, so the legs and feet stay visible over it: a box above the hips' bar, its
+    // reference point (x_b, y_b) at the bar's centre.
+    const bx = sx(body[0]), by = sy(body[1]);
+    ctx.fillStyle = faint ? "#aaa" : "#9a9a9a";
+    ctx.fillRect(bx - 0.1 * SCALE, by - 0.07 * SCALE, 0.2 * SCALE, 0.075 * SCALE);
+    ctx.strokeStyle = faint ? "#888" : "#333"; ctx.lineWidth = 1; ctx.setLineDash([]);
+    ctx.strokeRect(bx - 0.1 * SCALE, by - 0.07 * SCALE, 0.2 * SCALE, 0.075 * SCALE);
     const feet = {};
     // Leg B behind leg A; B dashed as in the plots.
     for (const leg of [1, 0]) {
@@ -95,10 +102,12 @@
                                           -gy * D.grf_scale * SCALE, FEET[name]);
       }
     }
-    // Body: the hips' bar and a box above it, its centre at (x_b, y_b).
-    const bx = sx(body[0]), by = sy(body[1]);
-    ctx.fillStyle = faint ? "#aaa" : "#3a3a3a";
-    ctx.fillRect(bx - 0.11 * SCALE, by - 0.06 * SCALE, 0.22 * SCALE, 0.07 * SCALE);
+    // The hips (the motors' axes).
+    ctx.fillStyle = faint ? "#888" : "#222";
+    for (const h of ["hip_left", "hip_right"]) {
+      const p = pt(0, h);
+      ctx.beginPath(); ctx.arc(p[0], p[1], 4, 0, 2 * Math.PI); ctx.fill();
+    }
     ctx.globalAlpha = 1;
     return { feet: feet, body: [bx, by] };
   }
@@ -122,7 +131,14 @@
     ctx.fillText(D.title + "   t = " + t.toFixed(3) + " s" + (phase ? "   (" + phase + ")" : ""),
                  10, 20);
     ctx.font = "12px sans-serif";
-    ctx.fillText(ghost ? "solid: simulation, faint: plan" : "plan", 10, 38);
+    ctx.fillText((ghost ? "solid: simulation, faint: plan" : "plan") +
+                 ";  leg A solid, leg B dashed;  foot A \u25cf, foot B \u25a0;  links UL, LL, UR, LR:",
+                 10, 38);
+    ["UL", "LL", "UR", "LR"].forEach((name, k) => {
+      ctx.fillStyle = LINKS[name];
+      ctx.fillRect(10 + k * 34, 46, 26, 6);
+    });
+    ctx.fillStyle = "#222";
     // The boom seen from the side: a dial of its pitch, and its yaw as text.
     const boom = sample(solid, "boom", fr);
     const cx = W - 70, cy = 60, r = 34;

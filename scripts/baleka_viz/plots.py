@@ -266,7 +266,8 @@ def _orders(run):
     s = run.summary or {}
     co = s.get("contact_order")
     if co and co.get("A") and co.get("B"):
-        orders.append(("selected: " + co.get("source", "")[:60], co["A"], co["B"]))
+        source = co.get("source", "").split(",")[0].replace("the dissertation's order ", "")
+        orders.append(("selected: " + source, co["A"], co["B"]))
     for i, entry in enumerate(s.get("search", []) or []):
         if entry.get("A") and entry.get("B"):
             orders.append((entry.get("label", f"search {i + 1}")[:60], entry["A"], entry["B"]))
@@ -284,7 +285,7 @@ def contact_order(run, w):
     orders = _orders(run)
     if not orders:
         return False
-    fig, ax = plt.subplots(figsize=(8, 0.6 + 0.55 * len(orders)))
+    fig, ax = plt.subplots(figsize=(8, 0.9 + 0.6 * len(orders)))
     nmax = max(max(len(a), len(b)) for _, a, b in orders)
     yticks, ylabels = [], []
     for i, (label, a, b) in enumerate(orders):
@@ -297,7 +298,7 @@ def contact_order(run, w):
             ax.broken_barh([(0.5, len(sched))], (y - 0.4, 0.8), facecolors="none",
                            edgecolors="#999999", linewidth=0.5)
             yticks.append(y)
-            ylabels.append(f"{label[:38]}  foot {leg}")
+            ylabels.append(f"{label[:34]}, foot {leg}")
     ax.set_yticks(yticks, ylabels, fontsize=7)
     ax.set_xlim(0.5, nmax + 0.5)
     ax.set_xlabel("node n (filled: foot in contact)")
