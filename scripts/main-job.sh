@@ -29,3 +29,6 @@ for f in gait.csv acceleration.csv deceleration.csv stitched.csv commands.csv su
   fi
 done
 echo "main-job: outputs in ${out}/ (commands.csv is the 1 kHz controller trajectory)"
+if [[ -f "${out}/animation.html" ]]; then
+  echo "main-job: plots in ${out}/plots/, the animation in ${out}/animation.html (open it in a browser)"
+fi
