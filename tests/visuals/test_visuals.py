@@ -491,6 +491,18 @@ class Program(unittest.TestCase):
             self.assertTrue(os.path.isfile(os.path.join(stem + "-plots", name + ".png")), name)
         self.assertTrue(os.path.isfile(stem + "-animation.html"))
 
+    def test_stitch_writes_plots_into_its_directory(self):
+        out = os.path.join(self.tmp, "out")
+        p = self.baleka("stitch", "--speed", "1.5", "--nodes", "20", "--accel-nodes", "20",
+                        "--decel-nodes", "20", "--cycles", "1", "--rate", "100", "--out", out,
+                        "--no-animation")
+        self.assertEqual(p.returncode, 0, p.stderr)
+        self.assertIn(f"plots in {out}/plots/", p.stdout)
+        for name in FIGURES:
+            self.assertTrue(os.path.isfile(os.path.join(out, "plots", name + ".svg")), name)
+        self.assertTrue(os.path.isfile(os.path.join(out, "model.json")))
+        self.assertFalse(os.path.exists(os.path.join(out, "animation.html")))
+
     def test_no_plots_no_animation(self):
         out = os.path.join(self.tmp, "low.csv")
         p = self.baleka("high-drop", "--nodes", "10", "--out", out, "--no-plots",
