@@ -115,8 +115,9 @@
   function arrow(x, y, dx, dy, colour) {
     ctx.save();
     ctx.globalAlpha = 0.75; ctx.strokeStyle = colour; ctx.fillStyle = colour; ctx.lineWidth = 3;
-    ctx.beginPath(); ctx.moveTo(x, y); ctx.lineTo(x + dx, y + dy); ctx.stroke();
     const len = Math.hypot(dx, dy), ux = dx / len, uy = dy / len, h = Math.min(12, len / 2);
+    // The shaft stops at the head, so that no pixel is painted twice at 75 %.
+    ctx.beginPath(); ctx.moveTo(x, y); ctx.lineTo(x + dx - h * ux, y + dy - h * uy); ctx.stroke();
     ctx.beginPath(); ctx.moveTo(x + dx, y + dy);
     ctx.lineTo(x + dx - h * ux - 0.5 * h * uy, y + dy - h * uy + 0.5 * h * ux);
     ctx.lineTo(x + dx - h * ux + 0.5 * h * uy, y + dy - h * uy - 0.5 * h * ux);
@@ -271,6 +272,13 @@
     const r = plot.getBoundingClientRect();
     const f = (e.clientX - r.left - PL) / (plot.width - PL - PR);
     setTime(D.t0 + f * (D.t1 - D.t0));
+  });
+  // Keys: space plays or pauses, the arrows step by one data frame.
+  document.addEventListener("keydown", (e) => {
+    if (e.target instanceof HTMLInputElement && e.key !== " ") return;
+    if (e.key === " ") { e.preventDefault(); play(!playing); }
+    else if (e.key === "ArrowRight") { play(false); setTime(time + D.dt); }
+    else if (e.key === "ArrowLeft") { play(false); setTime(time - D.dt); }
   });
   window.baleka = { setTime: setTime, play: play, setSpeed: setSpeed, state: () => status };
 

@@ -404,6 +404,33 @@ class Browser(unittest.TestCase):
                                 f"foot {leg} at t = {t}: drawn at {found[:2]}, the CSV puts it "
                                 f"at ({ex:.1f}, {ey:.1f})")
 
+    def test_grf_arrow_to_scale(self):
+        """In gait 1a's stance of foot A, its GRF arrow (drawn at 75 % opacity) ends where
+        gait.csv's GRF at that local time puts it: 200 N is 0.1 m."""
+        import numpy as np
+        gait = read_csv(os.path.join(self.run_dir, "gait.csv"))
+        st = self.stitched
+        start = next(t for t, ph in zip(st["t"], st["phase"]) if ph == "gait 1a")
+        tau = 0.12
+        t = start + tau
+        gx = interp(tau, gait["t"], np.subtract(gait["GRF_x+A"], gait["GRF_x-A"]))
+        gy = interp(tau, gait["t"], gait["GRF_yA"])
+        self.assertGreater(gy, 50, "the fixture's foot A is in stance there")
+        s = self.status(f"t={t}")
+        img = self.screenshot(f"t={t}", "grf.png")
+        scale = 0.0005 * s["view"]["scale"]  # px per N (GRF_SCALE of baleka_viz/animation.py)
+        foot = np.array(s["feet"]["A"]) + [s["canvas"]["left"], s["canvas"]["top"]]
+        blend = 0.75 * np.array(FOOT_RGB["A"]) + 0.25 * 255
+        mask = np.all(np.abs(img - blend) <= 10, axis=-1)
+        ys, xs = np.nonzero(mask)
+        self.assertGreater(len(xs), 20, "no GRF arrow of foot A")
+        d = np.hypot(xs - foot[0], ys - foot[1])
+        k = int(np.argmax(d))
+        tip = np.array([xs[k], ys[k]])
+        expected = foot + scale * np.array([gx, -gy])
+        self.assertLess(np.linalg.norm(tip - expected), 4.0,
+                        f"arrow tip at {tip}, GRF ({gx:.1f}, {gy:.1f}) N puts it at {expected}")
+
     def test_scrubbing_changes_the_frame(self):
         import numpy as np
         t0, t1 = self.stitched["t"][0], self.stitched["t"][-1]
