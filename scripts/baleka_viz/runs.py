@@ -398,7 +398,8 @@ class Run:
             spans = phase_spans(st.t, st.text["phase"]) if "phase" in st.text else None
             return Motion("plan", st, self.model, spans,
                           stitched_grf(st, {f: self.tables.get(f) for f in PHASE_FILES}))
-        for f in ["gait.csv", "acceleration.csv", "deceleration.csv", "search.csv"]:
+        # Without stitched.csv (accelerate, decelerate): the transition is the motion to see.
+        for f in ["acceleration.csv", "deceleration.csv", "gait.csv", "search.csv"]:
             if f in self.tables:
                 return Motion("plan", self.tables[f], self.model,
                               [(phase_kind(f), self.tables[f].t[0], self.tables[f].t[-1])])
