@@ -11,7 +11,6 @@ Every error is a RunError naming the file, so the command line can print it and 
 """
 
 import json
-import math
 import os
 
 import numpy as np
@@ -432,7 +431,3 @@ def contact_from_table(table, leg):
     # Nodes 1..N as in schedule_string (node 0 is the initial point).
     rows = [i for i in np.nonzero(first)[0] if node[i] >= 1]
     return np.array([contact[i] for i in rows], dtype=bool)
-
-
-def isfinite_number(x):
-    return isinstance(x, (int, float)) and math.isfinite(x)
