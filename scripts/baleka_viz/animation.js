@@ -18,8 +18,14 @@
   const scrub = document.getElementById("scrub"), playButton = document.getElementById("play");
   const speedInput = document.getElementById("speed");
   const W = view.width, H = view.height;
-  const SCALE = 560;            // px per m
   const GROUND = H - 60;        // screen y of the ground (Y = 0)
+  // px per m: 560, or less if the robot rises higher than the view (a drop from 0.95 m).
+  let top = 0.3;
+  for (const m of D.motions) {
+    for (const row of m.points) for (let k = 1; k < row.length; k += 2) top = Math.max(top, row[k]);
+    for (const row of m.body) top = Math.max(top, row[1] + 0.08);
+  }
+  const SCALE = Math.min(560, (GROUND - 70) / top);
   const LINKS = D.colours.links, FEET = D.colours.feet;
   const NP = D.point_order.length;  // points per leg
   const P = {};                 // point name -> index within a leg
@@ -167,7 +173,7 @@
   function range(arrays) {
     let lo = Infinity, hi = -Infinity;
     for (const a of arrays) for (const v of a) { lo = Math.min(lo, v); hi = Math.max(hi, v); }
-    if (hi - lo < 1e-9) { lo -= 1; hi += 1; }
+    if (hi - lo < 0.02) { const c = 0.5 * (hi + lo); lo = c - 0.01; hi = c + 0.01; }
     const pad = 0.08 * (hi - lo);
     return [lo - pad, hi + pad];
   }
