@@ -285,7 +285,7 @@ def contact_order(run, w):
     orders = _orders(run)
     if not orders:
         return False
-    fig, ax = plt.subplots(figsize=(8, 0.9 + 0.6 * len(orders)))
+    fig, ax = plt.subplots(figsize=(8, 1.3 + 0.7 * len(orders)))
     nmax = max(max(len(a), len(b)) for _, a, b in orders)
     yticks, ylabels = [], []
     for i, (label, a, b) in enumerate(orders):
@@ -299,7 +299,7 @@ def contact_order(run, w):
                            edgecolors="#999999", linewidth=0.5)
             yticks.append(y)
             ylabels.append(f"{label[:34]}, foot {leg}")
-    ax.set_yticks(yticks, ylabels, fontsize=7)
+    ax.set_yticks(yticks, ylabels, fontsize=8)
     ax.set_xlim(0.5, nmax + 0.5)
     ax.set_xlabel("node n (filled: foot in contact)")
     ax.grid(False)
