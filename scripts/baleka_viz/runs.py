@@ -370,6 +370,8 @@ class Run:
         self.kind = "pipeline"
         self.plots_dir = os.path.join(d, "plots")
         self.animation_path = os.path.join(d, "animation.html")
+        if os.path.isfile(sim_csv):  # a simulation written beside its plan's files
+            self._read_sim(d)
 
     def _read_single(self, model_path):
         p = self.path

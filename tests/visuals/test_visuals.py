@@ -197,6 +197,11 @@ class Plots(unittest.TestCase):
         rc, out, err = run_script(run, "--sim", sim, "--out", os.path.join(self.tmp, "p2"))
         self.assertEqual(rc, 0, err)
         self.assertTrue(os.path.isfile(os.path.join(self.tmp, "p2", "plan_vs_sim.png")))
+        # A sim.csv beside the plan's own files is overlaid too.
+        shutil.copy(os.path.join(sim, "sim.csv"), os.path.join(run, "sim.csv"))
+        rc, out, err = run_script(run, "--only", "plan_vs_sim", "--no-animation")
+        self.assertEqual(rc, 0, err)
+        self.assertTrue(os.path.isfile(os.path.join(run, "plots", "plan_vs_sim.svg")))
 
     def test_kinematics_match_the_program(self):
         """The scripts' forward kinematics with model.json reproduce the program's foot positions
