@@ -199,6 +199,7 @@ int main(int argc, char** argv) {
   } catch (const CLI::ParseError& e) {
     return app.exit(e) == 0 ? 0 : 2;
   }
+  visuals.messages_to_stderr = json;  // with --json, stdout holds the JSON only
   try {
     const std::string name = app.get_subcommands().front()->get_name();
     if (locomotion.count(name)) {

@@ -31,6 +31,8 @@ struct VisualsOptions {
   bool plots = true;      ///< RUN/plots/ (--no-plots)
   bool animation = true;  ///< RUN/animation.html (--no-animation)
   std::string sim;        ///< a simulation directory (sim.csv) to overlay on the plan, or empty
+  /// The script's lines (where the plots are) on stderr, e.g. when stdout carries --json.
+  bool messages_to_stderr = false;
 };
 
 struct VisualsResult {
@@ -132,9 +134,14 @@ inline VisualsResult write_visuals(const std::string& run, const Parameters& par
   for (std::string& a : args) argv.push_back(a.data());
   argv.push_back(nullptr);
   log << std::flush;
+  std::cout << std::flush;
+  posix_spawn_file_actions_t actions;
+  posix_spawn_file_actions_init(&actions);
+  if (options.messages_to_stderr) posix_spawn_file_actions_adddup2(&actions, 2, 1);
   pid_t pid = 0;
-  if (posix_spawn(&pid, python.c_str(), nullptr, nullptr, argv.data(), environ) != 0)
-    return fail("plots and animation not written: cannot start '" + python + "'");
+  const int spawned = posix_spawn(&pid, python.c_str(), &actions, nullptr, argv.data(), environ);
+  posix_spawn_file_actions_destroy(&actions);
+  if (spawned != 0) return fail("plots and animation not written: cannot start '" + python + "'");
   int status = 0;
   if (waitpid(pid, &status, 0) != pid)
     return fail("plots and animation not written: lost the plotting process");

@@ -535,6 +535,15 @@ class Program(unittest.TestCase):
         self.assertTrue(os.path.isfile(os.path.join(out, "model.json")))
         self.assertFalse(os.path.exists(os.path.join(out, "animation.html")))
 
+    def test_json_stays_alone_on_stdout(self):
+        out = os.path.join(self.tmp, "j.csv")
+        p = self.baleka("high-drop", "--nodes", "10", "--out", out, "--json", "--no-animation")
+        self.assertEqual(p.returncode, 0, p.stderr)
+        lines = p.stdout.splitlines()
+        self.assertEqual(len(lines), 1, p.stdout)
+        self.assertEqual(json.loads(lines[0])["status"], "Solve_Succeeded")
+        self.assertIn("plots in", p.stderr)
+
     def test_no_plots_no_animation(self):
         out = os.path.join(self.tmp, "low.csv")
         p = self.baleka("high-drop", "--nodes", "10", "--out", out, "--no-plots",
