@@ -358,8 +358,8 @@ class Browser(unittest.TestCase):
             self.assertEqual(console, [], "the page logged messages")
         return p.stdout
 
-    def status(self, query):
-        dom = self.chromium(f"file://{self.page}?{query}", "--dump-dom")
+    def status(self, query, *flags):
+        dom = self.chromium(f"file://{self.page}?{query}", "--dump-dom", *flags)
         start = dom.index('<pre id="status">') + len('<pre id="status">')
         s = json.loads(dom[start:dom.index("</pre>", start)].replace("&quot;", '"'))
         self.assertEqual(s["errors"], [])
@@ -452,6 +452,18 @@ class Browser(unittest.TestCase):
         self.assertGreater(changed, 0.01, "the robot did not move between the two times")
         fa, fb = self.marker_centre(ia, FOOT_RGB["A"]), self.marker_centre(ib, FOOT_RGB["A"])
         self.assertGreater(math.hypot(fa[0] - fb[0], fa[1] - fb[1]), 2.0)
+
+    def test_play_at_two_speeds(self):
+        """?play=1 runs the clock (Chromium's virtual time, 1 s); 2x gets further than 0.5x."""
+        reached = {}
+        for speed in (0.5, 2):
+            s = self.status(f"play=1&speed={speed}", "--virtual-time-budget=1000")
+            self.assertTrue(s["playing"])
+            self.assertEqual(s["speed"], speed)
+            reached[speed] = s["t"] - self.stitched["t"][0]
+        self.assertGreater(reached[0.5], 0.0, "playing did not advance the time")
+        self.assertLessEqual(reached[2], 2.0 + 1e-9)
+        self.assertGreater(reached[2], 2 * reached[0.5])
 
     def test_a_broken_page_is_caught(self):
         """The checks above can fail: a page whose script throws reports it in #status and on
