@@ -8,7 +8,9 @@ keeps them apart.
 
 BODY = {"x_b": ("#000000", "-", None), "y_b": ("#666666", "-.", None)}
 # Links: colour per link, line style per leg (A solid, B dashed).
-LINK_COLOURS = {"UL": "#0072B2", "LL": "#56B4E9", "UR": "#D55E00", "LR": "#E69F00"}
+# Greyscale lightness 0.23, 0.77, 0.47, 0.64: four levels (Okabe-Ito's blue darkened and its sky
+# blue lightened, so that LL and LR do not share one grey).
+LINK_COLOURS = {"UL": "#004E7A", "LL": "#9AD3F2", "UR": "#D55E00", "LR": "#E69F00"}
 LINK_MARKERS = {"UL": "o", "LL": "^", "UR": "s", "LR": "v"}
 LEG_STYLES = {"A": "-", "B": "--"}
 # Feet (GRF, deflection, foot position, contact): colour per foot.

@@ -221,6 +221,25 @@ class Plots(unittest.TestCase):
                                             axis=-1))
                 self.assertLess(gap, 1e-3, f"{name} leg {leg} closure")
 
+    def test_colours_survive_greyscale(self):
+        """Quantities drawn together differ in lightness (and in line style or marker)."""
+        from baleka_viz import style as S
+
+        def grey(hex_colour):
+            r, g, b = (int(hex_colour[i:i + 2], 16) / 255 for i in (1, 3, 5))
+            return 0.299 * r + 0.587 * g + 0.114 * b
+
+        feet = [grey(S.FOOT_COLOURS[f]) for f in "AB"]
+        self.assertGreater(abs(feet[0] - feet[1]), 0.1)
+        self.assertNotEqual(S.LEG_STYLES["A"], S.LEG_STYLES["B"])
+        # The four links of a leg, drawn in one panel: four greys.
+        links = ["UL", "LL", "UR", "LR"]
+        for i, a in enumerate(links):
+            for b in links[i + 1:]:
+                self.assertGreater(abs(grey(S.LINK_COLOURS[a]) - grey(S.LINK_COLOURS[b])), 0.1,
+                                   (a, b))
+        self.assertEqual(len(set(S.LINK_MARKERS.values())), 4)
+
     def test_twenty_seconds_in_a_few_seconds(self):
         run = copy_fixture(self.tmp)
         sim = make_sim(run, os.path.join(run, "sim"), duration=20.0)
