@@ -20,8 +20,8 @@ else
 fi
 tmp="$(mktemp -d)"
 trap 'rm -rf "${tmp}"' EXIT
-echo "+ /usr/bin/python3 scripts/baleka_plots.py ${run} --out ${tmp}/figures --format png --dpi 60 --only ${figures} --no-animation"
-/usr/bin/python3 scripts/baleka_plots.py "${run}" --out "${tmp}/figures" --format png --dpi 60 \
+echo "+ /usr/bin/python3 scripts/baleka_plots.py ${run} --out ${tmp}/figures --format png --dpi 75 --only ${figures} --no-animation"
+/usr/bin/python3 scripts/baleka_plots.py "${run}" --out "${tmp}/figures" --format png --dpi 75 \
   --only "${figures}" --no-animation
 mkdir -p docs/figures
 cp "${tmp}"/figures/*.png docs/figures/
