@@ -8,6 +8,7 @@ import matplotlib
 
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
+from matplotlib.lines import Line2D  # noqa: E402
 import numpy as np  # noqa: E402
 
 from . import style as S  # noqa: E402
@@ -30,8 +31,10 @@ def _line(ax, t, y, label=None, sim=False, markevery=None, **style):
     k = _every(len(t))
     style = dict(style)
     if sim:
+        # One legend entry says "dotted: simulation" (_legend); the plan's entries name the lines.
         style.update(linestyle=S.SIM_STYLE, linewidth=S.SIM_WIDTH, marker=None)
-        label = f"{label} (sim.)" if label else None
+        label = None
+        ax.baleka_sim = True
     if style.get("marker"):
         style.setdefault("markevery", markevery or max(1, len(t[::k]) // 12))
     ax.plot(t[::k], y[::k], label=label, **style)
@@ -54,15 +57,23 @@ def _shade_phases(ax, spans, label=True):
                 merged[-1][2] = t1
             else:
                 merged.append([kind, t0, t1])
+        x0, x1 = ax.get_xlim()
         for kind, t0, t1 in merged:
+            if t1 - t0 < 0.1 * (x1 - x0):  # too narrow for its name (a long simulation)
+                continue
             ax.text(0.5 * (t0 + t1), ymax, kind, ha="center", va="bottom", fontsize=7,
                     color="#333333")
 
 
 def _legend(ax, **kw):
     handles, labels = ax.get_legend_handles_labels()
+    if getattr(ax, "baleka_sim", False):
+        handles.append(Line2D([], [], color="#444444", linestyle=S.SIM_STYLE,
+                              linewidth=S.SIM_WIDTH))
+        labels.append("simulation (dotted)")
     if handles:
-        ax.legend(loc=kw.pop("loc", "best"), ncol=kw.pop("ncol", 1), framealpha=0.85, **kw)
+        ax.legend(handles, labels, loc=kw.pop("loc", "best"), ncol=kw.pop("ncol", 1),
+                  framealpha=0.85, **kw)
 
 
 class Writer:
@@ -386,6 +397,19 @@ def _draw(name):
     return w.files
 
 
+def _warm_up(formats, dpi):
+    """Loads the fonts and builds the mathtext parser once, before the workers fork: each would
+    otherwise pay for it again (about 1 s of CPU a worker)."""
+    import io
+    fig, ax = plt.subplots(figsize=(2, 1))
+    ax.plot([0, 1], [0, 1], label=r"$\Theta_{ULA}$")
+    ax.set_xlabel(r"$\dot{X}_b$ [m/s]")
+    ax.legend()
+    for fmt in formats:
+        fig.savefig(io.BytesIO(), format=fmt, dpi=dpi)
+    plt.close(fig)
+
+
 def write_all(run, directory, formats=("png", "svg"), dpi=100, only=None, jobs=2):
     """Draws every figure (or those named in `only`) into `directory`; returns the files. With
     jobs > 1 the figures are drawn by that many forked processes (saving them is most of the
@@ -395,6 +419,7 @@ def write_all(run, directory, formats=("png", "svg"), dpi=100, only=None, jobs=2
     _JOB = (run, directory, formats, dpi)
     try:
         if jobs > 1 and len(names) > 1 and "fork" in mp.get_all_start_methods():
+            _warm_up(formats, dpi)
             with mp.get_context("fork").Pool(min(jobs, len(names))) as pool:
                 lists = pool.map(_draw, names, chunksize=1)
         else:
