@@ -64,7 +64,13 @@ def main(argv=None):
             os.makedirs(staging)
             files = plots.write_all(run, staging, tuple(a.format.split(",")), a.dpi,
                                     a.only.split(",") if a.only else None)
-            _replace_dir(staging, plots_dir)
+            if a.only and os.path.isdir(plots_dir):
+                # Some figures redrawn: they replace their old files, the others stay.
+                for f in os.listdir(staging):
+                    os.replace(os.path.join(staging, f), os.path.join(plots_dir, f))
+                os.rmdir(staging)
+            else:
+                _replace_dir(staging, plots_dir)
             staging = None
             written.append(f"plots in {plots_dir}/ ({len(files)} files)")
         if not a.no_animation:

@@ -13,6 +13,8 @@
 #include <spawn.h>
 #include <sys/wait.h>
 
+#include <cerrno>
+#include <cstdlib>
 #include <filesystem>
 #include <iostream>
 #include <nlohmann/json.hpp>
@@ -143,8 +145,11 @@ inline VisualsResult write_visuals(const std::string& run, const Parameters& par
   posix_spawn_file_actions_destroy(&actions);
   if (spawned != 0) return fail("plots and animation not written: cannot start '" + python + "'");
   int status = 0;
-  if (waitpid(pid, &status, 0) != pid)
-    return fail("plots and animation not written: lost the plotting process");
+  pid_t waited = 0;
+  do {
+    waited = waitpid(pid, &status, 0);
+  } while (waited == -1 && errno == EINTR);
+  if (waited != pid) return fail("plots and animation not written: lost the plotting process");
   if (!WIFEXITED(status) || WEXITSTATUS(status) != 0)
     return fail("plots and animation not written: '" + script + "' exited with status " +
                 std::to_string(WIFEXITED(status) ? WEXITSTATUS(status) : -1));

@@ -148,7 +148,7 @@
     ctx.fillStyle = "#222";
     // The boom seen from the side: a dial of its pitch, and its yaw as text.
     const boom = sample(solid, "boom", fr);
-    const cx = W - 70, cy = 60, r = 34;
+    const cx = W - 80, cy = 60, r = 34;
     ctx.strokeStyle = "#888"; ctx.lineWidth = 1;
     ctx.beginPath(); ctx.arc(cx, cy, r, 0, 2 * Math.PI); ctx.stroke();
     const a = boom[0] * Math.PI / 180;
@@ -157,7 +157,8 @@
     ctx.lineTo(cx + r * Math.cos(a), cy - r * Math.sin(a)); ctx.stroke();
     ctx.fillStyle = "#222"; ctx.textAlign = "center";
     ctx.fillText("boom pitch " + boom[0].toFixed(1) + "\u00b0", cx, cy + r + 16);
-    ctx.fillText("yaw " + boom[1].toFixed(1) + "\u00b0", cx, cy + r + 30);
+    ctx.fillText("yaw " + boom[1].toFixed(1) + "\u00b0 (" + (boom[1] / 360).toFixed(2) + " turns)",
+                 cx, cy + r + 30);
     // The GRF arrows' scale.
     if (solid.grf) {
       const len = 200 * D.grf_scale * SCALE;

@@ -190,9 +190,11 @@ class Model:
         return np.array([[-wb, td], [wa, td], [wb, -td], [-wa, -td], [-wb, td]])
 
     def boom_angles(self, xb, yb):
-        """Boom pitch and yaw [rad] (appendix A): asin((y_b - y0) / R_y), asin(x_b / R_x)."""
+        """Boom pitch [rad], asin((y_b - y0) / R_y) as in appendix A, and the yaw travelled round
+        the pivot, x_b / R_x [rad]: the model's asin(x_b / R_x) is its small-arc form (the same
+        to first order) and has no value past R_x, where a 20 s run goes round several times."""
         pitch = np.arcsin(np.clip((yb - self.boom_pivot_height) / self.boom_radius_y, -1, 1))
-        yaw = np.arcsin(np.clip(xb / self.boom_radius_x, -1, 1))
+        yaw = xb / self.boom_radius_x
         return pitch, yaw
 
 
