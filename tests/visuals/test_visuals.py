@@ -31,6 +31,7 @@ FIGURES = ["states", "rates", "torques", "torque_speed", "grf", "feet", "contact
            "phase_plots"]
 FOOT_RGB = {"A": (0x00, 0x9E, 0x73), "B": (0xCC, 0x79, 0xA7)}  # scripts/baleka_viz/style.py
 
+sys.dont_write_bytecode = True  # no __pycache__ in the source tree
 sys.path.insert(0, os.path.join(ROOT, "scripts"))
 
 
