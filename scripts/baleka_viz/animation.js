@@ -252,14 +252,17 @@
     time = Math.min(Math.max(v, D.t0), D.t1);
     draw();
   }
+  // Advances the motion by `ms` of wall-clock time at the playback speed, looping at the end.
+  function step(ms) {
+    time += speed * ms / 1000;
+    if (time > D.t1) time = D.t0 + ((time - D.t0) % Math.max(D.t1 - D.t0, 1e-9));
+    draw();
+  }
   function tick(now) {
     if (!playing) return;
-    if (last !== null) {
-      time += speed * (now - last) / 1000;
-      if (time > D.t1) time = D.t0;  // loop
-    }
+    if (last !== null) step(now - last);
+    else draw();
     last = now;
-    draw();
     requestAnimationFrame(tick);
   }
   function play(on) {
@@ -287,7 +290,8 @@
     else if (e.key === "ArrowRight") { play(false); setTime(time + D.dt); }
     else if (e.key === "ArrowLeft") { play(false); setTime(time - D.dt); }
   });
-  window.baleka = { setTime: setTime, play: play, setSpeed: setSpeed, state: () => status };
+  window.baleka = { setTime: setTime, play: play, setSpeed: setSpeed, step: step,
+                    state: () => status };
 
   const q = new URLSearchParams(window.location.search);
   if (q.has("speed")) setSpeed(q.get("speed"));
@@ -298,5 +302,6 @@
     scrub.value = D.t0 + f * (D.t1 - D.t0);
     scrub.dispatchEvent(new Event("input"));
   }
+  if (q.has("step")) step(Number(q.get("step")));  // as playing for that many ms would
   if (q.get("play") === "1") play(true);
 })();

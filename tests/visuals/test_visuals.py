@@ -473,17 +473,17 @@ class Browser(unittest.TestCase):
         fa, fb = self.marker_centre(ia, FOOT_RGB["A"]), self.marker_centre(ib, FOOT_RGB["A"])
         self.assertGreater(math.hypot(fa[0] - fb[0], fa[1] - fb[1]), 2.0)
 
-    def test_play_at_two_speeds(self):
-        """?play=1 runs the clock (Chromium's virtual time, 1 s); 2x gets further than 0.5x."""
-        reached = {}
-        for speed in (0.5, 2):
-            s = self.status(f"play=1&speed={speed}", "--virtual-time-budget=1000")
-            self.assertTrue(s["playing"])
+    def test_play_and_speed(self):
+        """?play=1 runs the clock (on Chromium's virtual time); the playback speed scales the
+        time that playing for 400 ms advances (?step=400, the page's own step of playing)."""
+        t0 = self.stitched["t"][0]
+        s = self.status("play=1", "--virtual-time-budget=1000")
+        self.assertTrue(s["playing"])
+        self.assertGreater(s["t"], t0, "playing did not advance the time")
+        for speed in (0.1, 0.5, 2):
+            s = self.status(f"speed={speed}&step=400")
             self.assertEqual(s["speed"], speed)
-            reached[speed] = s["t"] - self.stitched["t"][0]
-        self.assertGreater(reached[0.5], 0.0, "playing did not advance the time")
-        self.assertLessEqual(reached[2], 2.0 + 1e-9)
-        self.assertGreater(reached[2], 2 * reached[0.5])
+            self.assertAlmostEqual(s["t"] - t0, 0.4 * speed, places=9)
 
     def test_a_broken_page_is_caught(self):
         """The checks above can fail: a page whose script throws reports it in #status and on
