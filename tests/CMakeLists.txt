@@ -178,3 +178,9 @@ add_test(NAME downstream:add_subdirectory
     ${downstream_common}
     -P "${COLLO_DOWNSTREAM_DIR}/run.cmake")
 set_tests_properties(downstream:add_subdirectory PROPERTIES TIMEOUT 600)
+
+# Baleka II in MuJoCo (docs/simulation.md): only when MuJoCo was found.
+if(TARGET baleka_sim)
+  collo_add_test(NAME baleka_sim_tests SOURCES examples/baleka_sim_model.test.cpp
+    LIBRARIES baleka_sim)
+endif()

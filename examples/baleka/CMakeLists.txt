@@ -26,3 +26,31 @@ if(COLLO_BUILD_EXAMPLES AND TARGET collo::ipopt)
   add_executable(baleka $<TARGET_OBJECTS:baleka_cli>)
   target_link_libraries(baleka PRIVATE baleka_problem collo::ipopt)
 endif()
+
+# Baleka II in MuJoCo (docs/simulation.md): an optional dependency like Ipopt. The simulation's
+# own translation units include no problem template, so they build in seconds.
+find_package(mujoco CONFIG QUIET)
+if(TARGET mujoco::mujoco)
+  message(STATUS "MuJoCo ${mujoco_VERSION} found: baleka simulate is built")
+  # Debian's libmujoco-dev 2.2.2 lists /usr/include/libqhull_r/ among its include directories
+  # without depending on the package that provides it; CMake refuses a missing path.
+  get_target_property(mujoco_includes mujoco::mujoco INTERFACE_INCLUDE_DIRECTORIES)
+  set(mujoco_existing_includes "")
+  foreach(dir IN LISTS mujoco_includes)
+    if(EXISTS "${dir}")
+      list(APPEND mujoco_existing_includes "${dir}")
+    endif()
+  endforeach()
+  set_target_properties(mujoco::mujoco PROPERTIES
+    INTERFACE_INCLUDE_DIRECTORIES "${mujoco_existing_includes}")
+  find_package(nlohmann_json 3 CONFIG REQUIRED)
+  add_library(baleka_sim STATIC simulation/baleka_sim_model.cpp)
+  target_include_directories(baleka_sim PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}
+                                               ${CMAKE_CURRENT_SOURCE_DIR}/simulation)
+  target_link_libraries(baleka_sim PUBLIC collo::collo mujoco::mujoco
+                                   PRIVATE nlohmann_json::nlohmann_json)
+  target_compile_definitions(baleka_sim PUBLIC BALEKA_HAS_MUJOCO=1)
+  target_compile_options(baleka_sim PRIVATE ${COLLO_WARNING_FLAGS})
+else()
+  message(STATUS "MuJoCo not found: baleka simulate is not built")
+endif()
