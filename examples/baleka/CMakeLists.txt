@@ -44,13 +44,19 @@ if(TARGET mujoco::mujoco)
   set_target_properties(mujoco::mujoco PROPERTIES
     INTERFACE_INCLUDE_DIRECTORIES "${mujoco_existing_includes}")
   find_package(nlohmann_json 3 CONFIG REQUIRED)
-  add_library(baleka_sim STATIC simulation/baleka_sim_model.cpp)
+  find_package(CLI11 CONFIG REQUIRED)
+  add_library(baleka_sim STATIC simulation/baleka_sim_model.cpp simulation/baleka_sim_replay.cpp
+                                simulation/baleka_sim_run.cpp)
   target_include_directories(baleka_sim PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}
                                                ${CMAKE_CURRENT_SOURCE_DIR}/simulation)
-  target_link_libraries(baleka_sim PUBLIC collo::collo mujoco::mujoco
+  target_link_libraries(baleka_sim PUBLIC collo::collo mujoco::mujoco CLI11::CLI11
                                    PRIVATE nlohmann_json::nlohmann_json)
   target_compile_definitions(baleka_sim PUBLIC BALEKA_HAS_MUJOCO=1)
   target_compile_options(baleka_sim PRIVATE ${COLLO_WARNING_FLAGS})
 else()
   message(STATUS "MuJoCo not found: baleka simulate is not built")
+endif()
+if(TARGET baleka AND TARGET baleka_sim)
+  target_link_libraries(baleka_cli PRIVATE baleka_sim)
+  target_link_libraries(baleka PRIVATE baleka_sim)
 endif()

@@ -9,6 +9,7 @@
 //   baleka pipeline     --speed 1.5 --out out/          (the main job: search .. 1 kHz export)
 //   baleka accelerate | decelerate | stitch --speed 1.5 --out out/
 //   baleka topspeed
+//   baleka simulate     --commands out/commands.csv --out out/  (MuJoCo, docs/simulation.md)
 //
 // Exit codes: 0 solved; 1 the solver did not reach its optimal status (no result is written);
 // 2 bad input.
@@ -25,6 +26,9 @@
 #include "baleka_gait.hpp"
 #include "baleka_pipeline.hpp"
 #include "baleka_solve.hpp"
+#ifdef BALEKA_HAS_MUJOCO
+#include "baleka_sim_cli.hpp"
+#endif
 
 namespace {
 
@@ -93,7 +97,7 @@ int main(int argc, char** argv) {
                      "eq. 35 as written: only the legs' states periodic, not y_b and the body's "
                      "velocities (to compare with the dissertation)");
   baleka::PipelineOptions pipe;
-  bool no_search = false;
+  bool no_search = false, no_simulate = false;
   std::map<std::string, CLI::App*> locomotion;
   for (const char* name : {"pipeline", "accelerate", "decelerate", "stitch"}) {
     const std::string help =
@@ -134,6 +138,7 @@ int main(int argc, char** argv) {
     sub->add_flag("--json", json, "print the JSON summary as one line at the end");
     if (std::string(name) == "pipeline") {
       sub->add_flag("--no-search", no_search, "skip the BWE search; use algorithms 1-3's order");
+      sub->add_flag("--no-simulate", no_simulate, "do not replay commands.csv in MuJoCo at the end");
       sub->add_option("--search-nodes", pipe.search_nodes, "N of the BWE search")
           ->capture_default_str();
       sub->add_option(
@@ -169,15 +174,20 @@ int main(int argc, char** argv) {
   topspeed->add_option("--max-iter", max_iter, "Ipopt iteration limit per stage")
       ->capture_default_str();
   topspeed->add_flag("--json", json, "print one line of JSON with the result");
+#ifdef BALEKA_HAS_MUJOCO
+  baleka::sim::SimulateRequest simulate;
+  baleka::sim::add_simulate_subcommand(app, simulate);
+#endif
   const std::string first = argc > 1 ? argv[1] : "";
   const std::vector<std::string> commands = {"high-drop",  "low-drop", "leg-rotation",
                                              "gait",       "pipeline", "accelerate",
-                                             "decelerate", "stitch",   "topspeed"};
+                                             "decelerate", "stitch",   "topspeed",
+                                             "simulate"};
   if (!first.empty() && first[0] != '-' &&
       std::find(commands.begin(), commands.end(), first) == commands.end()) {
     std::cerr << "error: unknown subcommand '" << argv[1]
               << "' (expected high-drop, low-drop, leg-rotation, gait, pipeline, accelerate, "
-                 "decelerate, stitch or topspeed; see --help)\n";
+                 "decelerate, stitch, topspeed or simulate; see --help)\n";
     return 2;
   }
   try {
@@ -210,8 +220,23 @@ int main(int argc, char** argv) {
         std::cerr << "error: " << r.failure << "; no results written\n";
         return 1;
       }
+#ifdef BALEKA_HAS_MUJOCO
+      // The result in MuJoCo, last (docs/simulation.md).
+      if (name == "pipeline" && !no_simulate && !pipe.out_dir.empty()) {
+        baleka::sim::SimulateRequest run;
+        run.commands = pipe.out_dir + "/commands.csv";
+        run.out = pipe.out_dir;
+        baleka::sim::run_simulate(run, baleka::Parameters{}, std::cout);
+      }
+#endif
       return 0;
     }
+#ifdef BALEKA_HAS_MUJOCO
+    if (name == "simulate") {
+      baleka::sim::run_simulate(simulate, baleka::Parameters{}, std::cout);
+      return 0;
+    }
+#endif
     if (name == "topspeed") {
       COLLO_CHECK(top_start > 0 && top_step > 0 && top_resolution > 0,
                   "topspeed needs --start, --step and --resolution > 0");

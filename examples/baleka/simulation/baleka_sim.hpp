@@ -18,6 +18,7 @@
 
 #include <Eigen/Core>
 #include <functional>
+#include <limits>
 #include <optional>
 #include <string>
 #include <vector>
@@ -36,7 +37,9 @@ const char* variant_name(Variant v);
 
 struct ModelOptions {
   Variant variant = Variant::rig;
-  double timestep = 2e-4;        ///< [s] MuJoCo's step (5 steps per 1 kHz command)
+  /// [s] MuJoCo's step, 20 per 1 kHz command: the headline metrics change by about 1 % at
+  /// half of it (docs/simulation.md).
+  double timestep = 5e-5;
   bool floor = true;             ///< ground contact (mu = Parameters::friction)
   bool sole_damping = true;      ///< the sole's D (B.23); off for the energy test
   bool closures = true;          ///< the five-bar closures as equality constraints
@@ -53,8 +56,10 @@ std::string make_mjcf(const Parameters& p, const ModelOptions& o);
 Eigen::MatrixXd relative_to_absolute();
 
 /// The five-bar closed: the lower links' absolute angles (ll, lr) that close a leg whose upper
-/// links are at ul, ur (the ankle below the knees). Throws if the knees are too far apart.
-std::pair<double, double> close_leg(const Parameters& p, double ul, double ur);
+/// links are at ul, ur: the ankle below the knees, or with `near_ll` the branch whose LL angle
+/// is nearer it (unwrapped to it). Throws if the knees are too far apart.
+std::pair<double, double> close_leg(const Parameters& p, double ul, double ur,
+                                    double near_ll = std::numeric_limits<double>::quiet_NaN());
 
 // ------------------------------------------------------------------------------ input files
 /// The pipeline's commands.csv: t, phase, pos_/vel_ of ULA URA ULB URB, torque_ of the same.
@@ -153,7 +158,7 @@ struct Headline {
   double planned_speed, mean_speed, height_rms, height_max;
   bool fell;
 };
-Headline headline(const SimulationResult& r, const Commands& commands, const Plan* plan,
-                  const SimulationOptions& o);
+Headline headline(const Parameters& p, const SimulationResult& r, const Commands& commands,
+                  const Plan* plan, const SimulationOptions& o);
 
 }  // namespace baleka::sim

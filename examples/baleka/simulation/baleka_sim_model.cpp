@@ -25,7 +25,7 @@ constexpr double kReferenceSpread = 0.7;
 
 struct Xml {
   std::ostringstream s;
-  Xml() { s.precision(17); }
+  Xml() { s.precision(15); }
   template <class T>
   Xml& operator<<(const T& v) {
     s << v;
@@ -35,7 +35,7 @@ struct Xml {
 
 std::string vec3(double x, double y, double z) {
   std::ostringstream s;
-  s.precision(17);
+  s.precision(15);
   s << x << ' ' << y << ' ' << z;
   return s.str();
 }
@@ -44,7 +44,7 @@ std::string planar(double x, double y) { return vec3(x, 0, y); }
 // A frame turned by collo angle a (counter-clockwise in X-Y = about MuJoCo's -y).
 std::string turned(double a) {
   std::ostringstream s;
-  s.precision(17);
+  s.precision(15);
   s << "0 -1 0 " << a;
   return s.str();
 }
@@ -84,6 +84,9 @@ void leg(Xml& x, const Parameters& p, const ModelOptions& o, const char* name) {
   x << "<joint name=\"LL" << n << "\" type=\"hinge\" axis=\"0 -1 0\" ref=\"" << ll0 - ul0
     << "\" limited=\"true\" range=\"" << left_lo << ' ' << left_hi << "\"/>\n";
   link_inertial(x, p.lower_left);
+  // The knee touches the ground when the robot rests folded (6.4).
+  x << "<geom name=\"knee_left" << n << "\" type=\"sphere\" size=\"0.01\" contype=\"2\" "
+    << "conaffinity=\"0\" condim=\"3\" friction=\"" << p.friction << " 0 0\"/>\n";
   x << "<geom type=\"capsule\" size=\"0.007\" fromto=\"0 0 0 " << planar(-p.lower_left.length, 0)
     << "\" rgba=\"0.3 0.5 0.8 1\" " << visual << "/>\n";
   x << "<site name=\"ankle_left" << n << "\" pos=\"" << planar(-p.lower_left.length, 0)
@@ -108,6 +111,8 @@ void leg(Xml& x, const Parameters& p, const ModelOptions& o, const char* name) {
   x << "<joint name=\"LR" << n << "\" type=\"hinge\" axis=\"0 -1 0\" ref=\"" << lr0 - ur0
     << "\" limited=\"true\" range=\"" << right_lo << ' ' << right_hi << "\"/>\n";
   link_inertial(x, p.lower_right);
+  x << "<geom name=\"knee_right" << n << "\" type=\"sphere\" size=\"0.01\" contype=\"2\" "
+    << "conaffinity=\"0\" condim=\"3\" friction=\"" << p.friction << " 0 0\"/>\n";
   x << "<geom type=\"capsule\" size=\"0.007\" fromto=\"0 0 0 " << planar(ankle_x, ankle_y)
     << "\" rgba=\"0.8 0.4 0.3 1\" " << visual << "/>\n";
   x << "<geom type=\"capsule\" size=\"0.005\" fromto=\"" << planar(ankle_x, ankle_y) << ' '
@@ -139,7 +144,7 @@ Variant parse_variant(const std::string& name) {
 }
 const char* variant_name(Variant v) { return v == Variant::rig ? "rig" : "planar"; }
 
-std::pair<double, double> close_leg(const Parameters& p, double ul, double ur) {
+std::pair<double, double> close_leg(const Parameters& p, double ul, double ur, double near_ll) {
   // Knees relative to the body; the ankle is where circles of radii L_LL and L_LR about them
   // meet, the lower of the two points.
   const double klx = -p.hip_half_spacing - p.upper.length * std::cos(ul),
@@ -155,10 +160,18 @@ std::pair<double, double> close_leg(const Parameters& p, double ul, double ur) {
   const double ex = dx / dist, ey = dy / dist;
   double ax = klx + along * ex + across * ey, ay = kly + along * ey - across * ex;
   const double ax2 = klx + along * ex - across * ey, ay2 = kly + along * ey + across * ex;
-  if (ay2 < ay) ax = ax2, ay = ay2;
   // A link of angle th runs along -(cos th, sin th) from its proximal joint.
-  const double ll = std::atan2(kly - ay, klx - ax);
+  auto lower_left = [&](double x, double y) { return std::atan2(kly - y, klx - x); };
+  if (std::isfinite(near_ll)) {
+    // The branch whose LL angle is nearer the hint (the measured one).
+    auto distance = [&](double a) { return std::abs(std::remainder(a - near_ll, 2 * kPi)); };
+    if (distance(lower_left(ax2, ay2)) < distance(lower_left(ax, ay))) ax = ax2, ay = ay2;
+  } else if (ay2 < ay) {
+    ax = ax2, ay = ay2;
+  }
+  const double ll = lower_left(ax, ay);
   const double lr = std::atan2(kry - ay, krx - ax) + p.ankle_offset;
+  if (std::isfinite(near_ll)) return {near_ll + std::remainder(ll - near_ll, 2 * kPi), lr};
   return {ll, lr};
 }
 
@@ -186,7 +199,7 @@ std::string make_mjcf(const Parameters& p, const ModelOptions& o) {
   x << "<light pos=\"0 -2 3\" dir=\"0 1 -1\"/>\n";
   // The floor under the foot spheres' centres: contact starts when the foot point reaches y = 0.
   x << "<geom name=\"floor\" type=\"plane\" size=\"40 40 0.1\" pos=\"" << vec3(0, 0, -kFootRadius)
-    << "\" contype=\"0\" conaffinity=\"1\" condim=\"3\" friction=\"" << p.friction
+    << "\" contype=\"0\" conaffinity=\"3\" condim=\"3\" friction=\"" << p.friction
     << " 0 0\" solref=\"" << o.contact_timeconst
     << " 1\" solimp=\"0.95 0.99 0.001\" rgba=\"0.8 0.8 0.8 1\"/>\n";
   const double body_inertia = kTinyInertia;
@@ -221,7 +234,7 @@ std::string make_mjcf(const Parameters& p, const ModelOptions& o) {
   x << "<inertial pos=\"0 0 0\" mass=\"" << p.body_mass << "\" diaginertia=\""
     << vec3(body_inertia, body_inertia, body_inertia) << "\"/>\n";
   x << "<geom type=\"box\" size=\"" << vec3(p.hip_half_spacing + 0.03, 0.04, 0.05)
-    << "\" rgba=\"0.5 0.5 0.5 0.6\" contype=\"0\" conaffinity=\"0\"/>\n";
+    << "\" rgba=\"0.5 0.5 0.5 0.6\" contype=\"2\" conaffinity=\"0\" condim=\"3\"/>\n";
   leg(x, p, o, "A");
   leg(x, p, o, "B");
   x << "</body>\n";

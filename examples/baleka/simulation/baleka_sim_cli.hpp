@@ -1,0 +1,56 @@
+// SPDX-License-Identifier: MIT
+#pragma once
+// `baleka simulate`: the subcommand's options (CLI11) and its run (baleka_sim_run.cpp).
+
+#include <CLI/CLI.hpp>
+#include <ostream>
+#include <string>
+
+#include "baleka_sim.hpp"
+
+namespace baleka::sim {
+
+struct SimulateRequest {
+  std::string commands;  ///< commands.csv
+  std::string plan;      ///< stitched.csv; empty: the one beside commands.csv, if any
+  bool no_plan = false;  ///< ignore any plan
+  std::string variant = "rig";
+  double duration = 0;      ///< <= 0: the commands' length (plus the sequence and the hold)
+  std::string out;          ///< output directory of sim.csv and sim_summary.json
+  std::string write_model;  ///< write the MJCF here
+  SimulationOptions options;
+};
+
+/// Runs a request: reads and checks every input before anything is written, simulates, writes
+/// sim.csv and sim_summary.json (atomically) and prints the headline. Bad input throws
+/// collo::Error. Returns the headline (NaN fields when there was nothing to simulate).
+Headline run_simulate(SimulateRequest request, const Parameters& p, std::ostream& log);
+
+/// The subcommand and its options, filling `r`.
+inline CLI::App* add_simulate_subcommand(CLI::App& app, SimulateRequest& r) {
+  CLI::App* sub = app.add_subcommand(
+      "simulate",
+      "replay commands.csv in MuJoCo through the motors' PD loops (dissertation chapter 6)");
+  sub->add_option("--commands", r.commands, "the pipeline's 1 kHz commands.csv");
+  sub->add_option("--plan", r.plan,
+                  "the plan to compare with (default: stitched.csv beside commands.csv)");
+  sub->add_flag("--no-plan", r.no_plan, "compare with no plan");
+  sub->add_option("--variant", r.variant, "rig (the boom) or planar (x/y slides, no boom)")
+      ->capture_default_str();
+  sub->add_option("--duration", r.duration,
+                  "simulated seconds (default: rest, standby, the commands and a 1 s hold)");
+  sub->add_option("--out", r.out, "output directory for sim.csv and sim_summary.json");
+  sub->add_option("--write-model", r.write_model, "write the generated MJCF to this file");
+  sub->add_option("--timestep", r.options.model.timestep, "MuJoCo's timestep [s]")
+      ->capture_default_str();
+  sub->add_option("--kp", r.options.controller.kp, "motor PD Kp [N m/rad]")->capture_default_str();
+  sub->add_option("--kd", r.options.controller.kd, "motor PD Kd [N m s/rad]")
+      ->capture_default_str();
+  sub->add_flag("--from-plan", r.options.from_plan,
+                "start at the plan's first state with the commands at t = 0 (no rest, standby)");
+  sub->add_option("--hold", r.options.hold_after, "seconds simulated after the commands end")
+      ->capture_default_str();
+  return sub;
+}
+
+}  // namespace baleka::sim

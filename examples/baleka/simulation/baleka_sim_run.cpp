@@ -1,0 +1,63 @@
+// SPDX-License-Identifier: MIT
+// `baleka simulate` (baleka_sim_cli.hpp).
+
+#include <cmath>
+#include <collo/atomic_file.hpp>
+#include <collo/error.hpp>
+#include <filesystem>
+#include <iomanip>
+#include <limits>
+
+#include "baleka_sim_cli.hpp"
+
+namespace baleka::sim {
+
+Headline run_simulate(SimulateRequest r, const Parameters& p, std::ostream& log) {
+  namespace fs = std::filesystem;
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  r.options.model.variant = parse_variant(r.variant);
+  COLLO_CHECK(!r.commands.empty() || !r.write_model.empty(),
+              "simulate needs --commands FILE (or --write-model FILE.xml)");
+  COLLO_CHECK(r.commands.empty() || !r.out.empty(), "simulate needs --out DIR");
+  const std::string mjcf = make_mjcf(p, r.options.model);
+  if (r.commands.empty()) {
+    collo::write_atomically(r.write_model, [&](std::ostream& out) { out << mjcf; });
+    log << "wrote " << r.write_model << '\n';
+    return {nan, nan, nan, nan, false};
+  }
+  // Every input is read and checked before anything is written.
+  const Commands commands = read_commands(r.commands);
+  std::optional<Plan> plan;
+  if (!r.no_plan) {
+    std::string plan_path = r.plan;
+    if (plan_path.empty()) {
+      const fs::path beside = fs::path(r.commands).parent_path() / "stitched.csv";
+      if (fs::exists(beside)) plan_path = beside.string();
+    }
+    if (!plan_path.empty()) plan = read_plan(plan_path);
+  }
+  log << "simulate: " << commands.rows() << " commands from " << r.commands << " on the "
+      << r.variant << (plan ? ", plan " + plan->path : ", no plan") << '\n';
+  r.options.duration = r.duration;
+  if (!r.options.progress)
+    r.options.progress = [&log](const std::string& s) { log << "simulate: " << s << std::endl; };
+  const SimulationResult result = simulate(p, r.options, commands, plan ? &*plan : nullptr);
+  const std::string summary = summary_json(p, r.options, result, commands, plan ? &*plan : nullptr);
+  std::error_code ec;
+  fs::create_directories(r.out, ec);
+  COLLO_CHECK(fs::is_directory(r.out), "cannot create output directory '" << r.out << "'");
+  write_sim_csv(result, (fs::path(r.out) / "sim.csv").string());
+  collo::write_atomically((fs::path(r.out) / "sim_summary.json").string(),
+                          [&](std::ostream& out) { out << summary; });
+  if (!r.write_model.empty())
+    collo::write_atomically(r.write_model, [&](std::ostream& out) { out << mjcf; });
+  const Headline h = headline(p, result, commands, plan ? &*plan : nullptr, r.options);
+  log << std::fixed << std::setprecision(3) << "simulated (" << r.variant << "): mean speed "
+      << h.mean_speed << " m/s against " << h.planned_speed << " planned; body-height error RMS "
+      << h.height_rms << " m, max " << h.height_max << " m; " << (h.fell ? "FELL" : "upright")
+      << "; " << result.simulated_seconds << " s in " << result.wall_seconds << " s wall\n"
+      << std::defaultfloat;
+  return h;
+}
+
+}  // namespace baleka::sim
