@@ -182,5 +182,7 @@ set_tests_properties(downstream:add_subdirectory PROPERTIES TIMEOUT 600)
 # Baleka II in MuJoCo (docs/simulation.md): only when MuJoCo was found.
 if(TARGET baleka_sim)
   collo_add_test(NAME baleka_sim_tests SOURCES examples/baleka_sim_model.test.cpp
-    LIBRARIES baleka_sim)
+    examples/baleka_sim_replay.test.cpp LIBRARIES baleka_sim)
+  target_compile_definitions(baleka_sim_tests PRIVATE
+    BALEKA_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/data")
 endif()
