@@ -185,4 +185,18 @@ if(TARGET baleka_sim)
     examples/baleka_sim_replay.test.cpp LIBRARIES baleka_sim)
   target_compile_definitions(baleka_sim_tests PRIVATE
     BALEKA_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/data")
+  if(TARGET baleka)
+    set(bk $<TARGET_FILE:baleka>)
+    collo_add_cli_test(NAME baleka-simulate-bad-variant EXIT 2 MATCH "unknown variant 'boom'"
+      NO_FILE ${CMAKE_CURRENT_BINARY_DIR}/baleka-sim-bad
+      COMMAND ${bk} simulate --commands ${CMAKE_CURRENT_SOURCE_DIR}/data/baleka_commands_1.5.csv
+        --variant boom --out ${CMAKE_CURRENT_BINARY_DIR}/baleka-sim-bad)
+    collo_add_cli_test(NAME baleka-simulate-missing-commands EXIT 2
+      MATCH "'/nonexistent/commands.csv' cannot be opened"
+      NO_FILE ${CMAKE_CURRENT_BINARY_DIR}/baleka-sim-bad
+      COMMAND ${bk} simulate --commands /nonexistent/commands.csv
+        --out ${CMAKE_CURRENT_BINARY_DIR}/baleka-sim-bad)
+    collo_add_cli_test(NAME baleka-simulate-write-model EXIT 0 MATCH "wrote .*baleka-rig.xml"
+      COMMAND ${bk} simulate --write-model ${CMAKE_CURRENT_BINARY_DIR}/baleka-rig.xml)
+  endif()
 endif()
