@@ -98,6 +98,9 @@ struct ControllerOptions {
   // Impedance standby (6.4, table 11).
   double r_des = 0.35, phi_des = 0;
   double kp_r = 600, kd_r = 60, kp_phi = 60, kd_phi = 6;
+  /// Adds half the carried weight (TM g / 2, eq. 19's TM) to each leg's F_r: not in 6.4, whose
+  /// P-only law sags by the load / Kp_r (about 0.07 m); off by default.
+  bool weight_feedforward = false;
 };
 
 struct SimulationOptions {

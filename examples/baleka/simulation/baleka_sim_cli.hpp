@@ -48,6 +48,8 @@ inline CLI::App* add_simulate_subcommand(CLI::App& app, SimulateRequest& r) {
       ->capture_default_str();
   sub->add_flag("--from-plan", r.options.from_plan,
                 "start at the plan's first state with the commands at t = 0 (no rest, standby)");
+  sub->add_flag("--standby-feedforward", r.options.controller.weight_feedforward,
+                "add half the weight to each leg's radial force in the standby (not in 6.4)");
   sub->add_option("--hold", r.options.hold_after, "seconds simulated after the commands end")
       ->capture_default_str();
   return sub;

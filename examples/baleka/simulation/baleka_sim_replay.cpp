@@ -336,7 +336,8 @@ SimulationResult simulate(const Parameters& p, const SimulationOptions& o, const
         const Eigen::Vector2d polar = polar_of(p, q[ul], q[ur], q[ul + 1]);
         const Eigen::Vector2d rate = J * Eigen::Vector2d(qd[ul], qd[ur]);
         const ControllerOptions& c = o.controller;
-        const Eigen::Vector2d force(-c.kp_r * (polar[0] - c.r_des) - c.kd_r * rate[0],
+        const double carried = c.weight_feedforward ? 0.5 * p.total_mass() * p.gravity : 0.0;
+        const Eigen::Vector2d force(carried - c.kp_r * (polar[0] - c.r_des) - c.kd_r * rate[0],
                                     -c.kp_phi * (polar[1] - c.phi_des) - c.kd_phi * rate[1]);
         const Eigen::Vector2d torque = J.transpose() * force;  // eq. 42
         demand[2 * leg] = torque[0];
@@ -602,10 +603,11 @@ std::string summary_json(const Parameters& p, const SimulationOptions& o, const 
   s["simulated_seconds"] = r.simulated_seconds;
   s["wall_seconds"] = r.wall_seconds;
   s["real_time_factor"] = r.wall_seconds > 0 ? r.simulated_seconds / r.wall_seconds : 0.0;
-  s["controller"] = {{"kp", o.controller.kp},        {"kd", o.controller.kd},
-                     {"r_des", o.controller.r_des},  {"kp_r", o.controller.kp_r},
-                     {"kd_r", o.controller.kd_r},    {"kp_phi", o.controller.kp_phi},
-                     {"kd_phi", o.controller.kd_phi}};
+  s["controller"] = {
+      {"kp", o.controller.kp},         {"kd", o.controller.kd},
+      {"r_des", o.controller.r_des},   {"kp_r", o.controller.kp_r},
+      {"kd_r", o.controller.kd_r},     {"kp_phi", o.controller.kp_phi},
+      {"kd_phi", o.controller.kd_phi}, {"weight_feedforward", o.controller.weight_feedforward}};
   const Headline h = headline(p, r, commands, plan, o);
   s["planned_speed"] = number_or_null(h.planned_speed);
   s["mean_speed"] = number_or_null(h.mean_speed);
