@@ -18,6 +18,8 @@ struct SimulateRequest {
   double duration = 0;      ///< <= 0: the commands' length (plus the sequence and the hold)
   std::string out;          ///< output directory of sim.csv and sim_summary.json
   std::string write_model;  ///< write the MJCF here
+  /// -1: Parameters' default; 0: the rotors' N_GR I (eq. 8 as printed); 1: N_GR^2 I.
+  int reflected_rotor_inertia = -1;
   SimulationOptions options;
 };
 
@@ -50,6 +52,9 @@ inline CLI::App* add_simulate_subcommand(CLI::App& app, SimulateRequest& r) {
                 "start at the plan's first state with the commands at t = 0 (no rest, standby)");
   sub->add_flag("--standby-feedforward", r.options.controller.weight_feedforward,
                 "add half the weight to each leg's radial force in the standby (not in 6.4)");
+  sub->add_option("--reflected-rotor-inertia", r.reflected_rotor_inertia,
+                  "1: rotor armature N_GR^2 I, 0: N_GR I (default: Parameters')")
+      ->check(CLI::Range(0, 1));
   sub->add_option("--hold", r.options.hold_after, "seconds simulated after the commands end")
       ->capture_default_str();
   return sub;

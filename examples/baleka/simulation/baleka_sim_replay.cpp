@@ -600,6 +600,7 @@ std::string summary_json(const Parameters& p, const SimulationOptions& o, const 
   s["commands"] = commands.path;
   s["plan"] = plan ? json(plan->path) : json(nullptr);
   s["commands_start"] = t0;
+  s["rotor_armature"] = p.rotor_reflected_inertia();
   s["simulated_seconds"] = r.simulated_seconds;
   s["wall_seconds"] = r.wall_seconds;
   s["real_time_factor"] = r.wall_seconds > 0 ? r.simulated_seconds / r.wall_seconds : 0.0;

@@ -12,7 +12,9 @@
 
 namespace baleka::sim {
 
-Headline run_simulate(SimulateRequest r, const Parameters& p, std::ostream& log) {
+Headline run_simulate(SimulateRequest r, const Parameters& given, std::ostream& log) {
+  Parameters p = given;
+  if (r.reflected_rotor_inertia >= 0) p.reflected_rotor_inertia = r.reflected_rotor_inertia == 1;
   namespace fs = std::filesystem;
   const double nan = std::numeric_limits<double>::quiet_NaN();
   r.options.model.variant = parse_variant(r.variant);
