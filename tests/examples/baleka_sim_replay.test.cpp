@@ -243,3 +243,33 @@ TEST_CASE("The drops' release acceleration is collo's with the boom's radial mot
     CHECK(q1[1] == Approx(height + 0.5 * mujoco_ydd * 0.01).margin(2e-3));
   }
 }
+
+TEST_CASE("The low drop lands at the free-fall time of its release acceleration",
+          "[baleka][sim][drop]") {
+  // 6.3.3's low drop: body at 0.5 m, feet 0.3 m above the ground, unactuated. The TO lands at
+  // 0.245 +- 0.01 s (tests/examples/baleka.test.cpp); MuJoCo's rig at sqrt(2 h / a) with its
+  // own release acceleration a (0.97 of the TO's, above).
+  const baleka::Parameters p;
+  const baleka::Model model(p);
+  const Eigen::VectorXd x0 = baleka::rest_state(model.kinematics(), 0.0, 0.5, 0.0, 0.3);
+  baleka::sim::ModelOptions o;
+  baleka::sim::Mujoco mj(p, o);
+  mj.set_state(x0.head(12), x0.tail(12));
+  const double a = p.boom_radius_y * std::cos(mj.d->qpos[mj.pitch_qpos]) * mj.d->qacc[mj.pitch_dof];
+  double landing = -1, peak = 0;
+  for (int i = 1; i <= 8000; ++i) {  // 0.4 s
+    mj_step(mj.m, mj.d);
+    const double force = mj.grf(0)[0] + mj.grf(1)[0];
+    if (landing < 0 && force > 0) landing = i * o.timestep;
+    if (landing > 0 && i * o.timestep < landing + 0.05) peak = std::max(peak, force);
+  }
+  INFO("landing at " << landing << " s, impact peak " << peak << " N, release " << a << " m/s^2");
+  REQUIRE(landing > 0);
+  CHECK(landing == Approx(std::sqrt(2 * 0.3 / -a)).epsilon(0.02));
+  CHECK(landing == Approx(0.245).margin(0.01));
+  // The impact goes through the soles' spring and damper: per foot at most about D v + K Delta
+  // at the touchdown speed v (1.1 kN per foot here, above eq. 19's 914 N bound of the TO).
+  const double speed = -a * landing;
+  CHECK(peak > p.total_mass() * p.gravity);
+  CHECK(peak / 2 < p.foot_damping * speed + p.foot_stiffness * p.max_deflection);
+}
