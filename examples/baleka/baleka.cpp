@@ -138,7 +138,8 @@ int main(int argc, char** argv) {
     sub->add_flag("--json", json, "print the JSON summary as one line at the end");
     if (std::string(name) == "pipeline") {
       sub->add_flag("--no-search", no_search, "skip the BWE search; use algorithms 1-3's order");
-      sub->add_flag("--no-simulate", no_simulate, "do not replay commands.csv in MuJoCo at the end");
+      sub->add_flag("--no-simulate", no_simulate,
+                    "do not replay commands.csv in MuJoCo at the end");
       sub->add_option("--search-nodes", pipe.search_nodes, "N of the BWE search")
           ->capture_default_str();
       sub->add_option(
@@ -181,9 +182,8 @@ int main(int argc, char** argv) {
   const std::string first = argc > 1 ? argv[1] : "";
   const std::vector<std::string> commands = {"high-drop",  "low-drop", "leg-rotation",
                                              "gait",       "pipeline", "accelerate",
-                                             "decelerate", "stitch",   "topspeed",
-                                             "simulate"};
-  if (!first.empty() && first[0] != '-' &&
+                                             "decelerate", "stitch",   "topspeed"};
+  if (!first.empty() && first[0] != '-' && first != "simulate" &&
       std::find(commands.begin(), commands.end(), first) == commands.end()) {
     std::cerr << "error: unknown subcommand '" << argv[1]
               << "' (expected high-drop, low-drop, leg-rotation, gait, pipeline, accelerate, "
@@ -226,7 +226,12 @@ int main(int argc, char** argv) {
         baleka::sim::SimulateRequest run;
         run.commands = pipe.out_dir + "/commands.csv";
         run.out = pipe.out_dir;
-        baleka::sim::run_simulate(run, baleka::Parameters{}, std::cout);
+        try {
+          baleka::sim::run_simulate(run, baleka::Parameters{}, std::cout);
+        } catch (const collo::Error& e) {
+          std::cerr << "error: simulate: " << e.what() << " (the pipeline's outputs are written)\n";
+          return 1;
+        }
       }
 #endif
       return 0;

@@ -374,9 +374,10 @@ SimulationResult simulate(const Parameters& p, const SimulationOptions& o, const
     if (o.progress && t >= next_progress) {
       const double wall =
           std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
-      o.progress("simulated " + std::to_string(static_cast<int>(t)) + " of " +
-                 std::to_string(static_cast<int>(duration)) + " s (" + std::to_string(wall) +
-                 " s wall)");
+      std::ostringstream line;
+      line.precision(3);
+      line << "simulated " << t << " of " << duration << " s (" << wall << " s wall)";
+      o.progress(line.str());
       next_progress += 5.0;
     }
   }
