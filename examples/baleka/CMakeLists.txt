@@ -30,7 +30,9 @@ endif()
 # Baleka II in MuJoCo (docs/simulation.md): an optional dependency like Ipopt. The simulation's
 # own translation units include no problem template, so they build in seconds.
 find_package(mujoco CONFIG QUIET)
-if(TARGET mujoco::mujoco)
+find_package(CLI11 CONFIG QUIET)
+find_package(nlohmann_json 3 CONFIG QUIET)
+if(TARGET mujoco::mujoco AND TARGET CLI11::CLI11 AND TARGET nlohmann_json::nlohmann_json)
   message(STATUS "MuJoCo ${mujoco_VERSION} found: baleka simulate is built")
   # Debian's libmujoco-dev 2.2.2 lists /usr/include/libqhull_r/ among its include directories
   # without depending on the package that provides it; CMake refuses a missing path.
@@ -43,8 +45,6 @@ if(TARGET mujoco::mujoco)
   endforeach()
   set_target_properties(mujoco::mujoco PROPERTIES
     INTERFACE_INCLUDE_DIRECTORIES "${mujoco_existing_includes}")
-  find_package(nlohmann_json 3 CONFIG REQUIRED)
-  find_package(CLI11 CONFIG REQUIRED)
   add_library(baleka_sim STATIC simulation/baleka_sim_model.cpp simulation/baleka_sim_replay.cpp
                                 simulation/baleka_sim_run.cpp)
   target_include_directories(baleka_sim PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}
@@ -53,8 +53,10 @@ if(TARGET mujoco::mujoco)
                                    PRIVATE nlohmann_json::nlohmann_json)
   target_compile_definitions(baleka_sim PUBLIC BALEKA_HAS_MUJOCO=1)
   target_compile_options(baleka_sim PRIVATE ${COLLO_WARNING_FLAGS})
-else()
+elseif(NOT TARGET mujoco::mujoco)
   message(STATUS "MuJoCo not found: baleka simulate is not built")
+else()
+  message(STATUS "CLI11 or nlohmann_json not found: baleka simulate is not built")
 endif()
 if(TARGET baleka AND TARGET baleka_sim)
   target_link_libraries(baleka_cli PRIVATE baleka_sim)
