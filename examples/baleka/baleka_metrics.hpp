@@ -73,18 +73,10 @@ inline double max_window_mean(const std::vector<double>& breaks, const std::vect
 inline Eigen::MatrixXd foot_vertical_speeds(const Model& model, const collo::Solution& s) {
   const Kinematics& k = model.kinematics();
   Eigen::MatrixXd v(s.x.rows(), 2);
-  using J = collo::Jet<double, 1>;
   for (int i = 0; i < s.x.rows(); ++i) {
-    int l = 0;
-    for (const LegIndex& leg : {kLegA, kLegB}) {
-      J q[5];
-      const int index[5] = {XB, YB, leg.ur, leg.lr, leg.deflection};
-      for (int c = 0; c < 5; ++c) {
-        q[c] = J(s.x(i, index[c]));
-        q[c].v[0] = s.x(i, Model::nq + index[c]);
-      }
-      v(i, l++) = k.foot(q[0], q[1], q[2], q[3], q[4])[1].v[0];
-    }
+    const Eigen::VectorXd x = s.x.row(i).transpose();
+    v(i, 0) = k.foot_vertical_speed(kLegA, x.head(Model::nq), x.tail(Model::nq));
+    v(i, 1) = k.foot_vertical_speed(kLegB, x.head(Model::nq), x.tail(Model::nq));
   }
   return v;
 }

@@ -84,6 +84,19 @@ struct Kinematics {
     const S a = p.foot_angle - lr - p.ankle_offset;
     return ankle_right(xb, yb, ur, lr) + (p.foot_length + d) * Vector2<S>(cos(a), -sin(a));
   }
+  /// d/dt PF_y of a leg's foot [m/s], from coordinates q and rates qd indexable by coordinate.
+  template <class Q, class QD>
+  auto foot_vertical_speed(const LegIndex& leg, const Q& q, const QD& qd) const {
+    using S = std::decay_t<decltype(q[0] + qd[0])>;
+    using J = collo::Jet<S, 1>;
+    const int index[5] = {XB, YB, leg.ur, leg.lr, leg.deflection};
+    J c[5];
+    for (int i = 0; i < 5; ++i) {
+      c[i] = J(q[index[i]]);
+      c[i].v[0] = qd[index[i]];
+    }
+    return foot(c[0], c[1], c[2], c[3], c[4])[1].v[0];
+  }
   /// Knee angles [rad]: 0 folded back onto the upper link, pi straight (singular).
   template <class S>
   S knee_left_angle(const S& ul, const S& ll) const {

@@ -107,15 +107,7 @@ Problem make_problem(const Model& model, const ProblemOptions& o) {
     for (const auto& [leg_ptr, schedule] : feet) {
       const LegIndex leg = *leg_ptr;
       const auto foot_speed = [k, leg](const auto& pt, auto& g) {
-        using T = std::decay_t<decltype(g[0])>;
-        using J = collo::Jet<T, 1>;
-        J q[5];
-        const int index[5] = {XB, YB, leg.ur, leg.lr, leg.deflection};
-        for (int i = 0; i < 5; ++i) {
-          q[i] = J(pt.q[index[i]]);
-          q[i].v[0] = pt.qd[index[i]];
-        }
-        g[0] = k.foot(q[0], q[1], q[2], q[3], q[4])[1].v[0];
+        g[0] = k.foot_vertical_speed(leg, pt.q, pt.qd);
       };
       for (int n = 2; n <= o.nodes; ++n)
         if ((*schedule)[n] && !(*schedule)[n - 1])
