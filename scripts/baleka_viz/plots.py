@@ -101,54 +101,44 @@ def _motions(run):
     return [m for m in (run.plan, run.sim) if m is not None]
 
 
-def states(run, w):
+def _coordinates(run, w, rates):
+    """The body's position and each leg's link angles over time (rates: their derivatives)."""
+    kind = "rates" if rates else "states"
+    symbol = (lambda n: "d" + n) if rates else (lambda n: n)
     fig, axes = plt.subplots(4, 1, figsize=(8, 9), sharex=True)
     for m in _motions(run):
         sim = m is run.sim
+        values = m.rate if rates else m.q
         for name, ax in (("x_b", axes[0]), ("y_b", axes[1])):
-            c, ls, _ = S.BODY[name]
-            _line(ax, m.t, m.q(name), S.SYMBOLS[name], sim, color=c, linestyle=ls)
+            v = values(name)
+            if v is not None:
+                c, ls, _ = S.BODY[name]
+                _line(ax, m.t, v, S.SYMBOLS[symbol(name)], sim, color=c, linestyle=ls)
         for ax, leg in ((axes[2], "A"), (axes[3], "B")):
             for link in ("UL", "LL", "UR", "LR"):
                 n = f"th_{link}{leg}"
-                _line(ax, m.t, m.q(n), S.SYMBOLS[n], sim, **S.link_style(link, leg))
-    axes[0].set_ylabel(r"$X_b$ [m]")
-    axes[1].set_ylabel(r"$Y_b$ [m]")
-    axes[2].set_ylabel("leg A angles [rad]")
-    axes[3].set_ylabel("leg B angles [rad]")
+                v = values(n)
+                if v is not None:
+                    _line(ax, m.t, v, S.SYMBOLS[symbol(n)], sim, **S.link_style(link, leg))
+    labels = ((r"$\dot{X}_b$ [m/s]", r"$\dot{Y}_b$ [m/s]", "leg A rates [rad/s]",
+               "leg B rates [rad/s]") if rates else
+              (r"$X_b$ [m]", r"$Y_b$ [m]", "leg A angles [rad]", "leg B angles [rad]"))
+    for ax, label in zip(axes, labels):
+        ax.set_ylabel(label)
     axes[3].set_xlabel("t [s]")
     for i, ax in enumerate(axes):
         _shade_phases(ax, run.plan.phases, label=i == 0)
         _legend(ax, ncol=4 if i >= 2 else 1)
-    fig.suptitle(f"{run.title()}: states")
-    w.save(fig, "states")
+    fig.suptitle(f"{run.title()}: {kind}")
+    w.save(fig, kind)
+
+
+def states(run, w):
+    _coordinates(run, w, rates=False)
 
 
 def rates(run, w):
-    fig, axes = plt.subplots(4, 1, figsize=(8, 9), sharex=True)
-    for m in _motions(run):
-        sim = m is run.sim
-        for name, ax in (("x_b", axes[0]), ("y_b", axes[1])):
-            r = m.rate(name)
-            if r is not None:
-                c, ls, _ = S.BODY[name]
-                _line(ax, m.t, r, S.SYMBOLS["d" + name], sim, color=c, linestyle=ls)
-        for ax, leg in ((axes[2], "A"), (axes[3], "B")):
-            for link in ("UL", "LL", "UR", "LR"):
-                n = f"th_{link}{leg}"
-                r = m.rate(n)
-                if r is not None:
-                    _line(ax, m.t, r, S.SYMBOLS["d" + n], sim, **S.link_style(link, leg))
-    axes[0].set_ylabel(r"$\dot{X}_b$ [m/s]")
-    axes[1].set_ylabel(r"$\dot{Y}_b$ [m/s]")
-    axes[2].set_ylabel("leg A rates [rad/s]")
-    axes[3].set_ylabel("leg B rates [rad/s]")
-    axes[3].set_xlabel("t [s]")
-    for i, ax in enumerate(axes):
-        _shade_phases(ax, run.plan.phases, label=i == 0)
-        _legend(ax, ncol=4 if i >= 2 else 1)
-    fig.suptitle(f"{run.title()}: rates")
-    w.save(fig, "rates")
+    _coordinates(run, w, rates=True)
 
 
 def torques(run, w):
