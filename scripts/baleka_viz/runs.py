@@ -394,6 +394,10 @@ class Run:
         if os.path.isfile(ss):
             self.sim_summary = read_json(ss, "the simulation's summary")
         self.sim = Motion("simulation", self.sim_table, self.model)
+        if "t_plan" in self.sim_table:
+            # baleka simulate's clock starts with rest and standby; draw it on the plan's, where
+            # the commands start at t = 0 (rest and standby at negative times).
+            self.sim.t = self.sim_table["t_plan"]
 
     def _plan_motion(self):
         st = self.tables.get("stitched.csv")
