@@ -11,10 +11,10 @@
 
 namespace {
 
-// A cart with a swinging leg whose tip meets the ground: f = [GRF_y, GRF_x+, GRF_x-],
-// a = [V+, V-, GP contact, friction, slip+, slip-].
+// A cart with a swinging leg whose tip meets the ground: f = [GRF_y, GRF_x+, GRF_x-]; the
+// contact's slacks are its own block.
 struct LeggedCart {
-  static constexpr int nq = 2, nu = 1, nf = 3, na = 6;
+  static constexpr int nq = 2, nu = 1, nf = 3;
   static auto tip() {
     return [](const auto& c, auto& p) {
       using std::cos;
@@ -43,12 +43,10 @@ struct LeggedCart {
 };
 
 using Policy = collo::mechanics::LagrangianSystem<LeggedCart>;
-using Problem = collo::OptimalControlProblem<Policy>;
+using Slacks = collo::contact::Slacks<0>;
+using Problem = collo::OptimalControlProblem<Policy, Slacks>;
 
-auto foot() {
-  return collo::contact::point<0, 1>(LeggedCart::tip(),
-                                     collo::contact::Indices{0, 1, 2, 0, 1, 2, 3, 4, 5});
-}
+auto foot() { return collo::contact::point<0, 0, 1>(LeggedCart::tip(), {0, 1, 2}); }
 
 Problem make_problem(int K) {
   Problem problem(Policy{}, collo::radau_iia(K), collo::Mesh::variable(4, 1.0));
@@ -60,7 +58,7 @@ Problem make_problem(int K) {
 // HessianJet over every read.
 template <class Rows>
 auto ad_only(Rows rows) {
-  return [rows](const auto& pt, auto& g) { rows(pt, g); };
+  return [rows](const auto&... values) { return rows(values...); };
 }
 
 // Dense Hessians of the Lagrangian of two NLPs at one random point and multipliers.
@@ -97,9 +95,9 @@ TEST_CASE("complementarity rows: their own Hessian equals AD and finite differen
   const collo::contact::detail::ComplementarityRows<decltype(foot())> rows{foot(), options.friction,
                                                                            options.max_penalty};
   const double inf = std::numeric_limits<double>::infinity();
-  ad.add_path_constraint<7>(ad_only(rows), collo::Vector<double, 7>::Constant(-inf),
-                            collo::Vector<double, 7>::Constant(inf),
-                            collo::contact::detail::reads<Policy>(foot()));
+  ad.add_path_constraint(collo::contact::detail::complementarity_reads(foot()), ad_only(rows),
+                         collo::Vector<double, 7>::Constant(-inf),
+                         collo::Vector<double, 7>::Constant(inf));
   double scale = 0;
   CHECK(largest_difference(nlp, ad.transcribe(), 5u + K, scale) < 1e-12 * (1 + scale));
   CHECK(scale > 0.1);
@@ -117,14 +115,13 @@ TEST_CASE("stance rows: their own Hessian equals AD and finite differences",
   collo_test::check_derivatives(nlp, 43u + K);
 
   Problem ad = make_problem(K);
-  for (int i = 0; i < 3; ++i) ad.bound_force(i, 0.0, options.max_force);
-  for (int i = 0; i < 6; ++i) ad.bound_auxiliary(i, 0.0, 0.0);
+  using namespace collo::var;
+  for (int i = 0; i < 3; ++i) ad.bound(f(i), 0.0, options.max_force);
+  for (const collo::Variable& v : Slacks::all()) ad.bound(v, 0.0, 0.0);
   const collo::contact::detail::StanceRows<decltype(foot())> rows{foot(), options.friction};
-  using PI = collo::PointIndex<Policy>;
   const double inf = std::numeric_limits<double>::infinity();
-  ad.add_path_constraint<3>(
-      ad_only(rows), collo::Vector<double, 3>(0, 0, 0), collo::Vector<double, 3>(0, 0, inf),
-      std::array<int, 7>{PI::q(0), PI::q(1), PI::qd(0), PI::qd(1), PI::f(0), PI::f(1), PI::f(2)});
+  ad.add_path_constraint(collo::reads(q(0), q(1), qd(0), qd(1), f(0), f(1), f(2)), ad_only(rows),
+                         collo::Vector<double, 3>(0, 0, 0), collo::Vector<double, 3>(0, 0, inf));
   double scale = 0;
   CHECK(largest_difference(nlp, ad.transcribe(), 7u + K, scale) < 1e-12 * (1 + scale));
   CHECK(scale > 0.1);

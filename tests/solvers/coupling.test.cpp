@@ -45,7 +45,7 @@ TEST_CASE("periodicity with a swap exchanges the two states", "[solvers][couplin
   collo::OptimalControlProblem problem(TwoIntegrators{}, collo::radau_iia(2),
                                        collo::Mesh::fixed(10, T));
   problem.fix_initial_state(Eigen::Vector2d(0, 1));
-  problem.add_periodicity({{0, 1}, {1, 0}});
+  problem.add_periodicity({{collo::var::x(0), collo::var::x(1)}, {collo::var::x(1), collo::var::x(0)}});
   problem.add_cost(collo::ControlEffort(1.0));
   const collo::Solution s = collo::solve(problem, quiet());
   REQUIRE(s.success());
@@ -66,7 +66,7 @@ TEST_CASE("average rate holds over a free horizon", "[solvers][coupling][analyti
   collo::OptimalControlProblem problem(OneIntegrator{}, collo::radau_iia(2),
                                        collo::Mesh::variable(8, T, 0.5, 1.2));
   problem.fix_initial_state(Eigen::VectorXd::Zero(1));
-  problem.add_average_rate(0, v);
+  problem.add_average_rate(collo::var::x(0), v);
   problem.add_cost(collo::ControlEffort(1.0));
   const collo::Solution s = collo::solve(problem, quiet());
   REQUIRE(s.success());
@@ -92,9 +92,8 @@ TEST_CASE("a stage link equates a control at two nodes", "[solvers][coupling]") 
   auto free_problem = make();
   const collo::Solution unlinked = collo::solve(free_problem, quiet());
   REQUIRE(unlinked.success());
-  const int u_stage = collo::PointIndex<Policy>::u(0) - Policy::nx;
   auto linked_problem = make();
-  linked_problem.link_stage_variables(1, u_stage, N, u_stage);
+  linked_problem.link(collo::var::u(0), 1, collo::var::u(0), N);
   const collo::Solution linked = collo::solve(linked_problem, quiet());
   REQUIRE(linked.success());
   const int K = 2;
@@ -126,6 +125,7 @@ TEST_CASE("piecewise-constant controls: one value per interval", "[solvers][coup
 }
 
 TEST_CASE("coupling constraints refuse bad input by name", "[solvers][coupling][errors]") {
+  using namespace collo::var;
   collo::OptimalControlProblem problem(TwoIntegrators{}, collo::radau_iia(2),
                                        collo::Mesh::fixed(4, 1.0));
   const auto message = [](auto&& f) {
@@ -137,15 +137,19 @@ TEST_CASE("coupling constraints refuse bad input by name", "[solvers][coupling][
     return std::string("no error");
   };
   CHECK_THAT(message([&] {
-               problem.add_periodicity({{0, 2}});
+               problem.add_periodicity({{x(0), x(2)}});
              }),
-             Catch::Contains("periodicity: state index 2"));
-  CHECK_THAT(message([&] { problem.add_average_rate(-1, 1.0); }),
-             Catch::Contains("average rate: state index -1"));
-  CHECK_THAT(message([&] { problem.link_stage_variables(0, 2, 1, 2); }),
+             Catch::Contains("x[2] is out of range"));
+  CHECK_THAT(message([&] { problem.add_average_rate(x(-1), 1.0); }),
+             Catch::Contains("x[-1] is out of range"));
+  CHECK_THAT(message([&] { problem.add_average_rate(u(0), 1.0); }),
+             Catch::Contains("average rate: u[0] is not a state"));
+  CHECK_THAT(message([&] { problem.link(u(0), 0, u(0), 1); }),
              Catch::Contains("node 0 is out of range"));
-  CHECK_THAT(message([&] { problem.link_stage_variables(1, 9, 2, 2); }),
-             Catch::Contains("stage variable index 9"));
+  CHECK_THAT(message([&] { problem.link(u(9), 1, u(0), 2); }),
+             Catch::Contains("u[9] is out of range"));
+  CHECK_THAT(message([&] { problem.link(x(0), 1, u(0), 2); }),
+             Catch::Contains("link: x[0] is a state"));
   CHECK_THAT(message([&] {
                problem.add_linear_constraint({0, 0}, {1.0, 1.0}, 0, 0);
              }),
@@ -156,6 +160,8 @@ TEST_CASE("coupling constraints refuse bad input by name", "[solvers][coupling][
              Catch::Contains("1 variables and 2 coefficients"));
   CHECK_THAT(message([&] { problem.add_linear_constraint({0}, {1.0}, 1, 0); }),
              Catch::Contains("expected lower <= upper"));
-  CHECK_THAT(message([&] { (void)problem.variable_index(0, 2); }),
+  CHECK_THAT(message([&] { (void)problem.variable(u(0), 0); }),
              Catch::Contains("point 0 has no stage variables"));
+  CHECK_THAT(message([&] { (void)problem.variable(q(0), 1); }),
+             Catch::Contains("names a part a first-order policy does not have"));
 }

@@ -178,9 +178,9 @@ TEST_CASE("rate limit: the time-optimal double integrator with a slew-rate limit
                                                collo::Mesh::free_final_time(N, 2.5, 1.0, 5.0));
   problem.fix_initial_state(Eigen::Vector2d(0, 0));
   problem.fix_final_state(Eigen::Vector2d(1, 0));
-  problem.bound_controls(Eigen::VectorXd::Constant(1, -1.0), Eigen::VectorXd::Constant(1, 1.0));
-  problem.add_final_time_cost();
-  const int u = collo::PointIndex<Policy>::u(0) - Policy::nx;  // among the stage variables
+  problem.bound(collo::var::u(0), -1.0, 1.0);
+  problem.add_cost(collo::FinalTime());
+  const collo::Variable u = collo::var::u(0);
   collo::add_rate_limit(problem, u, R);
   const collo::Solution s = collo::solve(problem, collo::IpoptOptions{});
   REQUIRE(s.solver_status == "Solve_Succeeded");
@@ -207,7 +207,9 @@ TEST_CASE("rate limit: the time-optimal double integrator with a slew-rate limit
   const collo::Solution free =
       solve_double_integrator<Policy>(collo::radau_iia(K), 20, collo::Mesh::fixed(20, kT));
   CHECK(e.objective == Approx(free.objective).epsilon(1e-6));
-  CHECK_THROWS_WITH(collo::add_rate_limit(effort, 0, -1.0), Catch::Contains("rate limit is -1"));
-  CHECK_THROWS_WITH(collo::add_rate_limit(effort, 99, 1.0),
-                    Catch::Contains("stage variable 99 is out of range"));
+  CHECK_THROWS_WITH(collo::add_rate_limit(effort, u, -1.0), Catch::Contains("rate limit is -1"));
+  CHECK_THROWS_WITH(collo::add_rate_limit(effort, collo::var::u(99), 1.0),
+                    Catch::Contains("u[99] is out of range"));
+  CHECK_THROWS_WITH(collo::add_rate_limit(effort, collo::var::x(0), 1.0),
+                    Catch::Contains("x[0] is a state"));
 }

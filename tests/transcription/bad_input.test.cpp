@@ -79,13 +79,22 @@ TEST_CASE("inverted, NaN and unsatisfiable bounds are refused", "[transcription]
   CHECK_THROWS_WITH(problem.bound_states(Eigen::Vector2d(kInf, 0), Eigen::Vector2d(kInf, 1)),
                     Contains("no finite value satisfies"));
   CHECK_THROWS_WITH(problem.fix_initial_state(Eigen::Vector2d(kNaN, 0)), Contains("NaN"));
-  CHECK_THROWS_WITH(problem.fix_final_state(5, 1.0), Contains("component 5 is out of range"));
-  CHECK_THROWS_WITH(problem.fix_final_state(0, kInf), Contains("expected finite"));
+  CHECK_THROWS_WITH(problem.fix_final(collo::var::x(5), 1.0), Contains("x[5] is out of range"));
+  CHECK_THROWS_WITH(problem.fix_final(collo::var::x(0), kInf), Contains("expected finite"));
+  CHECK_THROWS_WITH(problem.fix_final(collo::var::u(0), 1.0), Contains("u[0] is not a state"));
+  CHECK_THROWS_WITH(problem.bound(collo::var::u(0), 2.0, 1.0), Contains("u[0] are [2, 1]"));
+  CHECK_THROWS_WITH(problem.bound(collo::var::u(3), 0.0, 1.0), Contains("u[3] is out of range"));
 }
+
+template <class Problem, class V>
+concept BoundsStates = requires(Problem& p, const V& v) { p.bound_states(v, v); };
 
 TEST_CASE("wrong vector sizes are refused with both sizes named", "[transcription][errors]") {
   auto problem = make_problem();
-  CHECK_THROWS_WITH(problem.bound_states(Eigen::Vector3d::Zero(), Eigen::Vector3d::Ones()),
+  // A size known at compile time is checked there: the call does not compile.
+  STATIC_REQUIRE_FALSE(BoundsStates<decltype(problem), Eigen::Vector3d>);
+  STATIC_REQUIRE(BoundsStates<decltype(problem), Eigen::Vector2d>);
+  CHECK_THROWS_WITH(problem.bound_states(Eigen::VectorXd::Zero(3), Eigen::VectorXd::Ones(3)),
                     Contains("state bounds (lower) has size 3 (expected 2)"));
   CHECK_THROWS_WITH(problem.bound_controls(Eigen::VectorXd::Zero(1), Eigen::VectorXd::Ones(2)),
                     Contains("control bounds (upper) has size 2 (expected 1)"));

@@ -32,8 +32,8 @@ TEST_CASE("cart-pole NLP derivatives match finite differences", "[transcription]
   problem.fix_initial_state(Eigen::Vector4d::Zero());
   problem.fix_final_state(Eigen::Vector4d(1, M_PI, 0, 0));
   problem.add_cost(collo::ControlEffort(1.0));
-  problem.add_final_time_cost(0.5);
-  problem.add_terminal_cost([](const auto& x) { return x[2] * x[2] * x[3]; });
+  problem.add_cost(collo::FinalTime(0.5));
+  problem.add_cost(collo::TerminalCost([](const auto& x) { return x[2] * x[2] * x[3]; }));
   problem.add_path_constraint<1>(
       [](const auto& p, auto& g) { g[0] = p.x[0] * sin(p.x[1]) + p.u[0] * p.u[0]; },
       Eigen::Matrix<double, 1, 1>(-5), Eigen::Matrix<double, 1, 1>(5));
@@ -50,8 +50,12 @@ TEST_CASE("second-order NLP derivatives match finite differences", "[transcripti
   CAPTURE(K, kind);
   collo::OptimalControlProblem<collo_test::ForcedArm> problem(
       collo_test::ForcedArm{}, collo::radau_iia(K), mesh_of_kind(kind, 3, 1.0));
-  problem.add_integral_cost(
-      [](const auto& p) { return p.u[0] * p.u[0] + p.f[0] * p.qdd[1] * p.q[0]; });
+  using namespace collo::var;
+  problem.add_cost(collo::IntegralCost(
+      collo::reads(u(0), f(0), qdd(1), q(0)),
+      [](const auto& u0, const auto& f0, const auto& qdd1, const auto& q0) {
+        return u0 * u0 + f0 * qdd1 * q0;
+      }));
   problem.add_path_constraint<2>(
       [](const auto& p, auto& g) {
         g[0] = cos(p.q[0]) + sin(p.q[1]) * p.f[0];
@@ -67,9 +71,9 @@ namespace {
 // x0^2 x1 as a path constraint that supplies its own weighted Hessian and counts its calls.
 struct CountedProduct {
   int* calls;
-  template <class P, class G>
-  void operator()(const P& p, G& g) const {
-    g[0] = p.x[0] * p.x[0] * p.x[1];
+  template <class T>
+  T operator()(const T& x0, const T& x1) const {
+    return x0 * x0 * x1;
   }
   void weighted_hessian(const std::array<double, 2>& z, const std::array<double, 1>& w,
                         std::array<double, 3>& h) const {
@@ -85,8 +89,8 @@ TEST_CASE("a path constraint's own weighted Hessian replaces the AD one",
   int calls = 0;
   collo::OptimalControlProblem<collo_test::DoubleIntegrator> problem(
       collo_test::DoubleIntegrator{}, collo::radau_iia(2), collo::Mesh::fixed(3, 1.0));
-  problem.add_path_constraint<1>(CountedProduct{&calls}, Eigen::Matrix<double, 1, 1>(-5),
-                                 Eigen::Matrix<double, 1, 1>(5), std::array<int, 2>{0, 1});
+  problem.add_path_constraint(collo::reads(collo::var::x(0), collo::var::x(1)),
+                              CountedProduct{&calls}, -5.0, 5.0);
   problem.guess_linear(Eigen::Vector2d(0.1, 0.2), Eigen::Vector2d(1, 3));
   const auto nlp = problem.transcribe();
   collo_test::check_derivatives(nlp, 3u);

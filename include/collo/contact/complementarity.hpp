@@ -20,11 +20,14 @@
 // NLP well scaled for an interior-point solver (an unscaled GP in [0, 1e-6] with weight 1e3 sat at
 // the barrier's centre of its tiny box and stalled Ipopt); the mathematics is unchanged. The forces
 // are variables of the policy's f (the policy applies them through J^T, e.g.
-// mechanics::point_force); V+, V- and the four GP are its auxiliary variables a. A contact point
-// names its coordinates and a position function of them, so any policy reuses this:
+// mechanics::point_force); V+, V- and the four GP are the contact model's own: a block
+// Slacks<S> per contact point S, which the problem declares. A contact point names its
+// coordinates, a position function of them and where its forces are in f, so any policy
+// reuses this:
 //
-//   auto foot = collo::contact::point<0, 1, 4, 5, 6>(foot_position, indices);
-//   collo::contact::add_complementarity(problem, options, foot_a, foot_b);
+//   collo::OptimalControlProblem<Model, contact::Slacks<0>, contact::Slacks<1>> problem(...);
+//   auto foot = collo::contact::point<0, XB, YB, UR, LR, D>(foot_position, forces);
+//   collo::contact::add_complementarity(problem, options, foot);
 //
 // A known contact order replaces all of this with smooth constraints (add_scheduled_contact: in
 // contact PF_y = 0, no slip and the friction cone; in flight GRF = 0), which is how a contact
@@ -41,32 +44,60 @@
 
 #include "collo/ad/hessian_jet.hpp"
 #include "collo/ad/jet.hpp"
+#include "collo/costs/sum.hpp"
 #include "collo/error.hpp"
 #include "collo/mechanics/terms.hpp"
 #include "collo/transcription/node_range.hpp"
-#include "collo/transcription/point_layout.hpp"
+#include "collo/transcription/variables.hpp"
 
 namespace collo::contact {
 
-/// Where one contact point's variables live: forces in f, slacks and penalties in a.
-struct Indices {
-  int grf_y, grf_x_pos, grf_x_neg;                        ///< in f
-  int v_pos, v_neg;                                       ///< in a
-  int gp_contact, gp_friction, gp_slip_pos, gp_slip_neg;  ///< in a, as GP / GP_max
+/// Where a contact point's ground reaction force is in the policy's forces f.
+struct Forces {
+  int grf_y, grf_x_pos, grf_x_neg;
 };
 
-/// A contact point whose world position [m] (y up, ground at y = 0) depends on coordinates I...
-template <class PositionFn, int... I>
+namespace detail {
+inline constexpr const char* slack_names[] = {"contact 0 slacks", "contact 1 slacks",
+                                              "contact 2 slacks", "contact 3 slacks",
+                                              "contact 4 slacks", "contact 5 slacks",
+                                              "contact 6 slacks", "contact 7 slacks"};
+}
+
+/// The contact model's own variables at contact point S, a block the problem declares:
+/// V+, V- (eq. 24) and GP_contact, GP_friction, GP_slip+, GP_slip- (eq. 26) as GP / GP_max.
+template <int S>
+struct Slacks {
+  static_assert(S >= 0 && S < 8, "collo: contact points are numbered 0..7");
+  static constexpr int width = 6;
+  static constexpr const char* name = detail::slack_names[S];
+  static constexpr Variable v_pos() { return var::in<Slacks>(0); }
+  static constexpr Variable v_neg() { return var::in<Slacks>(1); }
+  static constexpr Variable gp_contact() { return var::in<Slacks>(2); }
+  static constexpr Variable gp_friction() { return var::in<Slacks>(3); }
+  static constexpr Variable gp_slip_pos() { return var::in<Slacks>(4); }
+  static constexpr Variable gp_slip_neg() { return var::in<Slacks>(5); }
+  static constexpr std::array<Variable, 6> all() {
+    return {v_pos(), v_neg(), gp_contact(), gp_friction(), gp_slip_pos(), gp_slip_neg()};
+  }
+};
+
+/// Contact point S whose world position [m] (y up, ground at y = 0) depends on coordinates I...
+template <int S, class PositionFn, int... I>
 struct Point {
   static constexpr int m = sizeof...(I);
+  using Block = Slacks<S>;
   PositionFn position;  ///< position(c, p): c = Vector<S, m> of q_I..., p = Vector<S, 2>
-  Indices index;
+  Forces force;
   static constexpr std::array<int, m> coordinates() { return {I...}; }
+  std::array<Variable, 3> force_variables() const {
+    return {var::f(force.grf_y), var::f(force.grf_x_pos), var::f(force.grf_x_neg)};
+  }
 };
 
-template <int... I, class PositionFn>
-Point<PositionFn, I...> point(PositionFn position, Indices index) {
-  return {std::move(position), index};
+template <int S, int... I, class PositionFn>
+Point<S, PositionFn, I...> point(PositionFn position, Forces force) {
+  return {std::move(position), force};
 }
 
 struct Options {
@@ -85,16 +116,15 @@ using Schedule = std::vector<bool>;
 
 namespace detail {
 
-/// Position and horizontal velocity of a contact point at a Point<T> of the problem.
-template <class Contact, class P, class T>
-void kinematics(const Contact& c, const P& pt, T& px, T& py, T& vx) {
-  constexpr auto coords = Contact::coordinates();
+/// Position and horizontal velocity of a contact point from z = [q, qd, ...] (its reads).
+template <class Contact, class Z, class T>
+void kinematics(const Contact& c, const Z& z, T& px, T& py, T& vx) {
   constexpr int m = Contact::m;
   using J = Jet<T, 1>;
   Vector<J, m> q;
   for (int i = 0; i < m; ++i) {
-    q[i] = J(pt.q[coords[i]]);
-    q[i].v[0] = pt.qd[coords[i]];
+    q[i] = J(z[i]);
+    q[i].v[0] = z[m + i];
   }
   Vector<J, 2> p;
   c.position(q, p);
@@ -129,8 +159,8 @@ void add_position_velocity_hessian(const PJ& p, double wy, double wx, std::array
     for (int j = 0; j < m; ++j) h[at(m + i, j)] += wx * p[0].a.hessian(i, j);
 }
 
-/// The rows of eqs. 24-26 and the ground for one contact point, over the reads of reads():
-/// [q, qd, GRF_y, GRF_x+, GRF_x-, V+, V-, GP...].
+/// The rows of eqs. 24-26 and the ground for one contact point, over the reads of
+/// complementarity_reads(): [q, qd, GRF_y, GRF_x+, GRF_x-, V+, V-, GP...].
 template <class Contact>
 struct ComplementarityRows {
   static constexpr int m = Contact::m;
@@ -138,22 +168,25 @@ struct ComplementarityRows {
   Contact c;
   double mu, gp_max;
 
-  template <class P, class G>
-  void operator()(const P& pt, G& g) const {
-    using T = std::decay_t<decltype(g[0])>;
-    const Indices& k = c.index;
-    T px, py, vx;
-    kinematics(c, pt, px, py, vx);
-    const T fy = pt.f[k.grf_y], fp = pt.f[k.grf_x_pos], fn = pt.f[k.grf_x_neg];
-    const T vp = pt.a[k.v_pos], vn = pt.a[k.v_neg];
-    const T cone = mu * fy - fp - fn;
-    g[0] = vx - (vp - vn);                                   // (24)
-    g[1] = cone;                                             // (25) >= 0
-    g[2] = py * fy - gp_max * pt.a[k.gp_contact];            // (26) <= 0
-    g[3] = (vp + vn) * cone - gp_max * pt.a[k.gp_friction];  // (26) <= 0
-    g[4] = vp * fp - gp_max * pt.a[k.gp_slip_pos];           // (26) <= 0
-    g[5] = vn * fn - gp_max * pt.a[k.gp_slip_neg];           // (26) <= 0
-    g[6] = py;                                               // above ground
+  template <class... T>
+  auto operator()(const T&... values) const {
+    const std::array z{values...};
+    using S = typename decltype(z)::value_type;
+    constexpr int fy_at = 2 * m;
+    S px, py, vx;
+    kinematics(c, z, px, py, vx);
+    const S &fy = z[fy_at], &fp = z[fy_at + 1], &fn = z[fy_at + 2];
+    const S &vp = z[fy_at + 3], &vn = z[fy_at + 4];
+    const S cone = mu * fy - fp - fn;
+    Vector<S, M> g;
+    g[0] = vx - (vp - vn);                                 // (24)
+    g[1] = cone;                                           // (25) >= 0
+    g[2] = py * fy - gp_max * z[fy_at + 5];                // (26) <= 0
+    g[3] = (vp + vn) * cone - gp_max * z[fy_at + 6];       // (26) <= 0
+    g[4] = vp * fp - gp_max * z[fy_at + 7];                // (26) <= 0
+    g[5] = vn * fn - gp_max * z[fy_at + 8];                // (26) <= 0
+    g[6] = py;                                             // above ground
+    return g;
   }
 
   /// The Hessian of sum_r w_r g_r with HessianJet<m> in q instead of HessianJet<2m + 9>: the
@@ -186,14 +219,17 @@ struct StanceRows {
   Contact c;
   double mu;
 
-  template <class P, class G>
-  void operator()(const P& pt, G& g) const {
-    using T = std::decay_t<decltype(g[0])>;
-    T px, py, vx;
-    kinematics(c, pt, px, py, vx);
+  template <class... T>
+  auto operator()(const T&... values) const {
+    const std::array z{values...};
+    using S = typename decltype(z)::value_type;
+    S px, py, vx;
+    kinematics(c, z, px, py, vx);
+    Vector<S, M> g;
     g[0] = py;
     g[1] = vx;
-    g[2] = mu * pt.f[c.index.grf_y] - pt.f[c.index.grf_x_pos] - pt.f[c.index.grf_x_neg];
+    g[2] = mu * z[2 * m] - z[2 * m + 1] - z[2 * m + 2];
+    return g;
   }
 
   /// The Hessian of sum_r w_r g_r with HessianJet<m> in q instead of HessianJet<2m + 3>.
@@ -204,19 +240,29 @@ struct StanceRows {
   }
 };
 
-template <class Policy, class Contact>
-std::array<int, 2 * Contact::m + 9> reads(const Contact& c) {
-  using PI = PointIndex<Policy>;
-  std::array<int, 2 * Contact::m + 9> r{};
+/// [q, qd] of the contact point's coordinates.
+template <class Contact>
+Reads<2 * Contact::m> kinematic_reads() {
   constexpr auto coords = Contact::coordinates();
-  int k = 0;
-  for (int i : coords) r[k++] = PI::q(i);
-  for (int i : coords) r[k++] = PI::qd(i);
-  for (int i : {c.index.grf_y, c.index.grf_x_pos, c.index.grf_x_neg}) r[k++] = PI::f(i);
-  for (int i : {c.index.v_pos, c.index.v_neg, c.index.gp_contact, c.index.gp_friction,
-                c.index.gp_slip_pos, c.index.gp_slip_neg})
-    r[k++] = PI::a(i);
+  Reads<2 * Contact::m> r{};
+  for (int i = 0; i < Contact::m; ++i) {
+    r.variables[i] = var::q(coords[i]);
+    r.variables[Contact::m + i] = var::qd(coords[i]);
+  }
   return r;
+}
+
+/// [q, qd, GRF_y, GRF_x+, GRF_x-, V+, V-, GP_contact, GP_friction, GP_slip+, GP_slip-].
+template <class Contact>
+Reads<2 * Contact::m + 9> complementarity_reads(const Contact& c) {
+  return kinematic_reads<Contact>() + reads(c.force_variables()) + reads(Contact::Block::all());
+}
+
+template <class Problem, class Contact>
+void check_declares_block() {
+  static_assert(Problem::template has_block<typename Contact::Block>,
+                "collo: declare the contact point's slacks as a block of the problem: "
+                "OptimalControlProblem<Policy, collo::contact::Slacks<0>, ...>");
 }
 
 }  // namespace detail
@@ -224,35 +270,33 @@ std::array<int, 2 * Contact::m + 9> reads(const Contact& c) {
 /// Adds eqs. 23-26, the ground, the bounds and the penalty cost for one contact point.
 template <class Problem, class Contact>
 void add_complementarity(Problem& problem, const Options& options, const Contact& c) {
-  using Policy = std::decay_t<decltype(problem.policy())>;
-  const Indices& ix = c.index;
+  detail::check_declares_block<Problem, Contact>();
+  using Block = typename Contact::Block;
   const double inf = std::numeric_limits<double>::infinity();
-  for (int i : {ix.grf_y, ix.grf_x_pos, ix.grf_x_neg})
-    problem.bound_force(i, 0.0, options.max_force);
+  for (const Variable& f : c.force_variables()) problem.bound(f, 0.0, options.max_force);
   COLLO_CHECK(options.max_penalty > 0 && options.max_slip_speed > 0 && options.friction > 0,
               "contact options need max_penalty, max_slip_speed and friction > 0 (got "
                   << options.max_penalty << ", " << options.max_slip_speed << ", "
                   << options.friction << ")");
-  for (int i : {ix.v_pos, ix.v_neg}) problem.bound_auxiliary(i, 0.0, options.max_slip_speed);
-  for (int i : {ix.gp_contact, ix.gp_friction, ix.gp_slip_pos, ix.gp_slip_neg})
-    problem.bound_auxiliary(i, 0.0, 1.0);
+  for (const Variable& v : {Block::v_pos(), Block::v_neg()})
+    problem.bound(v, 0.0, options.max_slip_speed);
+  for (const Variable& gp :
+       {Block::gp_contact(), Block::gp_friction(), Block::gp_slip_pos(), Block::gp_slip_neg()})
+    problem.bound(gp, 0.0, 1.0);
 
   const detail::ComplementarityRows<Contact> rows{c, options.friction, options.max_penalty};
   Vector<double, 7> lower, upper;
   lower << 0, 0, -inf, -inf, -inf, -inf, 0;
   upper << 0, inf, 0, 0, 0, 0, inf;
-  problem.template add_path_constraint<7>(rows, lower, upper, detail::reads<Policy>(c));
+  problem.add_path_constraint(detail::complementarity_reads(c), rows, lower, upper);
 
-  using PI = PointIndex<Policy>;
-  const std::array<int, 4> gp{PI::a(ix.gp_contact), PI::a(ix.gp_friction), PI::a(ix.gp_slip_pos),
-                              PI::a(ix.gp_slip_neg)};
-  problem.add_sum_cost(
-      [ix](const auto& pt) {
-        return pt.a[ix.gp_contact] + pt.a[ix.gp_friction] + pt.a[ix.gp_slip_pos] +
-               pt.a[ix.gp_slip_neg];
+  problem.add_cost(SumCost(
+      reads(Block::gp_contact(), Block::gp_friction(), Block::gp_slip_pos(), Block::gp_slip_neg()),
+      [](const auto& contact, const auto& friction, const auto& slip_pos, const auto& slip_neg) {
+        return contact + friction + slip_pos + slip_neg;
       },
-      options.penalty_weight * options.max_penalty, gp,
-      /*interval_ends_only=*/!options.penalty_at_every_point);
+      options.penalty_weight * options.max_penalty,
+      /*interval_ends_only=*/!options.penalty_at_every_point));
 }
 
 /// A known contact order, without complementarity: per node 1..N, in contact the point is on
@@ -264,42 +308,32 @@ void add_complementarity(Problem& problem, const Options& options, const Contact
 template <class Problem, class Contact>
 void add_scheduled_contact(Problem& problem, const Options& options, const Contact& c,
                            const Schedule& in_contact) {
-  using Policy = std::decay_t<decltype(problem.policy())>;
-  using PI = PointIndex<Policy>;
+  detail::check_declares_block<Problem, Contact>();
   const int N = problem.intervals();
   COLLO_CHECK(static_cast<int>(in_contact.size()) == N + 1,
               "contact schedule has " << in_contact.size() << " entries (expected N + 1 = " << N + 1
                                       << ", entry 0 unused)");
   COLLO_CHECK(options.friction > 0,
               "contact friction is " << options.friction << " (expected > 0)");
-  const Indices& ix = c.index;
   const double inf = std::numeric_limits<double>::infinity();
-  for (int i : {ix.grf_y, ix.grf_x_pos, ix.grf_x_neg})
-    problem.bound_force(i, 0.0, options.max_force);
-  for (int i : {ix.v_pos, ix.v_neg, ix.gp_contact, ix.gp_friction, ix.gp_slip_pos, ix.gp_slip_neg})
-    problem.bound_auxiliary(i, 0.0, 0.0);
+  for (const Variable& f : c.force_variables()) problem.bound(f, 0.0, options.max_force);
+  for (const Variable& v : Contact::Block::all()) problem.bound(v, 0.0, 0.0);
 
   constexpr int m = Contact::m;
   constexpr auto coords = Contact::coordinates();
-  std::array<int, 2 * m + 3> stance_reads{};
-  for (int i = 0; i < m; ++i) {
-    stance_reads[i] = PI::q(coords[i]);
-    stance_reads[m + i] = PI::qd(coords[i]);
-  }
-  stance_reads[2 * m] = PI::f(ix.grf_y);
-  stance_reads[2 * m + 1] = PI::f(ix.grf_x_pos);
-  stance_reads[2 * m + 2] = PI::f(ix.grf_x_neg);
-  std::array<int, m> height_reads{};
-  for (int i = 0; i < m; ++i) height_reads[i] = PI::q(coords[i]);
+  const auto stance_reads = detail::kinematic_reads<Contact>() + reads(c.force_variables());
+  std::array<Variable, m> coordinates{};
+  for (int i = 0; i < m; ++i) coordinates[i] = var::q(coords[i]);
 
   const detail::StanceRows<Contact> stance{c, options.friction};
-  auto height = [c](const auto& pt, auto& g) {
-    using T = std::decay_t<decltype(g[0])>;
+  auto height = [c](const auto&... coordinate) {
+    const std::array q_values{coordinate...};
+    using T = typename decltype(q_values)::value_type;
     Vector<T, m> q;
-    for (int i = 0; i < m; ++i) q[i] = pt.q[Contact::coordinates()[i]];
+    for (int i = 0; i < m; ++i) q[i] = q_values[i];
     Vector<T, 2> p;
     c.position(q, p);
-    g[0] = p[1];
+    return T(p[1]);
   };
   // One constraint block per run of equal nodes.
   for (int first = 1; first <= N;) {
@@ -307,12 +341,11 @@ void add_scheduled_contact(Problem& problem, const Options& options, const Conta
     while (last + 1 <= N && in_contact[last + 1] == in_contact[first]) ++last;
     const NodeRange run{first, last};
     if (in_contact[first]) {
-      problem.template add_path_constraint<3>(stance, Vector<double, 3>(0.0, 0.0, 0.0),
-                                              Vector<double, 3>(0.0, 0.0, inf), stance_reads, run);
+      problem.add_path_constraint(stance_reads, stance, Vector<double, 3>(0.0, 0.0, 0.0),
+                                  Vector<double, 3>(0.0, 0.0, inf), run);
     } else {
-      for (int i : {ix.grf_y, ix.grf_x_pos, ix.grf_x_neg}) problem.bound_force(i, 0.0, 0.0, run);
-      problem.template add_path_constraint<1>(height, Vector<double, 1>(0.0),
-                                              Vector<double, 1>(inf), height_reads, run);
+      for (const Variable& f : c.force_variables()) problem.bound(f, 0.0, 0.0, run);
+      problem.add_path_constraint(reads(coordinates), height, 0.0, inf, run);
     }
     first = last + 1;
   }

@@ -12,7 +12,8 @@
 #include <type_traits>
 
 #include "collo/error.hpp"
-#include "collo/transcription/point_layout.hpp"
+#include "collo/costs/integral.hpp"
+#include "collo/transcription/variables.hpp"
 
 namespace collo {
 
@@ -40,16 +41,14 @@ class ControlEffort {
       COLLO_CHECK_SIZE(weights_.size(), nu, "control effort weights");
       w = weights_;
     }
-    using Policy = std::decay_t<decltype(problem.policy())>;
-    std::array<int, nu> controls{};
-    for (int i = 0; i < nu; ++i) controls[i] = PointIndex<Policy>::u(i);
-    problem.add_integral_cost(
-        [w](const auto& point) {
-          auto sum = w[0] * point.u[0] * point.u[0];
-          for (int i = 1; i < nu; ++i) sum += w[i] * point.u[i] * point.u[i];
-          return sum;
-        },
-        controls);
+    std::array<Variable, nu> controls{};
+    for (int i = 0; i < nu; ++i) controls[i] = var::u(i);
+    problem.add_cost(IntegralCost(reads(controls), [w](const auto&... controls_at_point) {
+      const std::array u{controls_at_point...};
+      auto sum = w[0] * u[0] * u[0];
+      for (int i = 1; i < nu; ++i) sum += w[i] * u[i] * u[i];
+      return sum;
+    }));
   }
 
  private:

@@ -1,25 +1,66 @@
 // SPDX-License-Identifier: MIT
 #pragma once
-// IntegralCost: int L(point) dt by the integrator's quadrature, for a custom integrand.
+// IntegralCost: the integral over the horizon of L(reads...), by a quadrature over the
+// collocation points.
 //
-//   problem.add_cost(collo::IntegralCost([](const auto& p) { return p.x[0] * p.x[0]; }));
+//   problem.add_cost(collo::IntegralCost(collo::reads(var::u(0)), [](const auto& u) { return u * u; }));
+//
+// L takes the declared reads' values in order (as a path constraint does) and returns one scalar;
+// it is differentiated with the width of its reads plus the interval's step.
 
+#include <array>
+#include <cstddef>
+#include <memory>
 #include <utility>
+
+#include "collo/nlp/ad_block_set.hpp"
+#include "collo/transcription/point_function.hpp"
+#include "collo/transcription/variables.hpp"
 
 namespace collo {
 
-/// IntegralCost: int L(point) dt for a custom integrand L(const Point<T>&) -> T.
-template <class L>
+enum class Quadrature {
+  integrator,   ///< sum_n h_n sum_j b_j L(n, j): the integrator's own quadrature
+  node_points,  ///< sum_n h_n L(n, K): interval ends only (the dissertation's eqs. 29-30)
+};
+
+template <std::size_t N, class L>
 class IntegralCost {
  public:
-  explicit IntegralCost(L integrand) : integrand_(std::move(integrand)) {}
+  IntegralCost(Reads<N> reads, L integrand, Quadrature quadrature = Quadrature::integrator)
+      : reads_(reads), integrand_(std::move(integrand)), quadrature_(quadrature) {}
+
   template <class Problem>
   void attach(Problem& problem) const {
-    problem.add_integral_cost(integrand_);
+    constexpr int W = static_cast<int>(N) + 1;  // the reads and the step variable
+    auto local = [L_ = integrand_](const auto& z, double weight, auto& out) {
+      out[0] = weight * z[W - 1] * detail::call_with_reads<N>(L_, z);
+    };
+    using Set = nlp::AdBlockSet<W, 1, decltype(local)>;
+    auto set = std::make_shared<Set>(Set::cost(local));
+    const auto& layout = problem.layout();
+    const auto& mesh = problem.mesh();
+    const auto& b = problem.tableau().b;
+    const int K = problem.stages();
+    for (int n = 0; n < problem.intervals(); ++n)
+      for (int j = 1; j <= K; ++j) {
+        if (quadrature_ == Quadrature::node_points && j != K) continue;
+        nlp::BlockInputs<W> in;
+        const std::array<int, N> at = problem.variables(reads_, layout.point(n, j));
+        for (std::size_t i = 0; i < N; ++i) in.variable[i] = at[i];
+        const int tv = mesh.time_variable_of(n);
+        in.variable[W - 1] = tv >= 0 ? layout.time(tv) : -1;
+        in.constant[W - 1] = 1.0;
+        in.parameter = mesh.scale(n) * (quadrature_ == Quadrature::node_points ? 1.0 : b[j - 1]);
+        set->add(in);
+      }
+    problem.add_component(set, "integral cost");
   }
 
  private:
+  Reads<N> reads_;
   L integrand_;
+  Quadrature quadrature_;
 };
 
 }  // namespace collo

@@ -1,21 +1,31 @@
 // SPDX-License-Identifier: MIT
 #pragma once
-// TerminalCost: a Mayer term phi(x_N) on the final state.
-//
-//   problem.add_cost(collo::TerminalCost([](const auto& x) { return x[0] * x[0]; }));
+// TerminalCost: phi(x_N), a function of the final state, called as phi(const Vector<T, nx>&)
+// returning T.
 
+#include <memory>
 #include <utility>
+
+#include "collo/nlp/ad_block_set.hpp"
 
 namespace collo {
 
-/// TerminalCost: phi(x_N); phi is generic over the scalar: `[](const auto& x) { return ...; }`.
 template <class Phi>
 class TerminalCost {
  public:
   explicit TerminalCost(Phi phi) : phi_(std::move(phi)) {}
+
   template <class Problem>
   void attach(Problem& problem) const {
-    problem.add_terminal_cost(phi_);
+    constexpr int nx = Problem::nx;
+    auto local = [phi = phi_](const auto& z, double, auto& out) { out[0] = phi(z); };
+    using Set = nlp::AdBlockSet<nx, 1, decltype(local)>;
+    auto set = std::make_shared<Set>(Set::cost(local));
+    nlp::BlockInputs<nx> in;
+    const int last = problem.layout().points() - 1;
+    for (int i = 0; i < nx; ++i) in.variable[i] = problem.layout().state(last, i);
+    set->add(in);
+    problem.add_component(set, "terminal cost");
   }
 
  private:

@@ -22,6 +22,7 @@
 
 #include "collo/nlp/sparse_nlp.hpp"
 #include "collo/solution.hpp"
+#include "collo/solvers/solve.hpp"
 #include "collo/solvers/ipopt_options.hpp"
 
 namespace collo {
@@ -237,14 +238,6 @@ inline NlpResult solve_nlp(const nlp::SparseNlp& nlp, const IpoptOptions& option
   result.constraint_multipliers = adapter->multipliers;
   result.objective = adapter->objective;
   return result;
-}
-
-/// Transcribes and solves an optimal control problem with Ipopt.
-template <class Problem>
-Solution solve(const Problem& problem, const IpoptOptions& options) {
-  const nlp::SparseNlp nlp = problem.transcribe();
-  const NlpResult result = solve_nlp(nlp, options);
-  return problem.make_solution(nlp, result);
 }
 
 }  // namespace collo

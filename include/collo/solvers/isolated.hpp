@@ -23,6 +23,8 @@
 #include <vector>
 
 #include "collo/solution.hpp"
+#include "collo/solvers/solve.hpp"
+#include "collo/transcription/transcription.hpp"
 
 #if defined(__unix__) || defined(__APPLE__)
 #include <sys/wait.h>
@@ -104,7 +106,8 @@ Solution solve_isolated(const Problem& problem, const Options& options) {
 #ifndef COLLO_HAS_FORK
   return solve(problem, options);
 #else
-  const nlp::SparseNlp nlp = problem.transcribe();  // bad input is reported here, in the parent
+  // Bad input is reported here, in the parent.
+  Transcription<Problem> transcription(problem);
   int fds[2];
   COLLO_CHECK(::pipe(fds) == 0,
               "cannot create a pipe for an isolated solve: " << std::strerror(errno));
@@ -119,7 +122,7 @@ Solution solve_isolated(const Problem& problem, const Options& options) {
     detail::PipeWriter out(fds[1]);
     Solution s;
     try {
-      s = solve(problem, options);
+      s = transcription.decode(solve_nlp(transcription.nlp(), options));
     } catch (const std::exception& e) {
       s.status = SolveStatus::error;
       s.solver_status = "Exception";
@@ -164,7 +167,7 @@ Solution solve_isolated(const Problem& problem, const Options& options) {
     return s;
   }
   r.status = static_cast<SolveStatus>(status);
-  Solution s = problem.make_solution(nlp, r);
+  Solution s = transcription.decode(r);
   s.evaluations = stats;
   s.eval_seconds = stats.total_seconds();
   return s;

@@ -11,12 +11,15 @@
 // In every kind the length of interval n is `scale[n] * v`, where v is a decision variable
 // (variable, free final time) or the constant 1 (fixed). The transcription relies on only that.
 
+#include <Eigen/Core>
 #include <algorithm>
 #include <cmath>
 #include <limits>
 #include <vector>
 
 #include "collo/error.hpp"
+#include "collo/integrators/butcher_tableau.hpp"
+#include "collo/transcription/layout.hpp"
 
 namespace collo {
 
@@ -98,5 +101,20 @@ class Mesh {
   std::vector<double> scale_;
   double lower_, upper_, guess_;
 };
+
+/// The time of every point for an NLP vector z (its time variables give the steps).
+inline Eigen::VectorXd point_times(const VariableLayout& layout, const Mesh& mesh,
+                                   const ButcherTableau& tableau, const Eigen::VectorXd& z) {
+  Eigen::VectorXd t(layout.points());
+  t[0] = 0;
+  double start = 0;
+  for (int n = 0; n < layout.intervals; ++n) {
+    const int tv = mesh.time_variable_of(n);
+    const double h = mesh.scale(n) * (tv >= 0 ? z[layout.time(tv)] : 1.0);
+    for (int p = 1; p <= layout.stages; ++p) t[layout.point(n, p)] = start + tableau.c[p - 1] * h;
+    start += h;
+  }
+  return t;
+}
 
 }  // namespace collo

@@ -10,22 +10,24 @@
 //   second order  [q, qd]      [qdd (nq), u, f, a]   r(q, qd, qdd, u, f)             (nq rows)
 //
 // `a` holds a second-order policy's auxiliary algebraic variables (`static constexpr int na`,
-// 0 when absent): variables that path constraints use but the residual does not, such as the
-// slack and penalty variables of a complementarity contact model.
+// 0 when absent), and after them w holds the blocks that components own (variables.hpp; their
+// total width is BlockWidth): variables that constraints and costs use but the residual does not,
+// such as the slack and penalty variables of a complementarity contact model.
 //
 // The derivative of each state component is one variable of the same point (first order: xdot_i;
 // second order: qd_i for q_i and qdd_i for qd_i), so the defects are bilinear in the step and
 // those variables, and their derivatives are exact and cheap.
 //
-// Path constraints and integrand costs receive a Point<T> view with named parts: `x`, `u`, and,
-// for second-order policies, `q`, `qd`, `qdd`, `f`, `a`. PointIndex<Policy> names the position of
-// each part's entries in the point vector [x, w], for constraints that declare which variables
-// they read.
+// position(Variable) maps a handle (variables.hpp) to its place in the point vector [x, w]; the
+// problem adds the blocks' offsets. A whole-point function receives a Point<T> view with named
+// parts: `x`, `u`, and, for second-order policies, `q`, `qd`, `qdd`, `f`, `a`.
 
 #include <Eigen/Core>
 #include <limits>
 
+#include "collo/error.hpp"
 #include "collo/model/policy.hpp"
+#include "collo/transcription/variables.hpp"
 
 namespace collo {
 
@@ -62,10 +64,19 @@ class PointPart {
   int size_ = 0;
 };
 
-template <class Policy>
+template <class Policy, int BlockWidth = 0>
 struct PointLayout;
 
 namespace detail {
+[[noreturn]] inline void throw_variable_error(const std::string& message) {
+  throw Error(message);
+}
+inline void check_variable(const Variable& v, int size) {
+  if (v.index < 0 || v.index >= size)
+    throw Error(v.describe() + " is out of range (expected index 0.." + std::to_string(size - 1) +
+                (size == 0 ? ", but the policy has none of this part)" : ")"));
+}
+
 template <class P>
 constexpr int auxiliary_count() {
   if constexpr (requires { P::na; })
@@ -75,18 +86,40 @@ constexpr int auxiliary_count() {
 }
 }  // namespace detail
 
-template <FirstOrderPolicy P>
-struct PointLayout<P> {
+template <FirstOrderPolicy P, int BlockWidth>
+struct PointLayout<P, BlockWidth> {
   static constexpr bool second_order = false;
   static constexpr int nx = P::nx;
   static constexpr int nu = P::nu;
   static constexpr int nf = 0;
   static constexpr int na = 0;
-  static constexpr int nw = P::nx + P::nu;
+  static constexpr int nb = BlockWidth;
+  static constexpr int nw = P::nx + P::nu + nb;
   static constexpr int nr = P::nx;
-  static constexpr int u_offset = P::nx;  // in w
-  static constexpr int f_offset = nw;     // in w (empty)
-  static constexpr int a_offset = nw;     // in w (empty)
+  static constexpr int u_offset = P::nx;           // in w
+  static constexpr int f_offset = P::nx + P::nu;   // in w (empty)
+  static constexpr int a_offset = P::nx + P::nu;   // in w (empty)
+  static constexpr int block_offset = a_offset;    // in w
+  /// The entries of [x, w] the dynamics read: all but the blocks.
+  static constexpr int dynamics_width = nx + nw - nb;
+
+  /// The position in [x, w] of a handle of a part the policy has (blocks: the problem's).
+  static int position(const Variable& v) {
+    switch (v.part) {
+      case Part::x:
+        detail::check_variable(v, nx);
+        return v.index;
+      case Part::rate:
+        detail::check_variable(v, nx);
+        return nx + v.index;
+      case Part::u:
+        detail::check_variable(v, nu);
+        return nx + u_offset + v.index;
+      default:
+        detail::throw_variable_error(v.describe() + " names a part a first-order policy does not have (expected "
+                                   "x, rate or u, or a block the problem declares)");
+    }
+  }
 
   struct Source {
     PointBlock block;
@@ -131,20 +164,57 @@ struct PointLayout<P> {
   }
 };
 
-template <SecondOrderPolicy P>
-requires(!FirstOrderPolicy<P>) struct PointLayout<P> {
+template <SecondOrderPolicy P, int BlockWidth>
+requires(!FirstOrderPolicy<P>) struct PointLayout<P, BlockWidth> {
   static constexpr bool second_order = true;
   static constexpr int nq = P::nq;
   static constexpr int nx = 2 * P::nq;
   static constexpr int nu = P::nu;
   static constexpr int nf = P::nf;
-  static constexpr int na = detail::auxiliary_count<P>();
-  static_assert(na >= 0, "collo: a policy's na (auxiliary variables) must be >= 0");
+  static constexpr int policy_na = detail::auxiliary_count<P>();
+  static_assert(policy_na >= 0, "collo: a policy's na (auxiliary variables) must be >= 0");
+  static constexpr int nb = BlockWidth;
+  /// Auxiliary variables: the policy's, then the blocks'.
+  static constexpr int na = policy_na + nb;
   static constexpr int nw = P::nq + P::nu + P::nf + na;
   static constexpr int nr = P::nq;
-  static constexpr int u_offset = P::nq;                  // in w
-  static constexpr int f_offset = P::nq + P::nu;          // in w
-  static constexpr int a_offset = P::nq + P::nu + P::nf;  // in w
+  static constexpr int u_offset = P::nq;                         // in w
+  static constexpr int f_offset = P::nq + P::nu;                 // in w
+  static constexpr int a_offset = P::nq + P::nu + P::nf;         // in w
+  static constexpr int block_offset = a_offset + policy_na;      // in w
+  /// The entries of [x, w] the residual reads: all but the auxiliary variables.
+  static constexpr int dynamics_width = nx + nw - na;
+
+  static int position(const Variable& v) {
+    switch (v.part) {
+      case Part::x:
+        detail::check_variable(v, nx);
+        return v.index;
+      case Part::rate:  // of q_i: qd_i (a state); of qd_i: qdd_i (a stage variable)
+        detail::check_variable(v, nx);
+        return nq + v.index;
+      case Part::q:
+        detail::check_variable(v, nq);
+        return v.index;
+      case Part::qd:
+        detail::check_variable(v, nq);
+        return nq + v.index;
+      case Part::qdd:
+        detail::check_variable(v, nq);
+        return nx + v.index;
+      case Part::u:
+        detail::check_variable(v, nu);
+        return nx + u_offset + v.index;
+      case Part::f:
+        detail::check_variable(v, nf);
+        return nx + f_offset + v.index;
+      case Part::a:
+        detail::check_variable(v, policy_na);
+        return nx + a_offset + v.index;
+      default:
+        detail::throw_variable_error(v.describe() + " names a block the problem does not declare");
+    }
+  }
 
   struct Source {
     PointBlock block;
@@ -203,19 +273,6 @@ requires(!FirstOrderPolicy<P>) struct PointLayout<P> {
     policy.residual(q, qd, qdd, u, f, out);
     r = out;
   }
-};
-
-/// Positions of a policy's variables in the point vector [x, w] (for PointSelection).
-template <class Policy>
-struct PointIndex {
-  using L = PointLayout<Policy>;
-  static constexpr int x(int i) { return i; }
-  static constexpr int u(int i) { return L::nx + L::u_offset + i; }
-  static constexpr int q(int i) requires L::second_order { return i; }
-  static constexpr int qd(int i) requires L::second_order { return L::nq + i; }
-  static constexpr int qdd(int i) requires L::second_order { return L::nx + i; }
-  static constexpr int f(int i) requires L::second_order { return L::nx + L::f_offset + i; }
-  static constexpr int a(int i) requires L::second_order { return L::nx + L::a_offset + i; }
 };
 
 }  // namespace collo

@@ -3,22 +3,30 @@
 // OptimalControlProblem: a dynamics policy, an integrator and a mesh, plus bounds, constraints
 // and costs, transcribed into a sparse NLP by direct collocation.
 //
-//   collo::OptimalControlProblem problem(CartPole{}, collo::RadauIIA<3>{}, collo::Mesh::fixed(30,
-//   2)); problem.fix_initial_state(x0); problem.fix_final_state(xT); problem.bound_states(x_min,
-//   x_max); problem.bound_controls(u_min, u_max); problem.add_cost(collo::ControlEffort(1.0));
+//   collo::OptimalControlProblem problem(CartPole{}, collo::RadauIIA<3>{}, collo::Mesh::fixed(30, 2));
+//   problem.fix_initial_state(x0);
+//   problem.fix_final_state(xT);
+//   problem.bound(collo::var::u(0), -20.0, 20.0);
+//   problem.add_cost(collo::ControlEffort(1.0));
 //   collo::Solution s = collo::solve(problem, collo::IpoptOptions{});
 //
-// The problem is a description; transcribe() builds the NLP (patterns, scatter positions) once and
-// every evaluation afterwards only reads and writes preallocated buffers.
+// Variables are named by handles (variables.hpp: var::q(i), var::u(i), var::in<Block>(i)), never
+// by their offsets. Components that own variables (a contact model's slacks) declare them as
+// blocks, template arguments after the policy: OptimalControlProblem<Policy, Block...>.
+//
+// The problem is a description; transcribe() (transcription.hpp) builds the NLP (patterns,
+// scatter positions) once, and every evaluation afterwards only reads and writes its buffers.
+// A component of one's own (a constraint or cost kind collo does not have) is an nlp::Component
+// given to add_component(); variable(handle, point) gives the NLP index of each variable it reads.
 //
 // WARNINGS
 // 1. A later bound call on the same variables replaces the earlier one; it does not intersect.
 // 2. Path constraints and integrand costs are evaluated at the collocation points (nodes 1..N),
 //    where controls exist; the initial point is constrained by bounds and boundary constraints.
-// 3. A callable given to add_path_constraint etc. must be generic over the scalar (an `auto`
-//    parameter or a member template): it is called with double, Jet and nested Jet. It receives
-//    a PointView (parts x, u and, for second-order policies, q, qd, qdd, f, a), indexed like
-//    vectors; entries a constraint did not declare in `reads` read as NaN.
+// 3. A callable given to add_path_constraint etc. must be generic over the scalar (`auto`
+//    parameters or a member template): it is called with double, Jet and nested Jet. Given
+//    reads(h...), it takes the declared values as arguments, in order; without reads, it takes
+//    the whole point's view (parts x, u and, for second-order policies, q, qd, qdd, f, a).
 
 #include <Eigen/Core>
 #include <algorithm>
@@ -34,104 +42,56 @@
 #include "collo/integrators/radau_iia.hpp"
 #include "collo/model/policy.hpp"
 #include "collo/nlp/ad_block_set.hpp"
+#include "collo/nlp/linear.hpp"
 #include "collo/nlp/sparse_nlp.hpp"
 #include "collo/solution.hpp"
 #include "collo/transcription/defects.hpp"
 #include "collo/transcription/layout.hpp"
 #include "collo/transcription/mesh.hpp"
 #include "collo/transcription/node_range.hpp"
+#include "collo/transcription/point_function.hpp"
 #include "collo/transcription/point_layout.hpp"
 #include "collo/transcription/structured_dynamics.hpp"
+#include "collo/transcription/variables.hpp"
 
 namespace collo {
 
 namespace detail {
-/// A constant cost (final time on a fixed mesh) or a linear one (final time otherwise).
-class LinearCost final : public nlp::Component {
- public:
-  LinearCost(std::vector<int> variables, std::vector<double> coefficients, double constant)
-      : variables_(std::move(variables)),
-        coefficients_(std::move(coefficients)),
-        constant_(constant) {}
-  std::unique_ptr<nlp::Component> clone() const override {
-    return std::make_unique<LinearCost>(*this);
-  }
-  int rows() const override { return 0; }
-  bool is_cost() const override { return true; }
-  void row_bounds(double*, double*) const override {}
-  void structure(int, nlp::JacobianPattern&, nlp::HessianPattern&) override {}
-  void values(const double* x, double* f) const override {
-    double sum = constant_;
-    for (std::size_t i = 0; i < variables_.size(); ++i) sum += coefficients_[i] * x[variables_[i]];
-    *f += sum;
-  }
-  void first_derivatives(const double*, double* grad) const override {
-    for (std::size_t i = 0; i < variables_.size(); ++i) grad[variables_[i]] += coefficients_[i];
-  }
-  void add_hessian(const double*, double, const double*, double*) const override {}
-
- private:
-  std::vector<int> variables_;
-  std::vector<double> coefficients_;
-  double constant_;
-};
-
 template <class Z>
 using ScalarOf = typename std::decay_t<Z>::Scalar;
 
-/// One linear row lower <= sum_i c_i x_i <= upper.
-class LinearConstraint final : public nlp::Component {
- public:
-  LinearConstraint(std::vector<int> variables, std::vector<double> coefficients, double lower,
-                   double upper)
-      : variables_(std::move(variables)),
-        coefficients_(std::move(coefficients)),
-        lower_(lower),
-        upper_(upper) {}
-  std::unique_ptr<nlp::Component> clone() const override {
-    return std::make_unique<LinearConstraint>(*this);
-  }
-  int rows() const override { return 1; }
-  bool is_cost() const override { return false; }
-  void row_bounds(double* lower, double* upper) const override {
-    *lower = lower_;
-    *upper = upper_;
-  }
-  void structure(int first_row, nlp::JacobianPattern& jacobian, nlp::HessianPattern&) override {
-    row_ = first_row;
-    start_ = jacobian.size();
-    for (int v : variables_) jacobian.add(first_row, v);
-  }
-  void values(const double* x, double* g) const override {
-    double sum = 0;
-    for (std::size_t i = 0; i < variables_.size(); ++i) sum += coefficients_[i] * x[variables_[i]];
-    g[row_] = sum;
-  }
-  void first_derivatives(const double*, double* values) const override {
-    std::copy(coefficients_.begin(), coefficients_.end(), values + start_);
-  }
-  void add_hessian(const double*, double, const double*, double*) const override {}
-
- private:
-  std::vector<int> variables_;
-  std::vector<double> coefficients_;
-  double lower_, upper_;
-  int row_ = 0, start_ = 0;
-};
+/// A vector type whose size is N, or known only at run time (then checked there).
+template <class D, int N>
+concept SizedFor = D::ColsAtCompileTime == 1 &&
+                   (D::SizeAtCompileTime == Eigen::Dynamic || D::SizeAtCompileTime == N);
 }  // namespace detail
 
-template <class Policy>
+namespace detail {
+template <class B, class... Blocks>
+constexpr int block_offset_of() {
+  int offset = 0;
+  bool found = false;
+  ((found = found || std::is_same_v<B, Blocks>, offset += found ? 0 : Blocks::width), ...);
+  return found ? offset : -1;
+}
+}  // namespace detail
+
+template <class Policy, VariableBlock... Blocks>
 class OptimalControlProblem {
   static_assert(DynamicsPolicy<Policy>, COLLO_POLICY_REQUIREMENTS);
 
  public:
-  using Layout = PointLayout<Policy>;
+  using Layout = PointLayout<Policy, (0 + ... + Blocks::width)>;
   static constexpr int nx = Layout::nx;
   static constexpr int nu = Layout::nu;
   static constexpr int nw = Layout::nw;
   static constexpr int nf = Layout::nf;
   template <class T>
   using Point = typename Layout::template Point<T>;
+
+  /// Whether the problem declares block B (a template argument after the policy).
+  template <class B>
+  static constexpr bool has_block = (std::is_same_v<B, Blocks> || ...);
 
   OptimalControlProblem(Policy policy, ButcherTableau tableau, Mesh mesh)
       : policy_(std::move(policy)), tableau_(std::move(tableau)), mesh_(std::move(mesh)) {
@@ -162,81 +122,88 @@ class OptimalControlProblem {
 
   // ---------------------------------------------------------------- bounds
   /// Bounds on the states at every point of the given nodes.
-  void bound_states(const Eigen::VectorXd& lower, const Eigen::VectorXd& upper,
+  template <class L, class U>
+  requires detail::SizedFor<L, nx> && detail::SizedFor<U, nx>
+  void bound_states(const Eigen::MatrixBase<L>& lower, const Eigen::MatrixBase<U>& upper,
                     NodeRange nodes = NodeRange::all()) {
     check_bounds(lower, upper, nx, "state bounds");
     for_points(nodes, false, [&](int k) { set_block(layout_.state(k, 0), lower, upper); });
   }
-  /// Bounds on one state component at every point of the given nodes.
-  void bound_state(int i, double lower, double upper, NodeRange nodes = NodeRange::all()) {
-    check_component(i, nx, "state");
-    check_bounds(Eigen::VectorXd::Constant(1, lower), Eigen::VectorXd::Constant(1, upper), 1,
-                 "state bound");
-    for_points(nodes, false, [&](int k) { set_one(layout_.state(k, i), lower, upper); });
+  /// Bounds on one variable at every point of the given nodes where it exists (states at every
+  /// point, stage variables at the collocation points). A later call replaces an earlier one.
+  void bound(Variable v, double lower, double upper, NodeRange nodes = NodeRange::all()) {
+    COLLO_CHECK(!std::isnan(lower) && !std::isnan(upper) && lower <= upper,
+                "bounds of " << v.describe() << " are [" << lower << ", " << upper
+                             << "] (expected lower <= upper)");
+    COLLO_CHECK(lower < std::numeric_limits<double>::infinity() &&
+                    upper > -std::numeric_limits<double>::infinity(),
+                "bounds of " << v.describe() << " are [" << lower << ", " << upper
+                             << "], which no finite value satisfies");
+    const int e = position(v);
+    for_points(nodes, e >= nx, [&](int k) { set_one(point_variable(k, e), lower, upper); });
   }
-  /// Bounds on one stage variable (PointIndex position minus nx) at the collocation points.
-  void bound_stage_variable(int i, double lower, double upper, NodeRange nodes = NodeRange::all()) {
-    check_component(i, nw, "stage variable");
-    check_bounds(Eigen::VectorXd::Constant(1, lower), Eigen::VectorXd::Constant(1, upper), 1,
-                 "stage variable bound");
-    for_points(nodes, true, [&](int k) { set_one(layout_.stage(k, i), lower, upper); });
-  }
-  void bound_control(int i, double lower, double upper, NodeRange nodes = NodeRange::all()) {
-    check_component(i, nu, "control");
-    bound_stage_variable(Layout::u_offset + i, lower, upper, nodes);
-  }
-  void bound_force(int i, double lower, double upper,
-                   NodeRange nodes = NodeRange::all()) requires Layout::second_order {
-    check_component(i, nf, "force");
-    bound_stage_variable(Layout::f_offset + i, lower, upper, nodes);
-  }
-  void bound_auxiliary(int i, double lower, double upper,
-                       NodeRange nodes = NodeRange::all()) requires Layout::second_order {
-    check_component(i, Layout::na, "auxiliary variable");
-    bound_stage_variable(Layout::a_offset + i, lower, upper, nodes);
+  /// Fixes one variable at every point of the given nodes where it exists.
+  void fix(Variable v, double value, NodeRange nodes = NodeRange::all()) {
+    COLLO_CHECK(std::isfinite(value),
+                "fixed value of " << v.describe() << " is " << value << " (expected finite)");
+    bound(v, value, value, nodes);
   }
 
   /// Bounds on the controls at every collocation point of the given nodes.
-  void bound_controls(const Eigen::VectorXd& lower, const Eigen::VectorXd& upper,
+  template <class L, class U>
+  requires detail::SizedFor<L, nu> && detail::SizedFor<U, nu>
+  void bound_controls(const Eigen::MatrixBase<L>& lower, const Eigen::MatrixBase<U>& upper,
                       NodeRange nodes = NodeRange::all()) {
     check_bounds(lower, upper, nu, "control bounds");
     for_points(nodes, true,
                [&](int k) { set_block(layout_.stage(k, Layout::u_offset), lower, upper); });
   }
   /// Second-order policies: bounds on the accelerations qdd.
-  void bound_accelerations(const Eigen::VectorXd& lower, const Eigen::VectorXd& upper,
-                           NodeRange nodes = NodeRange::all()) requires Layout::second_order {
+  template <class L, class U>
+  requires Layout::second_order && detail::SizedFor<L, Layout::nq> && detail::SizedFor<U, Layout::nq>
+  void bound_accelerations(const Eigen::MatrixBase<L>& lower, const Eigen::MatrixBase<U>& upper,
+                           NodeRange nodes = NodeRange::all()) {
     check_bounds(lower, upper, Layout::nq, "acceleration bounds");
     for_points(nodes, true, [&](int k) { set_block(layout_.stage(k, 0), lower, upper); });
   }
   /// Second-order policies: bounds on the force variables f.
-  void bound_forces(const Eigen::VectorXd& lower, const Eigen::VectorXd& upper,
-                    NodeRange nodes = NodeRange::all()) requires Layout::second_order {
+  template <class L, class U>
+  requires Layout::second_order && detail::SizedFor<L, nf> && detail::SizedFor<U, nf>
+  void bound_forces(const Eigen::MatrixBase<L>& lower, const Eigen::MatrixBase<U>& upper,
+                    NodeRange nodes = NodeRange::all()) {
     check_bounds(lower, upper, nf, "force bounds");
     for_points(nodes, true,
                [&](int k) { set_block(layout_.stage(k, Layout::f_offset), lower, upper); });
   }
   /// Second-order policies: bounds on the auxiliary variables a.
-  void bound_auxiliary(const Eigen::VectorXd& lower, const Eigen::VectorXd& upper,
-                       NodeRange nodes = NodeRange::all()) requires Layout::second_order {
-    check_bounds(lower, upper, Layout::na, "auxiliary bounds");
+  template <class L, class U>
+  requires Layout::second_order && detail::SizedFor<L, Layout::policy_na> && detail::SizedFor<U, Layout::policy_na>
+  void bound_auxiliary(const Eigen::MatrixBase<L>& lower, const Eigen::MatrixBase<U>& upper,
+                       NodeRange nodes = NodeRange::all()) {
+    check_bounds(lower, upper, Layout::policy_na, "auxiliary bounds");
     for_points(nodes, true,
                [&](int k) { set_block(layout_.stage(k, Layout::a_offset), lower, upper); });
   }
-  void bound_initial_state(const Eigen::VectorXd& lower, const Eigen::VectorXd& upper) {
+  template <class L, class U>
+  requires detail::SizedFor<L, nx> && detail::SizedFor<U, nx>
+  void bound_initial_state(const Eigen::MatrixBase<L>& lower, const Eigen::MatrixBase<U>& upper) {
     bound_states(lower, upper, NodeRange::only(0));
   }
-  void bound_final_state(const Eigen::VectorXd& lower, const Eigen::VectorXd& upper) {
+  template <class L, class U>
+  requires detail::SizedFor<L, nx> && detail::SizedFor<U, nx>
+  void bound_final_state(const Eigen::MatrixBase<L>& lower, const Eigen::MatrixBase<U>& upper) {
     check_bounds(lower, upper, nx, "final state bounds");
     set_block(layout_.state(layout_.points() - 1, 0), lower, upper);
   }
-  void fix_initial_state(const Eigen::VectorXd& x0) { bound_initial_state(x0, x0); }
-  void fix_final_state(const Eigen::VectorXd& xN) { bound_final_state(xN, xN); }
-  /// Fixes one component of the initial (final) state.
-  void fix_initial_state(int component, double value) { fix_component(0, component, value); }
-  void fix_final_state(int component, double value) {
-    fix_component(layout_.points() - 1, component, value);
-  }
+  template <class X>
+  requires detail::SizedFor<X, nx>
+  void fix_initial_state(const Eigen::MatrixBase<X>& x0) { bound_initial_state(x0, x0); }
+  template <class X>
+  requires detail::SizedFor<X, nx>
+  void fix_final_state(const Eigen::MatrixBase<X>& xN) { bound_final_state(xN, xN); }
+  /// Fixes one state at the initial (final) point.
+  void fix_initial(Variable state, double value) { fix_at_point(0, state, value); }
+  void fix_final(Variable state, double value) { fix_at_point(layout_.points() - 1, state, value); }
 
   // ------------------------------------------------------------ constraints
   /// lower <= g(point) <= upper at every collocation point of `nodes`;
@@ -244,58 +211,46 @@ class OptimalControlProblem {
   template <int M, class G>
   void add_path_constraint(G g, const Vector<double, M>& lower, const Vector<double, M>& upper,
                            NodeRange nodes = NodeRange::all()) {
-    add_path_constraint<M>(std::move(g), lower, upper, all_point_variables(), nodes);
-  }
-
-  /// As above, for a g that reads only the point variables `reads` (positions in [x, w], see
-  /// PointIndex): it is differentiated with their width W instead of the whole point's. g still
-  /// receives a whole Point<T>; the entries it does not declare hold NaN, so reading one shows as
-  /// a non-finite value, which transcribe() reports. A g that reads states only is also imposed at
-  /// node 0. A g that knows its structure may also provide
-  ///   g.weighted_hessian(z, w, h)   z: std::array<double, W> (the reads, in order),
-  ///                                 w: std::array<double, M>, h: std::array<double, W (W+1)/2>
-  /// writing the Hessian of sum_m w_m g_m packed as HessianJet<W> packs it; it replaces the AD
-  /// Hessian, which it must equal (collo::contact's rows do this).
-  template <int M, std::size_t W, class G>
-  void add_path_constraint(G g, const Vector<double, M>& lower, const Vector<double, M>& upper,
-                           const std::array<int, W>& reads, NodeRange nodes = NodeRange::all()) {
     check_bounds(lower, upper, M, "path constraint bounds");
-    for (int i = 0; i < static_cast<int>(W); ++i)
-      COLLO_CHECK(reads[i] >= 0 && reads[i] < nx + nw, "path constraint reads point variable "
-                                                           << reads[i] << " (expected 0.."
-                                                           << nx + nw - 1 << ")");
-    ReadsFunction<G> local{std::move(g), slot_table(reads)};
-    auto set = std::make_shared<nlp::AdBlockSet<static_cast<int>(W), M, ReadsFunction<G>>>(
-        std::move(local), lower, upper);
-    // A constraint on states alone also holds at the initial point (node 0).
-    const bool states_only = std::all_of(reads.begin(), reads.end(), [](int e) { return e < nx; });
-    for_points(nodes, !states_only, [&](int k) {
-      nlp::BlockInputs<static_cast<int>(W)> in;
-      for (int i = 0; i < static_cast<int>(W); ++i) in.variable[i] = point_variable(k, reads[i]);
-      set->add(in);
-    });
+    ReadsFunction<G> local{std::move(g), slot_table(all_point_variables())};
+    auto set = std::make_shared<nlp::AdBlockSet<nx + nw, M, ReadsFunction<G>>>(std::move(local),
+                                                                              lower, upper);
+    for_points(nodes, true, [&](int k) { set->add(point_inputs(k)); });
     add_component(set, "path constraint");
   }
 
-  /// lower <= g(point) <= upper at the final point only, for a g that reads only the states
-  /// `reads` (positions in x); g receives a whole Point<T> as in add_path_constraint.
-  template <int M, std::size_t W, class G>
-  void add_final_constraint(G g, const Vector<double, M>& lower, const Vector<double, M>& upper,
-                            const std::array<int, W>& reads) {
-    check_bounds(lower, upper, M, "final constraint bounds");
-    for (int i = 0; i < static_cast<int>(W); ++i)
-      COLLO_CHECK(reads[i] >= 0 && reads[i] < nx, "final constraint reads point variable "
-                                                      << reads[i] << " (expected a state, 0.."
-                                                      << nx - 1 << ")");
-    auto local = [g = std::move(g), slots = slot_table(reads)](const auto& z, double, auto& out) {
-      g(Layout::view(z.data(), slots.data()), out);
-    };
-    auto set = std::make_shared<nlp::AdBlockSet<static_cast<int>(W), M, decltype(local)>>(
-        local, lower, upper);
-    nlp::BlockInputs<static_cast<int>(W)> in;
-    for (int i = 0; i < static_cast<int>(W); ++i)
-      in.variable[i] = point_variable(layout_.points() - 1, reads[i]);
-    set->add(in);
+  /// lower <= g(reads...) <= upper at every collocation point of `nodes`, for a g of the declared
+  /// reads only (variables.hpp): g(v0, v1, ...) takes their values in order and returns one row
+  /// (a scalar; bounds are doubles) or M rows (bounds are Vector<double, M>). It is differentiated
+  /// with the width of its reads. A g that reads states only also holds at node 0.
+  template <std::size_t N, class G, class B>
+  void add_path_constraint(const Reads<N>& reads, G g, const B& lower, const B& upper,
+                           NodeRange nodes = NodeRange::all()) {
+    constexpr int M = detail::rows_of<B>();
+    const Vector<double, M> lo = as_rows<M>(lower), hi = as_rows<M>(upper);
+    check_bounds(lo, hi, M, "path constraint bounds");
+    const std::array<int, N> at = positions(reads, "path constraint");
+    using F = detail::PointFunction<N, M, G>;
+    auto set = std::make_shared<nlp::AdBlockSet<static_cast<int>(N), M, F>>(F{std::move(g)}, lo, hi);
+    // A constraint on states alone also holds at the initial point (node 0).
+    const bool states_only = std::all_of(at.begin(), at.end(), [](int e) { return e < nx; });
+    for_points(nodes, !states_only, [&](int k) { set->add(inputs_at(at, k)); });
+    add_component(set, "path constraint");
+  }
+
+  /// lower <= g(reads...) <= upper at the final point only, for a g of states only (as above).
+  template <std::size_t N, class G, class B>
+  void add_final_constraint(const Reads<N>& reads, G g, const B& lower, const B& upper) {
+    constexpr int M = detail::rows_of<B>();
+    const Vector<double, M> lo = as_rows<M>(lower), hi = as_rows<M>(upper);
+    check_bounds(lo, hi, M, "final constraint bounds");
+    const std::array<int, N> at = positions(reads, "final constraint");
+    for (std::size_t i = 0; i < N; ++i)
+      COLLO_CHECK(at[i] < nx, "final constraint reads " << reads.variables[i].describe()
+                                                        << " (expected a state)");
+    using F = detail::PointFunction<N, M, G>;
+    auto set = std::make_shared<nlp::AdBlockSet<static_cast<int>(N), M, F>>(F{std::move(g)}, lo, hi);
+    set->add(inputs_at(at, layout_.points() - 1));
     add_component(set, "final constraint");
   }
 
@@ -320,18 +275,38 @@ class OptimalControlProblem {
   }
 
   // ------------------------------------------------- linear coupling constraints
-  /// NLP index of point variable `e` (a PointIndex position in [x, w]) at point k (0..N*K).
-  int variable_index(int point, int e) const {
+  /// The NLP index of variable v at point k (0..N*K; stage variables exist from point 1).
+  int variable(Variable v, int point) const {
     COLLO_CHECK(point >= 0 && point < layout_.points(), "point " << point
                                                                  << " is out of range (expected 0.."
                                                                  << layout_.points() - 1 << ")");
-    COLLO_CHECK(e >= 0 && e < nx + nw,
-                "point variable " << e << " is out of range (expected 0.." << nx + nw - 1 << ")");
-    COLLO_CHECK(e < nx || point > 0,
-                "point 0 has no stage variables (Radau IIA has no "
-                "collocation point at t = 0); asked for point variable "
-                    << e);
+    const int e = position(v);
+    COLLO_CHECK(e < nx || point > 0, "point 0 has no stage variables (Radau IIA has no "
+                                     "collocation point at t = 0); asked for "
+                                         << v.describe());
     return point_variable(point, e);
+  }
+  /// The NLP indices of the reads at point k.
+  template <std::size_t N>
+  std::array<int, N> variables(const Reads<N>& reads, int point) const {
+    std::array<int, N> out{};
+    for (std::size_t i = 0; i < N; ++i) out[i] = variable(reads.variables[i], point);
+    return out;
+  }
+
+  /// The position of v in the point vector [x, w] (the blocks' entries after the policy's).
+  int position(Variable v) const {
+    if (v.part != Part::block) return Layout::position(v);
+    int offset = -1, width = 0;
+    ((v.block == &detail::block_identity<Blocks>
+          ? (offset = detail::block_offset_of<Blocks, Blocks...>(), width = Blocks::width)
+          : 0),
+     ...);
+    COLLO_CHECK(offset >= 0, v.describe() << " names a block this problem does not declare "
+                                             "(declare it as OptimalControlProblem<Policy, Block>)");
+    COLLO_CHECK(v.index >= 0 && v.index < width, v.describe() << " is out of range (expected 0.."
+                                                              << width - 1 << ")");
+    return nx + Layout::block_offset + offset + v.index;
   }
 
   /// lower <= sum_i c_i z[v_i] + c_T t_N <= upper: one linear row on NLP variables (see
@@ -376,7 +351,7 @@ class OptimalControlProblem {
       for (std::size_t j = i + 1; j < variables.size(); ++j)
         COLLO_CHECK(variables[i] != variables[j],
                     "linear constraint names NLP variable " << variables[i] << " twice");
-    add_component(std::make_shared<detail::LinearConstraint>(std::move(variables),
+    add_component(std::make_shared<nlp::LinearConstraint>(std::move(variables),
                                                              std::move(coefficients), lower, upper),
                   "linear constraint");
   }
@@ -384,24 +359,24 @@ class OptimalControlProblem {
   /// Periodicity with a coordinate map: x_0[first] = x_N[last] for every pair. A symmetric gait
   /// solved over half a cycle maps each leg's states to the other leg's (the dissertation's
   /// eq. 35); the identity pair (i, i) is plain periodicity.
-  void add_periodicity(const std::vector<std::pair<int, int>>& first_last) {
+  void add_periodicity(const std::vector<std::pair<Variable, Variable>>& first_last) {
     const int last_point = layout_.points() - 1;
     for (const auto& [first, last] : first_last) {
-      check_component(first, nx, "periodicity: state");
-      check_component(last, nx, "periodicity: state");
-      add_linear_constraint({layout_.state(0, first), layout_.state(last_point, last)}, {1.0, -1.0},
-                            0.0, 0.0);
+      for (const Variable& v : {first, last})
+        COLLO_CHECK(position(v) < nx, "periodicity: " << v.describe() << " is not a state");
+      add_linear_constraint({variable(first, 0), variable(last, last_point)}, {1.0, -1.0}, 0.0,
+                            0.0);
     }
   }
 
   /// Average rate of a state over the horizon: (x_N[i] - x_0[i]) / t_N in [lower, upper], held
   /// as the linear row x_N[i] - x_0[i] - rate t_N (the dissertation's eq. 34 for the body's
   /// average speed). Needs lower == upper or t_N > 0 (always true here).
-  void add_average_rate(int state, double rate) {
-    check_component(state, nx, "average rate: state");
+  void add_average_rate(Variable state, double rate) {
+    COLLO_CHECK(position(state) < nx, "average rate: " << state.describe() << " is not a state");
     COLLO_CHECK(std::isfinite(rate), "average rate is " << rate << " (expected finite)");
-    add_linear_constraint({layout_.state(layout_.points() - 1, state), layout_.state(0, state)},
-                          {1.0, -1.0}, 0.0, 0.0, -rate);
+    add_linear_constraint({variable(state, layout_.points() - 1), variable(state, 0)}, {1.0, -1.0},
+                          0.0, 0.0, -rate);
   }
 
   /// Controls held constant over each interval (one value per node, as when a model indexes its
@@ -417,123 +392,28 @@ class OptimalControlProblem {
   }
 
   /// Stage variable `a` at every collocation point of node `node_a` equals stage variable `b` at
-  /// the same collocation point of node `node_b` (nodes 1..N; stage positions as for
-  /// bound_stage_variable). The dissertation's torque transition (eq. 36) is a list of these.
-  void link_stage_variables(int node_a, int a, int node_b, int b) {
+  /// the same collocation point of node `node_b` (nodes 1..N). The dissertation's torque
+  /// transition (eq. 36) is a list of these.
+  void link(Variable a, int node_a, Variable b, int node_b) {
     for (int node : {node_a, node_b})
-      COLLO_CHECK(node >= 1 && node <= intervals(), "stage link: node "
+      COLLO_CHECK(node >= 1 && node <= intervals(), "link: node "
                                                         << node << " is out of range (expected 1.."
                                                         << intervals() << ")");
-    check_component(a, nw, "stage link: stage variable");
-    check_component(b, nw, "stage link: stage variable");
+    for (const Variable& v : {a, b})
+      COLLO_CHECK(position(v) >= nx, "link: " << v.describe()
+                                              << " is a state (expected a stage variable)");
     for (int p = 1; p <= stages(); ++p)
-      add_linear_constraint({layout_.stage(layout_.point(node_a - 1, p), a),
-                             layout_.stage(layout_.point(node_b - 1, p), b)},
+      add_linear_constraint({variable(a, layout_.point(node_a - 1, p)),
+                             variable(b, layout_.point(node_b - 1, p))},
                             {1.0, -1.0}, 0.0, 0.0);
   }
 
   // ------------------------------------------------------------------ costs
-  /// Integral over the horizon of L(point) by the integrator's quadrature:
-  /// sum_n h_n sum_j b_j L(point(n, j)). L is called as L(const Point<T>&) and returns T.
-  enum class Quadrature {
-    integrator,   ///< sum_n h_n sum_j b_j L(n, j): the integrator's own quadrature
-    node_points,  ///< sum_n h_n L(n, K): interval ends only (the dissertation's eqs. 29-30)
-  };
-
-  template <class L>
-  void add_integral_cost(L integrand, Quadrature quadrature = Quadrature::integrator) {
-    add_integral_cost(std::move(integrand), all_point_variables(), quadrature);
-  }
-
-  /// As above, for an integrand that reads only the point variables `reads` (see
-  /// add_path_constraint): differentiated with their width, not the whole point's.
-  template <class L, std::size_t R>
-  void add_integral_cost(L integrand, const std::array<int, R>& reads,
-                         Quadrature quadrature = Quadrature::integrator) {
-    constexpr int W = static_cast<int>(R) + 1;  // the reads and the step variable
-    for (int i = 0; i < static_cast<int>(R); ++i)
-      COLLO_CHECK(reads[i] >= 0 && reads[i] < nx + nw, "integral cost reads point variable "
-                                                           << reads[i] << " (expected 0.."
-                                                           << nx + nw - 1 << ")");
-    auto local = [L_ = std::move(integrand), slots = slot_table(reads)](const auto& z,
-                                                                        double weight, auto& out) {
-      out[0] = weight * z[W - 1] * L_(Layout::view(z.data(), slots.data()));
-    };
-    auto set = std::make_shared<nlp::AdBlockSet<W, 1, decltype(local)>>(
-        nlp::AdBlockSet<W, 1, decltype(local)>::cost(local));
-    for (int n = 0; n < intervals(); ++n)
-      for (int j = 1; j <= stages(); ++j) {
-        if (quadrature == Quadrature::node_points && j != stages()) continue;
-        const int k = layout_.point(n, j);
-        nlp::BlockInputs<W> in;
-        for (int i = 0; i < static_cast<int>(R); ++i) in.variable[i] = point_variable(k, reads[i]);
-        const int tv = mesh_.time_variable_of(n);
-        in.variable[W - 1] = tv >= 0 ? layout_.time(tv) : -1;
-        in.constant[W - 1] = 1.0;
-        in.parameter =
-            mesh_.scale(n) * (quadrature == Quadrature::node_points ? 1.0 : tableau_.b[j - 1]);
-        set->add(in);
-      }
-    add_component(set, "integral cost");
-  }
-
-  /// weight * sum of L(point) over the collocation points (all, or the interval ends only), for a
-  /// penalty that is a sum of variables rather than an integral (the dissertation's eq. 29).
-  /// L reads only the point variables `reads`, like add_path_constraint.
-  template <std::size_t W, class L>
-  void add_sum_cost(L term, double weight, const std::array<int, W>& reads,
-                    bool interval_ends_only = false) {
-    COLLO_CHECK(std::isfinite(weight), "sum cost weight is " << weight << " (expected finite)");
-    auto local = [L_ = std::move(term), slots = slot_table(reads)](const auto& z, double w,
-                                                                   auto& out) {
-      out[0] = w * L_(Layout::view(z.data(), slots.data()));
-    };
-    auto set = std::make_shared<nlp::AdBlockSet<static_cast<int>(W), 1, decltype(local)>>(
-        nlp::AdBlockSet<static_cast<int>(W), 1, decltype(local)>::cost(local));
-    for (int k = 1; k < layout_.points(); ++k) {
-      if (interval_ends_only && (k - 1) % stages() != stages() - 1) continue;
-      nlp::BlockInputs<static_cast<int>(W)> in;
-      for (int i = 0; i < static_cast<int>(W); ++i) in.variable[i] = point_variable(k, reads[i]);
-      in.parameter = weight;
-      set->add(in);
-    }
-    add_component(set, "sum cost");
-  }
-
-  /// phi(x_N), called as phi(const Vector<T, nx>&) returning T.
-  template <class Phi>
-  void add_terminal_cost(Phi phi) {
-    auto local = [phi = std::move(phi)](const auto& z, double, auto& out) { out[0] = phi(z); };
-    auto set = std::make_shared<nlp::AdBlockSet<nx, 1, decltype(local)>>(
-        nlp::AdBlockSet<nx, 1, decltype(local)>::cost(local));
-    nlp::BlockInputs<nx> in;
-    for (int i = 0; i < nx; ++i) in.variable[i] = layout_.state(layout_.points() - 1, i);
-    set->add(in);
-    add_component(set, "terminal cost");
-  }
-
-  /// weight * t_N (on a fixed mesh a constant).
-  void add_final_time_cost(double weight = 1.0) {
-    COLLO_CHECK(std::isfinite(weight),
-                "final-time cost weight is " << weight << " (expected finite)");
-    std::vector<int> vars;
-    std::vector<double> coef;
-    double constant = 0;
-    for (int n = 0; n < intervals(); ++n) {
-      const int tv = mesh_.time_variable_of(n);
-      if (tv < 0) {
-        constant += weight * mesh_.scale(n);
-      } else if (mesh_.kind() == Mesh::Kind::variable) {
-        vars.push_back(layout_.time(tv));
-        coef.push_back(weight * mesh_.scale(n));
-      }
-    }
-    if (mesh_.kind() == Mesh::Kind::free_final_time) {
-      vars.push_back(layout_.time(0));
-      coef.push_back(weight);
-    }
-    add_component(std::make_shared<detail::LinearCost>(vars, coef, constant), "final-time cost");
-  }
+  /// Adds a cost term (collo/costs/: ControlEffort, IntegralCost, SumCost, TerminalCost,
+  /// FinalTime, or one's own): any object with term.attach(problem), which adds components.
+  template <class Term>
+  void add_cost(const Term& term) requires requires(OptimalControlProblem& p) { term.attach(p); }
+  { term.attach(*this); }
 
   /// lower <= t_N <= upper. On a variable mesh this is one linear row on the steps (so the steps
   /// can still move, but the horizon is pinned); with a free final time it bounds T.
@@ -560,14 +440,8 @@ class OptimalControlProblem {
       vars.push_back(layout_.time(mesh_.time_variable_of(n)));
       coef.push_back(mesh_.scale(n));
     }
-    add_component(std::make_shared<detail::LinearConstraint>(vars, coef, lower, upper),
+    add_component(std::make_shared<nlp::LinearConstraint>(vars, coef, lower, upper),
                   "final-time bound");
-  }
-
-  /// A cost term type (collo/costs/) attaches itself: term.attach(problem).
-  template <class Term>
-  void add_cost(const Term& term) {
-    term.attach(*this);
   }
 
   // ---------------------------------------------------------- initial guess
@@ -619,64 +493,27 @@ class OptimalControlProblem {
   }
   bool has_guess() const { return guess_.size() > 0; }
 
+  // ------------------------------------------------------------- extension
+  /// Adds a component of one's own (a kind of constraint or cost collo does not have): an
+  /// nlp::Component whose variables are NLP indices from variable(handle, point). The problem
+  /// keeps it as a description; each transcription clones it. `kind` labels its rows in reports.
+  void add_component(std::shared_ptr<const nlp::Component> component, const std::string& kind) {
+    COLLO_CHECK(component != nullptr, kind << ": the component is null");
+    components_.push_back(std::move(component));
+    labels_.push_back(kind + " " + std::to_string(++component_count_[kind]));
+  }
+
   // ---------------------------------------------------------- transcription
-  /// The sparse NLP, ready for a solver. Validates bounds and guess and probes the policy.
+  /// The sparse NLP alone, ready for a solver (collo::transcribe(problem) gives it together with
+  /// the decoding of its answers, transcription.hpp). Validates bounds and guess and probes the policy.
   /// Defined outside the class, so not inline: an explicit instantiation of the class in one
   /// source file and an `extern template` declaration elsewhere compile a model's derivatives
   /// once (docs/architecture.md, "Compile time").
   nlp::SparseNlp transcribe() const;
 
-  /// Turns a solver's answer into trajectories on the collocation grid.
-  Solution make_solution(const nlp::SparseNlp& nlp, const NlpResult& result) const {
-    Solution s;
-    s.status = result.status;
-    s.solver = result.solver;
-    s.solver_status = result.solver_status;
-    s.message = result.message;
-    s.iterations = result.iterations;
-    s.objective = result.objective;
-    s.solve_seconds = result.solve_seconds;
-    s.evaluations = nlp.stats();
-    s.eval_seconds = nlp.stats().total_seconds();
-    s.variables = nlp.variables();
-    s.constraints = nlp.constraints();
-    s.intervals = intervals();
-    s.stages = stages();
-    if constexpr (Layout::second_order) s.nq = Layout::nq;
-    s.nu = nu;
-    s.nf = nf;
-    s.na = Layout::na;
-    s.primal = result.primal;
-    if (result.primal.size() != layout_.variables()) return s;
-    s.constraint_violation = constraint_violation(nlp, result.primal);
-    s.worst_violation = describe_worst_violation(nlp, result.primal, 1e-6);
-    const int P = layout_.points();
-    s.t = times_of(result.primal);
-    s.x.resize(P, nx);
-    s.stage.resize(P, nw);
-    s.node.resize(P);
-    for (int k = 0; k < P; ++k) {
-      s.node[k] = layout_.node_of(k);
-      for (int i = 0; i < nx; ++i) s.x(k, i) = result.primal[layout_.state(k, i)];
-      const int kw = std::max(k, 1);
-      for (int i = 0; i < nw; ++i) s.stage(k, i) = result.primal[layout_.stage(kw, i)];
-    }
-    s.u = s.stage.middleCols(Layout::u_offset, nu);
-    return s;
-  }
-
   /// Times of every point for an NLP vector z.
   Eigen::VectorXd times_of(const Eigen::VectorXd& z) const {
-    Eigen::VectorXd t(layout_.points());
-    t[0] = 0;
-    double start = 0;
-    for (int n = 0; n < intervals(); ++n) {
-      const int tv = mesh_.time_variable_of(n);
-      const double h = mesh_.scale(n) * (tv >= 0 ? z[layout_.time(tv)] : 1.0);
-      for (int p = 1; p <= stages(); ++p) t[layout_.point(n, p)] = start + tableau_.c[p - 1] * h;
-      start += h;
-    }
-    return t;
+    return point_times(layout_, mesh_, tableau_, z);
   }
 
   const Eigen::VectorXd& variable_lower() const { return lower_; }
@@ -701,10 +538,29 @@ class OptimalControlProblem {
     { g.weighted_hessian(z, w, h); }
   };
 
-  template <class Set>
-  void add_component(std::shared_ptr<Set> set, const char* kind) {
-    components_.push_back(std::move(set));
-    labels_.push_back(std::string(kind) + " " + std::to_string(++component_count_[kind]));
+  template <std::size_t N>
+  std::array<int, N> positions(const Reads<N>& reads, const char* what) const {
+    std::array<int, N> at{};
+    for (std::size_t i = 0; i < N; ++i) {
+      at[i] = position(reads.variables[i]);
+      for (std::size_t j = 0; j < i; ++j)
+        COLLO_CHECK(at[j] != at[i],
+                    what << " reads " << reads.variables[i].describe() << " twice");
+    }
+    return at;
+  }
+  template <std::size_t N>
+  nlp::BlockInputs<static_cast<int>(N)> inputs_at(const std::array<int, N>& at, int k) const {
+    nlp::BlockInputs<static_cast<int>(N)> in;
+    for (std::size_t i = 0; i < N; ++i) in.variable[i] = point_variable(k, at[i]);
+    return in;
+  }
+  template <int M, class B>
+  static Vector<double, M> as_rows(const B& b) {
+    if constexpr (std::is_arithmetic_v<B>)
+      return Vector<double, M>::Constant(static_cast<double>(b));
+    else
+      return b;
   }
 
   // A NaN here is a constraint reading a variable it did not declare (those hold NaN) or a model
@@ -802,14 +658,12 @@ class OptimalControlProblem {
     upper_.segment(first, upper.size()) = upper;
   }
 
-  void fix_component(int point, int component, double value) {
-    COLLO_CHECK(
-        component >= 0 && component < nx,
-        "state component " << component << " is out of range (expected 0.." << nx - 1 << ")");
+  void fix_at_point(int point, Variable state, double value) {
+    const int e = position(state);
+    COLLO_CHECK(e < nx, "fix_initial/fix_final: " << state.describe() << " is not a state");
     COLLO_CHECK(std::isfinite(value),
-                "fixed value of state " << component << " is " << value << " (expected finite)");
-    lower_[layout_.state(point, component)] = value;
-    upper_[layout_.state(point, component)] = value;
+                "fixed value of " << state.describe() << " is " << value << " (expected finite)");
+    set_one(point_variable(point, e), value, value);
   }
 
   static void check_bounds(const Eigen::VectorXd& lower, const Eigen::VectorXd& upper, int size,
@@ -916,8 +770,8 @@ class OptimalControlProblem {
   std::map<std::string, int> component_count_;
 };
 
-template <class Policy>
-nlp::SparseNlp OptimalControlProblem<Policy>::transcribe() const {
+template <class Policy, VariableBlock... Blocks>
+nlp::SparseNlp OptimalControlProblem<Policy, Blocks...>::transcribe() const {
   nlp::SparseNlp nlp(layout_.variables());
   for (int i = 0; i < layout_.variables(); ++i) {
     nlp.variable_lower()[i] = std::max(lower_[i], -nlp::SparseNlp::kInfinity);
@@ -946,5 +800,7 @@ nlp::SparseNlp OptimalControlProblem<Policy>::transcribe() const {
 
 template <class Policy, Integrator I>
 OptimalControlProblem(Policy, I, Mesh) -> OptimalControlProblem<Policy>;
+template <class Policy>
+OptimalControlProblem(Policy, ButcherTableau, Mesh) -> OptimalControlProblem<Policy>;
 
 }  // namespace collo

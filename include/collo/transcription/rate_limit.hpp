@@ -21,21 +21,21 @@
 
 #include "collo/error.hpp"
 #include "collo/transcription/node_range.hpp"
+#include "collo/transcription/variables.hpp"
 
 namespace collo {
 
-/// Adds the two rows of |w_k - w_{k-1}| <= max_rate (t_k - t_{k-1}) for stage variable
-/// `stage_index` (a position among the stage variables w, as for bound_stage_variable) at every
-/// pair of consecutive collocation points whose later point lies in `nodes`.
+/// Adds the two rows of |w_k - w_{k-1}| <= max_rate (t_k - t_{k-1}) for the stage variable `w`
+/// (a control, force or block entry: var::u(i), var::f(i), ...) at every pair of consecutive
+/// collocation points whose later point lies in `nodes`.
 template <class Problem>
-void add_rate_limit(Problem& problem, int stage_index, double max_rate,
+void add_rate_limit(Problem& problem, Variable w, double max_rate,
                     NodeRange nodes = NodeRange::all()) {
   COLLO_CHECK(std::isfinite(max_rate) && max_rate > 0,
               "rate limit is " << max_rate << " (expected a finite value > 0)");
   const auto& layout = problem.layout();
-  COLLO_CHECK(stage_index >= 0 && stage_index < layout.nw,
-              "rate limit: stage variable " << stage_index << " is out of range (expected 0.."
-                                            << layout.nw - 1 << ")");
+  COLLO_CHECK(problem.position(w) >= Problem::nx,
+              "rate limit: " << w.describe() << " is a state (expected a stage variable)");
   const auto& mesh = problem.mesh();
   const auto& c = problem.tableau().c;
   const int K = problem.stages();
@@ -46,8 +46,7 @@ void add_rate_limit(Problem& problem, int stage_index, double max_rate,
       const int point = layout.point(n, j);
       if (point < 2) continue;
       const double fraction = c[j - 1] - (j == 1 ? 0.0 : c[j - 2]);
-      const int now = layout.stage(point, stage_index),
-                before = layout.stage(point - 1, stage_index);
+      const int now = problem.variable(w, point), before = problem.variable(w, point - 1);
       const int tv = mesh.time_variable_of(n);
       const double dt = max_rate * mesh.scale(n) * fraction;  // times v, the time variable
       if (tv < 0) {

@@ -1,0 +1,57 @@
+// SPDX-License-Identifier: MIT
+#pragma once
+// SumCost: weight * the sum of L(reads...) over the collocation points (all, or the interval ends
+// only), for a penalty that is a sum of variables rather than an integral (the Baleka
+// dissertation's eq. 29).
+//
+//   problem.add_cost(collo::SumCost(collo::reads(var::in<Slacks>(0)), [](const auto& s) { return s; }, 1e-3));
+
+#include <array>
+#include <cmath>
+#include <cstddef>
+#include <memory>
+#include <utility>
+
+#include "collo/error.hpp"
+#include "collo/nlp/ad_block_set.hpp"
+#include "collo/transcription/point_function.hpp"
+#include "collo/transcription/variables.hpp"
+
+namespace collo {
+
+template <std::size_t N, class L>
+class SumCost {
+ public:
+  SumCost(Reads<N> reads, L term, double weight, bool interval_ends_only = false)
+      : reads_(reads), term_(std::move(term)), weight_(weight), ends_only_(interval_ends_only) {
+    COLLO_CHECK(std::isfinite(weight), "sum cost weight is " << weight << " (expected finite)");
+  }
+
+  template <class Problem>
+  void attach(Problem& problem) const {
+    auto local = [L_ = term_](const auto& z, double w, auto& out) {
+      out[0] = w * detail::call_with_reads<N>(L_, z);
+    };
+    constexpr int W = static_cast<int>(N);
+    using Set = nlp::AdBlockSet<W, 1, decltype(local)>;
+    auto set = std::make_shared<Set>(Set::cost(local));
+    const int K = problem.stages();
+    for (int k = 1; k < problem.layout().points(); ++k) {
+      if (ends_only_ && (k - 1) % K != K - 1) continue;
+      nlp::BlockInputs<W> in;
+      const std::array<int, N> at = problem.variables(reads_, k);
+      for (std::size_t i = 0; i < N; ++i) in.variable[i] = at[i];
+      in.parameter = weight_;
+      set->add(in);
+    }
+    problem.add_component(set, "sum cost");
+  }
+
+ private:
+  Reads<N> reads_;
+  L term_;
+  double weight_;
+  bool ends_only_;
+};
+
+}  // namespace collo

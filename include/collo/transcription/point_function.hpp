@@ -1,0 +1,61 @@
+// SPDX-License-Identifier: MIT
+#pragma once
+// A user's function of declared reads, as an AD block evaluates it.
+//
+// A constraint or cost given reads(h0, ..., h_{N-1}) (variables.hpp) is differentiated over
+// exactly those N variables. The block hands it z, their values in that order; PointFunction
+// calls the user's g(z[0], ..., z[N-1]) and stores what g returns: a scalar for one row, or
+// anything indexable with M entries (Vector<T, M>, std::array<T, M>) for M rows. A g that knows
+// its structure may also provide g.weighted_hessian(z, w, h) (see nlp/ad_block_set.hpp); it is
+// forwarded, and must equal the AD Hessian.
+
+#include <array>
+#include <cstddef>
+#include <type_traits>
+#include <utility>
+
+namespace collo::detail {
+
+template <class R, class Out>
+void store_rows(const R& r, Out& out, int rows) {
+  if constexpr (requires { r[0]; }) {
+    for (int i = 0; i < rows; ++i) out[i] = r[i];
+  } else {
+    out[0] = r;
+  }
+}
+
+/// Calls g with the N entries of z as separate arguments.
+template <std::size_t N, class G, class Z>
+decltype(auto) call_with_reads(const G& g, const Z& z) {
+  return [&]<std::size_t... I>(std::index_sequence<I...>) -> decltype(auto) {
+    return g(z[I]...);
+  }(std::make_index_sequence<N>{});
+}
+
+/// g over N reads with M rows (a constraint), called as the AD block calls a local function.
+template <std::size_t N, int M, class G>
+struct PointFunction {
+  G g;
+  template <class Z, class Out>
+  void operator()(const Z& z, double, Out& out) const {
+    store_rows(call_with_reads<N>(g, z), out, M);
+  }
+  template <std::size_t W, std::size_t R, std::size_t P>
+  void weighted_hessian(const std::array<double, W>& z, double, const std::array<double, R>& w,
+                        std::array<double, P>& h) const requires requires(const G& f) {
+    f.weighted_hessian(z, w, h);
+  }
+  { g.weighted_hessian(z, w, h); }
+};
+
+/// The number of rows bounds of type B stand for: 1 for a scalar, the size of a fixed vector.
+template <class B>
+constexpr int rows_of() {
+  if constexpr (std::is_arithmetic_v<B>)
+    return 1;
+  else
+    return static_cast<int>(B::SizeAtCompileTime);
+}
+
+}  // namespace collo::detail
