@@ -14,6 +14,7 @@
 //    first collocation point) so that a controller has a command at t = 0.
 
 #include <Eigen/Core>
+#include <functional>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
@@ -22,6 +23,7 @@
 #include <string>
 #include <vector>
 
+#include "collo/transcription/variables.hpp"
 #include "collo/atomic_file.hpp"
 #include "collo/error.hpp"
 #include "collo/nlp/sparse_nlp.hpp"
@@ -142,9 +144,19 @@ struct Solution {
   Eigen::MatrixXd u;       ///< controls, row 0 repeats row 1
   std::vector<int> node;   ///< dissertation node number of each point
   Eigen::VectorXd primal;  ///< the raw NLP vector, for warm starts
+  /// The position of a handle in [x, w] (set by the transcription that decoded this solution).
+  std::function<int(const Variable&)> position_of;
 
   bool success() const { return status == SolveStatus::success; }
   double final_time() const { return t.size() ? t[t.size() - 1] : 0.0; }
+
+  /// One variable at every point, by handle (var::u(0), var::f(GRF_A), var::in<Block>(i)).
+  Eigen::VectorXd values(const Variable& v) const {
+    COLLO_CHECK(position_of != nullptr,
+                "this solution was not decoded by a transcription, so it cannot read " << v.describe());
+    const int e = position_of(v);
+    return e < x.cols() ? Eigen::VectorXd(x.col(e)) : Eigen::VectorXd(stage.col(e - x.cols()));
+  }
 
   /// Second-order parts (empty for a first-order policy).
   Eigen::MatrixXd q() const { return x.leftCols(nq); }

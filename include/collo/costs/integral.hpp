@@ -25,6 +25,7 @@ enum class Quadrature {
 };
 
 template <std::size_t N, class L>
+requires detail::CallableWithReads<L, N>
 class IntegralCost {
  public:
   IntegralCost(Reads<N> reads, L integrand, Quadrature quadrature = Quadrature::integrator)

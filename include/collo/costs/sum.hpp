@@ -20,6 +20,7 @@
 namespace collo {
 
 template <std::size_t N, class L>
+requires detail::CallableWithReads<L, N>
 class SumCost {
  public:
   SumCost(Reads<N> reads, L term, double weight, bool interval_ends_only = false)

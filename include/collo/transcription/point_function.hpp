@@ -16,6 +16,19 @@
 
 namespace collo::detail {
 
+template <class G, class Sequence>
+struct callable_with_reads;
+template <class G, std::size_t... I>
+struct callable_with_reads<G, std::index_sequence<I...>>
+    : std::bool_constant<std::is_invocable_v<
+          const G&, std::conditional_t<true, const double&, std::integral_constant<std::size_t, I>>...>> {
+};
+
+/// g takes exactly N values: a function that names more (or fewer) reads than it was given does
+/// not satisfy this, so the call that adds it does not compile.
+template <class G, std::size_t N>
+concept CallableWithReads = callable_with_reads<G, std::make_index_sequence<N>>::value;
+
 template <class R, class Out>
 void store_rows(const R& r, Out& out, int rows) {
   if constexpr (requires { r[0]; }) {

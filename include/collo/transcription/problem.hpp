@@ -224,6 +224,7 @@ class OptimalControlProblem {
   /// (a scalar; bounds are doubles) or M rows (bounds are Vector<double, M>). It is differentiated
   /// with the width of its reads. A g that reads states only also holds at node 0.
   template <std::size_t N, class G, class B>
+  requires detail::CallableWithReads<G, N>
   void add_path_constraint(const Reads<N>& reads, G g, const B& lower, const B& upper,
                            NodeRange nodes = NodeRange::all()) {
     constexpr int M = detail::rows_of<B>();
@@ -240,6 +241,7 @@ class OptimalControlProblem {
 
   /// lower <= g(reads...) <= upper at the final point only, for a g of states only (as above).
   template <std::size_t N, class G, class B>
+  requires detail::CallableWithReads<G, N>
   void add_final_constraint(const Reads<N>& reads, G g, const B& lower, const B& upper) {
     constexpr int M = detail::rows_of<B>();
     const Vector<double, M> lo = as_rows<M>(lower), hi = as_rows<M>(upper);
@@ -295,7 +297,7 @@ class OptimalControlProblem {
   }
 
   /// The position of v in the point vector [x, w] (the blocks' entries after the policy's).
-  int position(Variable v) const {
+  static int position(Variable v) {
     if (v.part != Part::block) return Layout::position(v);
     int offset = -1, width = 0;
     ((v.block == &detail::block_identity<Blocks>
