@@ -35,20 +35,48 @@ struct CommonOptions {
   int max_iterations = 3000;
 };
 
+// The options one at a time, for a program whose subcommands take some of them with their own
+// defaults (the value's) and help (examples/baleka/baleka.cpp).
+inline CLI::Option* add_integrator_option(
+    CLI::App& app, std::string& integrator,
+    const std::string& help = "bwe, or radauK for K = 1..20 (radau1 = bwe)") {
+  return app.add_option("--integrator", integrator, help)->capture_default_str();
+}
+inline CLI::Option* add_nodes_option(
+    CLI::App& app, int& nodes, const std::string& help = "number of mesh intervals N (>= 1)") {
+  return app.add_option("--nodes,-N", nodes, help);
+}
+inline CLI::Option* add_out_option(
+    CLI::App& app, std::string& out,
+    const std::string& help = "write the trajectory as CSV to this file") {
+  return app.add_option("--out", out, help);
+}
+inline CLI::Option* add_json_flag(
+    CLI::App& app, bool& json, const std::string& help = "print one line of JSON with the result") {
+  return app.add_flag("--json", json, help);
+}
+inline CLI::Option* add_max_iter_option(CLI::App& app, int& max_iterations,
+                                        const std::string& help = "solver iteration limit") {
+  return app.add_option("--max-iter", max_iterations, help)
+      ->capture_default_str()
+      ->check(CLI::PositiveNumber);
+}
+inline CLI::Option* add_print_level_option(
+    CLI::App& app, int& print_level,
+    const std::string& help = "solver verbosity (Ipopt print_level 0..12)") {
+  return app.add_option("--print-level", print_level, help)->capture_default_str();
+}
+
 inline void add_common_options(CLI::App& app, CommonOptions& o) {
-  app.add_option("--integrator", o.integrator, "bwe, or radauK for K = 1..20 (radau1 = bwe)")
-      ->capture_default_str();
-  app.add_option("--nodes,-N", o.nodes, "number of mesh intervals N (>= 1)")->capture_default_str();
+  add_integrator_option(app, o.integrator);
+  add_nodes_option(app, o.nodes)->capture_default_str();
   app.add_option("--solver", o.solver, "ipopt (exact Hessian), ipopt-lbfgs, or nlopt (SLSQP)")
       ->capture_default_str()
       ->check(CLI::IsMember({"ipopt", "ipopt-lbfgs", "nlopt"}));
-  app.add_option("--out", o.out, "write the trajectory as CSV to this file");
-  app.add_flag("--json", o.json, "print one line of JSON with the result");
-  app.add_option("--max-iter", o.max_iterations, "solver iteration limit")
-      ->capture_default_str()
-      ->check(CLI::PositiveNumber);
-  app.add_option("--print-level", o.print_level, "solver verbosity (Ipopt print_level 0..12)")
-      ->capture_default_str();
+  add_out_option(app, o.out);
+  add_json_flag(app, o.json);
+  add_max_iter_option(app, o.max_iterations);
+  add_print_level_option(app, o.print_level);
 }
 
 template <class Problem>
