@@ -29,10 +29,10 @@ namespace {
 baleka::GaitOptions gait_options(const collo::ButcherTableau& tableau, int N) {
   baleka::GaitOptions o;
   o.speed = 1.5;
-  o.tableau = tableau;
-  o.nodes = N;
-  const baleka::GaitOptions setup = baleka::radau_setup(o.speed, N);
-  o.duration = setup.duration;
+  o.problem.tableau = tableau;
+  o.problem.nodes = N;
+  const baleka::GaitOptions setup = baleka::gait_setup(o.speed, N);
+  o.problem.duration = setup.problem.duration;
   o.min_body_height = setup.min_body_height;
   baleka::use_dissertation_order(o, baleka::speed_class(o.speed));
   return o;

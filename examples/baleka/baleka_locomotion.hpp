@@ -11,52 +11,12 @@
 #include <functional>
 #include <mutex>
 
+#include "baleka_csv.hpp"
 #include "baleka_gait.hpp"
 #include "baleka_metrics.hpp"
+#include "baleka_report.hpp"
 
 namespace baleka {
-
-/// One line of table 4: TT and the maximum knee angle of a search solve.
-struct SearchSetup {
-  double duration, knee_max_deg;
-};
-
-/// Table 4's setups for the speed class of `speed` (0.5, 1.5 or 4.0 m/s, nearest).
-inline std::vector<SearchSetup> table4_setups(double speed) {
-  const SpeedClass c = speed_class(speed);
-  if (c == SpeedClass::walk) return {{0.4, 150}, {0.6, 160}, {0.7, 145}, {1.0, 145}, {1.4, 150}};
-  if (c == SpeedClass::run) return {{0.3, 145}, {0.6, 150}, {1.0, 160}, {1.2, 150}, {1.5, 160}};
-  return {{0.4, 160}, {0.6, 160}};
-}
-
-/// The Radau setup of algorithms 1-3 for the speed class: TT, knee limit, body height bound.
-inline GaitOptions radau_setup(double speed, int nodes) {
-  GaitOptions o;
-  o.speed = speed;
-  o.nodes = nodes;
-  o.tableau = collo::radau_iia(2);
-  o.h_min = 0.5;
-  o.h_max = 1.2;
-  o.knee_max_deg = 160;
-  const SpeedClass c = speed_class(speed);
-  o.duration = c == SpeedClass::fast_run ? 0.4 : 0.7;
-  o.min_body_height = c == SpeedClass::run ? 0.27 : 0.25;
-  return o;
-}
-
-/// The BWE setup of the contact-order search (3.3): N nodes, h in [0.5, 1.0], table 4's TT and
-/// knee limit.
-inline GaitOptions search_setup(double speed, int nodes, const SearchSetup& setup) {
-  GaitOptions o;
-  o.speed = speed;
-  o.nodes = nodes;
-  o.tableau = collo::radau_iia(1);
-  o.h_min = 0.5;
-  o.h_max = 1.0;
-  o.duration = setup.duration;
-  o.knee_max_deg = setup.knee_max_deg;
-  return o;
-}
 
 /// Progress lines ("search 2/5: bwe N = 100, TT 0.6 s: Solve_Succeeded in 12.3 s").
 using Progress = std::function<void(const std::string&)>;
@@ -65,24 +25,10 @@ struct Candidate {
   std::string label;
   GaitOptions options;  ///< of the gait in result.final
   /// For a search candidate, result.penalty is the BWE solution that gave the contact order.
-  GaitResult result;
+  StagedResult result;
   Metrics metrics;  ///< of result.final
   bool ok() const { return result.final.success(); }
 };
-
-inline std::string stage_summary(const GaitResult& r) {
-  char line[200];
-  if (r.penalty.solver_status == "skipped")
-    std::snprintf(line, sizeof line, "%s, %d iterations, %.1f s (%.1f s in collo)",
-                  r.final.solver_status.c_str(), r.final.iterations, r.final.solve_seconds,
-                  r.final.eval_seconds);
-  else
-    std::snprintf(line, sizeof line, "%s/%s, %d+%d iterations, %.1f s",
-                  r.penalty.solver_status.c_str(), r.final.solver_status.c_str(),
-                  r.penalty.iterations, r.final.iterations,
-                  r.penalty.solve_seconds + r.final.solve_seconds);
-  return line;
-}
 
 inline Candidate run_candidate(std::string label, const GaitOptions& o,
                                const collo::IpoptOptions& ipopt,
@@ -116,8 +62,8 @@ inline Candidate search_candidate(std::string label, const GaitOptions& o, GaitO
     c.result.final.message = "the BWE stage ended with " + search.solver_status;
     return c;
   }
-  radau.contact_a = transfer_schedule(contact_of(model, search, 0), radau.nodes);
-  radau.contact_b = transfer_schedule(contact_of(model, search, 1), radau.nodes);
+  radau.problem.schedule_a = transfer_schedule(contact_of(model, search, 0), radau.problem.nodes);
+  radau.problem.schedule_b = transfer_schedule(contact_of(model, search, 1), radau.problem.nodes);
   radau.isolated = o.isolated;
   c.options = radau;
   c.result.final = solve_gait(radau, ipopt).final;
@@ -138,16 +84,16 @@ inline std::vector<Candidate> search_contact_order(double speed, int nodes, int 
   const int count = static_cast<int>(setups.size());
   std::mutex progress_mutex;
   auto results = collo::run_restarts(count, 0, threads, [&](int i, std::uint64_t) {
-    GaitOptions o = search_setup(speed, nodes, setups[i]);
+    GaitOptions o = gait_setup(speed, nodes, setups[i]);
     o.parameters = parameters;
     o.isolated = threads > 1;
     char label[128];
     std::snprintf(label, sizeof label,
                   "search %d/%d: bwe N = %d, TT %.2f s, knees <= %.0f deg, then radau2 N = %d",
-                  i + 1, count, nodes, o.duration, o.knee_max_deg, radau_nodes);
-    GaitOptions radau = radau_setup(speed, radau_nodes);
+                  i + 1, count, nodes, o.problem.duration, o.knee_max_deg, radau_nodes);
+    GaitOptions radau = gait_setup(speed, radau_nodes);
     radau.parameters = parameters;
-    radau.touchdown = touchdown;
+    radau.problem.touchdown = touchdown;
     Candidate c = search_candidate(label, o, radau, search_ipopt, ipopt);
     if (progress) {
       const std::lock_guard<std::mutex> lock(progress_mutex);
@@ -186,7 +132,8 @@ inline collo::Solution perturbed_guess(const collo::Solution& around, const Gait
     int index;
     double lo, hi;
   };
-  std::vector<Range> ranges = {{XB, 0.0, std::max(1e-3, o.duration * o.speed)}, {YB, 0.25, 0.4}};
+  std::vector<Range> ranges = {{XB, 0.0, std::max(1e-3, o.problem.duration * o.speed)},
+                               {YB, 0.25, 0.4}};
   for (const LegIndex& leg : {kLegA, kLegB}) {
     for (int i : {leg.ul, leg.ll, leg.ur, leg.lr})
       ranges.push_back({i, -1.5 * std::numbers::pi, 1.5 * std::numbers::pi});
@@ -227,8 +174,9 @@ inline std::pair<Eigen::VectorXd, Eigen::VectorXd> relaxed_match(const Eigen::Ve
 }
 
 struct TransitionOptions {
-  int nodes = 50;
-  double duration = 0.6;    ///< TT [s]
+  /// N, TT and the touchdown limits; Radau-2 by default. Both feet's contact orders and the cost
+  /// are the transition's (accelerate, decelerate).
+  ProblemOptions problem{.nodes = 50, .duration = 0.6};
   double relaxation = 0.1;  ///< relative state match (5.3.2: 10 %)
   double floor = 0.02;      ///< absolute slack for states near zero
   double knee_max_deg = 160;
@@ -242,7 +190,6 @@ struct TransitionOptions {
   int feasibility_max_iterations = 150;
   /// The robot (its knee_max is replaced by knee_max_deg).
   Parameters parameters{};
-  TouchdownLimits touchdown{};  ///< off by default
 };
 
 /// Standby (6.4): body at (0, 0.35) m, feet on the ground under the hips, at rest.
@@ -252,24 +199,20 @@ inline Eigen::VectorXd standby_state(const Model& model) {
 
 namespace detail {
 inline Model transition_model(const TransitionOptions& t) {
-  Parameters p = t.parameters;
-  p.knee_max = t.knee_max_deg * std::numbers::pi / 180.0;
-  return Model(p);
+  return model_with_knee_max(t.parameters, t.knee_max_deg);
 }
 
-/// Radau-2 on the transition's mesh, with (yet empty) contact orders for both feet.
+/// The transition's problem options, with (yet empty) contact orders for both feet.
 inline ProblemOptions transition_problem(const TransitionOptions& t) {
-  COLLO_CHECK(t.nodes >= 2 && t.duration > 0 && t.relaxation >= 0 && t.floor >= 0,
-              "transition options: N " << t.nodes << ", TT " << t.duration << " s, relaxation "
-                                       << t.relaxation << ", floor " << t.floor
+  const int N = t.problem.nodes;
+  const double TT = t.problem.duration;
+  COLLO_CHECK(N >= 2 && TT > 0 && t.relaxation >= 0 && t.floor >= 0,
+              "transition options: N " << N << ", TT " << TT << " s, relaxation " << t.relaxation
+                                       << ", floor " << t.floor
                                        << " (expected N >= 2, TT > 0, relaxation and floor >= 0)");
-  ProblemOptions po;
-  po.tableau = collo::radau_iia(2);
-  po.nodes = t.nodes;
-  po.duration = t.duration;
-  po.schedule_a = collo::contact::Schedule(t.nodes + 1, false);
-  po.schedule_b = collo::contact::Schedule(t.nodes + 1, false);
-  po.touchdown = t.touchdown;
+  ProblemOptions po = t.problem;
+  po.schedule_a = collo::contact::Schedule(N + 1, false);
+  po.schedule_b = collo::contact::Schedule(N + 1, false);
   return po;
 }
 
@@ -348,37 +291,27 @@ inline collo::Solution transition_guess(const Model& model, double T, const Eige
 // stage from the guess Ipopt stopped at 400 iterations on the 1.5 m/s deceleration and took 378
 // on the acceleration (adaptive barrier); docs/baleka.md has the two-stage counts.
 template <class MakeProblem>
-GaitResult solve_transition(MakeProblem make, const collo::Solution& guess,
-                            const TransitionOptions& t, const collo::IpoptOptions& ipopt) {
+StagedResult solve_transition(MakeProblem make, const collo::Solution& guess,
+                              const TransitionOptions& t, const collo::IpoptOptions& ipopt) {
   COLLO_CHECK(t.feasibility_max_iterations >= 1, "the transition's feasibility stage limit is "
                                                      << t.feasibility_max_iterations
                                                      << " iterations (expected >= 1)");
-  const collo::IpoptOptions options = with_barrier(ipopt, Barrier::monotone);
-  collo::IpoptOptions feasibility_options = options;
-  feasibility_options.max_iter = std::min(options.max_iter, t.feasibility_max_iterations);
-  GaitResult r;
-  Problem feasibility = make(Cost::penalty);
-  feasibility.set_guess(guess);
   // J_T starts from the feasibility stage's last point even when that stage did not converge:
   // at 1.5 m/s an acceleration whose first stage ended Infeasible_Problem_Detected (adaptive
   // barrier, 807 iterations) converged from there in 36.
-  r.penalty = collo::solve(feasibility, feasibility_options);
-  Problem torque = make(Cost::penalty_and_torque);
-  torque.set_guess(r.penalty.primal.size() > 0 ? r.penalty : guess);
-  r.final = collo::solve(torque, options);
-  return r;
+  return solve_two_stage(make, {.ipopt = ipopt,
+                                .barrier = Barrier::monotone,
+                                .first_stage_max_iterations = t.feasibility_max_iterations,
+                                .guess = &guess});
 }
 }  // namespace detail
 
-/// The acceleration's TT and strides by speed class. To 0.5 and 1.5 m/s one push-off and flight
-/// reach the gait in TT 0.6 s. To 4 m/s that failed (Infeasible_Problem_Detected with TT 0.6 and
-/// 1.0 s): friction (mu = 0.8) and the motors cannot give 4 m/s in one 30 % push. Two running
-/// strides after the push, in TT 1.0 s, solve it (docs/baleka.md).
+/// The acceleration's TT and strides by speed class (rules_of(), baleka_speed_class.hpp).
 inline TransitionOptions acceleration_setup(double speed) {
+  const ClassRules& rules = rules_of(speed_class(speed));
   TransitionOptions t;
-  const bool fast = speed_class(speed) == SpeedClass::fast_run;
-  t.duration = fast ? 1.0 : 0.6;
-  t.strides = fast ? 2 : 0;
+  t.problem.duration = rules.acceleration_duration;
+  t.strides = rules.acceleration_strides;
   return t;
 }
 
@@ -413,11 +346,11 @@ inline std::array<collo::contact::Schedule, 2> acceleration_order(int nodes, int
 
 /// Acceleration (5.3.2): from standby to the gait's initial state (10 % relaxation, x_b and
 /// deflections free), Radau-2, with acceleration_order()'s contact order.
-inline GaitResult accelerate(const Eigen::VectorXd& gait_start, bool a_starts_in_contact,
-                             bool b_starts_in_contact, const TransitionOptions& t,
-                             const collo::IpoptOptions& ipopt) {
+inline StagedResult accelerate(const Eigen::VectorXd& gait_start, bool a_starts_in_contact,
+                               bool b_starts_in_contact, const TransitionOptions& t,
+                               const collo::IpoptOptions& ipopt) {
   const Model model = detail::transition_model(t);
-  const int N = t.nodes;
+  const int N = t.problem.nodes;
   ProblemOptions po = detail::transition_problem(t);
   const auto order = acceleration_order(N, t.strides, a_starts_in_contact, b_starts_in_contact);
   po.schedule_a = order[0];
@@ -425,9 +358,10 @@ inline GaitResult accelerate(const Eigen::VectorXd& gait_start, bool a_starts_in
   const Eigen::VectorXd x0 = standby_state(model);
   const auto [lo, hi] = relaxed_match(gait_start, t.relaxation, t.floor);
   Eigen::VectorXd end = gait_start;
-  end[XB] = std::max(0.05, gait_start[Model::nq + XB] * t.duration * 0.5);
+  end[XB] = std::max(0.05, gait_start[Model::nq + XB] * t.problem.duration * 0.5);
   const collo::contact::Schedule* schedules[2] = {&*po.schedule_a, &*po.schedule_b};
-  const collo::Solution guess = detail::transition_guess(model, t.duration, x0, end, schedules);
+  const collo::Solution guess =
+      detail::transition_guess(model, t.problem.duration, x0, end, schedules);
   return detail::solve_transition(
       [&](Cost cost) {
         po.cost = cost;
@@ -443,11 +377,11 @@ inline GaitResult accelerate(const Eigen::VectorXd& gait_start, bool a_starts_in
 /// free; x_b starts at 0) to rest, every velocity zero over the last 20 % of the nodes except
 /// the body's forward speed, which may not be negative. Contact order: a foot on the ground at
 /// the gait's end stays down, one in flight lands at 30 % of the nodes.
-inline GaitResult decelerate(const Eigen::VectorXd& gait_end, bool a_ends_in_contact,
-                             bool b_ends_in_contact, const TransitionOptions& t,
-                             const collo::IpoptOptions& ipopt) {
+inline StagedResult decelerate(const Eigen::VectorXd& gait_end, bool a_ends_in_contact,
+                               bool b_ends_in_contact, const TransitionOptions& t,
+                               const collo::IpoptOptions& ipopt) {
   const Model model = detail::transition_model(t);
-  const int N = t.nodes;
+  const int N = t.problem.nodes;
   constexpr int nq = Model::nq;
   ProblemOptions po = detail::transition_problem(t);
   for (int n = 1; n <= N; ++n) {
@@ -460,9 +394,10 @@ inline GaitResult decelerate(const Eigen::VectorXd& gait_end, bool a_ends_in_con
   lo[XB] = hi[XB] = 0.0;
   const Eigen::VectorXd rest = standby_state(model);
   Eigen::VectorXd end = rest;
-  end[XB] = std::max(0.05, 0.5 * gait_end[nq + XB] * t.duration);
+  end[XB] = std::max(0.05, 0.5 * gait_end[nq + XB] * t.problem.duration);
   const collo::contact::Schedule* schedules[2] = {&*po.schedule_a, &*po.schedule_b};
-  const collo::Solution guess = detail::transition_guess(model, t.duration, start, end, schedules);
+  const collo::Solution guess =
+      detail::transition_guess(model, t.problem.duration, start, end, schedules);
   return detail::solve_transition(
       [&](Cost cost) {
         po.cost = cost;
@@ -478,16 +413,6 @@ inline GaitResult decelerate(const Eigen::VectorXd& gait_end, bool a_ends_in_con
 }
 
 // --------------------------------------------------------------------------- stitching
-inline std::vector<std::string> state_names() {
-  static const char* q[12] = {"x_b", "y_b",    "th_ULA", "th_LLA", "th_URA", "th_LRA",
-                              "D_A", "th_ULB", "th_LLB", "th_URB", "th_LRB", "D_B"};
-  std::vector<std::string> names;
-  for (const char* c : q) names.emplace_back(c);
-  for (const char* c : q) names.push_back(std::string("d") + c);
-  return names;
-}
-inline std::vector<std::string> torque_names() { return {"T_ULA", "T_URA", "T_ULB", "T_URB"}; }
-
 /// The leg swap as a permutation of the 24 states (deflections swap with their feet) and of the
 /// four torques.
 inline collo::PhaseTransform leg_swap_transform() {

@@ -12,7 +12,7 @@
 #include <string>
 #include <vector>
 
-#include "baleka_solve.hpp"
+#include "baleka_problem.hpp"
 
 namespace baleka {
 
@@ -68,6 +68,20 @@ inline double max_window_mean(const std::vector<double>& breaks, const std::vect
   return best / w;
 }
 }  // namespace detail
+
+/// Foot positions (PF_x, PF_y) of legs A and B at every point of a solution.
+inline Eigen::MatrixXd foot_positions(const Model& model, const collo::Solution& s) {
+  const Kinematics& k = model.kinematics();
+  Eigen::MatrixXd feet(s.x.rows(), 4);
+  for (int i = 0; i < s.x.rows(); ++i) {
+    const Eigen::VectorXd q = s.x.row(i).head(12).transpose();
+    feet.block<1, 2>(i, 0) =
+        k.foot(q[XB], q[YB], q[kLegA.ur], q[kLegA.lr], q[kLegA.deflection]).transpose();
+    feet.block<1, 2>(i, 2) =
+        k.foot(q[XB], q[YB], q[kLegB.ur], q[kLegB.lr], q[kLegB.deflection]).transpose();
+  }
+  return feet;
+}
 
 /// Vertical foot speeds (PF_yA', PF_yB') at every point of a solution [m/s].
 inline Eigen::MatrixXd foot_vertical_speeds(const Model& model, const collo::Solution& s) {

@@ -14,7 +14,9 @@
 #include <optional>
 #include <sstream>
 
+#include "baleka_csv.hpp"
 #include "baleka_locomotion.hpp"
+#include "baleka_report.hpp"
 
 namespace baleka {
 
@@ -82,8 +84,8 @@ struct PipelineOptions {
   bool acceleration_phase = true;  ///< solve the acceleration
   bool deceleration_phase = true;  ///< solve the deceleration
   bool stitch = true;              ///< stitch and export (needs both transitions)
-  TransitionOptions acceleration{.nodes = 50, .duration = 0.6};
-  TransitionOptions deceleration{.nodes = 50, .duration = 0.5};
+  TransitionOptions acceleration{.problem = {.nodes = 50, .duration = 0.6}};
+  TransitionOptions deceleration{.problem = {.nodes = 50, .duration = 0.5}};
   /// How long the stitched run is: a distance [m] (the default, one full rotation of the boom,
   /// 2 pi Rx, as the dissertation's runs of 6.5), a duration [s], or a number of full gait cycles;
   /// the first two stitch as many cycles as it takes to reach them.
@@ -96,40 +98,6 @@ struct PipelineOptions {
   Parameters parameters;      ///< the robot, for every solve (knee limits per stage)
   TouchdownLimits touchdown;  ///< for the gaits and transitions (off by default)
 };
-
-/// Writes a Baleka solution on its collocation grid (time, q, qd, qdd, torques, forces, slip
-/// speeds and penalties, foot positions), atomically.
-inline void write_solution_csv(const std::string& path, const Model& model,
-                               const collo::Solution& s) {
-  static const char* forces[10] = {"lambda_Ax", "lambda_Ay", "lambda_Bx", "lambda_By", "GRF_yA",
-                                   "GRF_x+A",   "GRF_x-A",   "GRF_yB",    "GRF_x+B",   "GRF_x-B"};
-  static const char* aux[6] = {"V_x+", "V_x-", "GP_contact", "GP_friction", "GP_slip+", "GP_slip-"};
-  collo::write_atomically(path, [&](std::ostream& out) {
-    out.precision(12);
-    out << "t,node";
-    const std::vector<std::string> names = state_names();
-    for (const std::string& c : names) out << ',' << c;
-    for (int i = 0; i < Model::nq; ++i) out << ",d" << names[Model::nq + i];
-    for (const std::string& c : torque_names()) out << ',' << c;
-    for (const char* c : forces) out << ',' << c;
-    for (const char* foot : {"A", "B"})
-      for (const char* c : aux) out << ',' << c << foot;
-    out << ",PF_xA,PF_yA,PF_xB,PF_yB\n";
-    const Eigen::MatrixXd feet = foot_positions(model, s);
-    const Eigen::MatrixXd qdd = s.qdd(), f = s.forces(), a = s.auxiliary();
-    constexpr double gp_max = 1e-6;  // penalties are stored as GP / GP_max
-    for (int k = 0; k < s.t.size(); ++k) {
-      out << s.t[k] << ',' << s.node[k];
-      for (int i = 0; i < 24; ++i) out << ',' << s.x(k, i);
-      for (int i = 0; i < 12; ++i) out << ',' << qdd(k, i);
-      for (int i = 0; i < 4; ++i) out << ',' << s.u(k, i);
-      for (int i = 0; i < 10; ++i) out << ',' << f(k, i);
-      for (int i = 0; i < 12; ++i) out << ',' << ((i % 6) >= 2 ? gp_max * a(k, i) : a(k, i));
-      for (int i = 0; i < 4; ++i) out << ',' << feet(k, i);
-      out << '\n';
-    }
-  });
-}
 
 /// An output directory built under a temporary name and moved into place by commit(): a run
 /// that fails leaves no half-written directory, and an existing one is never mixed with new
@@ -183,31 +151,6 @@ class OutputDirectory {
   bool committed_ = false;
 };
 
-inline nlohmann::json metrics_json(const Metrics& m) {
-  return {{"t_N", m.final_time},
-          {"J_T", m.torque_cost},
-          {"J_GP", m.penalty_cost},
-          {"T_P", m.peak_torque},
-          {"max_knee_deg", m.max_knee_deg},
-          {"peak_GRF_y", m.peak_grf_y},
-          {"peak_GRF_y_10ms", m.peak_grf_window},
-          {"max_impulse", m.max_impulse},
-          {"max_touchdown_speed", m.max_touchdown_speed},
-          {"speed_min", m.min_speed},
-          {"speed_max", m.max_speed},
-          {"N", m.nodes},
-          {"gait", m.flight ? "run" : "walk"}};
-}
-
-inline nlohmann::json stages_json(const GaitResult& r) {
-  nlohmann::json j;
-  for (const auto& [name, s] : {std::pair{"stage1", &r.penalty}, std::pair{"stage2", &r.final}})
-    j[name] = {{"status", s->solver_status},      {"iterations", s->iterations},
-               {"objective", s->objective},       {"solve_seconds", s->solve_seconds},
-               {"eval_seconds", s->eval_seconds}, {"worst_violation", s->worst_violation}};
-  return j;
-}
-
 struct PipelineResult {
   bool ok = false;
   std::string failure;  ///< the stage that failed and its Ipopt status
@@ -219,8 +162,10 @@ struct PipelineResult {
 inline PipelineResult run_pipeline(const PipelineOptions& options, std::ostream& log,
                                    const nlohmann::json& preamble = nlohmann::json::object()) {
   PipelineOptions o = options;
-  o.acceleration.parameters = o.deceleration.parameters = o.parameters;
-  o.acceleration.touchdown = o.deceleration.touchdown = o.touchdown;
+  for (TransitionOptions* t : {&o.acceleration, &o.deceleration}) {
+    t->parameters = o.parameters;
+    t->problem.touchdown = o.touchdown;
+  }
   COLLO_CHECK(std::isfinite(o.speed) && o.speed > 0,
               "speed is " << o.speed << " m/s (expected > 0)");
   COLLO_CHECK(o.nodes >= 2 && o.search_nodes >= 2,
@@ -271,9 +216,9 @@ inline PipelineResult run_pipeline(const PipelineOptions& options, std::ostream&
 
   // 1. Contact order: BWE search over table 4, each order judged by its Radau-2 gait; or the
   // dissertation's order.
-  GaitOptions gait = radau_setup(o.speed, o.nodes);
+  GaitOptions gait = gait_setup(o.speed, o.nodes);
   gait.parameters = o.parameters;
-  gait.touchdown = o.touchdown;
+  gait.problem.touchdown = o.touchdown;
   use_dissertation_order(gait, speed_class(o.speed));
   std::string order_source = "the dissertation's order (algorithms 1-3)";
   std::optional<Candidate> searched;
@@ -299,9 +244,10 @@ inline PipelineResult run_pipeline(const PipelineOptions& options, std::ostream&
     nlohmann::json js = nlohmann::json::array();
     for (std::size_t i = 0; i < found.size(); ++i) {
       js.push_back({{"label", found[i].label}, {"stages", stages_json(found[i].result)}});
-      if (found[i].options.contact_a && found[i].options.contact_b) {  // fig. 28 of each order
-        js.back()["A"] = schedule_string(*found[i].options.contact_a);
-        js.back()["B"] = schedule_string(*found[i].options.contact_b);
+      if (found[i].options.problem.schedule_a &&
+          found[i].options.problem.schedule_b) {  // fig. 28 of each order
+        js.back()["A"] = schedule_string(*found[i].options.problem.schedule_a);
+        js.back()["B"] = schedule_string(*found[i].options.problem.schedule_b);
       }
       if (!found[i].ok()) continue;
       js.back()["metrics"] = metrics_json(found[i].metrics);
@@ -335,11 +281,12 @@ inline PipelineResult run_pipeline(const PipelineOptions& options, std::ostream&
       gait.isolated = false;
     }
   }
-  say("contact order from " + order_source + ":\n  foot A " + schedule_string(*gait.contact_a) +
-      "\n  foot B " + schedule_string(*gait.contact_b));
+  say("contact order from " + order_source + ":\n  foot A " +
+      schedule_string(*gait.problem.schedule_a) + "\n  foot B " +
+      schedule_string(*gait.problem.schedule_b));
   j["contact_order"] = {{"source", order_source},
-                        {"A", schedule_string(*gait.contact_a)},
-                        {"B", schedule_string(*gait.contact_b)}};
+                        {"A", schedule_string(*gait.problem.schedule_a)},
+                        {"B", schedule_string(*gait.problem.schedule_b)}};
 
   // 2. Radau-2 with the contact order (already solved if it came from the search), then seeded
   // restarts around it.
@@ -399,10 +346,11 @@ inline PipelineResult run_pipeline(const PipelineOptions& options, std::ostream&
 
   // 3. Acceleration from standby and deceleration to it.
   const collo::Solution& g = chosen.result.final;
-  const collo::contact::Schedule ca = *chosen.options.contact_a, cb = *chosen.options.contact_b;
-  const int N = chosen.options.nodes;
+  const collo::contact::Schedule ca = *chosen.options.problem.schedule_a,
+                                 cb = *chosen.options.problem.schedule_b;
+  const int N = chosen.options.problem.nodes;
   const Model tm = detail::transition_model(o.acceleration);
-  GaitResult acc, dec;
+  StagedResult acc, dec;
   // A searched contact order whose gait cannot be reached from standby (or left to it) is
   // dropped for algorithms 1-3's order: at 1.5 m/s search 1's gait (TT 0.3 s) was not reachable
   // (acceleration Maximum_Iterations_Exceeded) where the dissertation's order's gait is.
@@ -415,11 +363,11 @@ inline PipelineResult run_pipeline(const PipelineOptions& options, std::ostream&
     return run_pipeline(
         again, log, {{"search_fallback", {{"failure", result.failure}, {"search", j["search"]}}}});
   };
-  const auto transition = [&](const char* name, GaitResult& r, auto&& solve_it,
+  const auto transition = [&](const char* name, StagedResult& r, auto&& solve_it,
                               const TransitionOptions& t) {
     r = solve_it();
-    say(std::string(name) + ": radau2 N = " + std::to_string(t.nodes) + ", TT " +
-        std::to_string(t.duration) + " s: " + stage_summary(r));
+    say(std::string(name) + ": radau2 N = " + std::to_string(t.problem.nodes) + ", TT " +
+        std::to_string(t.problem.duration) + " s: " + stage_summary(r));
     j[name] = stages_json(r);
     if (!r.final.success()) {
       result.failure = std::string(name) + " ended with " + r.final.solver_status;
@@ -464,8 +412,8 @@ inline PipelineResult run_pipeline(const PipelineOptions& options, std::ostream&
                      {"commands", commands.rows()},
                      {"rate_hz", o.rate_hz}};
     if (out) {
-      collo::write_csv(stitched, out->file("stitched.csv"));
-      collo::write_csv(commands, out->file("commands.csv"));
+      write_trajectory_csv(stitched, out->file("stitched.csv"));
+      write_trajectory_csv(commands, out->file("commands.csv"));
     }
   }
   j["total_seconds"] = elapsed();

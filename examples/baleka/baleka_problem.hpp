@@ -54,8 +54,8 @@ struct ProblemOptions {
   bool closure_at_start = true;
   /// A contact order per foot (entries 1..N): the smooth scheduled contact of
   /// collo::contact::add_scheduled_contact instead of the complementarity of eqs. 23-26.
-  std::optional<collo::contact::Schedule> schedule_a, schedule_b;
-  TouchdownLimits touchdown;
+  std::optional<collo::contact::Schedule> schedule_a{}, schedule_b{};
+  TouchdownLimits touchdown{};
 };
 
 namespace detail {

@@ -1,18 +1,22 @@
 // SPDX-License-Identifier: MIT
 #pragma once
-// Solving a Baleka II task with the dissertation's two-stage warm start (5.1.5): penalty only,
-// then penalty and torque from the first solution.
+// Solving a Baleka II problem: the Ipopt settings, the barrier update per problem, and the
+// dissertation's two-stage warm start (5.1.5) that every task, gait and transition uses: stage 1
+// with J_GP only (or no cost), then J_GP + J_T from its last point.
+//
+//   baleka::TwoStage stages{.ipopt = baleka::ipopt_options(), .barrier =
+//   baleka::Barrier::monotone}; baleka::StagedResult r = baleka::solve_two_stage([&](baleka::Cost
+//   c) { return make(c); }, stages);
+
+#include <algorithm>
+#include <optional>
 
 #include <collo/solvers/ipopt.hpp>
+#include <collo/solvers/isolated.hpp>
 
-#include "baleka_tasks.hpp"
+#include "baleka_problem.hpp"
 
 namespace baleka {
-
-struct StagedResult {
-  collo::Solution penalty;  ///< stage 1: J_GP only
-  collo::Solution final;    ///< stage 2: J_GP + J_T, warm-started from stage 1
-};
 
 /// Ipopt settings for Baleka: the dissertation's 1e-6 tolerance. The barrier strategy is chosen
 /// per problem by with_barrier() unless the caller sets "mu_strategy" here.
@@ -38,46 +42,69 @@ inline collo::IpoptOptions with_barrier(collo::IpoptOptions o, Barrier barrier) 
   return o;
 }
 
-inline StagedResult solve_task(const Model& model, Task task, ProblemOptions options,
-                               const collo::IpoptOptions& ipopt) {
-  StagedResult r;
-  if (task == Task::leg_rotation || task == Task::low_drop) {
-    // The contact order is known, so J_GP = 0 and one stage. Leg rotation: the feet stay in the
-    // air (from 0.7 m they fall about 0.44 m in TT = 0.3 s); with the complementarity rows kept
-    // (every product degenerate at zero force), Ipopt hit its iteration limit once the torques
-    // were held per node (docs/baleka.md). Low drop: flight, then the impact (make_task).
-    if (task == Task::leg_rotation) {
-      options.schedule_a = collo::contact::Schedule(options.nodes + 1, false);
-      options.schedule_b = collo::contact::Schedule(options.nodes + 1, false);
-    }
-    options.cost = Cost::penalty_and_torque;
-    r.penalty.status = collo::SolveStatus::success;
-    r.penalty.solver_status = "skipped";
-    r.final = collo::solve(make_task(model, task, options), with_barrier(ipopt, Barrier::adaptive));
-    return r;
-  }
-  options.cost = Cost::penalty;
-  const collo::IpoptOptions complementarity = with_barrier(ipopt, Barrier::adaptive);
-  r.penalty = collo::solve(make_task(model, task, options), complementarity);
-  options.cost = Cost::penalty_and_torque;
-  Problem second = make_task(model, task, options);
-  if (r.penalty.primal.size() > 0) second.set_guess(r.penalty);
-  r.final = collo::solve(second, complementarity);
-  return r;
+/// The two stages of a solve (5.1.5). For a stage that was not run, `penalty` is skipped_stage().
+struct StagedResult {
+  collo::Solution penalty;  ///< stage 1: J_GP only (a transition's feasibility stage: no cost)
+  collo::Solution final;    ///< stage 2: J_GP + J_T, warm-started from stage 1
+};
+
+/// The Solution of a stage that was not run.
+inline collo::Solution skipped_stage() {
+  collo::Solution s;
+  s.status = collo::SolveStatus::success;
+  s.solver_status = "skipped";
+  s.message = "contact order given: J_GP = 0, no penalty stage";
+  return s;
 }
 
-/// Foot positions (PF_x, PF_y) of legs A and B at every point of a solution.
-inline Eigen::MatrixXd foot_positions(const Model& model, const collo::Solution& s) {
-  const Kinematics& k = model.kinematics();
-  Eigen::MatrixXd feet(s.x.rows(), 4);
-  for (int i = 0; i < s.x.rows(); ++i) {
-    const Eigen::VectorXd q = s.x.row(i).head(12).transpose();
-    feet.block<1, 2>(i, 0) =
-        k.foot(q[XB], q[YB], q[kLegA.ur], q[kLegA.lr], q[kLegA.deflection]).transpose();
-    feet.block<1, 2>(i, 2) =
-        k.foot(q[XB], q[YB], q[kLegB.ur], q[kLegB.lr], q[kLegB.deflection]).transpose();
+/// One Ipopt solve, in a child process if `isolated` (collo/solvers/isolated.hpp).
+inline collo::Solution solve_stage(const Problem& p, const collo::IpoptOptions& options,
+                                   bool isolated) {
+  return isolated ? collo::solve_isolated(p, options) : collo::solve(p, options);
+}
+
+/// How solve_two_stage() runs its stages.
+struct TwoStage {
+  collo::IpoptOptions ipopt = ipopt_options();  ///< both stages
+  /// Stage 2's own settings (the gait's --ipopt2), else `ipopt`.
+  std::optional<collo::IpoptOptions> second_stage{};
+  Barrier barrier = Barrier::adaptive;  ///< both stages (with_barrier)
+  /// false: no stage 1 (a known contact order, J_GP = 0: it would only look for a feasible
+  /// point, which stage 2 does anyway).
+  bool penalty_stage = true;
+  /// Stage 1's iteration limit, if below ipopt's: it only has to come near the feasible set.
+  std::optional<int> first_stage_max_iterations{};
+  bool isolated = false;  ///< each solve in a child process (MUMPS is not thread-safe)
+  /// The start of the first stage that is run, instead of the problem's own guess.
+  const collo::Solution* guess = nullptr;
+};
+
+/// The two-stage solve: `make(Cost::penalty)` from the guess, then `make(Cost::penalty_and_torque)`
+/// from stage 1's last point (whether or not it converged; from the guess if it has none).
+template <class MakeProblem>
+StagedResult solve_two_stage(MakeProblem make, const TwoStage& s) {
+  const collo::IpoptOptions first = with_barrier(s.ipopt, s.barrier);
+  const collo::IpoptOptions second = with_barrier(s.second_stage.value_or(s.ipopt), s.barrier);
+  StagedResult r;
+  Problem torque = make(Cost::penalty_and_torque);
+  if (!s.penalty_stage) {
+    r.penalty = skipped_stage();
+    if (s.guess) torque.set_guess(*s.guess);
+    r.final = solve_stage(torque, second, s.isolated);
+    return r;
   }
-  return feet;
+  Problem penalty = make(Cost::penalty);
+  if (s.guess) penalty.set_guess(*s.guess);
+  collo::IpoptOptions limited = first;
+  if (s.first_stage_max_iterations)
+    limited.max_iter = std::min(limited.max_iter, *s.first_stage_max_iterations);
+  r.penalty = solve_stage(penalty, limited, s.isolated);
+  if (r.penalty.primal.size() > 0)
+    torque.set_guess(r.penalty);
+  else if (s.guess)
+    torque.set_guess(*s.guess);
+  r.final = solve_stage(torque, second, s.isolated);
+  return r;
 }
 
 }  // namespace baleka

@@ -1,12 +1,15 @@
 // SPDX-License-Identifier: MIT
 #pragma once
-// The validation tasks of the dissertation's section 5.2 and the two-stage warm start of 5.1.5
-// (penalty only, then penalty and torque).
+// The validation tasks of the dissertation's section 5.2 (high drop, low drop, leg rotation), set
+// up and solved with the two-stage warm start of 5.1.5 (baleka_solve.hpp).
+//
+//   baleka::ProblemOptions o;  // the task family's options: integrator, N, fixed steps
+//   baleka::StagedResult r = baleka::solve_task(model, baleka::Task::high_drop, o, ipopt);
 
 #include <string>
 
 #include "baleka_pose.hpp"
-#include "baleka_problem.hpp"
+#include "baleka_solve.hpp"
 
 namespace baleka {
 
@@ -84,6 +87,25 @@ inline Problem make_task(const Model& model, Task task, ProblemOptions options) 
                            PI::q(kLegB.deflection)});
   }
   return problem;
+}
+
+/// A task's solve. Leg rotation and low drop have a known contact order, so J_GP = 0 and one
+/// stage. Leg rotation: the feet stay in the air (from 0.7 m they fall about 0.44 m in TT = 0.3
+/// s); with the complementarity rows kept (every product degenerate at zero force), Ipopt hit its
+/// iteration limit once the torques were held per node (docs/baleka.md). Low drop: flight, then
+/// the impact (make_task). The high drop finds its contact by complementarity: two stages.
+inline StagedResult solve_task(const Model& model, Task task, ProblemOptions options,
+                               const collo::IpoptOptions& ipopt) {
+  if (task == Task::leg_rotation) {
+    options.schedule_a = collo::contact::Schedule(options.nodes + 1, false);
+    options.schedule_b = collo::contact::Schedule(options.nodes + 1, false);
+  }
+  return solve_two_stage(
+      [&](Cost cost) {
+        options.cost = cost;
+        return make_task(model, task, options);
+      },
+      {.ipopt = ipopt, .barrier = Barrier::adaptive, .penalty_stage = task == Task::high_drop});
 }
 
 }  // namespace baleka

@@ -16,7 +16,7 @@ import os
 import numpy as np
 
 # The coordinate order of baleka_model.hpp (B.22-B.23) and the CSV column names of
-# baleka_locomotion.hpp's state_names().
+# baleka_csv.hpp's state_names().
 Q_NAMES = ["x_b", "y_b", "th_ULA", "th_LLA", "th_URA", "th_LRA", "D_A",
            "th_ULB", "th_LLB", "th_URB", "th_LRB", "D_B"]
 STATE_NAMES = Q_NAMES + ["d" + n for n in Q_NAMES]

@@ -7,6 +7,7 @@
 
 #include "../../examples/baleka/baleka_forward_kinematics.hpp"
 #include "../../examples/baleka/baleka_metrics.hpp"
+#include "../../examples/baleka/baleka_tasks.hpp"
 
 using Catch::Contains;
 

@@ -20,7 +20,7 @@ double model_weight_newtons() {
 }
 
 baleka::GaitOptions reduced_gait(double speed, int nodes) {
-  baleka::GaitOptions o = baleka::radau_setup(speed, nodes);
+  baleka::GaitOptions o = baleka::gait_setup(speed, nodes);
   baleka::use_dissertation_order(o, baleka::speed_class(speed));
   return o;
 }
@@ -64,7 +64,7 @@ void check_gait(const baleka::GaitOptions& o, const collo::Solution& s) {
 TEST_CASE("Baleka 1.5 m/s half gait runs: flight phase, eq. 34-35, motor and knee limits",
           "[baleka][locomotion]") {
   const baleka::GaitOptions o = reduced_gait(1.5, 20);
-  const baleka::GaitResult r = baleka::solve_gait(o, baleka::ipopt_options());
+  const baleka::StagedResult r = baleka::solve_gait(o, baleka::ipopt_options());
   INFO(r.final.solver_status << " " << r.final.worst_violation);
   REQUIRE(r.final.solver_status == "Solve_Succeeded");
   check_gait(o, r.final);
@@ -81,7 +81,7 @@ TEST_CASE("Baleka 1.5 m/s half gait runs: flight phase, eq. 34-35, motor and kne
 TEST_CASE("Baleka 0.5 m/s half gait walks: a foot is always on the ground",
           "[baleka][locomotion]") {
   const baleka::GaitOptions o = reduced_gait(0.5, 20);
-  const baleka::GaitResult r = baleka::solve_gait(o, baleka::ipopt_options());
+  const baleka::StagedResult r = baleka::solve_gait(o, baleka::ipopt_options());
   INFO(r.final.solver_status << " " << r.final.worst_violation);
   REQUIRE(r.final.solver_status == "Solve_Succeeded");
   check_gait(o, r.final);
@@ -91,7 +91,7 @@ TEST_CASE("Baleka 0.5 m/s half gait walks: a foot is always on the ground",
 TEST_CASE("Baleka 4.0 m/s half gait runs: one stance per half gait, long flight",
           "[baleka][locomotion]") {
   const baleka::GaitOptions o = reduced_gait(4.0, 25);
-  const baleka::GaitResult r = baleka::solve_gait(o, baleka::ipopt_options());
+  const baleka::StagedResult r = baleka::solve_gait(o, baleka::ipopt_options());
   INFO(r.final.solver_status << " " << r.final.worst_violation);
   REQUIRE(r.final.solver_status == "Solve_Succeeded");
   check_gait(o, r.final);
@@ -111,24 +111,25 @@ TEST_CASE("Baleka 4.0 m/s half gait runs: one stance per half gait, long flight"
 TEST_CASE("Baleka 4.0 m/s: acceleration with two strides and deceleration solve and stitch",
           "[baleka][locomotion]") {
   const baleka::GaitOptions o = reduced_gait(4.0, 25);
-  const baleka::GaitResult gait = baleka::solve_gait(o, baleka::ipopt_options());
+  const baleka::StagedResult gait = baleka::solve_gait(o, baleka::ipopt_options());
   REQUIRE(gait.final.success());
   const collo::Solution& g = gait.final;
-  const int N = o.nodes;
+  const int N = o.problem.nodes;
   baleka::TransitionOptions t = baleka::acceleration_setup(4.0);
-  t.nodes = 25;
-  const baleka::GaitResult acc = baleka::accelerate(g.x.row(0).transpose(), (*o.contact_a)[1],
-                                                    (*o.contact_b)[1], t, baleka::ipopt_options());
+  t.problem.nodes = 25;
+  const baleka::StagedResult acc =
+      baleka::accelerate(g.x.row(0).transpose(), (*o.problem.schedule_a)[1],
+                         (*o.problem.schedule_b)[1], t, baleka::ipopt_options());
   INFO("acceleration: " << acc.final.solver_status << " " << acc.final.worst_violation);
   REQUIRE(acc.final.solver_status == "Solve_Succeeded");
   // From rest to within 10 % of the gait's speed.
   const int end = static_cast<int>(acc.final.t.size()) - 1;
   CHECK(acc.final.x(end, nq + baleka::XB) >= 0.9 * g.x(0, nq + baleka::XB) - 0.02 - 1e-6);
   baleka::TransitionOptions d;
-  d.nodes = 25;
-  const baleka::GaitResult dec =
-      baleka::decelerate(baleka::swap_legs(g.x.bottomRows(1).transpose()), (*o.contact_b)[N],
-                         (*o.contact_a)[N], d, baleka::ipopt_options());
+  d.problem.nodes = 25;
+  const baleka::StagedResult dec = baleka::decelerate(
+      baleka::swap_legs(g.x.bottomRows(1).transpose()), (*o.problem.schedule_b)[N],
+      (*o.problem.schedule_a)[N], d, baleka::ipopt_options());
   INFO("deceleration: " << dec.final.solver_status << " " << dec.final.worst_violation);
   REQUIRE(dec.final.solver_status == "Solve_Succeeded");
   const collo::Trajectory stitched =
@@ -170,10 +171,10 @@ TEST_CASE("Baleka speed classes: algorithms 1-3's thresholds drive every class d
     CHECK(baleka::speed_class(baleka::class_speed(c)) == c);
   // Just below and at the fast-run threshold: TT, body height, search setups, acceleration.
   const double below = std::nextafter(baleka::kFastRunSpeed, 0.0), at = baleka::kFastRunSpeed;
-  CHECK(baleka::radau_setup(below, 50).duration == 0.7);
-  CHECK(baleka::radau_setup(at, 50).duration == 0.4);
-  CHECK(baleka::radau_setup(below, 50).min_body_height == 0.27);
-  CHECK(baleka::radau_setup(0.5, 50).min_body_height == 0.25);
+  CHECK(baleka::gait_setup(below, 50).problem.duration == 0.7);
+  CHECK(baleka::gait_setup(at, 50).problem.duration == 0.4);
+  CHECK(baleka::gait_setup(below, 50).min_body_height == 0.27);
+  CHECK(baleka::gait_setup(0.5, 50).min_body_height == 0.25);
   CHECK(baleka::table4_setups(below).size() == 5);
   CHECK(baleka::table4_setups(at).size() == 2);
   CHECK(baleka::acceleration_setup(below).strides == 0);
@@ -185,20 +186,21 @@ TEST_CASE("Baleka acceleration and deceleration stitch with the gait into one tr
   const double speed = GENERATE(0.5, 1.5);
   CAPTURE(speed);
   const baleka::GaitOptions o = reduced_gait(speed, 20);
-  const baleka::GaitResult gait = baleka::solve_gait(o, baleka::ipopt_options());
+  const baleka::StagedResult gait = baleka::solve_gait(o, baleka::ipopt_options());
   REQUIRE(gait.final.success());
   const collo::Solution& g = gait.final;
-  const int N = o.nodes;
-  baleka::TransitionOptions t{.nodes = 20, .duration = 0.6};
-  const baleka::GaitResult acc = baleka::accelerate(g.x.row(0).transpose(), (*o.contact_a)[1],
-                                                    (*o.contact_b)[1], t, baleka::ipopt_options());
+  const int N = o.problem.nodes;
+  baleka::TransitionOptions t{.problem = {.nodes = 20, .duration = 0.6}};
+  const baleka::StagedResult acc =
+      baleka::accelerate(g.x.row(0).transpose(), (*o.problem.schedule_a)[1],
+                         (*o.problem.schedule_b)[1], t, baleka::ipopt_options());
   INFO("acceleration: " << acc.final.solver_status << " " << acc.final.worst_violation);
   REQUIRE(acc.final.solver_status == "Solve_Succeeded");
   CHECK(acc.penalty.iterations <= t.feasibility_max_iterations);
-  t.duration = 0.5;
-  const baleka::GaitResult dec =
-      baleka::decelerate(baleka::swap_legs(g.x.bottomRows(1).transpose()), (*o.contact_b)[N],
-                         (*o.contact_a)[N], t, baleka::ipopt_options());
+  t.problem.duration = 0.5;
+  const baleka::StagedResult dec = baleka::decelerate(
+      baleka::swap_legs(g.x.bottomRows(1).transpose()), (*o.problem.schedule_b)[N],
+      (*o.problem.schedule_a)[N], t, baleka::ipopt_options());
   INFO("deceleration: " << dec.final.solver_status << " " << dec.final.worst_violation);
   REQUIRE(dec.final.solver_status == "Solve_Succeeded");
   // The deceleration ends at rest.
@@ -240,23 +242,23 @@ TEST_CASE("Baleka contact-order search: complementarity finds an order, Radau-2 
   // Table 4's second 1.5 m/s setup (TT 0.6 s, knees <= 150 deg) on small meshes: BWE N = 20
   // without a contact order, then the Radau-2 gait with the order it found.
   const baleka::SearchSetup setup = baleka::table4_setups(1.5)[1];
-  const baleka::GaitOptions bwe = baleka::search_setup(1.5, 20, setup);
-  CHECK(bwe.duration == 0.6);
-  CHECK_FALSE(bwe.contact_a.has_value());
+  const baleka::GaitOptions bwe = baleka::gait_setup(1.5, 20, setup);
+  CHECK(bwe.problem.duration == 0.6);
+  CHECK_FALSE(bwe.problem.schedule_a.has_value());
   const baleka::Candidate c =
-      baleka::search_candidate("search", bwe, baleka::radau_setup(1.5, 20),
+      baleka::search_candidate("search", bwe, baleka::gait_setup(1.5, 20),
                                baleka::ipopt_options(300), baleka::ipopt_options());
   INFO("bwe: " << c.result.penalty.solver_status << ", radau2: " << c.result.final.solver_status);
   REQUIRE(c.result.penalty.success());
   // The Radau-2 gait used the order read off the BWE solution's contact forces.
   const Model model = baleka::detail::gait_model(bwe);
-  REQUIRE(c.options.contact_a.has_value());
-  CHECK(*c.options.contact_a ==
+  REQUIRE(c.options.problem.schedule_a.has_value());
+  CHECK(*c.options.problem.schedule_a ==
         baleka::transfer_schedule(baleka::contact_of(model, c.result.penalty, 0), 20));
-  CHECK(*c.options.contact_b ==
+  CHECK(*c.options.problem.schedule_b ==
         baleka::transfer_schedule(baleka::contact_of(model, c.result.penalty, 1), 20));
-  CHECK(c.options.nodes == 20);
-  CHECK(c.options.tableau.name == "radau2");
+  CHECK(c.options.problem.nodes == 20);
+  CHECK(c.options.problem.tableau.name == "radau2");
   // The Radau-2 gait ran with that order. On this small mesh it ends Infeasible_Problem_Detected
   // (at N = 50 this setup's order gives a 0.45 s run, docs/baleka.md); whatever its status, it is
   // reported, and a success must meet every gait requirement.
@@ -266,8 +268,8 @@ TEST_CASE("Baleka contact-order search: complementarity finds an order, Radau-2 
 
   // A BWE stage that stops early leaves no order: its Radau-2 stage is reported as not run.
   const baleka::Candidate capped =
-      baleka::search_candidate("capped", bwe, baleka::radau_setup(1.5, 20),
-                               baleka::ipopt_options(2), baleka::ipopt_options());
+      baleka::search_candidate("capped", bwe, baleka::gait_setup(1.5, 20), baleka::ipopt_options(2),
+                               baleka::ipopt_options());
   CHECK_FALSE(capped.ok());
   CHECK(capped.result.penalty.solver_status == "Maximum_Iterations_Exceeded");
   CHECK(capped.result.final.solver_status == "not_run");
@@ -318,11 +320,11 @@ TEST_CASE("Baleka gait options are checked by name", "[baleka][locomotion][error
   CHECK_THROWS_WITH(baleka::make_gait(baleka::detail::gait_model(o), o, baleka::Cost::penalty),
                     Catch::Contains("gait speed is -1"));
   o = reduced_gait(1.5, 20);
-  o.contact_a = baleka::schedule_between(10, 0, 1);
+  o.problem.schedule_a = baleka::schedule_between(10, 0, 1);
   CHECK_THROWS_WITH(baleka::make_gait(baleka::detail::gait_model(o), o, baleka::Cost::penalty),
                     Catch::Contains("contact schedule has 11 entries"));
   baleka::TransitionOptions t;
-  t.nodes = 10;
+  t.problem.nodes = 10;
   t.feasibility_max_iterations = 0;
   CHECK_THROWS_WITH(
       baleka::accelerate(baleka::standby_state(Model()), true, true, t, baleka::ipopt_options()),
@@ -396,13 +398,13 @@ TEST_CASE("Baleka touchdown metrics on a stance computed by hand", "[baleka][met
 TEST_CASE("Baleka algorithms 1-3: the start conditions as each algorithm states them",
           "[baleka][locomotion]") {
   baleka::GaitOptions o;
-  o.nodes = 50;
+  o.problem.nodes = 50;
   baleka::use_dissertation_order(o, baleka::SpeedClass::walk);
   REQUIRE(o.start);
   CHECK(o.start->min_height[1] == 0.05);  // algorithm 1, line 6: PF_YB > 0.05
   CHECK_FALSE(o.start->zero_deflection[0]);
   CHECK(o.start->zero_deflection[1]);  // line 5: Delta_B = 0
-  CHECK((*o.contact_a)[1]);            // line 8: foot A down for n < 0.9 N
+  CHECK((*o.problem.schedule_a)[1]);   // line 8: foot A down for n < 0.9 N
   CHECK(o.clearances.empty());
   baleka::use_dissertation_order(o, baleka::SpeedClass::run);
   CHECK(o.start->min_height[1] == 0.03);  // algorithm 2, line 6

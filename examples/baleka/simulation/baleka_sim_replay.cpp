@@ -17,6 +17,7 @@
 
 #include <Eigen/LU>
 
+#include "baleka_csv.hpp"
 #include "baleka_sim_mujoco.hpp"
 
 namespace baleka::sim {
@@ -30,7 +31,7 @@ const std::vector<std::string>& coordinate_names() {
                                              "th_LLB", "th_URB", "th_LRB", "D_B"};
   return q;
 }
-// The plan's 24 state columns (baleka_locomotion.hpp's state_names()).
+// The plan's 24 state columns (baleka_csv.hpp's state_names()).
 std::vector<std::string> state_columns() {
   std::vector<std::string> names = coordinate_names();
   for (const std::string& c : coordinate_names()) names.push_back("d" + c);
@@ -388,26 +389,26 @@ SimulationResult simulate(const Parameters& p, const SimulationOptions& o, const
 }
 
 void write_sim_csv(const SimulationResult& r, const std::string& path) {
-  collo::write_atomically(path, [&](std::ostream& out) {
-    out.precision(10);
-    out << "t,t_plan,phase";
-    for (const std::string& n : state_columns()) out << ',' << n;
-    for (const char* prefix : {"cmd_", "velcmd_", "ff_", "torque_", "sat_"})
-      for (const char* m : kMotorNames) out << ',' << prefix << m;
-    out << ",GRF_yA,GRF_xA,GRF_yB,GRF_xB,closure_A,closure_B,knee_LA,knee_RA,knee_LB,knee_RB,"
-           "boom_yaw,boom_pitch\n";
-    for (const Sample& s : r.samples) {
-      out << s.t << ',' << s.t - r.commands_start << ',' << s.phase;
-      for (int i = 0; i < 24; ++i) out << ',' << s.x[i];
-      for (const Eigen::Vector4d* v :
-           {&s.motor_command, &s.motor_velocity_command, &s.feed_forward, &s.torque, &s.saturated})
-        for (int m = 0; m < 4; ++m) out << ',' << (*v)[m];
-      out << ',' << s.grf_y[0] << ',' << s.grf_x[0] << ',' << s.grf_y[1] << ',' << s.grf_x[1];
-      out << ',' << s.closure_error[0] << ',' << s.closure_error[1];
-      for (int i = 0; i < 4; ++i) out << ',' << s.knee[i];
-      out << ',' << s.boom_yaw << ',' << s.boom_pitch << '\n';
-    }
-  });
+  std::vector<std::string> columns{"t", "t_plan", "phase"};
+  for (const std::string& n : state_columns()) columns.push_back(n);
+  for (const char* prefix : {"cmd_", "velcmd_", "ff_", "torque_", "sat_"})
+    for (const char* m : kMotorNames) columns.push_back(std::string(prefix) + m);
+  for (const char* c : {"GRF_yA", "GRF_xA", "GRF_yB", "GRF_xB", "closure_A", "closure_B", "knee_LA",
+                        "knee_RA", "knee_LB", "knee_RB", "boom_yaw", "boom_pitch"})
+    columns.emplace_back(c);
+  baleka::write_csv(path, columns, static_cast<long>(r.samples.size()), 10,
+                    [&](baleka::CsvRow& row, long k) {
+                      const Sample& s = r.samples[k];
+                      row << s.t << s.t - r.commands_start << s.phase;
+                      for (int i = 0; i < 24; ++i) row << s.x[i];
+                      for (const Eigen::Vector4d* v : {&s.motor_command, &s.motor_velocity_command,
+                                                       &s.feed_forward, &s.torque, &s.saturated})
+                        for (int m = 0; m < 4; ++m) row << (*v)[m];
+                      row << s.grf_y[0] << s.grf_x[0] << s.grf_y[1] << s.grf_x[1];
+                      row << s.closure_error[0] << s.closure_error[1];
+                      for (int i = 0; i < 4; ++i) row << s.knee[i];
+                      row << s.boom_yaw << s.boom_pitch;
+                    });
 }
 
 namespace {

@@ -1,0 +1,124 @@
+// SPDX-License-Identifier: MIT
+#pragma once
+// The dissertation's speed classes (algorithms 1-3, table 4, 5.3.2), every rule that depends on
+// them in one place: a walk below 1 m/s, a run below 2.75 m/s (set up at 1.5 m/s) and a fast run
+// from 2.75 m/s (set up at 4.0 m/s). Each class has its own contact order and n = 1 conditions,
+// Radau-2 TT and body-height bound, search setups (table 4) and acceleration.
+//
+//   const baleka::ClassRules& r = baleka::rules_of(baleka::speed_class(1.5));  // TT 0.7 s, ...
+
+#include <array>
+#include <collo/contact/complementarity.hpp>
+#include <vector>
+
+namespace baleka {
+
+enum class SpeedClass { walk, run, fast_run };
+inline constexpr double kRunSpeed = 1.0, kFastRunSpeed = 2.75;
+
+inline SpeedClass speed_class(double speed) {
+  return speed < kRunSpeed       ? SpeedClass::walk
+         : speed < kFastRunSpeed ? SpeedClass::run
+                                 : SpeedClass::fast_run;
+}
+
+/// The speed each class was set up at in the dissertation.
+inline double class_speed(SpeedClass c) {
+  return c == SpeedClass::walk ? 0.5 : c == SpeedClass::run ? 1.5 : 4.0;
+}
+
+/// One line of table 4: TT and the maximum knee angle of a search solve.
+struct SearchSetup {
+  double duration, knee_max_deg;
+};
+
+/// The setup numbers of a class.
+struct ClassRules {
+  double duration;                  ///< TT of the Radau-2 gait (algorithms 1-3) [s]
+  double min_body_height;           ///< Y_b lower bound of the Radau-2 gait (algorithms 2-3) [m]
+  std::vector<SearchSetup> search;  ///< table 4's setups of the contact-order search
+  /// The acceleration's TT [s] and single-leg strides after the push-off. To 0.5 and 1.5 m/s one
+  /// push-off and flight reach the gait in TT 0.6 s. To 4 m/s that failed
+  /// (Infeasible_Problem_Detected with TT 0.6 and 1.0 s): friction (mu = 0.8) and the motors
+  /// cannot give 4 m/s in one 30 % push. Two running strides after the push, in TT 1.0 s, solve
+  /// it (docs/baleka.md).
+  double acceleration_duration;
+  int acceleration_strides;
+};
+
+inline const ClassRules& rules_of(SpeedClass c) {
+  static const ClassRules walk{
+      0.7, 0.25, {{0.4, 150}, {0.6, 160}, {0.7, 145}, {1.0, 145}, {1.4, 150}}, 0.6, 0};
+  static const ClassRules run{
+      0.7, 0.27, {{0.3, 145}, {0.6, 150}, {1.0, 160}, {1.2, 150}, {1.5, 160}}, 0.6, 0};
+  static const ClassRules fast_run{0.4, 0.25, {{0.4, 160}, {0.6, 160}}, 1.0, 2};
+  return c == SpeedClass::walk ? walk : c == SpeedClass::run ? run : fast_run;
+}
+
+/// Table 4's setups for the speed class of `speed` (0.5, 1.5 or 4.0 m/s, nearest).
+inline std::vector<SearchSetup> table4_setups(double speed) {
+  return rules_of(speed_class(speed)).search;
+}
+
+/// A contact schedule for N nodes: in contact for first * N <= n < last * N, as the
+/// dissertation's "if n < 0.75 N" conditions read (fractions of N; last >= 1 includes n = N).
+inline collo::contact::Schedule schedule_between(int nodes, double first, double last) {
+  collo::contact::Schedule s(nodes + 1, false);
+  for (int n = 1; n <= nodes; ++n) s[n] = n >= first * nodes && n < last * nodes;
+  if (last >= 1.0 && first < 1.0) s[nodes] = true;  // "n >= 0.9 N" includes n = N
+  return s;
+}
+
+/// A contact order per foot, entries 1..N.
+struct ContactOrder {
+  collo::contact::Schedule a, b;
+};
+
+/// The dissertation's contact order of a class (algorithms 1-3), for N nodes.
+inline ContactOrder contact_order(SpeedClass c, int nodes) {
+  if (c == SpeedClass::walk)
+    return {schedule_between(nodes, 0.0, 0.9), schedule_between(nodes, 0.65, 1.0)};
+  if (c == SpeedClass::run)
+    return {schedule_between(nodes, 0.0, 0.75), schedule_between(nodes, 0.9, 1.0)};
+  // Algorithm 3 puts foot A down for 0.45 N < n < 0.65 N. With the body's height and velocities
+  // periodic that stance cannot carry the weight within the +-0.01 m foot deflection (Ipopt ends
+  // infeasible or at its iteration limit; docs/baleka.md): its vertical impulse must equal the
+  // weight times the half gait. The dissertation's 4.0 m/s gait has a 271 N peak GRF against the
+  // 380 N mean stance force that would need. We widen the stance to 0.35 N <= n < 0.75 N.
+  return {schedule_between(nodes, 0.35, 0.75), schedule_between(nodes, 2.0, 2.0)};
+}
+
+/// Conditions at n = 1 as one of algorithms 1-3 states them: whose deflection and its rate are
+/// zero, and how high each foot is at least [m].
+struct StartConditions {
+  std::array<bool, 2> zero_deflection;  ///< feet A, B
+  std::array<double, 2> min_height;     ///< PF_y of feet A, B at n = 1 [m]
+};
+
+/// A foot held at least `height` above the ground at the nodes first * N < n < last * N
+/// (algorithm 3's PF_YB > 0.03 m while foot A is down).
+struct Clearance {
+  int foot;  ///< 0: A, 1: B
+  double first, last, height;
+};
+
+/// Algorithms 1-3's conditions besides the contact order, line by line where the code can follow
+/// them (docs/baleka.md, "Algorithms 1-3, line by line"):
+///   1 (walk):     Delta_B = Delta_B' = 0, PF_YB > 0.05 m
+///   2 (run):      Delta_B = Delta_B' = 0, PF_YB > 0.03 m
+///   3 (fast run): Delta_A = Delta_A' = 0, and PF_YB > 0.03 m for 0.45 N < n < 0.65 N
+/// Two departures, both measured on the 4.0 m/s gait (N = 25): algorithm 3 leaves Delta_B free,
+/// and the solver then started foot B's sole at Delta_B' = -928 m/s, its momentum carrying half
+/// the weight's impulse over the half gait, so Delta_B = Delta_B' = 0 too; and every foot starts
+/// on or above the ground (PF_y >= 0 at n = 1; foot B started 13 mm below it).
+struct ClassConditions {
+  StartConditions start;
+  std::vector<Clearance> clearances;
+};
+
+inline ClassConditions conditions_of(SpeedClass c) {
+  if (c == SpeedClass::fast_run) return {{{true, true}, {0.0, 0.0}}, {{1, 0.45, 0.65, 0.03}}};
+  return {{{false, true}, {0.0, c == SpeedClass::walk ? 0.05 : 0.03}}, {}};
+}
+
+}  // namespace baleka
