@@ -51,20 +51,21 @@ struct GaitOptions {
 
 /// The leg-swap map of eq. 35 plus the body's own periodic states (y_b and the body velocities):
 /// pairs (first-point state, last-point state). x_b and the deflections are excluded.
-inline std::vector<std::pair<int, int>> leg_swap_periodicity(bool periodic_body = true) {
-  std::vector<std::pair<int, int>> pairs;
-  const int nq = Model::nq;
+inline std::vector<std::pair<collo::Variable, collo::Variable>> leg_swap_periodicity(
+    bool periodic_body = true) {
+  using namespace collo::var;
+  std::vector<std::pair<collo::Variable, collo::Variable>> pairs;
   const LegIndex a = kLegA, b = kLegB;
   const std::pair<int, int> legs[4] = {{a.ul, b.ul}, {a.ll, b.ll}, {a.ur, b.ur}, {a.lr, b.lr}};
   for (const auto& [ia, ib] : legs)
-    for (int offset : {0, nq}) {
-      pairs.emplace_back(ia + offset, ib + offset);
-      pairs.emplace_back(ib + offset, ia + offset);
+    for (const auto part : {q, qd}) {
+      pairs.emplace_back(part(ia), part(ib));
+      pairs.emplace_back(part(ib), part(ia));
     }
   if (!periodic_body) return pairs;
-  pairs.emplace_back(YB, YB);
-  pairs.emplace_back(nq + XB, nq + XB);
-  pairs.emplace_back(nq + YB, nq + YB);
+  pairs.emplace_back(q(YB), q(YB));
+  pairs.emplace_back(qd(XB), qd(XB));
+  pairs.emplace_back(qd(YB), qd(YB));
   return pairs;
 }
 
@@ -72,7 +73,8 @@ inline std::vector<std::pair<int, int>> leg_swap_periodicity(bool periodic_body 
 /// the gait cycle from the first.
 inline Eigen::VectorXd swap_legs(const Eigen::VectorXd& x) {
   Eigen::VectorXd y = x;
-  for (const auto& [first, last] : leg_swap_periodicity()) y[first] = x[last];
+  for (const auto& [first, last] : leg_swap_periodicity())
+    y[Problem::position(first)] = x[Problem::position(last)];
   return y;
 }
 
@@ -167,8 +169,8 @@ inline collo::Solution kinematic_guess(const Model& model, const GaitOptions& o)
         return periodic ? *periodic : detail::foot_path(*schedules[leg], s, distance);
       },
       schedules);
-  constexpr int nq = Model::nq;
-  for (int grf : {GRF_A, GRF_B}) g.stage.col(nq + Model::nu + grf) *= support_scale(sa, sb);
+  for (int grf : {GRF_A, GRF_B})
+    g.stage.col(stage_column(collo::var::f(grf))) *= support_scale(sa, sb);
   return g;
 }
 
@@ -181,53 +183,49 @@ inline Problem make_gait(const Model& model, const GaitOptions& o, Cost cost) {
   Problem problem = make_problem(model, po);
   const Kinematics k = model.kinematics();
   const Parameters& p = model.parameters();
-  using PI = collo::PointIndex<Policy>;
+  using namespace collo::var;
   const double inf = std::numeric_limits<double>::infinity();
-  constexpr int nq = Model::nq;
 
-  problem.add_average_rate(XB, o.speed);
+  problem.add_average_rate(q(XB), o.speed);
   problem.add_periodicity(leg_swap_periodicity(o.periodic_body));
   // Eq. 36: T_A[n = i] = T_B[N - i - 1] and T_B[n = i] = T_A[N - i - 1], i = 1..5, kept to
   // i < N - i - 1 so that no pair links a node with itself.
   const int N = o.problem.nodes;
-  constexpr int kStageU = PI::u(0) - 2 * nq;  // controls' position among the stage variables
   for (int i = 1; i <= o.transition_nodes && i < N - i - 1; ++i) {
-    problem.link_stage_variables(i, kStageU + T_ULA, N - i - 1, kStageU + T_ULB);
-    problem.link_stage_variables(i, kStageU + T_URA, N - i - 1, kStageU + T_URB);
-    problem.link_stage_variables(i, kStageU + T_ULB, N - i - 1, kStageU + T_ULA);
-    problem.link_stage_variables(i, kStageU + T_URB, N - i - 1, kStageU + T_URA);
+    problem.link(u(T_ULA), i, u(T_ULB), N - i - 1);
+    problem.link(u(T_URA), i, u(T_URB), N - i - 1);
+    problem.link(u(T_ULB), i, u(T_ULA), N - i - 1);
+    problem.link(u(T_URB), i, u(T_URA), N - i - 1);
   }
 
   // Initial conditions at n = 1 (5.3.1): x_b = 0, feet x <= 0.05 m; the deflections and foot
   // heights of o.start, or of the generic rule (see GaitOptions::start).
-  problem.fix_initial_state(XB, 0.0);
+  problem.fix_initial(q(XB), 0.0);
   const std::optional<collo::contact::Schedule>* schedules[2] = {&o.problem.schedule_a,
                                                                  &o.problem.schedule_b};
   const LegIndex legs[2] = {kLegA, kLegB};
-  const auto foot_of = [k](const LegIndex& leg) {
-    return [k, leg](const auto& pt, auto& g) {
-      const auto& q = pt.q;
-      g = k.foot(q[XB], q[YB], q[leg.ur], q[leg.lr], q[leg.deflection]);
-    };
+  const auto foot = [k](const auto& xb, const auto& yb, const auto& ur, const auto& lr,
+                        const auto& d) {
+    using S = std::decay_t<decltype(xb)>;
+    const Kinematics::Vector2<S> position = k.foot(xb, yb, ur, lr, d);
+    return position;
   };
   const auto foot_reads = [](const LegIndex& leg) {
-    return std::array<int, 5>{PI::q(XB), PI::q(YB), PI::q(leg.ur), PI::q(leg.lr),
-                              PI::q(leg.deflection)};
+    return collo::reads(q(XB), q(YB), q(leg.ur), q(leg.lr), q(leg.deflection));
   };
   for (int l = 0; l < 2; ++l) {
     const LegIndex leg = legs[l];
     const bool starts_in_contact = *schedules[l] && (**schedules[l])[1];
     const bool zero_deflection = o.start ? o.start->zero_deflection[l] : !starts_in_contact;
     if (zero_deflection) {
-      problem.fix_initial_state(leg.deflection, 0.0);
-      problem.fix_initial_state(nq + leg.deflection, 0.0);
+      problem.fix_initial(q(leg.deflection), 0.0);
+      problem.fix_initial(qd(leg.deflection), 0.0);
     }
     const double clearance = o.start                               ? o.start->min_height[l]
                              : *schedules[l] && !starts_in_contact ? o.flight_clearance
                                                                    : -inf;
-    problem.add_path_constraint<2>(foot_of(leg), Eigen::Vector2d(-inf, clearance),
-                                   Eigen::Vector2d(o.start_foot_x, inf), foot_reads(leg),
-                                   collo::NodeRange::only(0));
+    problem.add_path_constraint(foot_reads(leg), foot, Eigen::Vector2d(-inf, clearance),
+                                Eigen::Vector2d(o.start_foot_x, inf), collo::NodeRange::only(0));
   }
   for (const Clearance& c : o.clearances) {
     COLLO_CHECK(c.foot == 0 || c.foot == 1, "clearance foot is " << c.foot << " (expected 0 or 1)");
@@ -235,12 +233,11 @@ inline Problem make_gait(const Model& model, const GaitOptions& o, Cost cost) {
     const int first = static_cast<int>(std::floor(c.first * N)) + 1;
     const int last = static_cast<int>(std::ceil(c.last * N)) - 1;
     if (first > last) continue;
-    problem.add_path_constraint<2>(foot_of(legs[c.foot]), Eigen::Vector2d(-inf, c.height),
-                                   Eigen::Vector2d(inf, inf), foot_reads(legs[c.foot]),
-                                   collo::NodeRange{first, last});
+    problem.add_path_constraint(foot_reads(legs[c.foot]), foot, Eigen::Vector2d(-inf, c.height),
+                                Eigen::Vector2d(inf, inf), collo::NodeRange{first, last});
   }
-  problem.bound_state(YB, o.min_body_height,
-                      p.boom_pivot_height + p.boom_valid_fraction * p.boom_radius_y);
+  problem.bound(q(YB), o.min_body_height,
+                p.boom_pivot_height + p.boom_valid_fraction * p.boom_radius_y);
 
   problem.set_guess(kinematic_guess(model, o));
   return problem;

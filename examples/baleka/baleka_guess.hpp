@@ -16,6 +16,7 @@
 #include <collo/contact/complementarity.hpp>
 
 #include "baleka_pose.hpp"
+#include "baleka_problem.hpp"
 
 namespace baleka {
 
@@ -92,7 +93,7 @@ collo::Solution guess_from_paths(const Model& model, double T, const Body& body,
   collo::Solution g;
   g.t = Eigen::VectorXd::LinSpaced(M + 1, 0.0, T);
   g.x = Eigen::MatrixXd::Zero(M + 1, 2 * nq);
-  g.stage = Eigen::MatrixXd::Zero(M + 1, nq + Model::nu + Model::nf + Model::na);
+  g.stage = Eigen::MatrixXd::Zero(M + 1, Problem::nw);
   const LegIndex legs[2] = {kLegA, kLegB};
   for (int i = 0; i <= M; ++i) {
     const double s = static_cast<double>(i) / M;
@@ -114,7 +115,7 @@ collo::Solution guess_from_paths(const Model& model, double T, const Body& body,
     }
     for (int l = 0; l < 2; ++l)
       if ((*schedules[l])[node])
-        g.stage(i, nq + Model::nu + (l == 0 ? GRF_A : GRF_B)) =
+        g.stage(i, stage_column(collo::var::f(l == 0 ? GRF_A : GRF_B))) =
             p.total_mass() * p.gravity / in_contact;
   }
   const double dt = T / M;

@@ -4,4 +4,4 @@
 
 #include "baleka_problem.hpp"
 
-template class collo::OptimalControlProblem<baleka::Policy>;
+template class collo::OptimalControlProblem<baleka::Policy, baleka::SlacksA, baleka::SlacksB>;

@@ -406,7 +406,7 @@ inline StagedResult decelerate(const Eigen::VectorXd& gait_end, bool a_ends_in_c
         const collo::NodeRange last_fifth = collo::NodeRange::from(static_cast<int>(0.8 * N) + 1);
         const double inf = std::numeric_limits<double>::infinity();
         for (int i = 0; i < nq; ++i)
-          problem.bound_state(nq + i, 0.0, i == XB ? inf : 0.0, last_fifth);
+          problem.bound(collo::var::qd(i), 0.0, i == XB ? inf : 0.0, last_fifth);
         return problem;
       },
       guess, t, ipopt);

@@ -206,8 +206,9 @@ inline Metrics metrics_of(const Model& model, const collo::Solution& s) {
     const double h = s.t[kn] - s.t[(n - 1) * K];
     m.torque_cost += h * s.u.row(kn).squaredNorm() / (p.gravity * p.total_mass());
     for (int point = kn - K + 1; point <= kn; ++point)
-      for (int foot_aux : {AUX_A, AUX_B})
-        for (int j = 2; j < 6; ++j) m.penalty_cost += 1e3 * gp_max * a(point, foot_aux + j);
+      for (const auto& slacks : {SlacksA::all(), SlacksB::all()})
+        for (int j = 2; j < 6; ++j)
+          m.penalty_cost += 1e3 * gp_max * s.stage(point, stage_column(slacks[j]));
   }
   const collo::contact::Schedule ca = contact_of(model, s, 0), cb = contact_of(model, s, 1);
   for (int n = 1; n <= N; ++n) m.flight = m.flight || (!ca[n] && !cb[n]);

@@ -10,7 +10,8 @@
 // by the connection force lambda (eqs. 10, 27); the foot is rigid on LR and slides by D.
 //
 // u = [T_ULA, T_URA, T_ULB, T_URB] (eq. 9); f = [lambda_A (x, y), lambda_B (x, y), GRF_A (y, x+,
-// x-), GRF_B (y, x+, x-)]; a = [V+, V-, GP_contact, GP_friction, GP_slip+, GP_slip-] per foot.
+// x-), GRF_B (y, x+, x-)]. The contact model's own variables (slip speeds and penalties) are not
+// the model's: they are blocks the problem declares (baleka_problem.hpp).
 
 #include <collo/contact/complementarity.hpp>
 #include <collo/mechanics/lagrangian_system.hpp>
@@ -33,9 +34,6 @@ inline constexpr int T_ULA = 0, T_URA = 1, T_ULB = 2, T_URB = 3;
 // Forces.
 inline constexpr int LAMBDA_AX = 0, LAMBDA_AY = 1, LAMBDA_BX = 2, LAMBDA_BY = 3;
 inline constexpr int GRF_A = 4, GRF_B = 7;  ///< + 0: y, + 1: x+, + 2: x-
-// Auxiliary variables.
-inline constexpr int AUX_A = 0,
-                     AUX_B = 6;  ///< + 0: V+, 1: V-, 2..5: GP contact, friction, slip+, slip-
 
 /// Planar kinematics of one leg, templated over the scalar.
 struct Kinematics {
@@ -111,7 +109,7 @@ struct Kinematics {
 /// The Lagrangian description: bodies, boom, rotors, springs, dampers, motors, forces.
 class Model {
  public:
-  static constexpr int nq = 12, nu = 4, nf = 10, na = 12;
+  static constexpr int nq = 12, nu = 4, nf = 10;
 
   Model() : Model(Parameters{}) {}
   explicit Model(Parameters parameters) : k_{parameters} { parameters.validate(); }
@@ -239,11 +237,12 @@ class Model {
                               T_URB, LAMBDA_BX, GRF_B>());
   }
 
-  /// Foot position of leg A or B as a contact point for collo::contact.
-  template <int UR, int LR, int D>
-  auto foot_contact(collo::contact::Indices index) const {
-    return collo::contact::point<XB, YB, UR, LR, D>(
-        [k = k_](const auto& c, auto& out) { out = k.foot(c[0], c[1], c[2], c[3], c[4]); }, index);
+  /// Foot position of leg A or B as contact point S for collo::contact, its force at grf in f.
+  template <int S, int UR, int LR, int D>
+  auto foot_contact(int grf) const {
+    return collo::contact::point<S, XB, YB, UR, LR, D>(
+        [k = k_](const auto& c, auto& out) { out = k.foot(c[0], c[1], c[2], c[3], c[4]); },
+        {grf, grf + 1, grf + 2});
   }
 
  private:

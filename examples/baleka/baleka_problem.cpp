@@ -8,52 +8,56 @@ namespace baleka {
 namespace detail {
 namespace {
 
-template <class LegT>
-void add_leg_constraints(Problem& problem, const Kinematics& k, const LegT& leg, int t_ul, int t_ur,
-                         bool closure_at_start) {
+using collo::Reads;
+using namespace collo::var;
+
+void add_leg_constraints(Problem& problem, const Kinematics& k, const LegIndex& leg, int t_ul,
+                         int t_ur, bool closure_at_start) {
   const Parameters& p = k.p;
   const double inf = std::numeric_limits<double>::infinity();
   // Closed chain (eq. 27): CP_right - CP_left = 0, at every point.
-  problem.add_path_constraint<2>(
-      [k, leg](const auto& pt, auto& g) {
-        const auto& q = pt.q;
-        g = k.ankle_right(q[XB], q[YB], q[leg.ur], q[leg.lr]) -
-            k.ankle_left(q[XB], q[YB], q[leg.ul], q[leg.ll]);
+  problem.add_path_constraint(
+      collo::reads(q(XB), q(YB), q(leg.ul), q(leg.ll), q(leg.ur), q(leg.lr)),
+      [k](const auto& xb, const auto& yb, const auto& ul, const auto& ll, const auto& ur,
+          const auto& lr) {
+        using S = std::decay_t<decltype(xb)>;
+        const Kinematics::Vector2<S> gap =
+            k.ankle_right(xb, yb, ur, lr) - k.ankle_left(xb, yb, ul, ll);
+        return gap;
       },
-      Eigen::Vector2d::Zero(), Eigen::Vector2d::Zero(),
-      std::array<int, 6>{PI::q(XB), PI::q(YB), PI::q(leg.ul), PI::q(leg.ll), PI::q(leg.ur),
-                         PI::q(leg.lr)},
+      Eigen::Vector2d::Zero().eval(), Eigen::Vector2d::Zero().eval(),
       closure_at_start ? collo::NodeRange::all() : collo::NodeRange::from(1));
   // Knee angles within [10, 170] deg.
-  problem.add_path_constraint<2>(
-      [k, leg](const auto& pt, auto& g) {
-        g[0] = k.knee_left_angle(pt.q[leg.ul], pt.q[leg.ll]);
-        g[1] = k.knee_right_angle(pt.q[leg.ur], pt.q[leg.lr]);
+  problem.add_path_constraint(
+      collo::reads(q(leg.ul), q(leg.ll), q(leg.ur), q(leg.lr)),
+      [k](const auto& ul, const auto& ll, const auto& ur, const auto& lr) {
+        using S = std::decay_t<decltype(ul)>;
+        return Kinematics::Vector2<S>(k.knee_left_angle(ul, ll), k.knee_right_angle(ur, lr));
       },
-      Eigen::Vector2d::Constant(p.knee_min), Eigen::Vector2d::Constant(p.knee_max),
-      std::array<int, 4>{PI::q(leg.ul), PI::q(leg.ll), PI::q(leg.ur), PI::q(leg.lr)});
+      Eigen::Vector2d::Constant(p.knee_min).eval(), Eigen::Vector2d::Constant(p.knee_max).eval());
   // Foot below body (eq. 28).
-  problem.add_path_constraint<1>(
-      [k, leg](const auto& pt, auto& g) {
-        const auto& q = pt.q;
-        g[0] = k.foot(q[XB], q[YB], q[leg.ur], q[leg.lr], q[leg.deflection])[1] - q[YB];
+  problem.add_path_constraint(
+      collo::reads(q(XB), q(YB), q(leg.ur), q(leg.lr), q(leg.deflection)),
+      [k](const auto& xb, const auto& yb, const auto& ur, const auto& lr, const auto& d) {
+        using S = std::decay_t<decltype(xb)>;
+        return S(k.foot(xb, yb, ur, lr, d)[1] - yb);
       },
-      collo::Vector<double, 1>(-inf), collo::Vector<double, 1>(0.0),
-      std::array<int, 5>{PI::q(XB), PI::q(YB), PI::q(leg.ur), PI::q(leg.lr),
-                         PI::q(leg.deflection)});
+      -inf, 0.0);
   // Motor line (eqs. 20-22). With a negative slope, T <= slope w + T_stall binds only for w >= 0
   // and T >= slope w - T_stall only for w < 0 (|T| <= 30 < T_stall covers the other sides), so
   // both hold as smooth linear inequalities everywhere.
   const double slope = p.torque_speed_slope(), stall = p.stall_torque();
-  for (const std::pair<int, int>& motor : {std::pair{t_ul, leg.ul}, std::pair{t_ur, leg.ur}}) {
-    const int u = motor.first, coordinate = motor.second;
-    problem.add_path_constraint<1>(
-        [slope, u, coordinate](const auto& pt, auto& g) {
-          g[0] = pt.u[u] - slope * pt.qd[coordinate];
-        },
-        collo::Vector<double, 1>(-stall), collo::Vector<double, 1>(stall),
-        std::array<int, 2>{PI::u(u), PI::qd(coordinate)});
-  }
+  for (const std::pair<int, int>& motor : {std::pair{t_ul, leg.ul}, std::pair{t_ur, leg.ur}})
+    problem.add_path_constraint(
+        collo::reads(u(motor.first), qd(motor.second)),
+        [slope](const auto& torque, const auto& rate) { return torque - slope * rate; }, -stall,
+        stall);
+}
+
+/// The downward speed of a leg's foot, over [q, qd] of its five coordinates.
+Reads<10> foot_speed_reads(const LegIndex& leg) {
+  return collo::reads(q(XB), q(YB), q(leg.ur), q(leg.lr), q(leg.deflection), qd(XB), qd(YB),
+                      qd(leg.ur), qd(leg.lr), qd(leg.deflection));
 }
 }  // namespace
 }  // namespace detail
@@ -70,14 +74,15 @@ Problem make_problem(const Model& model, const ProblemOptions& o) {
   const Kinematics& k = model.kinematics();
 
   // Boom model range (appendix A's pitch arcsine; x_b is an arc length, unbounded), deflections.
-  problem.bound_state(YB, p.boom_pivot_height - p.boom_valid_fraction * p.boom_radius_y,
-                      p.boom_pivot_height + p.boom_valid_fraction * p.boom_radius_y);
+  using namespace collo::var;
+  problem.bound(q(YB), p.boom_pivot_height - p.boom_valid_fraction * p.boom_radius_y,
+                p.boom_pivot_height + p.boom_valid_fraction * p.boom_radius_y);
   for (const LegIndex& leg : {kLegA, kLegB})
-    problem.bound_state(leg.deflection, -p.max_deflection, p.max_deflection);
-  problem.bound_controls(Eigen::VectorXd::Constant(4, -p.torque_limit),
-                         Eigen::VectorXd::Constant(4, p.torque_limit));
+    problem.bound(q(leg.deflection), -p.max_deflection, p.max_deflection);
+  problem.bound_controls(collo::Vector<double, Model::nu>::Constant(-p.torque_limit),
+                         collo::Vector<double, Model::nu>::Constant(p.torque_limit));
   for (int i : {LAMBDA_AX, LAMBDA_AY, LAMBDA_BX, LAMBDA_BY})
-    problem.bound_force(i, -p.max_force(), p.max_force());
+    problem.bound(f(i), -p.max_force(), p.max_force());
 
   detail::add_leg_constraints(problem, k, kLegA, T_ULA, T_URA, o.closure_at_start);
   detail::add_leg_constraints(problem, k, kLegB, T_ULB, T_URB, o.closure_at_start);
@@ -97,7 +102,7 @@ Problem make_problem(const Model& model, const ProblemOptions& o) {
   o.touchdown.check();
   if (std::isfinite(o.touchdown.max_grf_rate))
     for (int grf : {GRF_A, GRF_B})
-      collo::add_rate_limit(problem, Model::nq + Model::nu + grf, o.touchdown.max_grf_rate);
+      collo::add_rate_limit(problem, f(grf), o.touchdown.max_grf_rate);
   if (std::isfinite(o.touchdown.max_foot_speed)) {
     COLLO_CHECK(o.schedule_a && o.schedule_b,
                 "a touchdown foot-speed limit needs both feet's contact orders (complementarity "
@@ -106,19 +111,24 @@ Problem make_problem(const Model& model, const ProblemOptions& o) {
         {&kLegA, &*o.schedule_a}, {&kLegB, &*o.schedule_b}};
     for (const auto& [leg_ptr, schedule] : feet) {
       const LegIndex leg = *leg_ptr;
-      const auto foot_speed = [k, leg](const auto& pt, auto& g) {
-        g[0] = k.foot_vertical_speed(leg, pt.q, pt.qd);
+      // foot_vertical_speed indexes q and qd by coordinate: place the reads there.
+      const auto foot_speed = [k, leg](const auto&... values) {
+        const std::array z{values...};
+        using S = typename decltype(z)::value_type;
+        std::array<S, Model::nq> qs{}, rates{};
+        const int coordinates[5] = {XB, YB, leg.ur, leg.lr, leg.deflection};
+        for (int i = 0; i < 5; ++i) {
+          qs[coordinates[i]] = z[i];
+          rates[coordinates[i]] = z[5 + i];
+        }
+        return S(k.foot_vertical_speed(leg, qs, rates));
       };
       for (int n = 2; n <= o.nodes; ++n)
         if ((*schedule)[n] && !(*schedule)[n - 1])
-          problem.add_path_constraint<1>(
-              foot_speed, collo::Vector<double, 1>(-o.touchdown.max_foot_speed),
-              collo::Vector<double, 1>(std::numeric_limits<double>::infinity()),
-              std::array<int, 10>{detail::PI::q(XB), detail::PI::q(YB), detail::PI::q(leg.ur),
-                                  detail::PI::q(leg.lr), detail::PI::q(leg.deflection),
-                                  detail::PI::qd(XB), detail::PI::qd(YB), detail::PI::qd(leg.ur),
-                                  detail::PI::qd(leg.lr), detail::PI::qd(leg.deflection)},
-              collo::NodeRange::only(n - 1));
+          problem.add_path_constraint(detail::foot_speed_reads(leg), foot_speed,
+                                      -o.touchdown.max_foot_speed,
+                                      std::numeric_limits<double>::infinity(),
+                                      collo::NodeRange::only(n - 1));
     }
   }
 
@@ -129,13 +139,12 @@ Problem make_problem(const Model& model, const ProblemOptions& o) {
   problem.piecewise_constant_controls();
   if (o.cost == Cost::penalty_and_torque) {
     const double scale = 1.0 / (p.gravity * p.total_mass());
-    problem.add_integral_cost(
-        [scale](const auto& pt) {
-          return scale *
-                 (pt.u[0] * pt.u[0] + pt.u[1] * pt.u[1] + pt.u[2] * pt.u[2] + pt.u[3] * pt.u[3]);
+    problem.add_cost(collo::IntegralCost(
+        collo::reads(u(0), u(1), u(2), u(3)),
+        [scale](const auto& u0, const auto& u1, const auto& u2, const auto& u3) {
+          return scale * (u0 * u0 + u1 * u1 + u2 * u2 + u3 * u3);
         },
-        std::array<int, 4>{detail::PI::u(0), detail::PI::u(1), detail::PI::u(2), detail::PI::u(3)},
-        Problem::Quadrature::node_points);
+        collo::Quadrature::node_points));
   }
   return problem;
 }

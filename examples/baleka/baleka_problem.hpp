@@ -18,7 +18,10 @@
 
 namespace baleka {
 
-using Problem = collo::OptimalControlProblem<Policy>;
+/// The feet's contact slacks are the contact model's own blocks, one per foot.
+using SlacksA = collo::contact::Slacks<0>;
+using SlacksB = collo::contact::Slacks<1>;
+using Problem = collo::OptimalControlProblem<Policy, SlacksA, SlacksB>;
 
 enum class Cost { penalty, penalty_and_torque };
 
@@ -58,20 +61,15 @@ struct ProblemOptions {
   TouchdownLimits touchdown{};
 };
 
-namespace detail {
-using PI = collo::PointIndex<Policy>;
-
-inline collo::contact::Indices foot_indices(int grf, int aux) {
-  return {grf, grf + 1, grf + 2, aux, aux + 1, aux + 2, aux + 3, aux + 4, aux + 5};
-}
-}  // namespace detail
+/// The column of a stage variable (a control, force or slack) in a Solution's `stage`.
+inline int stage_column(const collo::Variable& v) { return Problem::position(v) - 2 * Model::nq; }
 
 /// Contact points of the two feet, for collo::contact.
 inline auto foot_a(const Model& m) {
-  return m.foot_contact<kLegA.ur, kLegA.lr, kLegA.deflection>(detail::foot_indices(GRF_A, AUX_A));
+  return m.foot_contact<0, kLegA.ur, kLegA.lr, kLegA.deflection>(GRF_A);
 }
 inline auto foot_b(const Model& m) {
-  return m.foot_contact<kLegB.ur, kLegB.lr, kLegB.deflection>(detail::foot_indices(GRF_B, AUX_B));
+  return m.foot_contact<1, kLegB.ur, kLegB.lr, kLegB.deflection>(GRF_B);
 }
 
 /// The problem with every bound, constraint and cost of section 5.1; boundary conditions are
@@ -83,4 +81,5 @@ Problem make_problem(const Model& model, const ProblemOptions& o);
 // The problem type is instantiated once, in baleka_instantiation.cpp: every other translation
 // unit that includes this header (the program, its tests, bench_baleka) skips the model's
 // derivatives, about 30 s of compile time each (docs/benchmarks.md, "Build and test time").
-extern template class collo::OptimalControlProblem<baleka::Policy>;
+extern template class collo::OptimalControlProblem<baleka::Policy, baleka::SlacksA,
+                                                   baleka::SlacksB>;

@@ -68,23 +68,24 @@ inline Problem make_task(const Model& model, Task task, ProblemOptions options) 
   problem.fix_initial_state(x0);
   problem.guess_linear(x0, x0);
   if (!setup.torque_free)
-    problem.bound_controls(Eigen::VectorXd::Zero(4), Eigen::VectorXd::Zero(4));
+    problem.bound_controls(collo::Vector<double, Model::nu>::Zero(),
+                           collo::Vector<double, Model::nu>::Zero());
 
   if (task == Task::leg_rotation) {
     // Terminal requirement of 5.2.3: PF_xA < -0.05 m and PF_xB > 0.05 m.
     const Kinematics k = model.kinematics();
-    using PI = collo::PointIndex<Policy>;
+    using namespace collo::var;
     const double inf = std::numeric_limits<double>::infinity();
-    problem.add_final_constraint<2>(
-        [k](const auto& pt, auto& g) {
-          const auto& q = pt.q;
-          g[0] = k.foot(q[XB], q[YB], q[kLegA.ur], q[kLegA.lr], q[kLegA.deflection])[0];
-          g[1] = k.foot(q[XB], q[YB], q[kLegB.ur], q[kLegB.lr], q[kLegB.deflection])[0];
+    problem.add_final_constraint(
+        collo::reads(q(XB), q(YB), q(kLegA.ur), q(kLegA.lr), q(kLegA.deflection), q(kLegB.ur),
+                     q(kLegB.lr), q(kLegB.deflection)),
+        [k](const auto& xb, const auto& yb, const auto& ur_a, const auto& lr_a, const auto& d_a,
+            const auto& ur_b, const auto& lr_b, const auto& d_b) {
+          using S = std::decay_t<decltype(xb)>;
+          return Kinematics::Vector2<S>(k.foot(xb, yb, ur_a, lr_a, d_a)[0],
+                                        k.foot(xb, yb, ur_b, lr_b, d_b)[0]);
         },
-        Eigen::Vector2d(-inf, 0.05), Eigen::Vector2d(-0.05, inf),
-        std::array<int, 8>{PI::q(XB), PI::q(YB), PI::q(kLegA.ur), PI::q(kLegA.lr),
-                           PI::q(kLegA.deflection), PI::q(kLegB.ur), PI::q(kLegB.lr),
-                           PI::q(kLegB.deflection)});
+        Eigen::Vector2d(-inf, 0.05), Eigen::Vector2d(-0.05, inf));
   }
   return problem;
 }

@@ -37,7 +37,7 @@ void check_gait(const baleka::GaitOptions& o, const collo::Solution& s) {
         Approx(o.speed).epsilon(1e-6));
   // Eq. 35: each leg's start is the other leg's end.
   for (const auto& [first, end] : baleka::leg_swap_periodicity())
-    CHECK(s.x(0, first) == Approx(s.x(last, end)).margin(1e-6));
+    CHECK(s.values(first)[0] == Approx(s.values(end)[last]).margin(1e-6));
   const double slope = p.torque_speed_slope(), stall = p.stall_torque();
   const baleka::Kinematics& k = model.kinematics();
   const int motors[4] = {baleka::kLegA.ul, baleka::kLegA.ur, baleka::kLegB.ul, baleka::kLegB.ur};
@@ -354,7 +354,7 @@ TEST_CASE("Baleka touchdown metrics on a stance computed by hand", "[baleka][met
   s.nq = nq;
   s.nu = Model::nu;
   s.nf = Model::nf;
-  s.na = Model::na;
+  s.na = baleka::Problem::Layout::na;
   s.t = Eigen::VectorXd::LinSpaced(11, 0.0, 0.04);
   const Eigen::VectorXd rest = baleka::rest_state(m.kinematics(), 0.0, 0.5, 0.0, 0.2);
   s.x = rest.transpose().replicate(11, 1);
