@@ -362,7 +362,7 @@ TEST_CASE("Baleka touchdown metrics on a stance computed by hand", "[baleka][met
   s.u = Eigen::MatrixXd::Zero(11, Model::nu);
   s.node.assign(11, 0);
   for (int k = 1; k <= 10; ++k) s.node[k] = k;
-  s.stage = Eigen::MatrixXd::Zero(11, nq + Model::nu + Model::nf + Model::na);
+  s.stage = Eigen::MatrixXd::Zero(11, baleka::Problem::nw);
   const int grf_a = nq + Model::nu + baleka::GRF_A;
   s.stage(4, grf_a) = 800;
   s.stage(5, grf_a) = 200;
