@@ -10,7 +10,7 @@
 // time variable, so each side is one linear row even on a variable mesh. Use it for an actuator's
 // slew rate or a contact force's loading rate:
 //
-//   collo::add_rate_limit(problem, collo::PointIndex<Policy>::f(GRF_Y) - 2 * nq, 4e4);
+//   collo::add_rate_limit(problem, collo::var::f(GRF_Y), 4e4);
 //
 // Point 0 has no stage variables (Radau IIA has no collocation point at t = 0), so the first
 // point's value is not limited against anything.
