@@ -2,12 +2,15 @@
 #pragma once
 // collo: header-only direct-collocation trajectory optimisation.
 //
-// This umbrella header includes every public header that needs only Eigen. The solver backends
+// This umbrella header includes every public header that needs only Eigen (and the threads of
+// collo/multistart.hpp; tests/collo_header.test.cpp uses a symbol of each). The solver backends
 // are opt-in: include collo/solvers/ipopt.hpp (target collo::ipopt) or collo/solvers/nlopt.hpp
-// (target collo::nlopt) yourself.
+// (target collo::nlopt) yourself; each brings its options header, and collo/solvers/isolated.hpp
+// runs either in a child process.
 
 #include "collo/ad/derivatives.hpp"
 #include "collo/ad/jet.hpp"
+#include "collo/contact/complementarity.hpp"
 #include "collo/costs/control_effort.hpp"
 #include "collo/costs/final_time.hpp"
 #include "collo/costs/integral.hpp"
@@ -16,7 +19,11 @@
 #include "collo/integrators/integrator.hpp"
 #include "collo/integrators/radau_iia.hpp"
 #include "collo/model/policy.hpp"
+#include "collo/multistart.hpp"
 #include "collo/solution.hpp"
+#include "collo/trajectory/resample.hpp"
+#include "collo/trajectory/stitch.hpp"
+#include "collo/trajectory/trajectory.hpp"
 #include "collo/transcription/mesh.hpp"
 #include "collo/transcription/node_range.hpp"
 #include "collo/transcription/problem.hpp"
