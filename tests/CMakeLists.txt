@@ -39,7 +39,7 @@ function(collo_add_test)
 endfunction()
 
 collo_add_test(NAME ad SOURCES ad/jet.test.cpp ad/derivatives.test.cpp ad/hessian_jet.test.cpp)
-collo_add_test(NAME core SOURCES collo_header.test.cpp)
+collo_add_test(NAME core SOURCES error.test.cpp collo_header.test.cpp)
 collo_add_test(NAME integrators SOURCES integrators/radau_iia.test.cpp)
 collo_add_test(NAME transcription SOURCES transcription/derivatives.test.cpp
   transcription/bad_input.test.cpp transcription/structured_dynamics.test.cpp

@@ -8,6 +8,7 @@
 
 #include <filesystem>
 #include <fstream>
+#include <source_location>
 #include <string>
 #include <system_error>
 
@@ -16,13 +17,14 @@
 namespace collo {
 
 template <class Write>
-void write_atomically(const std::string& path, Write&& write) {
+void write_atomically(const std::string& path, Write&& write,
+                      std::source_location where = std::source_location::current()) {
   const std::string tmp = path + ".tmp";
   std::error_code ec;
   bool written = false;
   try {
     std::ofstream out(tmp);
-    COLLO_CHECK(out.good(), "cannot open '" << tmp << "' for writing");
+    COLLO_CHECK_AT(where, out.good(), "cannot open '" << tmp << "' for writing");
     write(static_cast<std::ostream&>(out));
     out.flush();
     written = out.good();
@@ -32,13 +34,13 @@ void write_atomically(const std::string& path, Write&& write) {
   }
   if (!written) {
     std::filesystem::remove(tmp, ec);
-    COLLO_CHECK(false, "failed writing '" << tmp << "'");
+    COLLO_CHECK_AT(where, false, "failed writing '" << tmp << "'");
   }
   std::filesystem::rename(tmp, path, ec);
   if (ec) {
     const std::string reason = ec.message();
     std::filesystem::remove(tmp, ec);
-    COLLO_CHECK(false, "cannot rename '" << tmp << "' to '" << path << "': " << reason);
+    COLLO_CHECK_AT(where, false, "cannot rename '" << tmp << "' to '" << path << "': " << reason);
   }
 }
 

@@ -27,6 +27,7 @@
 #include <limits>
 #include <optional>
 #include <random>
+#include <source_location>
 #include <string>
 #include <system_error>
 #include <thread>
@@ -49,8 +50,9 @@ constexpr std::uint64_t splitmix64(std::uint64_t& state) noexcept {
 
 /// The seed of restart `index`: output number index + 1 of splitmix64 started at base_seed, so
 /// nearby base seeds or indices still give unrelated seeds.
-inline std::uint64_t restart_seed(std::uint64_t base_seed, int index) {
-  COLLO_CHECK(index >= 0, "restart index is " << index << " (expected >= 0)");
+inline std::uint64_t restart_seed(std::uint64_t base_seed, int index,
+                                  std::source_location where = std::source_location::current()) {
+  COLLO_CHECK_AT(where, index >= 0, "restart index is " << index << " (expected >= 0)");
   // splitmix64's state advances by a constant, so output k is reached without k - 1 steps.
   std::uint64_t state = base_seed + static_cast<std::uint64_t>(index) * 0x9e3779b97f4a7c15ULL;
   return splitmix64(state);
@@ -70,9 +72,11 @@ class UniformRandom {
   double next() { return static_cast<double>(engine_() >> 11) * 0x1.0p-53; }
 
   /// In [lo, hi); lo itself when lo == hi. Always uses one output of the engine.
-  double uniform(double lo, double hi) {
-    COLLO_CHECK(std::isfinite(lo) && std::isfinite(hi) && lo <= hi && std::isfinite(hi - lo),
-                "uniform range [" << lo << ", " << hi << ") (expected finite, lo <= hi)");
+  double uniform(double lo, double hi,
+                 std::source_location where = std::source_location::current()) {
+    COLLO_CHECK_AT(where,
+                   std::isfinite(lo) && std::isfinite(hi) && lo <= hi && std::isfinite(hi - lo),
+                   "uniform range [" << lo << ", " << hi << ") (expected finite, lo <= hi)");
     const double r = lo + (hi - lo) * next();
     if (lo == hi) return lo;
     return r < hi ? r : std::nextafter(hi, lo);  // lo + (hi - lo) * u can round up to hi
@@ -95,29 +99,31 @@ struct PerturbRange {
 /// `center` with the listed coordinates drawn at random (in the order of `ranges`, one draw each
 /// from UniformRandom(seed)); the other coordinates are copied unchanged.
 inline Eigen::VectorXd perturb(const Eigen::VectorXd& center,
-                               const std::vector<PerturbRange>& ranges, std::uint64_t seed) {
+                               const std::vector<PerturbRange>& ranges, std::uint64_t seed,
+                               std::source_location where = std::source_location::current()) {
   Eigen::VectorXd out = center;
   std::vector<bool> seen(center.size(), false);
   UniformRandom random(seed);
   for (std::size_t j = 0; j < ranges.size(); ++j) {
     const PerturbRange& r = ranges[j];
-    COLLO_CHECK(r.index >= 0 && r.index < center.size(), "ranges[" << j << "].index is " << r.index
-                                                                   << " (expected 0 .. "
-                                                                   << center.size() - 1 << ")");
-    COLLO_CHECK(!seen[r.index],
-                "ranges[" << j << "].index " << r.index << " is listed twice (expected once)");
+    COLLO_CHECK_AT(where, r.index >= 0 && r.index < center.size(),
+                   "ranges[" << j << "].index is " << r.index << " (expected 0 .. "
+                             << center.size() - 1 << ")");
+    COLLO_CHECK_AT(where, !seen[r.index],
+                   "ranges[" << j << "].index " << r.index << " is listed twice (expected once)");
     seen[r.index] = true;
-    COLLO_CHECK(
-        std::isfinite(r.half_width) && r.half_width >= 0,
+    COLLO_CHECK_AT(
+        where, std::isfinite(r.half_width) && r.half_width >= 0,
         "ranges[" << j << "].half_width is " << r.half_width << " (expected finite and >= 0)");
     const double c = center[r.index];
-    COLLO_CHECK(std::isfinite(c),
-                "center[" << r.index << "] is " << c << " (expected finite, it is perturbed)");
+    COLLO_CHECK_AT(where, std::isfinite(c),
+                   "center[" << r.index << "] is " << c << " (expected finite, it is perturbed)");
     const double lo = std::max(c - r.half_width, r.lo), hi = std::min(c + r.half_width, r.hi);
-    COLLO_CHECK(lo <= hi, "ranges[" << j << "] (index " << r.index << "): [" << c - r.half_width
-                                    << ", " << c + r.half_width << "] does not meet the bounds ["
-                                    << r.lo << ", " << r.hi << "]");
-    out[r.index] = random.uniform(lo, hi);
+    COLLO_CHECK_AT(where, lo <= hi,
+                   "ranges[" << j << "] (index " << r.index << "): [" << c - r.half_width << ", "
+                             << c + r.half_width << "] does not meet the bounds [" << r.lo << ", "
+                             << r.hi << "]");
+    out[r.index] = random.uniform(lo, hi, where);
   }
   return out;
 }
@@ -139,14 +145,15 @@ struct RestartResult {
 /// f runs concurrently and must not share mutable state between calls. An exception from one call
 /// is recorded in its result (the other calls go on). Results are in index order.
 template <class F>
-auto run_restarts(int count, std::uint64_t base_seed, int threads, F&& f) {
+auto run_restarts(int count, std::uint64_t base_seed, int threads, F&& f,
+                  std::source_location where = std::source_location::current()) {
   using R = std::decay_t<std::invoke_result_t<F&, int, std::uint64_t>>;
   static_assert(!std::is_void_v<R>, "run_restarts: f must return the restart's result");
-  COLLO_CHECK(count >= 0, "restart count is " << count << " (expected >= 0)");
+  COLLO_CHECK_AT(where, count >= 0, "restart count is " << count << " (expected >= 0)");
   std::vector<RestartResult<R>> results(count);
   for (int i = 0; i < count; ++i) {
     results[i].index = i;
-    results[i].seed = restart_seed(base_seed, i);
+    results[i].seed = restart_seed(base_seed, i, where);
   }
   if (threads <= 0) threads = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
   threads = std::min(threads, count);

@@ -18,6 +18,7 @@
 #include <filesystem>
 #include <fstream>
 #include <limits>
+#include <source_location>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -158,42 +159,47 @@ struct Solution {
   /// Writes t, node, x, u (and qdd, f for second-order policies) with a header row. Column names
   /// default to x0.., u0..; pass state_names/control_names to name them. Atomic.
   void write_csv(const std::string& path, const std::vector<std::string>& state_names = {},
-                 const std::vector<std::string>& control_names = {}) const {
-    COLLO_CHECK(state_names.empty() || static_cast<int>(state_names.size()) == x.cols(),
-                "state_names has size " << state_names.size() << " (expected " << x.cols() << ")");
-    COLLO_CHECK(
-        control_names.empty() || static_cast<int>(control_names.size()) == u.cols(),
+                 const std::vector<std::string>& control_names = {},
+                 std::source_location where = std::source_location::current()) const {
+    COLLO_CHECK_AT(
+        where, state_names.empty() || static_cast<int>(state_names.size()) == x.cols(),
+        "state_names has size " << state_names.size() << " (expected " << x.cols() << ")");
+    COLLO_CHECK_AT(
+        where, control_names.empty() || static_cast<int>(control_names.size()) == u.cols(),
         "control_names has size " << control_names.size() << " (expected " << u.cols() << ")");
-    write_atomically(path, [&](std::ostream& out) {
-      out.precision(17);
-      out << "t,node";
-      for (int i = 0; i < x.cols(); ++i) {
-        if (state_names.empty())
-          out << ",x" << i;
-        else
-          out << ',' << state_names[i];
-      }
-      for (int i = 0; i < u.cols(); ++i) {
-        if (control_names.empty())
-          out << ",u" << i;
-        else
-          out << ',' << control_names[i];
-      }
-      for (int i = 0; i < nq; ++i) out << ",qdd" << i;
-      for (int i = 0; i < nf; ++i) out << ",f" << i;
-      for (int i = 0; i < na; ++i) out << ",a" << i;
-      out << '\n';
-      const Eigen::MatrixXd accel = qdd(), f = forces(), aux = auxiliary();
-      for (int k = 0; k < t.size(); ++k) {
-        out << t[k] << ',' << node[k];
-        for (int i = 0; i < x.cols(); ++i) out << ',' << x(k, i);
-        for (int i = 0; i < u.cols(); ++i) out << ',' << u(k, i);
-        for (int i = 0; i < accel.cols(); ++i) out << ',' << accel(k, i);
-        for (int i = 0; i < f.cols(); ++i) out << ',' << f(k, i);
-        for (int i = 0; i < aux.cols(); ++i) out << ',' << aux(k, i);
-        out << '\n';
-      }
-    });
+    write_atomically(
+        path,
+        [&](std::ostream& out) {
+          out.precision(17);
+          out << "t,node";
+          for (int i = 0; i < x.cols(); ++i) {
+            if (state_names.empty())
+              out << ",x" << i;
+            else
+              out << ',' << state_names[i];
+          }
+          for (int i = 0; i < u.cols(); ++i) {
+            if (control_names.empty())
+              out << ",u" << i;
+            else
+              out << ',' << control_names[i];
+          }
+          for (int i = 0; i < nq; ++i) out << ",qdd" << i;
+          for (int i = 0; i < nf; ++i) out << ",f" << i;
+          for (int i = 0; i < na; ++i) out << ",a" << i;
+          out << '\n';
+          const Eigen::MatrixXd accel = qdd(), f = forces(), aux = auxiliary();
+          for (int k = 0; k < t.size(); ++k) {
+            out << t[k] << ',' << node[k];
+            for (int i = 0; i < x.cols(); ++i) out << ',' << x(k, i);
+            for (int i = 0; i < u.cols(); ++i) out << ',' << u(k, i);
+            for (int i = 0; i < accel.cols(); ++i) out << ',' << accel(k, i);
+            for (int i = 0; i < f.cols(); ++i) out << ',' << f(k, i);
+            for (int i = 0; i < aux.cols(); ++i) out << ',' << aux(k, i);
+            out << '\n';
+          }
+        },
+        where);
   }
 };
 

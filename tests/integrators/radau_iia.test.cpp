@@ -253,21 +253,23 @@ TEST_CASE("integrator_from_name names the bad string and what is accepted",
                                    "radau03", "Radau3", "BWE", "radau 3", "radau3x", "radau-1",
                                    "radau+2", " bwe", "radau99999999999999999999");
   CAPTURE(bad);
-  REQUIRE_THROWS_AS(collo::integrator_from_name(bad), std::invalid_argument);
+  REQUIRE_THROWS_AS(collo::integrator_from_name(bad), collo::Error);
   REQUIRE_THROWS_WITH(collo::integrator_from_name(bad), Contains("'" + bad + "'"));
   REQUIRE_THROWS_WITH(collo::integrator_from_name(bad),
                       Contains("expected bwe or radauK with K = 1..20"));
 }
 
-TEST_CASE("the rk4 message reads as documented", "[integrators][radau]") {
-  REQUIRE_THROWS_WITH(collo::integrator_from_name("rk4"),
-                      "unknown integrator 'rk4' (expected bwe or radauK with K = 1..20)");
+TEST_CASE("the rk4 message reads as documented, at the caller's line", "[integrators][radau]") {
+  const std::string expected =
+      "unknown integrator 'rk4' (expected bwe or radauK with K = 1..20) [radau_iia.test.cpp:" +
+      std::to_string(__LINE__ + 1) + "]";
+  REQUIRE_THROWS_WITH(collo::integrator_from_name("rk4"), expected);
 }
 
 TEST_CASE("radau_iia rejects stage counts out of range, naming the value", "[integrators][radau]") {
   const int K = GENERATE(0, -1, collo::radau_max_stages + 1);
   CAPTURE(K);
-  REQUIRE_THROWS_AS(collo::radau_iia(K), std::invalid_argument);
+  REQUIRE_THROWS_AS(collo::radau_iia(K), collo::Error);
   REQUIRE_THROWS_WITH(collo::radau_iia(K), Contains("K = " + std::to_string(K)));
   REQUIRE_THROWS_WITH(collo::radau_iia(K), Contains("1..20"));
 }

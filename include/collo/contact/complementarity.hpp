@@ -37,6 +37,7 @@
 #include <Eigen/Core>
 #include <array>
 #include <limits>
+#include <source_location>
 #include <vector>
 
 #include "collo/ad/hessian_jet.hpp"
@@ -223,16 +224,18 @@ std::array<int, 2 * Contact::m + 9> reads(const Contact& c) {
 
 /// Adds eqs. 23-26, the ground, the bounds and the penalty cost for one contact point.
 template <class Problem, class Contact>
-void add_complementarity(Problem& problem, const Options& options, const Contact& c) {
+void add_complementarity(Problem& problem, const Options& options, const Contact& c,
+                         std::source_location where = std::source_location::current()) {
   using Policy = std::decay_t<decltype(problem.policy())>;
   const Indices& ix = c.index;
   const double inf = std::numeric_limits<double>::infinity();
   for (int i : {ix.grf_y, ix.grf_x_pos, ix.grf_x_neg})
     problem.bound_force(i, 0.0, options.max_force);
-  COLLO_CHECK(options.max_penalty > 0 && options.max_slip_speed > 0 && options.friction > 0,
-              "contact options need max_penalty, max_slip_speed and friction > 0 (got "
-                  << options.max_penalty << ", " << options.max_slip_speed << ", "
-                  << options.friction << ")");
+  COLLO_CHECK_AT(where,
+                 options.max_penalty > 0 && options.max_slip_speed > 0 && options.friction > 0,
+                 "contact options need max_penalty, max_slip_speed and friction > 0 (got "
+                     << options.max_penalty << ", " << options.max_slip_speed << ", "
+                     << options.friction << ")");
   for (int i : {ix.v_pos, ix.v_neg}) problem.bound_auxiliary(i, 0.0, options.max_slip_speed);
   for (int i : {ix.gp_contact, ix.gp_friction, ix.gp_slip_pos, ix.gp_slip_neg})
     problem.bound_auxiliary(i, 0.0, 1.0);
@@ -263,15 +266,16 @@ void add_complementarity(Problem& problem, const Options& options, const Contact
 /// smooth problem they leave. The slip speeds and penalties are fixed at zero (J_GP = 0).
 template <class Problem, class Contact>
 void add_scheduled_contact(Problem& problem, const Options& options, const Contact& c,
-                           const Schedule& in_contact) {
+                           const Schedule& in_contact,
+                           std::source_location where = std::source_location::current()) {
   using Policy = std::decay_t<decltype(problem.policy())>;
   using PI = PointIndex<Policy>;
   const int N = problem.intervals();
-  COLLO_CHECK(static_cast<int>(in_contact.size()) == N + 1,
-              "contact schedule has " << in_contact.size() << " entries (expected N + 1 = " << N + 1
-                                      << ", entry 0 unused)");
-  COLLO_CHECK(options.friction > 0,
-              "contact friction is " << options.friction << " (expected > 0)");
+  COLLO_CHECK_AT(where, static_cast<int>(in_contact.size()) == N + 1,
+                 "contact schedule has " << in_contact.size() << " entries (expected N + 1 = "
+                                         << N + 1 << ", entry 0 unused)");
+  COLLO_CHECK_AT(where, options.friction > 0,
+                 "contact friction is " << options.friction << " (expected > 0)");
   const Indices& ix = c.index;
   const double inf = std::numeric_limits<double>::infinity();
   for (int i : {ix.grf_y, ix.grf_x_pos, ix.grf_x_neg})

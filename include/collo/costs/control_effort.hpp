@@ -9,6 +9,7 @@
 #include <Eigen/Core>
 #include <array>
 #include <cmath>
+#include <source_location>
 #include <type_traits>
 
 #include "collo/error.hpp"
@@ -18,14 +19,18 @@ namespace collo {
 
 class ControlEffort {
  public:
-  explicit ControlEffort(double weight = 1.0) : uniform_(weight) {
-    COLLO_CHECK(std::isfinite(weight) && weight >= 0,
-                "control effort weight is " << weight << " (expected finite and >= 0)");
+  explicit ControlEffort(double weight = 1.0,
+                         std::source_location where = std::source_location::current())
+      : uniform_(weight), where_(where) {
+    COLLO_CHECK_AT(where, std::isfinite(weight) && weight >= 0,
+                   "control effort weight is " << weight << " (expected finite and >= 0)");
   }
-  explicit ControlEffort(Eigen::VectorXd weights) : weights_(std::move(weights)) {
+  explicit ControlEffort(Eigen::VectorXd weights,
+                         std::source_location where = std::source_location::current())
+      : weights_(std::move(weights)), where_(where) {
     for (int i = 0; i < weights_.size(); ++i)
-      COLLO_CHECK(
-          std::isfinite(weights_[i]) && weights_[i] >= 0,
+      COLLO_CHECK_AT(
+          where, std::isfinite(weights_[i]) && weights_[i] >= 0,
           "control effort weight " << i << " is " << weights_[i] << " (expected finite and >= 0)");
   }
 
@@ -37,7 +42,8 @@ class ControlEffort {
     if (weights_.size() == 0) {
       w.setConstant(uniform_);
     } else {
-      COLLO_CHECK_SIZE(weights_.size(), nu, "control effort weights");
+      // Reported at the line that made this ControlEffort: its weights are the wrong size.
+      COLLO_CHECK_SIZE_AT(where_, weights_.size(), nu, "control effort weights");
       w = weights_;
     }
     using Policy = std::decay_t<decltype(problem.policy())>;
@@ -55,6 +61,7 @@ class ControlEffort {
  private:
   double uniform_ = 1.0;
   Eigen::VectorXd weights_;
+  std::source_location where_;  ///< where this cost was made, for the check at attach()
 };
 
 }  // namespace collo

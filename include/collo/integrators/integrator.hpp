@@ -34,12 +34,13 @@
 // 2. integrator_from_name() accepts lower-case names only, without spaces or leading zeros
 //    ("radau3", not "Radau3", "radau 3" or "radau03"); "radau1" and "bwe" are the same tableau.
 
+#include "collo/error.hpp"
 #include "collo/integrators/butcher_tableau.hpp"
 #include "collo/integrators/radau_iia.hpp"
 
 #include <charconv>
 #include <concepts>
-#include <stdexcept>
+#include <source_location>
 #include <string>
 #include <string_view>
 #include <type_traits>
@@ -71,8 +72,9 @@ template <Integrator I>
 }
 
 /// @brief The tableau named by a string: "bwe" or "radauK" with K = 1..radau_max_stages.
-/// @throws std::invalid_argument naming the string and the accepted names.
-[[nodiscard]] inline ButcherTableau integrator_from_name(std::string_view name) {
+/// @throws collo::Error naming the string, the accepted names and the caller's line.
+[[nodiscard]] inline ButcherTableau integrator_from_name(
+    std::string_view name, std::source_location where = std::source_location::current()) {
   if (name == "bwe") return radau_iia(1);
   constexpr std::string_view prefix = "radau";
   if (name.starts_with(prefix)) {
@@ -85,9 +87,10 @@ template <Integrator I>
                     K >= 1 && K <= radau_max_stages;
     if (ok) return radau_iia(K);
   }
-  throw std::invalid_argument("unknown integrator '" + std::string(name) +
-                              "' (expected bwe or radauK with K = 1.." +
-                              std::to_string(radau_max_stages) + ")");
+  detail::throw_error("unknown integrator '" + std::string(name) +
+                          "' (expected bwe or radauK with K = 1.." +
+                          std::to_string(radau_max_stages) + ")",
+                      where);
 }
 
 static_assert(Integrator<BackwardEuler>);

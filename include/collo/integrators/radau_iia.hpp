@@ -59,6 +59,7 @@
 // 5. radau_iia(1) and "radau1" give the tableau named "bwe": Backward Euler is Radau IIA with one
 //    stage, and collo prints it by its usual name.
 
+#include "collo/error.hpp"
 #include "collo/integrators/butcher_tableau.hpp"
 
 #include <algorithm>
@@ -66,7 +67,7 @@
 #include <cmath>
 #include <limits>
 #include <numbers>
-#include <stdexcept>
+#include <source_location>
 #include <string>
 #include <vector>
 
@@ -159,10 +160,8 @@ inline std::vector<long double> radau_iia_nodes(int K) {
   c.back() = 1.0L;
   for (std::size_t i = 0; i < c.size(); ++i) {
     const bool ok = c[i] > 0 && c[i] <= 1 && (i == 0 || c[i] > c[i - 1]);
-    if (!ok) {
-      throw std::logic_error("collo::radau_iia: node computation failed for K = " +
-                             std::to_string(K) + " (please report this bug)");
-    }
+    COLLO_CHECK(ok, "collo::radau_iia: node computation failed for K = "
+                        << K << " (please report this bug)");
   }
   return c;
 }
@@ -226,12 +225,12 @@ inline const ButcherTableau& radau_iia_cached(int K) {
 
 /// @brief The K-stage Radau IIA tableau (K = 1: Backward Euler, named "bwe").
 /// @param K number of stages, 1..radau_max_stages.
-/// @throws std::invalid_argument if K is out of range.
-[[nodiscard]] inline ButcherTableau radau_iia(int K) {
-  if (K < 1 || K > radau_max_stages) {
-    throw std::invalid_argument("collo::radau_iia: invalid stage count K = " + std::to_string(K) +
-                                " (expected K = 1.." + std::to_string(radau_max_stages) + ")");
-  }
+/// @throws collo::Error naming K and the caller's line if K is out of range.
+[[nodiscard]] inline ButcherTableau radau_iia(
+    int K, std::source_location where = std::source_location::current()) {
+  COLLO_CHECK_AT(where, K >= 1 && K <= radau_max_stages,
+                 "collo::radau_iia: invalid stage count K = " << K << " (expected K = 1.."
+                                                              << radau_max_stages << ")");
   return detail::radau_iia_cached(K);
 }
 

@@ -19,6 +19,7 @@
 //    the forking thread exists in it). collo's solve does not.
 
 #include <cstring>
+#include <source_location>
 #include <string>
 #include <vector>
 
@@ -100,19 +101,21 @@ class PipeReader {
 
 /// collo::solve(problem, options) in a child process (see the file comment).
 template <class Problem, class Options>
-Solution solve_isolated(const Problem& problem, const Options& options) {
+Solution solve_isolated(const Problem& problem, const Options& options,
+                        std::source_location where = std::source_location::current()) {
 #ifndef COLLO_HAS_FORK
+  (void)where;
   return solve(problem, options);
 #else
   const nlp::SparseNlp nlp = problem.transcribe();  // bad input is reported here, in the parent
   int fds[2];
-  COLLO_CHECK(::pipe(fds) == 0,
-              "cannot create a pipe for an isolated solve: " << std::strerror(errno));
+  COLLO_CHECK_AT(where, ::pipe(fds) == 0,
+                 "cannot create a pipe for an isolated solve: " << std::strerror(errno));
   const pid_t pid = ::fork();
   if (pid < 0) {
     ::close(fds[0]);
     ::close(fds[1]);
-    COLLO_CHECK(false, "cannot fork for an isolated solve: " << std::strerror(errno));
+    COLLO_CHECK_AT(where, false, "cannot fork for an isolated solve: " << std::strerror(errno));
   }
   if (pid == 0) {
     ::close(fds[0]);

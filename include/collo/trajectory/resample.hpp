@@ -18,6 +18,7 @@
 #include <Eigen/Core>
 #include <algorithm>
 #include <cmath>
+#include <source_location>
 #include <utility>
 #include <vector>
 
@@ -38,8 +39,9 @@ struct ResampleSpec {
   std::vector<Interpolation> controls;  ///< one per control column; empty = hold for all
 
   /// x = [q, qd] of a second-order policy: q by cubic spline, qd linearly, controls held.
-  static ResampleSpec second_order(int nq) {
-    COLLO_CHECK(nq >= 0, "nq is " << nq << " (expected >= 0)");
+  static ResampleSpec second_order(int nq,
+                                   std::source_location where = std::source_location::current()) {
+    COLLO_CHECK_AT(where, nq >= 0, "nq is " << nq << " (expected >= 0)");
     ResampleSpec spec;
     spec.states.assign(nq, Interpolation::cubic_spline);
     spec.states.resize(2 * nq, Interpolation::linear);
@@ -51,12 +53,15 @@ namespace detail {
 
 constexpr double kResampleTimeTolerance = 1e-12;  ///< [s]
 
-inline void check_strictly_increasing(const Eigen::VectorXd& t, const char* what) {
+inline void check_strictly_increasing(const Eigen::VectorXd& t, const char* what,
+                                      const std::source_location& where) {
   for (int k = 0; k < t.size(); ++k) {
-    COLLO_CHECK(std::isfinite(t[k]), what << "[" << k << "] is " << t[k] << " (expected finite)");
-    COLLO_CHECK(k == 0 || t[k] > t[k - 1],
-                what << " is not strictly increasing at index " << k << " (" << what << "[" << k - 1
-                     << "] = " << t[k - 1] << ", " << what << "[" << k << "] = " << t[k] << ")");
+    COLLO_CHECK_AT(where, std::isfinite(t[k]),
+                   what << "[" << k << "] is " << t[k] << " (expected finite)");
+    COLLO_CHECK_AT(where, k == 0 || t[k] > t[k - 1],
+                   what << " is not strictly increasing at index " << k << " (" << what << "["
+                        << k - 1 << "] = " << t[k - 1] << ", " << what << "[" << k << "] = " << t[k]
+                        << ")");
   }
 }
 
@@ -126,10 +131,12 @@ inline Eigen::VectorXd solve_tridiagonal(const Eigen::VectorXd& lower, const Eig
 /// Outside [t[0], t[n-1]] the end pieces are extended.
 class CubicSpline {
  public:
-  CubicSpline(Eigen::VectorXd t, Eigen::VectorXd y) : t_(std::move(t)), y_(std::move(y)) {
-    COLLO_CHECK(t_.size() >= 1, "CubicSpline has no points (expected at least 1)");
-    COLLO_CHECK_SIZE(y_.size(), t_.size(), "CubicSpline values y");
-    detail::check_strictly_increasing(t_, "t");
+  CubicSpline(Eigen::VectorXd t, Eigen::VectorXd y,
+              std::source_location where = std::source_location::current())
+      : t_(std::move(t)), y_(std::move(y)) {
+    COLLO_CHECK_AT(where, t_.size() >= 1, "CubicSpline has no points (expected at least 1)");
+    COLLO_CHECK_SIZE_AT(where, y_.size(), t_.size(), "CubicSpline values y");
+    detail::check_strictly_increasing(t_, "t", where);
     const int n = static_cast<int>(t_.size());
     slopes_ = Eigen::VectorXd::Zero(n);
     if (n == 1) return;
@@ -213,15 +220,17 @@ inline Eigen::VectorXd resample_column(const Eigen::VectorXd& t, const Eigen::Ve
 
 /// `source` sampled at rate_hz (see the top of this file for the sample times and the hold rule).
 /// Names and phases are carried over; each sample's phase is the one of the row it holds.
-inline Trajectory resample(const Trajectory& source, double rate_hz, const ResampleSpec& spec) {
-  check_trajectory(source, "source");
-  COLLO_CHECK(std::isfinite(rate_hz) && rate_hz > 0,
-              "rate_hz is " << rate_hz << " (expected finite and > 0)");
-  COLLO_CHECK_SIZE(spec.states.size(), source.states(), "ResampleSpec::states");
-  COLLO_CHECK(spec.controls.empty() || static_cast<int>(spec.controls.size()) == source.controls(),
-              "ResampleSpec::controls has size " << spec.controls.size() << " (expected 0 or "
-                                                 << source.controls() << ")");
-  detail::check_strictly_increasing(source.t, "source.t");
+inline Trajectory resample(const Trajectory& source, double rate_hz, const ResampleSpec& spec,
+                           std::source_location where = std::source_location::current()) {
+  check_trajectory(source, "source", where);
+  COLLO_CHECK_AT(where, std::isfinite(rate_hz) && rate_hz > 0,
+                 "rate_hz is " << rate_hz << " (expected finite and > 0)");
+  COLLO_CHECK_SIZE_AT(where, spec.states.size(), source.states(), "ResampleSpec::states");
+  COLLO_CHECK_AT(
+      where, spec.controls.empty() || static_cast<int>(spec.controls.size()) == source.controls(),
+      "ResampleSpec::controls has size " << spec.controls.size() << " (expected 0 or "
+                                         << source.controls() << ")");
+  detail::check_strictly_increasing(source.t, "source.t", where);
 
   const double t0 = source.start_time(), t_end = source.final_time();
   std::vector<double> times;

@@ -15,6 +15,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <source_location>
 #include <string>
 #include <utility>
 #include <vector>
@@ -37,17 +38,19 @@ struct PhaseTransform {
 };
 
 namespace detail {
-inline void check_permutation(const std::vector<int>& permutation, int size, const char* what) {
+inline void check_permutation(const std::vector<int>& permutation, int size, const char* what,
+                              const std::source_location& where) {
   if (permutation.empty()) return;
-  COLLO_CHECK(static_cast<int>(permutation.size()) == size,
-              what << " has size " << permutation.size() << " (expected " << size << ")");
+  COLLO_CHECK_AT(where, static_cast<int>(permutation.size()) == size,
+                 what << " has size " << permutation.size() << " (expected " << size << ")");
   std::vector<bool> seen(size, false);
   for (std::size_t i = 0; i < permutation.size(); ++i) {
     const int p = permutation[i];
-    COLLO_CHECK(p >= 0 && p < size,
-                what << "[" << i << "] is " << p << " (expected 0 .. " << size - 1 << ")");
-    COLLO_CHECK(!seen[p], what << "[" << i << "] repeats " << p
-                               << " (expected a permutation of 0 .. " << size - 1 << ")");
+    COLLO_CHECK_AT(where, p >= 0 && p < size,
+                   what << "[" << i << "] is " << p << " (expected 0 .. " << size - 1 << ")");
+    COLLO_CHECK_AT(where, !seen[p],
+                   what << "[" << i << "] repeats " << p << " (expected a permutation of 0 .. "
+                        << size - 1 << ")");
     seen[p] = true;
   }
 }
@@ -64,25 +67,27 @@ inline Eigen::MatrixXd permute_columns(const Eigen::MatrixXd& m, const std::vect
 /// previous_end[i]. previous_end (the state at the end of the previous phase, in the result's
 /// ordering) is required when shifted_states is not empty. Names and phases stay as they are.
 inline Trajectory apply_transform(const Trajectory& source, const PhaseTransform& transform,
-                                  const Eigen::VectorXd& previous_end = Eigen::VectorXd()) {
-  check_trajectory(source, "source");
+                                  const Eigen::VectorXd& previous_end = Eigen::VectorXd(),
+                                  std::source_location where = std::source_location::current()) {
+  check_trajectory(source, "source", where);
   const int nx = source.states();
-  detail::check_permutation(transform.permutation, nx, "PhaseTransform::permutation");
+  detail::check_permutation(transform.permutation, nx, "PhaseTransform::permutation", where);
   detail::check_permutation(transform.control_permutation, source.controls(),
-                            "PhaseTransform::control_permutation");
+                            "PhaseTransform::control_permutation", where);
   Trajectory out = source;
   out.x = detail::permute_columns(source.x, transform.permutation);
   out.u = detail::permute_columns(source.u, transform.control_permutation);
   if (transform.shifted_states.empty()) return out;
-  COLLO_CHECK(previous_end.size() == nx, "previous_end has size "
-                                             << previous_end.size() << " (expected " << nx
-                                             << ", needed by PhaseTransform::shifted_states)");
+  COLLO_CHECK_AT(where, previous_end.size() == nx,
+                 "previous_end has size " << previous_end.size() << " (expected " << nx
+                                          << ", needed by PhaseTransform::shifted_states)");
   std::vector<bool> seen(nx, false);
   for (std::size_t j = 0; j < transform.shifted_states.size(); ++j) {
     const int i = transform.shifted_states[j];
-    COLLO_CHECK(i >= 0 && i < nx, "PhaseTransform::shifted_states["
-                                      << j << "] is " << i << " (expected 0 .. " << nx - 1 << ")");
-    COLLO_CHECK(!seen[i], "PhaseTransform::shifted_states[" << j << "] repeats " << i);
+    COLLO_CHECK_AT(where, i >= 0 && i < nx,
+                   "PhaseTransform::shifted_states[" << j << "] is " << i << " (expected 0 .. "
+                                                     << nx - 1 << ")");
+    COLLO_CHECK_AT(where, !seen[i], "PhaseTransform::shifted_states[" << j << "] repeats " << i);
     seen[i] = true;
     out.x.col(i).array() += previous_end[i] - out.x(0, i);
   }
@@ -102,18 +107,20 @@ struct StitchOptions {
 /// next phase's first row is kept (so its controls, which hold forward, are the next phase's).
 /// Throws collo::Error when the list is empty, a phase has fewer than two rows, the phases differ
 /// in their number of states or controls, or the states at a junction do not match.
-inline Trajectory stitch(const std::vector<Trajectory>& phases, const StitchOptions& options = {}) {
-  COLLO_CHECK(!phases.empty(), "stitch got no phases (expected at least 1)");
-  COLLO_CHECK(options.tolerance >= 0 && options.relative_tolerance >= 0,
-              "StitchOptions tolerance " << options.tolerance << ", relative_tolerance "
-                                         << options.relative_tolerance << " (expected >= 0)");
+inline Trajectory stitch(const std::vector<Trajectory>& phases, const StitchOptions& options = {},
+                         std::source_location where = std::source_location::current()) {
+  COLLO_CHECK_AT(where, !phases.empty(), "stitch got no phases (expected at least 1)");
+  COLLO_CHECK_AT(where, options.tolerance >= 0 && options.relative_tolerance >= 0,
+                 "StitchOptions tolerance " << options.tolerance << ", relative_tolerance "
+                                            << options.relative_tolerance << " (expected >= 0)");
   const Trajectory& first = phases.front();
   const int nx = first.states(), nu = first.controls();
   std::vector<bool> skip(nx, false);
   for (std::size_t j = 0; j < options.skip_states.size(); ++j) {
     const int i = options.skip_states[j];
-    COLLO_CHECK(i >= 0 && i < nx, "StitchOptions::skip_states["
-                                      << j << "] is " << i << " (expected 0 .. " << nx - 1 << ")");
+    COLLO_CHECK_AT(
+        where, i >= 0 && i < nx,
+        "StitchOptions::skip_states[" << j << "] is " << i << " (expected 0 .. " << nx - 1 << ")");
     skip[i] = true;
   }
 
@@ -121,19 +128,20 @@ inline Trajectory stitch(const std::vector<Trajectory>& phases, const StitchOpti
   int rows = 0;
   for (std::size_t p = 0; p < phases.size(); ++p) {
     const std::string what = "phases[" + std::to_string(p) + "]";
-    check_trajectory(phases[p], what);
-    COLLO_CHECK(phases[p].rows() >= 2,
-                what << " has " << phases[p].rows() << " row (expected at least 2)");
-    COLLO_CHECK(phases[p].states() == nx, what << " has " << phases[p].states()
-                                               << " states (expected " << nx << ", as phases[0])");
-    COLLO_CHECK(phases[p].controls() == nu, what << " has " << phases[p].controls()
-                                                 << " controls (expected " << nu
-                                                 << ", as phases[0])");
+    check_trajectory(phases[p], what, where);
+    COLLO_CHECK_AT(where, phases[p].rows() >= 2,
+                   what << " has " << phases[p].rows() << " row (expected at least 2)");
+    COLLO_CHECK_AT(
+        where, phases[p].states() == nx,
+        what << " has " << phases[p].states() << " states (expected " << nx << ", as phases[0])");
+    COLLO_CHECK_AT(where, phases[p].controls() == nu,
+                   what << " has " << phases[p].controls() << " controls (expected " << nu
+                        << ", as phases[0])");
     const auto merge = [&](const std::vector<std::string>& names, std::vector<std::string>& merged,
                            const char* which) {
       if (names.empty()) return;
-      COLLO_CHECK(merged.empty() || names == merged,
-                  what << " has other " << which << " than the phases before it");
+      COLLO_CHECK_AT(where, merged.empty() || names == merged,
+                     what << " has other " << which << " than the phases before it");
       merged = names;
     };
     merge(phases[p].state_names, out.state_names, "state_names");
@@ -163,12 +171,12 @@ inline Trajectory stitch(const std::vector<Trajectory>& phases, const StitchOpti
     if (worst >= 0) {
       const std::string& from = prev.phase_names[prev.phase_of_row.back()];
       const std::string& to = next.phase_names[next.phase_of_row.front()];
-      COLLO_CHECK(false, "states do not match at junction "
-                             << p << " ('" << from << "' -> '" << to << "'): worst is state "
-                             << worst << " (" << out.state_name(worst) << "), "
-                             << prev.x(prev.rows() - 1, worst) << " vs " << next.x(0, worst)
-                             << ", mismatch " << worst_mismatch << " (expected <= " << worst_allowed
-                             << ")");
+      COLLO_CHECK_AT(where, false,
+                     "states do not match at junction "
+                         << p << " ('" << from << "' -> '" << to << "'): worst is state " << worst
+                         << " (" << out.state_name(worst) << "), " << prev.x(prev.rows() - 1, worst)
+                         << " vs " << next.x(0, worst) << ", mismatch " << worst_mismatch
+                         << " (expected <= " << worst_allowed << ")");
     }
   }
 

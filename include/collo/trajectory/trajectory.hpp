@@ -13,6 +13,7 @@
 #include <Eigen/Core>
 #include <filesystem>
 #include <fstream>
+#include <source_location>
 #include <sstream>
 #include <string>
 #include <string_view>
@@ -61,42 +62,51 @@ struct Trajectory {
 
 /// Throws collo::Error, prefixed with `what`, unless the sizes of `trajectory` agree with each
 /// other and it has at least one row.
-inline void check_trajectory(const Trajectory& trajectory, std::string_view what = "trajectory") {
+inline void check_trajectory(const Trajectory& trajectory, std::string_view what = "trajectory",
+                             std::source_location where = std::source_location::current()) {
   const long n = trajectory.t.size();
-  COLLO_CHECK(n >= 1, what << " has no rows (expected at least 1)");
-  COLLO_CHECK(trajectory.x.rows() == n, what << ": x has " << trajectory.x.rows()
-                                             << " rows (expected " << n << ", one per time)");
-  COLLO_CHECK(trajectory.u.rows() == n, what << ": u has " << trajectory.u.rows()
-                                             << " rows (expected " << n << ", one per time)");
-  COLLO_CHECK(static_cast<long>(trajectory.phase_of_row.size()) == n,
-              what << ": phase_of_row has size " << trajectory.phase_of_row.size() << " (expected "
-                   << n << ", one per time)");
-  COLLO_CHECK(!trajectory.phase_names.empty(), what << " has no phase_names (expected at least 1)");
+  COLLO_CHECK_AT(where, n >= 1, what << " has no rows (expected at least 1)");
+  COLLO_CHECK_AT(
+      where, trajectory.x.rows() == n,
+      what << ": x has " << trajectory.x.rows() << " rows (expected " << n << ", one per time)");
+  COLLO_CHECK_AT(
+      where, trajectory.u.rows() == n,
+      what << ": u has " << trajectory.u.rows() << " rows (expected " << n << ", one per time)");
+  COLLO_CHECK_AT(where, static_cast<long>(trajectory.phase_of_row.size()) == n,
+                 what << ": phase_of_row has size " << trajectory.phase_of_row.size()
+                      << " (expected " << n << ", one per time)");
+  COLLO_CHECK_AT(where, !trajectory.phase_names.empty(),
+                 what << " has no phase_names (expected at least 1)");
   const int phases = static_cast<int>(trajectory.phase_names.size());
   for (long k = 0; k < n; ++k) {
     const int p = trajectory.phase_of_row[k];
-    COLLO_CHECK(p >= 0 && p < phases, what << ": phase_of_row[" << k << "] is " << p
-                                           << " (expected 0 .. " << phases - 1 << ")");
+    COLLO_CHECK_AT(
+        where, p >= 0 && p < phases,
+        what << ": phase_of_row[" << k << "] is " << p << " (expected 0 .. " << phases - 1 << ")");
   }
-  COLLO_CHECK(trajectory.state_names.empty() ||
-                  static_cast<long>(trajectory.state_names.size()) == trajectory.x.cols(),
-              what << ": state_names has size " << trajectory.state_names.size()
-                   << " (expected 0 or " << trajectory.x.cols() << ")");
-  COLLO_CHECK(trajectory.control_names.empty() ||
-                  static_cast<long>(trajectory.control_names.size()) == trajectory.u.cols(),
-              what << ": control_names has size " << trajectory.control_names.size()
-                   << " (expected 0 or " << trajectory.u.cols() << ")");
+  COLLO_CHECK_AT(where,
+                 trajectory.state_names.empty() ||
+                     static_cast<long>(trajectory.state_names.size()) == trajectory.x.cols(),
+                 what << ": state_names has size " << trajectory.state_names.size()
+                      << " (expected 0 or " << trajectory.x.cols() << ")");
+  COLLO_CHECK_AT(where,
+                 trajectory.control_names.empty() ||
+                     static_cast<long>(trajectory.control_names.size()) == trajectory.u.cols(),
+                 what << ": control_names has size " << trajectory.control_names.size()
+                      << " (expected 0 or " << trajectory.u.cols() << ")");
 }
 
 /// The grid trajectory of `solution` as a single phase named `phase_name`. Does not look at the
 /// solve status: check solution.success() first if it matters.
 inline Trajectory from_solution(const Solution& solution, std::string phase_name,
                                 std::vector<std::string> state_names = {},
-                                std::vector<std::string> control_names = {}) {
+                                std::vector<std::string> control_names = {},
+                                std::source_location where = std::source_location::current()) {
   const long n = solution.t.size();
-  COLLO_CHECK(n >= 1, "solution has no time points (expected at least 1)");
-  COLLO_CHECK(solution.x.rows() == n, "solution.x has " << solution.x.rows() << " rows (expected "
-                                                        << n << ", one per time)");
+  COLLO_CHECK_AT(where, n >= 1, "solution has no time points (expected at least 1)");
+  COLLO_CHECK_AT(
+      where, solution.x.rows() == n,
+      "solution.x has " << solution.x.rows() << " rows (expected " << n << ", one per time)");
   Trajectory out;
   out.t = solution.t;
   out.x = solution.x;
@@ -106,14 +116,15 @@ inline Trajectory from_solution(const Solution& solution, std::string phase_name
   out.phase_of_row.assign(n, 0);
   out.state_names = std::move(state_names);
   out.control_names = std::move(control_names);
-  check_trajectory(out, "solution");
+  check_trajectory(out, "solution", where);
   return out;
 }
 
 namespace detail {
-inline void check_csv_name(const std::string& name, std::string_view what) {
-  COLLO_CHECK(name.find_first_of(",\"\r\n") == std::string::npos,
-              what << " '" << name << "' contains a comma, quote or line break (expected none)");
+inline void check_csv_name(const std::string& name, std::string_view what,
+                           const std::source_location& where) {
+  COLLO_CHECK_AT(where, name.find_first_of(",\"\r\n") == std::string::npos,
+                 what << " '" << name << "' contains a comma, quote or line break (expected none)");
 }
 }  // namespace detail
 
@@ -122,12 +133,14 @@ inline void check_csv_name(const std::string& name, std::string_view what) {
 /// `path`.tmp and renames it; on failure the temporary file is removed and collo::Error thrown.
 inline void write_csv(const Trajectory& trajectory, const std::string& path,
                       const std::vector<std::string>& state_names = {},
-                      const std::vector<std::string>& control_names = {}) {
-  check_trajectory(trajectory);
-  COLLO_CHECK(
-      state_names.empty() || static_cast<long>(state_names.size()) == trajectory.x.cols(),
+                      const std::vector<std::string>& control_names = {},
+                      std::source_location where = std::source_location::current()) {
+  check_trajectory(trajectory, "trajectory", where);
+  COLLO_CHECK_AT(
+      where, state_names.empty() || static_cast<long>(state_names.size()) == trajectory.x.cols(),
       "state_names has size " << state_names.size() << " (expected " << trajectory.x.cols() << ")");
-  COLLO_CHECK(
+  COLLO_CHECK_AT(
+      where,
       control_names.empty() || static_cast<long>(control_names.size()) == trajectory.u.cols(),
       "control_names has size " << control_names.size() << " (expected " << trajectory.u.cols()
                                 << ")");
@@ -136,20 +149,24 @@ inline void write_csv(const Trajectory& trajectory, const std::string& path,
     header.push_back(state_names.empty() ? trajectory.state_name(i) : state_names[i]);
   for (int i = 0; i < trajectory.controls(); ++i)
     header.push_back(control_names.empty() ? trajectory.control_name(i) : control_names[i]);
-  for (const std::string& name : header) detail::check_csv_name(name, "column name");
-  for (const std::string& name : trajectory.phase_names) detail::check_csv_name(name, "phase name");
+  for (const std::string& name : header) detail::check_csv_name(name, "column name", where);
+  for (const std::string& name : trajectory.phase_names)
+    detail::check_csv_name(name, "phase name", where);
 
-  write_atomically(path, [&](std::ostream& out) {
-    out.precision(17);
-    for (std::size_t i = 0; i < header.size(); ++i) out << (i ? "," : "") << header[i];
-    out << '\n';
-    for (int k = 0; k < trajectory.rows(); ++k) {
-      out << trajectory.t[k] << ',' << trajectory.phase_names[trajectory.phase_of_row[k]];
-      for (int i = 0; i < trajectory.states(); ++i) out << ',' << trajectory.x(k, i);
-      for (int i = 0; i < trajectory.controls(); ++i) out << ',' << trajectory.u(k, i);
-      out << '\n';
-    }
-  });
+  write_atomically(
+      path,
+      [&](std::ostream& out) {
+        out.precision(17);
+        for (std::size_t i = 0; i < header.size(); ++i) out << (i ? "," : "") << header[i];
+        out << '\n';
+        for (int k = 0; k < trajectory.rows(); ++k) {
+          out << trajectory.t[k] << ',' << trajectory.phase_names[trajectory.phase_of_row[k]];
+          for (int i = 0; i < trajectory.states(); ++i) out << ',' << trajectory.x(k, i);
+          for (int i = 0; i < trajectory.controls(); ++i) out << ',' << trajectory.u(k, i);
+          out << '\n';
+        }
+      },
+      where);
 }
 
 }  // namespace collo

@@ -14,6 +14,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <source_location>
 #include <vector>
 
 #include "collo/error.hpp"
@@ -24,48 +25,54 @@ class Mesh {
  public:
   enum class Kind { fixed, variable, free_final_time };
 
-  static Mesh fixed(int intervals, double duration) {
-    check_intervals(intervals);
-    COLLO_CHECK(std::isfinite(duration) && duration > 0,
-                "mesh duration is " << duration << " (expected a finite value > 0)");
+  static Mesh fixed(int intervals, double duration,
+                    std::source_location where = std::source_location::current()) {
+    check_intervals(intervals, where);
+    COLLO_CHECK_AT(where, std::isfinite(duration) && duration > 0,
+                   "mesh duration is " << duration << " (expected a finite value > 0)");
     return Mesh(Kind::fixed, std::vector<double>(intervals, duration / intervals), 1.0, 1.0, 1.0);
   }
 
-  static Mesh fixed_steps(std::vector<double> steps) {
-    check_intervals(static_cast<int>(steps.size()));
+  static Mesh fixed_steps(std::vector<double> steps,
+                          std::source_location where = std::source_location::current()) {
+    check_intervals(static_cast<int>(steps.size()), where);
     for (std::size_t n = 0; n < steps.size(); ++n)
-      COLLO_CHECK(std::isfinite(steps[n]) && steps[n] > 0,
-                  "mesh step " << n << " is " << steps[n] << " (expected a finite value > 0)");
+      COLLO_CHECK_AT(where, std::isfinite(steps[n]) && steps[n] > 0,
+                     "mesh step " << n << " is " << steps[n] << " (expected a finite value > 0)");
     return Mesh(Kind::fixed, std::move(steps), 1.0, 1.0, 1.0);
   }
 
   /// Steps hm * h[n] with hm = nominal_duration / N and h[n] in [h_min, h_max], initially
   /// h_guess (1 unless given; clipped into the bounds).
   static Mesh variable(int intervals, double nominal_duration, double h_min = 0.5,
-                       double h_max = 1.2, double h_guess = 1.0) {
-    check_intervals(intervals);
-    COLLO_CHECK(
-        std::isfinite(nominal_duration) && nominal_duration > 0,
+                       double h_max = 1.2, double h_guess = 1.0,
+                       std::source_location where = std::source_location::current()) {
+    check_intervals(intervals, where);
+    COLLO_CHECK_AT(
+        where, std::isfinite(nominal_duration) && nominal_duration > 0,
         "mesh nominal duration TT is " << nominal_duration << " (expected a finite value > 0)");
-    COLLO_CHECK(std::isfinite(h_min) && std::isfinite(h_max) && h_min > 0 && h_min <= h_max,
-                "mesh step bounds are [" << h_min << ", " << h_max
-                                         << "] (expected 0 < h_min <= h_max, finite)");
-    COLLO_CHECK(std::isfinite(h_guess), "mesh step guess is " << h_guess << " (expected finite)");
+    COLLO_CHECK_AT(where,
+                   std::isfinite(h_min) && std::isfinite(h_max) && h_min > 0 && h_min <= h_max,
+                   "mesh step bounds are [" << h_min << ", " << h_max
+                                            << "] (expected 0 < h_min <= h_max, finite)");
+    COLLO_CHECK_AT(where, std::isfinite(h_guess),
+                   "mesh step guess is " << h_guess << " (expected finite)");
     return Mesh(Kind::variable, std::vector<double>(intervals, nominal_duration / intervals), h_min,
                 h_max, std::clamp(h_guess, h_min, h_max));
   }
 
   /// Equal steps T / N with T in [min_duration, max_duration], initially `guess`.
-  static Mesh free_final_time(int intervals, double guess, double min_duration,
-                              double max_duration) {
-    check_intervals(intervals);
-    COLLO_CHECK(std::isfinite(min_duration) && std::isfinite(max_duration) && min_duration > 0 &&
-                    min_duration <= max_duration,
-                "final-time bounds are [" << min_duration << ", " << max_duration
-                                          << "] (expected 0 < min <= max, finite)");
-    COLLO_CHECK(std::isfinite(guess) && guess >= min_duration && guess <= max_duration,
-                "final-time guess is " << guess << " (expected within [" << min_duration << ", "
-                                       << max_duration << "])");
+  static Mesh free_final_time(int intervals, double guess, double min_duration, double max_duration,
+                              std::source_location where = std::source_location::current()) {
+    check_intervals(intervals, where);
+    COLLO_CHECK_AT(where,
+                   std::isfinite(min_duration) && std::isfinite(max_duration) && min_duration > 0 &&
+                       min_duration <= max_duration,
+                   "final-time bounds are [" << min_duration << ", " << max_duration
+                                             << "] (expected 0 < min <= max, finite)");
+    COLLO_CHECK_AT(where, std::isfinite(guess) && guess >= min_duration && guess <= max_duration,
+                   "final-time guess is " << guess << " (expected within [" << min_duration << ", "
+                                          << max_duration << "])");
     return Mesh(Kind::free_final_time, std::vector<double>(intervals, 1.0 / intervals),
                 min_duration, max_duration, guess);
   }
@@ -90,8 +97,9 @@ class Mesh {
   Mesh(Kind kind, std::vector<double> scale, double lower, double upper, double guess)
       : kind_(kind), scale_(std::move(scale)), lower_(lower), upper_(upper), guess_(guess) {}
 
-  static void check_intervals(int intervals) {
-    COLLO_CHECK(intervals >= 1, "mesh has " << intervals << " intervals (expected N >= 1)");
+  static void check_intervals(int intervals, const std::source_location& where) {
+    COLLO_CHECK_AT(where, intervals >= 1,
+                   "mesh has " << intervals << " intervals (expected N >= 1)");
   }
 
   Kind kind_;

@@ -18,6 +18,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <source_location>
 
 #include "collo/error.hpp"
 #include "collo/transcription/node_range.hpp"
@@ -29,13 +30,14 @@ namespace collo {
 /// pair of consecutive collocation points whose later point lies in `nodes`.
 template <class Problem>
 void add_rate_limit(Problem& problem, int stage_index, double max_rate,
-                    NodeRange nodes = NodeRange::all()) {
-  COLLO_CHECK(std::isfinite(max_rate) && max_rate > 0,
-              "rate limit is " << max_rate << " (expected a finite value > 0)");
+                    NodeRange nodes = NodeRange::all(),
+                    std::source_location where = std::source_location::current()) {
+  COLLO_CHECK_AT(where, std::isfinite(max_rate) && max_rate > 0,
+                 "rate limit is " << max_rate << " (expected a finite value > 0)");
   const auto& layout = problem.layout();
-  COLLO_CHECK(stage_index >= 0 && stage_index < layout.nw,
-              "rate limit: stage variable " << stage_index << " is out of range (expected 0.."
-                                            << layout.nw - 1 << ")");
+  COLLO_CHECK_AT(where, stage_index >= 0 && stage_index < layout.nw,
+                 "rate limit: stage variable " << stage_index << " is out of range (expected 0.."
+                                               << layout.nw - 1 << ")");
   const auto& mesh = problem.mesh();
   const auto& c = problem.tableau().c;
   const int K = problem.stages();
