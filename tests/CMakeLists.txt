@@ -11,9 +11,8 @@ target_compile_features(collo_catch_main PUBLIC cxx_std_20)
 # Builds executable <name> from SOURCES (relative to this directory), links it to the shared
 # Catch2 main, collo::collo and LIBRARIES, and registers every Catch2 test case as "<name>:<case>".
 #
-# Transitional: sources that do not exist yet are skipped with a message, and a test whose
-# sources are all missing is not created. The test files are being written in parallel; once
-# they have all landed, make a missing source a FATAL_ERROR here.
+# A listed source that does not exist is a configure error naming it: a test is never skipped
+# silently.
 function(collo_add_test)
   cmake_parse_arguments(PARSE_ARGV 0 arg "" "NAME" "SOURCES;LIBRARIES")
   if(NOT arg_NAME OR NOT arg_SOURCES)
@@ -22,16 +21,12 @@ function(collo_add_test)
   set(sources "")
   foreach(src IN LISTS arg_SOURCES)
     cmake_path(ABSOLUTE_PATH src BASE_DIRECTORY "${CMAKE_CURRENT_SOURCE_DIR}" OUTPUT_VARIABLE abs)
-    if(EXISTS "${abs}")
-      list(APPEND sources "${abs}")
-    else()
-      message(STATUS "collo: test '${arg_NAME}': skipping missing source ${src}")
+    if(NOT EXISTS "${abs}")
+      message(FATAL_ERROR "collo_add_test: test '${arg_NAME}' lists ${src}, which does not exist "
+        "(${abs})")
     endif()
+    list(APPEND sources "${abs}")
   endforeach()
-  if(NOT sources)
-    message(STATUS "collo: test '${arg_NAME}' not built (no sources yet)")
-    return()
-  endif()
   add_executable(${arg_NAME} ${sources})
   target_link_libraries(${arg_NAME} PRIVATE collo_catch_main collo::collo ${arg_LIBRARIES})
   target_compile_options(${arg_NAME} PRIVATE ${COLLO_WARNING_FLAGS})
@@ -48,7 +43,8 @@ collo_add_test(NAME trajectory SOURCES trajectory/stitch.test.cpp trajectory/res
   trajectory/multistart.test.cpp)
 if(TARGET collo::ipopt)
   collo_add_test(NAME baleka_tests SOURCES examples/baleka.test.cpp
-    examples/baleka_locomotion.test.cpp LIBRARIES baleka_problem collo::ipopt)
+    examples/baleka_locomotion.test.cpp
+    LIBRARIES baleka_problem collo::ipopt)
   collo_add_test(NAME solvers SOURCES solvers/double_integrator.test.cpp solvers/coupling.test.cpp
     solvers/isolated.test.cpp
     LIBRARIES collo::ipopt)
@@ -171,12 +167,6 @@ set(downstream_common
   "-DCXX_COMPILER=${CMAKE_CXX_COMPILER}"
   "-DBUILD_TYPE=${downstream_build_type}"
   "-DEXPECT_IPOPT=${COLLO_HAS_IPOPT}")
-
-if(NOT EXISTS "${PROJECT_SOURCE_DIR}/include/collo/ad/jet.hpp")
-  # Transitional like the guard in collo_add_test: the consumers include <collo/ad/jet.hpp>.
-  message(STATUS "collo: downstream tests not registered (include/collo/ad/jet.hpp missing)")
-  return()
-endif()
 
 # (a) find_package(collo): install into a prefix in the build tree (fixture), then consume it.
 add_test(NAME downstream:install
