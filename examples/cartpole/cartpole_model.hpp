@@ -5,6 +5,8 @@
 // pole modelled as a point mass m2 at distance l from the pivot; q2 = 0 hangs down.
 
 #include <collo/collo.hpp>
+#include <limits>
+#include <numbers>
 
 namespace cartpole {
 
@@ -19,8 +21,8 @@ struct CartPole {
 
   // Kelly (2017) eqs. 6.1-6.2.
   template <class T>
-  void dynamics(const collo::Vector<T, 4>& x, const collo::Vector<T, 1>& u,
-                collo::Vector<T, 4>& xdot) const {
+  void dynamics(const collo::Vector<T, nx>& x, const collo::Vector<T, nu>& u,
+                collo::Vector<T, nx>& xdot) const {
     using std::cos;
     using std::sin;
     const T s = sin(x[1]), c = cos(x[1]);
@@ -53,7 +55,7 @@ inline collo::OptimalControlProblem<CartPole> make_swing_up(const collo::Butcher
   problem.bound_controls(Eigen::VectorXd::Constant(1, -task.max_force),
                          Eigen::VectorXd::Constant(1, task.max_force));
   problem.fix_initial_state(Eigen::Vector4d::Zero());
-  problem.fix_final_state(Eigen::Vector4d(task.distance, M_PI, 0, 0));
+  problem.fix_final_state(Eigen::Vector4d(task.distance, std::numbers::pi, 0, 0));
   problem.add_cost(collo::ControlEffort(1.0));
   return problem;
 }
