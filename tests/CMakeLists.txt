@@ -34,7 +34,7 @@ function(collo_add_test)
 endfunction()
 
 collo_add_test(NAME ad SOURCES ad/jet.test.cpp ad/derivatives.test.cpp ad/hessian_jet.test.cpp)
-collo_add_test(NAME core SOURCES error.test.cpp collo_header.test.cpp)
+collo_add_test(NAME core SOURCES error.test.cpp collo_header.test.cpp solution.test.cpp)
 collo_add_test(NAME costs SOURCES costs/control_effort.test.cpp costs/final_time.test.cpp
   costs/terminal.test.cpp costs/integral.test.cpp)
 collo_add_test(NAME integrators SOURCES integrators/radau_iia.test.cpp)
