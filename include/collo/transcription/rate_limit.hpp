@@ -18,6 +18,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <source_location>
 
 #include "collo/error.hpp"
 #include "collo/transcription/node_range.hpp"
@@ -30,12 +31,13 @@ namespace collo {
 /// collocation points whose later point lies in `nodes`.
 template <class Problem>
 void add_rate_limit(Problem& problem, Variable w, double max_rate,
-                    NodeRange nodes = NodeRange::all()) {
-  COLLO_CHECK(std::isfinite(max_rate) && max_rate > 0,
-              "rate limit is " << max_rate << " (expected a finite value > 0)");
+                    NodeRange nodes = NodeRange::all(),
+                    std::source_location where = std::source_location::current()) {
+  COLLO_CHECK_AT(where, std::isfinite(max_rate) && max_rate > 0,
+                 "rate limit is " << max_rate << " (expected a finite value > 0)");
   const auto& layout = problem.layout();
-  COLLO_CHECK(problem.position(w) >= Problem::nx,
-              "rate limit: " << w.describe() << " is a state (expected a stage variable)");
+  COLLO_CHECK_AT(where, problem.position(w) >= Problem::nx,
+                 "rate limit: " << w.describe() << " is a state (expected a stage variable)");
   const auto& mesh = problem.mesh();
   const auto& c = problem.tableau().c;
   const int K = problem.stages();
