@@ -56,8 +56,8 @@ TEST_CASE("collo.hpp alone provides every Eigen-only public header", "[umbrella]
   problem.add_cost(collo::TerminalCost([](const auto& x) { return x[0]; }));
   problem.add_cost(
       collo::IntegralCost(collo::reads(collo::var::x(0)), [](const auto& x0) { return x0; }));
-  problem.add_cost(collo::SumCost(collo::reads(collo::var::u(0)), [](const auto& u) { return u; },
-                                  1.0));
+  problem.add_cost(collo::SumCost(
+      collo::reads(collo::var::u(0)), [](const auto& u) { return u; }, 1.0));
   // transcription/transcription.hpp, variables.hpp
   const collo::Transcription transcription = collo::transcribe(problem);
   CHECK(transcription.nlp().variables() > 0);

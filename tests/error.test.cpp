@@ -90,8 +90,8 @@ TEST_CASE("costs and rate limits report the caller's line", "[errors]") {
   const auto made_at = __LINE__ + 1;
   const collo::ControlEffort three(Eigen::Vector3d(1, 2, 3));
   check_reported_at(error_of([&] { problem.add_cost(three); }), made_at);
-  CHECK_ERROR_HERE(collo::add_rate_limit(problem, 99, 1.0));
-  CHECK_ERROR_HERE(collo::add_rate_limit(problem, 0, -1.0));
+  CHECK_ERROR_HERE(collo::add_rate_limit(problem, collo::var::u(99), 1.0));
+  CHECK_ERROR_HERE(collo::add_rate_limit(problem, collo::var::u(0), -1.0));
 }
 
 TEST_CASE("solutions and trajectories report the caller's line", "[errors]") {
@@ -141,14 +141,32 @@ TEST_CASE("a file that cannot be written is reported at the caller's line", "[er
   CHECK(what.find(build_machine_directory()) == std::string::npos);
 }
 
-TEST_CASE("an internal check names no location and no path", "[errors]") {
-  // problem.hpp's checks have no caller's location yet: the message is complete without one.
+TEST_CASE("the problem reports the caller's line", "[errors]") {
+  using namespace collo::var;
   Problem problem = make_problem();
   const Eigen::VectorXd three = Eigen::VectorXd::Zero(3);
-  const collo::Error e = error_of([&] { problem.bound_states(three, three); });
+  CHECK_ERROR_HERE(problem.bound_states(three, three));
+  CHECK_ERROR_HERE(problem.bound(u(0), 1.0, 0.0));
+  CHECK_ERROR_HERE(problem.bound(q(0), 0.0, 1.0));  // a first-order policy has no q
+  CHECK_ERROR_HERE(problem.fix_final(u(0), 1.0));
+  CHECK_ERROR_HERE(problem.link(u(0), 0, u(0), 1));
+  CHECK_ERROR_HERE((void)problem.variable(u(0), 0));
+  CHECK_ERROR_HERE(problem.add_average_rate(x(7), 1.0));
+  CHECK_ERROR_HERE(problem.add_linear_constraint({0}, {1.0}, 1.0, 0.0));
+  CHECK_ERROR_HERE(problem.add_path_constraint(
+      collo::reads(x(0), x(0)), [](const auto& a, const auto& b) { return a * b; }, 0.0, 1.0));
+  CHECK_ERROR_HERE(problem.set_guess(three));
+  CHECK_ERROR_HERE(problem.add_cost(collo::SumCost(
+      collo::reads(u(3)), [](const auto& v) { return v; }, 1.0)));
+}
+
+TEST_CASE("an internal check names no location and no path", "[errors]") {
+  // A check made with no caller to blame (here, a variable handle placed by the layout alone).
+  const collo::Error e =
+      error_of([] { (void)collo::PointLayout<DoubleIntegrator>::position(collo::var::u(5)); });
   const std::string what = e.what();
   INFO(what);
-  CHECK_THAT(what, Contains("has size 3 (expected 2)"));
+  CHECK_THAT(what, Contains("u[5] is out of range"));
   CHECK(e.file().empty());
   CHECK(e.line() == 0);
   CHECK(what == e.reason());

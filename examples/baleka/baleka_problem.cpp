@@ -101,8 +101,7 @@ Problem make_problem(const Model& model, const ProblemOptions& o) {
 
   o.touchdown.check();
   if (std::isfinite(o.touchdown.max_grf_rate))
-    for (int grf : {GRF_A, GRF_B})
-      collo::add_rate_limit(problem, f(grf), o.touchdown.max_grf_rate);
+    for (int grf : {GRF_A, GRF_B}) collo::add_rate_limit(problem, f(grf), o.touchdown.max_grf_rate);
   if (std::isfinite(o.touchdown.max_foot_speed)) {
     COLLO_CHECK(o.schedule_a && o.schedule_b,
                 "a touchdown foot-speed limit needs both feet's contact orders (complementarity "
@@ -125,10 +124,9 @@ Problem make_problem(const Model& model, const ProblemOptions& o) {
       };
       for (int n = 2; n <= o.nodes; ++n)
         if ((*schedule)[n] && !(*schedule)[n - 1])
-          problem.add_path_constraint(detail::foot_speed_reads(leg), foot_speed,
-                                      -o.touchdown.max_foot_speed,
-                                      std::numeric_limits<double>::infinity(),
-                                      collo::NodeRange::only(n - 1));
+          problem.add_path_constraint(
+              detail::foot_speed_reads(leg), foot_speed, -o.touchdown.max_foot_speed,
+              std::numeric_limits<double>::infinity(), collo::NodeRange::only(n - 1));
     }
   }
 

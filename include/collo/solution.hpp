@@ -14,20 +14,20 @@
 //    first collocation point) so that a controller has a command at t = 0.
 
 #include <Eigen/Core>
-#include <functional>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <functional>
 #include <limits>
 #include <source_location>
 #include <sstream>
 #include <string>
 #include <vector>
 
-#include "collo/transcription/variables.hpp"
 #include "collo/atomic_file.hpp"
 #include "collo/error.hpp"
 #include "collo/nlp/sparse_nlp.hpp"
+#include "collo/transcription/variables.hpp"
 
 namespace collo {
 
@@ -153,8 +153,9 @@ struct Solution {
 
   /// One variable at every point, by handle (var::u(0), var::f(GRF_A), var::in<Block>(i)).
   Eigen::VectorXd values(const Variable& v) const {
-    COLLO_CHECK(position_of != nullptr,
-                "this solution was not decoded by a transcription, so it cannot read " << v.describe());
+    COLLO_CHECK(
+        position_of != nullptr,
+        "this solution was not decoded by a transcription, so it cannot read " << v.describe());
     const int e = position_of(v);
     return e < x.cols() ? Eigen::VectorXd(x.col(e)) : Eigen::VectorXd(stage.col(e - x.cols()));
   }

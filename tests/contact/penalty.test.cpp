@@ -91,14 +91,15 @@ TEST_CASE("penalty ground: the block stops and stays stopped", "[contact][penalt
     if (s.t[k] > stop + 0.02) CHECK(std::abs(vx[k]) < o.slip_speed);
 }
 
-TEST_CASE("penalty ground: derivatives match finite differences", "[contact][penalty][derivatives]") {
+TEST_CASE("penalty ground: derivatives match finite differences",
+          "[contact][penalty][derivatives]") {
   Problem problem = sliding(1.0, 0.1, 4, {});
-  problem.guess_linear(Eigen::Vector4d(0.1, 0.002, 0.8, -0.3), Eigen::Vector4d(0.3, -0.004, 0.5, 0.2));
+  problem.guess_linear(Eigen::Vector4d(0.1, 0.002, 0.8, -0.3),
+                       Eigen::Vector4d(0.3, -0.004, 0.5, 0.2));
   collo_test::check_derivatives(problem.transcribe(), 7u);
 }
 
-TEST_CASE("penalty ground: bad options are refused by name",
-          "[contact][penalty][errors]") {
+TEST_CASE("penalty ground: bad options are refused by name", "[contact][penalty][errors]") {
   collo::contact::PenaltyOptions o;
   o.stiffness = -1;
   CHECK_THROWS_WITH(sliding(1.0, 0.1, 4, o), Catch::Contains("penalty contact needs stiffness"));

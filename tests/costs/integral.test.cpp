@@ -30,8 +30,7 @@ TEST_CASE("IntegralCost of t and t^2 over [0, T] is T^2 / 2 and T^3 / 3", "[cost
   };
   CHECK(integral_of([](const auto& x0) { return x0; }) == Approx(4.5).epsilon(1e-13));
   CHECK(integral_of([](const auto& x0) { return x0 * x0; }) == Approx(9.0).epsilon(1e-13));
-  CHECK(integral_of([](const auto& x0) { return 2.0 + 0.0 * x0; }) ==
-        Approx(6.0).epsilon(1e-13));
+  CHECK(integral_of([](const auto& x0) { return 2.0 + 0.0 * x0; }) == Approx(6.0).epsilon(1e-13));
 }
 
 TEST_CASE("IntegralCost on a variable mesh integrates over the steps' horizon", "[costs]") {

@@ -45,7 +45,8 @@ TEST_CASE("periodicity with a swap exchanges the two states", "[solvers][couplin
   collo::OptimalControlProblem problem(TwoIntegrators{}, collo::radau_iia(2),
                                        collo::Mesh::fixed(10, T));
   problem.fix_initial_state(Eigen::Vector2d(0, 1));
-  problem.add_periodicity({{collo::var::x(0), collo::var::x(1)}, {collo::var::x(1), collo::var::x(0)}});
+  problem.add_periodicity(
+      {{collo::var::x(0), collo::var::x(1)}, {collo::var::x(1), collo::var::x(0)}});
   problem.add_cost(collo::ControlEffort(1.0));
   const collo::Solution s = collo::solve(problem, quiet());
   REQUIRE(s.success());

@@ -87,7 +87,9 @@ TEST_CASE("inverted, NaN and unsatisfiable bounds are refused", "[transcription]
 }
 
 template <class Problem, class V>
-concept BoundsStates = requires(Problem& p, const V& v) { p.bound_states(v, v); };
+concept BoundsStates = requires(Problem& p, const V& v) {
+  p.bound_states(v, v);
+};
 
 TEST_CASE("wrong vector sizes are refused with both sizes named", "[transcription][errors]") {
   auto problem = make_problem();

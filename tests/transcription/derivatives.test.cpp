@@ -51,11 +51,9 @@ TEST_CASE("second-order NLP derivatives match finite differences", "[transcripti
   collo::OptimalControlProblem<collo_test::ForcedArm> problem(
       collo_test::ForcedArm{}, collo::radau_iia(K), mesh_of_kind(kind, 3, 1.0));
   using namespace collo::var;
-  problem.add_cost(collo::IntegralCost(
-      collo::reads(u(0), f(0), qdd(1), q(0)),
-      [](const auto& u0, const auto& f0, const auto& qdd1, const auto& q0) {
-        return u0 * u0 + f0 * qdd1 * q0;
-      }));
+  problem.add_cost(collo::IntegralCost(collo::reads(u(0), f(0), qdd(1), q(0)),
+                                       [](const auto& u0, const auto& f0, const auto& qdd1,
+                                          const auto& q0) { return u0 * u0 + f0 * qdd1 * q0; }));
   problem.add_path_constraint<2>(
       [](const auto& p, auto& g) {
         g[0] = cos(p.q[0]) + sin(p.q[1]) * p.f[0];

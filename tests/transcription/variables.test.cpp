@@ -89,11 +89,12 @@ TEST_CASE("a block's variables are laid out, constrained and read back by handle
   problem.fix_initial_state(Eigen::Vector2d(0, 0));
   problem.fix_final_state(Eigen::Vector2d(1, 0));
   problem.add_cost(collo::ControlEffort(1.0));
-  problem.add_path_constraint(collo::reads(x(0), in<Excess>(0)),
-                              [](const auto& p, const auto& e) { return e - p; }, 0.0, 0.0);
-  problem.add_path_constraint(collo::reads(u(0), in<Excess>(1)),
-                              [](const auto& force, const auto& e) { return e - 2.0 * force; },
-                              0.0, 0.0);
+  problem.add_path_constraint(
+      collo::reads(x(0), in<Excess>(0)), [](const auto& p, const auto& e) { return e - p; }, 0.0,
+      0.0);
+  problem.add_path_constraint(
+      collo::reads(u(0), in<Excess>(1)),
+      [](const auto& force, const auto& e) { return e - 2.0 * force; }, 0.0, 0.0);
   problem.bound(in<Excess>(0), -1.0, 2.0);
   const collo::Solution s = collo::solve(problem, quiet());
   REQUIRE(s.success());

@@ -59,10 +59,9 @@ struct Forces {
 };
 
 namespace detail {
-inline constexpr const char* slack_names[] = {"contact 0 slacks", "contact 1 slacks",
-                                              "contact 2 slacks", "contact 3 slacks",
-                                              "contact 4 slacks", "contact 5 slacks",
-                                              "contact 6 slacks", "contact 7 slacks"};
+inline constexpr const char* slack_names[] = {
+    "contact 0 slacks", "contact 1 slacks", "contact 2 slacks", "contact 3 slacks",
+    "contact 4 slacks", "contact 5 slacks", "contact 6 slacks", "contact 7 slacks"};
 }
 
 /// The contact model's own variables at contact point S, a block the problem declares:
@@ -180,13 +179,13 @@ struct ComplementarityRows {
     const S &vp = z[fy_at + 3], &vn = z[fy_at + 4];
     const S cone = mu * fy - fp - fn;
     Vector<S, M> g;
-    g[0] = vx - (vp - vn);                                 // (24)
-    g[1] = cone;                                           // (25) >= 0
-    g[2] = py * fy - gp_max * z[fy_at + 5];                // (26) <= 0
-    g[3] = (vp + vn) * cone - gp_max * z[fy_at + 6];       // (26) <= 0
-    g[4] = vp * fp - gp_max * z[fy_at + 7];                // (26) <= 0
-    g[5] = vn * fn - gp_max * z[fy_at + 8];                // (26) <= 0
-    g[6] = py;                                             // above ground
+    g[0] = vx - (vp - vn);                            // (24)
+    g[1] = cone;                                      // (25) >= 0
+    g[2] = py * fy - gp_max * z[fy_at + 5];           // (26) <= 0
+    g[3] = (vp + vn) * cone - gp_max * z[fy_at + 6];  // (26) <= 0
+    g[4] = vp * fp - gp_max * z[fy_at + 7];           // (26) <= 0
+    g[5] = vn * fn - gp_max * z[fy_at + 8];           // (26) <= 0
+    g[6] = py;                                        // above ground
     return g;
   }
 
@@ -275,23 +274,25 @@ void add_complementarity(Problem& problem, const Options& options, const Contact
   detail::check_declares_block<Problem, Contact>();
   using Block = typename Contact::Block;
   const double inf = std::numeric_limits<double>::infinity();
-  for (const Variable& f : c.force_variables()) problem.bound(f, 0.0, options.max_force);
+  for (const Variable& f : c.force_variables())
+    problem.bound(f, 0.0, options.max_force, NodeRange::all(), where);
   COLLO_CHECK_AT(where,
                  options.max_penalty > 0 && options.max_slip_speed > 0 && options.friction > 0,
                  "contact options need max_penalty, max_slip_speed and friction > 0 (got "
                      << options.max_penalty << ", " << options.max_slip_speed << ", "
                      << options.friction << ")");
   for (const Variable& v : {Block::v_pos(), Block::v_neg()})
-    problem.bound(v, 0.0, options.max_slip_speed);
+    problem.bound(v, 0.0, options.max_slip_speed, NodeRange::all(), where);
   for (const Variable& gp :
        {Block::gp_contact(), Block::gp_friction(), Block::gp_slip_pos(), Block::gp_slip_neg()})
-    problem.bound(gp, 0.0, 1.0);
+    problem.bound(gp, 0.0, 1.0, NodeRange::all(), where);
 
   const detail::ComplementarityRows<Contact> rows{c, options.friction, options.max_penalty};
   Vector<double, 7> lower, upper;
   lower << 0, 0, -inf, -inf, -inf, -inf, 0;
   upper << 0, inf, 0, 0, 0, 0, inf;
-  problem.add_path_constraint(detail::complementarity_reads(c), rows, lower, upper);
+  problem.add_path_constraint(detail::complementarity_reads(c), rows, lower, upper,
+                              NodeRange::all(), where);
 
   problem.add_cost(SumCost(
       reads(Block::gp_contact(), Block::gp_friction(), Block::gp_slip_pos(), Block::gp_slip_neg()),
@@ -299,7 +300,7 @@ void add_complementarity(Problem& problem, const Options& options, const Contact
         return contact + friction + slip_pos + slip_neg;
       },
       options.penalty_weight * options.max_penalty,
-      /*interval_ends_only=*/!options.penalty_at_every_point));
+      /*interval_ends_only=*/!options.penalty_at_every_point, where));
 }
 
 /// A known contact order, without complementarity: per node 1..N, in contact the point is on
@@ -320,8 +321,10 @@ void add_scheduled_contact(Problem& problem, const Options& options, const Conta
   COLLO_CHECK_AT(where, options.friction > 0,
                  "contact friction is " << options.friction << " (expected > 0)");
   const double inf = std::numeric_limits<double>::infinity();
-  for (const Variable& f : c.force_variables()) problem.bound(f, 0.0, options.max_force);
-  for (const Variable& v : Contact::Block::all()) problem.bound(v, 0.0, 0.0);
+  for (const Variable& f : c.force_variables())
+    problem.bound(f, 0.0, options.max_force, NodeRange::all(), where);
+  for (const Variable& v : Contact::Block::all())
+    problem.bound(v, 0.0, 0.0, NodeRange::all(), where);
 
   constexpr int m = Contact::m;
   constexpr auto coords = Contact::coordinates();
@@ -346,10 +349,10 @@ void add_scheduled_contact(Problem& problem, const Options& options, const Conta
     const NodeRange run{first, last};
     if (in_contact[first]) {
       problem.add_path_constraint(stance_reads, stance, Vector<double, 3>(0.0, 0.0, 0.0),
-                                  Vector<double, 3>(0.0, 0.0, inf), run);
+                                  Vector<double, 3>(0.0, 0.0, inf), run, where);
     } else {
-      for (const Variable& f : c.force_variables()) problem.bound(f, 0.0, 0.0, run);
-      problem.add_path_constraint(reads(coordinates), height, 0.0, inf, run);
+      for (const Variable& f : c.force_variables()) problem.bound(f, 0.0, 0.0, run, where);
+      problem.add_path_constraint(reads(coordinates), height, 0.0, inf, run, where);
     }
     first = last + 1;
   }

@@ -23,6 +23,7 @@
 #include <array>
 #include <cmath>
 #include <limits>
+#include <source_location>
 #include <utility>
 
 #include "collo/ad/jet.hpp"
@@ -50,11 +51,11 @@ struct Penetration {
 };
 
 struct PenaltyOptions {
-  double stiffness = 2e4;      ///< k [N/m]
-  double damping = 200.0;      ///< c [N s/m]
-  double friction = 0.8;       ///< mu
-  double slip_speed = 0.01;    ///< v_slip [m/s]: friction reaches tanh(1) = 76 % of mu GRF_y
-  double smoothing = 1e-4;     ///< eps [m]: the penetration's rounding near the ground
+  double stiffness = 2e4;    ///< k [N/m]
+  double damping = 200.0;    ///< c [N s/m]
+  double friction = 0.8;     ///< mu
+  double slip_speed = 0.01;  ///< v_slip [m/s]: friction reaches tanh(1) = 76 % of mu GRF_y
+  double smoothing = 1e-4;   ///< eps [m]: the penetration's rounding near the ground
 };
 
 /// Where a penalty contact point's force is in the policy's f.
@@ -126,16 +127,18 @@ struct PenaltyRows {
 /// Adds the penalty ground for one contact point at every collocation point of `nodes`.
 template <class Problem, class Contact>
 void add_penalty_contact(Problem& problem, const PenaltyOptions& options, const Contact& c,
-                         NodeRange nodes = NodeRange::all()) {
+                         NodeRange nodes = NodeRange::all(),
+                         std::source_location where = std::source_location::current()) {
   static_assert(Problem::template has_block<typename Contact::Block>,
                 "collo: declare the contact point's penetration as a block of the problem: "
                 "OptimalControlProblem<Policy, collo::contact::Penetration<0>, ...>");
-  COLLO_CHECK(options.stiffness > 0 && options.damping >= 0 && options.friction >= 0 &&
-                  options.slip_speed > 0 && options.smoothing > 0,
-              "penalty contact needs stiffness, slip_speed and smoothing > 0 and damping, "
-              "friction >= 0 (got "
-                  << options.stiffness << ", " << options.slip_speed << ", " << options.smoothing
-                  << ", " << options.damping << ", " << options.friction << ")");
+  COLLO_CHECK_AT(where,
+                 options.stiffness > 0 && options.damping >= 0 && options.friction >= 0 &&
+                     options.slip_speed > 0 && options.smoothing > 0,
+                 "penalty contact needs stiffness, slip_speed and smoothing > 0 and damping, "
+                 "friction >= 0 (got "
+                     << options.stiffness << ", " << options.slip_speed << ", " << options.smoothing
+                     << ", " << options.damping << ", " << options.friction << ")");
   constexpr auto coords = Contact::coordinates();
   std::array<Variable, 2 * Contact::m + 3> read{};
   for (int i = 0; i < Contact::m; ++i) {
@@ -145,9 +148,10 @@ void add_penalty_contact(Problem& problem, const PenaltyOptions& options, const 
   read[2 * Contact::m] = Contact::Block::depth();
   read[2 * Contact::m + 1] = var::f(c.force.grf_y);
   read[2 * Contact::m + 2] = var::f(c.force.grf_x);
-  problem.bound(Contact::Block::depth(), 0.0, std::numeric_limits<double>::infinity(), nodes);
+  problem.bound(Contact::Block::depth(), 0.0, std::numeric_limits<double>::infinity(), nodes,
+                where);
   problem.add_path_constraint(reads(read), detail::PenaltyRows<Contact>{c, options},
-                              Vector<double, 3>::Zero(), Vector<double, 3>::Zero(), nodes);
+                              Vector<double, 3>::Zero(), Vector<double, 3>::Zero(), nodes, where);
 }
 
 }  // namespace collo::contact

@@ -12,8 +12,8 @@
 #include <source_location>
 #include <type_traits>
 
-#include "collo/error.hpp"
 #include "collo/costs/integral.hpp"
+#include "collo/error.hpp"
 #include "collo/transcription/variables.hpp"
 
 namespace collo {
@@ -49,12 +49,15 @@ class ControlEffort {
     }
     std::array<Variable, nu> controls{};
     for (int i = 0; i < nu; ++i) controls[i] = var::u(i);
-    problem.add_cost(IntegralCost(reads(controls), [w](const auto&... controls_at_point) {
-      const std::array u{controls_at_point...};
-      auto sum = w[0] * u[0] * u[0];
-      for (int i = 1; i < nu; ++i) sum += w[i] * u[i] * u[i];
-      return sum;
-    }));
+    problem.add_cost(IntegralCost(
+        reads(controls),
+        [w](const auto&... controls_at_point) {
+          const std::array u{controls_at_point...};
+          auto sum = w[0] * u[0] * u[0];
+          for (int i = 1; i < nu; ++i) sum += w[i] * u[i] * u[i];
+          return sum;
+        },
+        Quadrature::integrator, where_));
   }
 
  private:

@@ -3,7 +3,8 @@
 // IntegralCost: the integral over the horizon of L(reads...), by a quadrature over the
 // collocation points.
 //
-//   problem.add_cost(collo::IntegralCost(collo::reads(var::u(0)), [](const auto& u) { return u * u; }));
+//   problem.add_cost(collo::IntegralCost(collo::reads(var::u(0)), [](const auto& u) { return u * u;
+//   }));
 //
 // L takes the declared reads' values in order (as a path constraint does) and returns one scalar;
 // it is differentiated with the width of its reads plus the interval's step.
@@ -11,6 +12,7 @@
 #include <array>
 #include <cstddef>
 #include <memory>
+#include <source_location>
 #include <utility>
 
 #include "collo/nlp/ad_block_set.hpp"
@@ -28,8 +30,9 @@ template <std::size_t N, class L>
 requires detail::CallableWithReads<L, N>
 class IntegralCost {
  public:
-  IntegralCost(Reads<N> reads, L integrand, Quadrature quadrature = Quadrature::integrator)
-      : reads_(reads), integrand_(std::move(integrand)), quadrature_(quadrature) {}
+  IntegralCost(Reads<N> reads, L integrand, Quadrature quadrature = Quadrature::integrator,
+               std::source_location where = std::source_location::current())
+      : reads_(reads), integrand_(std::move(integrand)), quadrature_(quadrature), where_(where) {}
 
   template <class Problem>
   void attach(Problem& problem) const {
@@ -47,7 +50,7 @@ class IntegralCost {
       for (int j = 1; j <= K; ++j) {
         if (quadrature_ == Quadrature::node_points && j != K) continue;
         nlp::BlockInputs<W> in;
-        const std::array<int, N> at = problem.variables(reads_, layout.point(n, j));
+        const std::array<int, N> at = problem.variables(reads_, layout.point(n, j), where_);
         for (std::size_t i = 0; i < N; ++i) in.variable[i] = at[i];
         const int tv = mesh.time_variable_of(n);
         in.variable[W - 1] = tv >= 0 ? layout.time(tv) : -1;
@@ -62,6 +65,7 @@ class IntegralCost {
   Reads<N> reads_;
   L integrand_;
   Quadrature quadrature_;
+  std::source_location where_;  ///< where this cost was made, for the checks at attach()
 };
 
 }  // namespace collo

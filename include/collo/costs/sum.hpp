@@ -4,12 +4,14 @@
 // only), for a penalty that is a sum of variables rather than an integral (the Baleka
 // dissertation's eq. 29).
 //
-//   problem.add_cost(collo::SumCost(collo::reads(var::in<Slacks>(0)), [](const auto& s) { return s; }, 1e-3));
+//   problem.add_cost(collo::SumCost(collo::reads(var::in<Slacks>(0)), [](const auto& s) { return s;
+//   }, 1e-3));
 
 #include <array>
 #include <cmath>
 #include <cstddef>
 #include <memory>
+#include <source_location>
 #include <utility>
 
 #include "collo/error.hpp"
@@ -23,9 +25,15 @@ template <std::size_t N, class L>
 requires detail::CallableWithReads<L, N>
 class SumCost {
  public:
-  SumCost(Reads<N> reads, L term, double weight, bool interval_ends_only = false)
-      : reads_(reads), term_(std::move(term)), weight_(weight), ends_only_(interval_ends_only) {
-    COLLO_CHECK(std::isfinite(weight), "sum cost weight is " << weight << " (expected finite)");
+  SumCost(Reads<N> reads, L term, double weight, bool interval_ends_only = false,
+          std::source_location where = std::source_location::current())
+      : reads_(reads),
+        term_(std::move(term)),
+        weight_(weight),
+        ends_only_(interval_ends_only),
+        where_(where) {
+    COLLO_CHECK_AT(where, std::isfinite(weight),
+                   "sum cost weight is " << weight << " (expected finite)");
   }
 
   template <class Problem>
@@ -40,7 +48,7 @@ class SumCost {
     for (int k = 1; k < problem.layout().points(); ++k) {
       if (ends_only_ && (k - 1) % K != K - 1) continue;
       nlp::BlockInputs<W> in;
-      const std::array<int, N> at = problem.variables(reads_, k);
+      const std::array<int, N> at = problem.variables(reads_, k, where_);
       for (std::size_t i = 0; i < N; ++i) in.variable[i] = at[i];
       in.parameter = weight_;
       set->add(in);
@@ -53,6 +61,7 @@ class SumCost {
   L term_;
   double weight_;
   bool ends_only_;
+  std::source_location where_;  ///< where this cost was made, for the checks at attach()
 };
 
 }  // namespace collo

@@ -41,7 +41,6 @@ class LinearCost final : public nlp::Component {
   double constant_;
 };
 
-
 /// One linear row lower <= sum_i c_i x_i <= upper.
 class LinearConstraint final : public nlp::Component {
  public:

@@ -21,8 +21,8 @@ struct callable_with_reads;
 template <class G, std::size_t... I>
 struct callable_with_reads<G, std::index_sequence<I...>>
     : std::bool_constant<std::is_invocable_v<
-          const G&, std::conditional_t<true, const double&, std::integral_constant<std::size_t, I>>...>> {
-};
+          const G&,
+          std::conditional_t<true, const double&, std::integral_constant<std::size_t, I>>...>> {};
 
 /// g takes exactly N values: a function that names more (or fewer) reads than it was given does
 /// not satisfy this, so the call that adds it does not compile.
@@ -41,9 +41,8 @@ void store_rows(const R& r, Out& out, int rows) {
 /// Calls g with the N entries of z as separate arguments.
 template <std::size_t N, class G, class Z>
 decltype(auto) call_with_reads(const G& g, const Z& z) {
-  return [&]<std::size_t... I>(std::index_sequence<I...>) -> decltype(auto) {
-    return g(z[I]...);
-  }(std::make_index_sequence<N>{});
+  return [&]<std::size_t... I>(std::index_sequence<I...>)->decltype(auto) { return g(z[I]...); }
+  (std::make_index_sequence<N>{});
 }
 
 /// g over N reads with M rows (a constraint), called as the AD block calls a local function.

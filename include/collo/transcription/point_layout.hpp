@@ -68,9 +68,7 @@ template <class Policy, int BlockWidth = 0>
 struct PointLayout;
 
 namespace detail {
-[[noreturn]] inline void throw_variable_error(const std::string& message) {
-  throw Error(message);
-}
+[[noreturn]] inline void throw_variable_error(const std::string& message) { throw Error(message); }
 inline void check_variable(const Variable& v, int size) {
   if (v.index < 0 || v.index >= size)
     throw Error(v.describe() + " is out of range (expected index 0.." + std::to_string(size - 1) +
@@ -96,10 +94,10 @@ struct PointLayout<P, BlockWidth> {
   static constexpr int nb = BlockWidth;
   static constexpr int nw = P::nx + P::nu + nb;
   static constexpr int nr = P::nx;
-  static constexpr int u_offset = P::nx;           // in w
-  static constexpr int f_offset = P::nx + P::nu;   // in w (empty)
-  static constexpr int a_offset = P::nx + P::nu;   // in w (empty)
-  static constexpr int block_offset = a_offset;    // in w
+  static constexpr int u_offset = P::nx;          // in w
+  static constexpr int f_offset = P::nx + P::nu;  // in w (empty)
+  static constexpr int a_offset = P::nx + P::nu;  // in w (empty)
+  static constexpr int block_offset = a_offset;   // in w
   /// The entries of [x, w] the dynamics read: all but the blocks.
   static constexpr int dynamics_width = nx + nw - nb;
 
@@ -116,8 +114,9 @@ struct PointLayout<P, BlockWidth> {
         detail::check_variable(v, nu);
         return nx + u_offset + v.index;
       default:
-        detail::throw_variable_error(v.describe() + " names a part a first-order policy does not have (expected "
-                                   "x, rate or u, or a block the problem declares)");
+        detail::throw_variable_error(v.describe() +
+                                     " names a part a first-order policy does not have (expected "
+                                     "x, rate or u, or a block the problem declares)");
     }
   }
 
@@ -178,10 +177,10 @@ requires(!FirstOrderPolicy<P>) struct PointLayout<P, BlockWidth> {
   static constexpr int na = policy_na + nb;
   static constexpr int nw = P::nq + P::nu + P::nf + na;
   static constexpr int nr = P::nq;
-  static constexpr int u_offset = P::nq;                         // in w
-  static constexpr int f_offset = P::nq + P::nu;                 // in w
-  static constexpr int a_offset = P::nq + P::nu + P::nf;         // in w
-  static constexpr int block_offset = a_offset + policy_na;      // in w
+  static constexpr int u_offset = P::nq;                     // in w
+  static constexpr int f_offset = P::nq + P::nu;             // in w
+  static constexpr int a_offset = P::nq + P::nu + P::nf;     // in w
+  static constexpr int block_offset = a_offset + policy_na;  // in w
   /// The entries of [x, w] the residual reads: all but the auxiliary variables.
   static constexpr int dynamics_width = nx + nw - na;
 

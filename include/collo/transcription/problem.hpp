@@ -3,9 +3,8 @@
 // OptimalControlProblem: a dynamics policy, an integrator and a mesh, plus bounds, constraints
 // and costs, transcribed into a sparse NLP by direct collocation.
 //
-//   collo::OptimalControlProblem problem(CartPole{}, collo::RadauIIA<3>{}, collo::Mesh::fixed(30, 2));
-//   problem.fix_initial_state(x0);
-//   problem.fix_final_state(xT);
+//   collo::OptimalControlProblem problem(CartPole{}, collo::RadauIIA<3>{}, collo::Mesh::fixed(30,
+//   2)); problem.fix_initial_state(x0); problem.fix_final_state(xT);
 //   problem.bound(collo::var::u(0), -20.0, 20.0);
 //   problem.add_cost(collo::ControlEffort(1.0));
 //   collo::Solution s = collo::solve(problem, collo::IpoptOptions{});
@@ -33,6 +32,7 @@
 #include <cmath>
 #include <map>
 #include <memory>
+#include <source_location>
 #include <string>
 #include <type_traits>
 #include <vector>
@@ -125,97 +125,122 @@ class OptimalControlProblem {
   template <class L, class U>
   requires detail::SizedFor<L, nx> && detail::SizedFor<U, nx>
   void bound_states(const Eigen::MatrixBase<L>& lower, const Eigen::MatrixBase<U>& upper,
-                    NodeRange nodes = NodeRange::all()) {
-    check_bounds(lower, upper, nx, "state bounds");
-    for_points(nodes, false, [&](int k) { set_block(layout_.state(k, 0), lower, upper); });
+                    NodeRange nodes = NodeRange::all(),
+                    std::source_location where = std::source_location::current()) {
+    check_bounds(lower, upper, nx, "state bounds", where);
+    for_points(where, nodes, false, [&](int k) { set_block(layout_.state(k, 0), lower, upper); });
   }
   /// Bounds on one variable at every point of the given nodes where it exists (states at every
   /// point, stage variables at the collocation points). A later call replaces an earlier one.
-  void bound(Variable v, double lower, double upper, NodeRange nodes = NodeRange::all()) {
-    COLLO_CHECK(!std::isnan(lower) && !std::isnan(upper) && lower <= upper,
-                "bounds of " << v.describe() << " are [" << lower << ", " << upper
-                             << "] (expected lower <= upper)");
-    COLLO_CHECK(lower < std::numeric_limits<double>::infinity() &&
-                    upper > -std::numeric_limits<double>::infinity(),
-                "bounds of " << v.describe() << " are [" << lower << ", " << upper
-                             << "], which no finite value satisfies");
-    const int e = position(v);
-    for_points(nodes, e >= nx, [&](int k) { set_one(point_variable(k, e), lower, upper); });
+  void bound(Variable v, double lower, double upper, NodeRange nodes = NodeRange::all(),
+             std::source_location where = std::source_location::current()) {
+    COLLO_CHECK_AT(where, !std::isnan(lower) && !std::isnan(upper) && lower <= upper,
+                   "bounds of " << v.describe() << " are [" << lower << ", " << upper
+                                << "] (expected lower <= upper)");
+    COLLO_CHECK_AT(where,
+                   lower < std::numeric_limits<double>::infinity() &&
+                       upper > -std::numeric_limits<double>::infinity(),
+                   "bounds of " << v.describe() << " are [" << lower << ", " << upper
+                                << "], which no finite value satisfies");
+    const int e = position(v, where);
+    for_points(where, nodes, e >= nx, [&](int k) { set_one(point_variable(k, e), lower, upper); });
   }
   /// Fixes one variable at every point of the given nodes where it exists.
-  void fix(Variable v, double value, NodeRange nodes = NodeRange::all()) {
-    COLLO_CHECK(std::isfinite(value),
-                "fixed value of " << v.describe() << " is " << value << " (expected finite)");
-    bound(v, value, value, nodes);
+  void fix(Variable v, double value, NodeRange nodes = NodeRange::all(),
+           std::source_location where = std::source_location::current()) {
+    COLLO_CHECK_AT(where, std::isfinite(value),
+                   "fixed value of " << v.describe() << " is " << value << " (expected finite)");
+    bound(v, value, value, nodes, where);
   }
 
   /// Bounds on the controls at every collocation point of the given nodes.
   template <class L, class U>
   requires detail::SizedFor<L, nu> && detail::SizedFor<U, nu>
   void bound_controls(const Eigen::MatrixBase<L>& lower, const Eigen::MatrixBase<U>& upper,
-                      NodeRange nodes = NodeRange::all()) {
-    check_bounds(lower, upper, nu, "control bounds");
-    for_points(nodes, true,
+                      NodeRange nodes = NodeRange::all(),
+                      std::source_location where = std::source_location::current()) {
+    check_bounds(lower, upper, nu, "control bounds", where);
+    for_points(where, nodes, true,
                [&](int k) { set_block(layout_.stage(k, Layout::u_offset), lower, upper); });
   }
   /// Second-order policies: bounds on the accelerations qdd.
   template <class L, class U>
-  requires Layout::second_order && detail::SizedFor<L, Layout::nq> && detail::SizedFor<U, Layout::nq>
+  requires Layout::second_order && detail::SizedFor<L, Layout::nq> &&
+      detail::SizedFor<U, Layout::nq>
   void bound_accelerations(const Eigen::MatrixBase<L>& lower, const Eigen::MatrixBase<U>& upper,
-                           NodeRange nodes = NodeRange::all()) {
-    check_bounds(lower, upper, Layout::nq, "acceleration bounds");
-    for_points(nodes, true, [&](int k) { set_block(layout_.stage(k, 0), lower, upper); });
+                           NodeRange nodes = NodeRange::all(),
+                           std::source_location where = std::source_location::current()) {
+    check_bounds(lower, upper, Layout::nq, "acceleration bounds", where);
+    for_points(where, nodes, true, [&](int k) { set_block(layout_.stage(k, 0), lower, upper); });
   }
   /// Second-order policies: bounds on the force variables f.
   template <class L, class U>
   requires Layout::second_order && detail::SizedFor<L, nf> && detail::SizedFor<U, nf>
   void bound_forces(const Eigen::MatrixBase<L>& lower, const Eigen::MatrixBase<U>& upper,
-                    NodeRange nodes = NodeRange::all()) {
-    check_bounds(lower, upper, nf, "force bounds");
-    for_points(nodes, true,
+                    NodeRange nodes = NodeRange::all(),
+                    std::source_location where = std::source_location::current()) {
+    check_bounds(lower, upper, nf, "force bounds", where);
+    for_points(where, nodes, true,
                [&](int k) { set_block(layout_.stage(k, Layout::f_offset), lower, upper); });
   }
   /// Second-order policies: bounds on the auxiliary variables a.
   template <class L, class U>
-  requires Layout::second_order && detail::SizedFor<L, Layout::policy_na> && detail::SizedFor<U, Layout::policy_na>
+  requires Layout::second_order && detail::SizedFor<L, Layout::policy_na> &&
+      detail::SizedFor<U, Layout::policy_na>
   void bound_auxiliary(const Eigen::MatrixBase<L>& lower, const Eigen::MatrixBase<U>& upper,
-                       NodeRange nodes = NodeRange::all()) {
-    check_bounds(lower, upper, Layout::policy_na, "auxiliary bounds");
-    for_points(nodes, true,
+                       NodeRange nodes = NodeRange::all(),
+                       std::source_location where = std::source_location::current()) {
+    check_bounds(lower, upper, Layout::policy_na, "auxiliary bounds", where);
+    for_points(where, nodes, true,
                [&](int k) { set_block(layout_.stage(k, Layout::a_offset), lower, upper); });
   }
   template <class L, class U>
   requires detail::SizedFor<L, nx> && detail::SizedFor<U, nx>
-  void bound_initial_state(const Eigen::MatrixBase<L>& lower, const Eigen::MatrixBase<U>& upper) {
-    bound_states(lower, upper, NodeRange::only(0));
+  void bound_initial_state(const Eigen::MatrixBase<L>& lower, const Eigen::MatrixBase<U>& upper,
+                           std::source_location where = std::source_location::current()) {
+    bound_states(lower, upper, NodeRange::only(0), where);
   }
   template <class L, class U>
   requires detail::SizedFor<L, nx> && detail::SizedFor<U, nx>
-  void bound_final_state(const Eigen::MatrixBase<L>& lower, const Eigen::MatrixBase<U>& upper) {
-    check_bounds(lower, upper, nx, "final state bounds");
+  void bound_final_state(const Eigen::MatrixBase<L>& lower, const Eigen::MatrixBase<U>& upper,
+                         std::source_location where = std::source_location::current()) {
+    check_bounds(lower, upper, nx, "final state bounds", where);
     set_block(layout_.state(layout_.points() - 1, 0), lower, upper);
   }
   template <class X>
   requires detail::SizedFor<X, nx>
-  void fix_initial_state(const Eigen::MatrixBase<X>& x0) { bound_initial_state(x0, x0); }
+  void fix_initial_state(const Eigen::MatrixBase<X>& x0,
+                         std::source_location where = std::source_location::current()) {
+    bound_initial_state(x0, x0, where);
+  }
   template <class X>
   requires detail::SizedFor<X, nx>
-  void fix_final_state(const Eigen::MatrixBase<X>& xN) { bound_final_state(xN, xN); }
+  void fix_final_state(const Eigen::MatrixBase<X>& xN,
+                       std::source_location where = std::source_location::current()) {
+    bound_final_state(xN, xN, where);
+  }
   /// Fixes one state at the initial (final) point.
-  void fix_initial(Variable state, double value) { fix_at_point(0, state, value); }
-  void fix_final(Variable state, double value) { fix_at_point(layout_.points() - 1, state, value); }
+  void fix_initial(Variable state, double value,
+                   std::source_location where = std::source_location::current()) {
+    fix_at_point(0, state, value, where);
+  }
+  void fix_final(Variable state, double value,
+                 std::source_location where = std::source_location::current()) {
+    fix_at_point(layout_.points() - 1, state, value, where);
+  }
 
   // ------------------------------------------------------------ constraints
   /// lower <= g(point) <= upper at every collocation point of `nodes`;
   /// g is called as g(const PointView<T>&, Vector<T, M>&).
   template <int M, class G>
   void add_path_constraint(G g, const Vector<double, M>& lower, const Vector<double, M>& upper,
-                           NodeRange nodes = NodeRange::all()) {
-    check_bounds(lower, upper, M, "path constraint bounds");
+                           NodeRange nodes = NodeRange::all(),
+                           std::source_location where = std::source_location::current()) {
+    check_bounds(lower, upper, M, "path constraint bounds", where);
     ReadsFunction<G> local{std::move(g), slot_table(all_point_variables())};
     auto set = std::make_shared<nlp::AdBlockSet<nx + nw, M, ReadsFunction<G>>>(std::move(local),
-                                                                              lower, upper);
-    for_points(nodes, true, [&](int k) { set->add(point_inputs(k)); });
+                                                                               lower, upper);
+    for_points(where, nodes, true, [&](int k) { set->add(point_inputs(k)); });
     add_component(set, "path constraint");
   }
 
@@ -226,41 +251,46 @@ class OptimalControlProblem {
   template <std::size_t N, class G, class B>
   requires detail::CallableWithReads<G, N>
   void add_path_constraint(const Reads<N>& reads, G g, const B& lower, const B& upper,
-                           NodeRange nodes = NodeRange::all()) {
+                           NodeRange nodes = NodeRange::all(),
+                           std::source_location where = std::source_location::current()) {
     constexpr int M = detail::rows_of<B>();
     const Vector<double, M> lo = as_rows<M>(lower), hi = as_rows<M>(upper);
-    check_bounds(lo, hi, M, "path constraint bounds");
-    const std::array<int, N> at = positions(reads, "path constraint");
+    check_bounds(lo, hi, M, "path constraint bounds", where);
+    const std::array<int, N> at = positions(reads, "path constraint", where);
     using F = detail::PointFunction<N, M, G>;
-    auto set = std::make_shared<nlp::AdBlockSet<static_cast<int>(N), M, F>>(F{std::move(g)}, lo, hi);
+    auto set =
+        std::make_shared<nlp::AdBlockSet<static_cast<int>(N), M, F>>(F{std::move(g)}, lo, hi);
     // A constraint on states alone also holds at the initial point (node 0).
     const bool states_only = std::all_of(at.begin(), at.end(), [](int e) { return e < nx; });
-    for_points(nodes, !states_only, [&](int k) { set->add(inputs_at(at, k)); });
+    for_points(where, nodes, !states_only, [&](int k) { set->add(inputs_at(at, k)); });
     add_component(set, "path constraint");
   }
 
   /// lower <= g(reads...) <= upper at the final point only, for a g of states only (as above).
   template <std::size_t N, class G, class B>
   requires detail::CallableWithReads<G, N>
-  void add_final_constraint(const Reads<N>& reads, G g, const B& lower, const B& upper) {
+  void add_final_constraint(const Reads<N>& reads, G g, const B& lower, const B& upper,
+                            std::source_location where = std::source_location::current()) {
     constexpr int M = detail::rows_of<B>();
     const Vector<double, M> lo = as_rows<M>(lower), hi = as_rows<M>(upper);
-    check_bounds(lo, hi, M, "final constraint bounds");
-    const std::array<int, N> at = positions(reads, "final constraint");
+    check_bounds(lo, hi, M, "final constraint bounds", where);
+    const std::array<int, N> at = positions(reads, "final constraint", where);
     for (std::size_t i = 0; i < N; ++i)
-      COLLO_CHECK(at[i] < nx, "final constraint reads " << reads.variables[i].describe()
-                                                        << " (expected a state)");
+      COLLO_CHECK_AT(
+          where, at[i] < nx,
+          "final constraint reads " << reads.variables[i].describe() << " (expected a state)");
     using F = detail::PointFunction<N, M, G>;
-    auto set = std::make_shared<nlp::AdBlockSet<static_cast<int>(N), M, F>>(F{std::move(g)}, lo, hi);
+    auto set =
+        std::make_shared<nlp::AdBlockSet<static_cast<int>(N), M, F>>(F{std::move(g)}, lo, hi);
     set->add(inputs_at(at, layout_.points() - 1));
     add_component(set, "final constraint");
   }
 
   /// lower <= b(x_0, x_N) <= upper; b is called as b(const Vector<T, nx>& x0, xN, Vector<T, M>&).
   template <int M, class B>
-  void add_boundary_constraint(B b, const Vector<double, M>& lower,
-                               const Vector<double, M>& upper) {
-    check_bounds(lower, upper, M, "boundary constraint bounds");
+  void add_boundary_constraint(B b, const Vector<double, M>& lower, const Vector<double, M>& upper,
+                               std::source_location where = std::source_location::current()) {
+    check_bounds(lower, upper, M, "boundary constraint bounds", where);
     auto local = [b = std::move(b)](const auto& z, double, auto& out) {
       using T = detail::ScalarOf<decltype(z)>;
       const Vector<T, nx> x0 = z.template head<nx>(), xN = z.template tail<nx>();
@@ -278,56 +308,68 @@ class OptimalControlProblem {
 
   // ------------------------------------------------- linear coupling constraints
   /// The NLP index of variable v at point k (0..N*K; stage variables exist from point 1).
-  int variable(Variable v, int point) const {
-    COLLO_CHECK(point >= 0 && point < layout_.points(), "point " << point
-                                                                 << " is out of range (expected 0.."
-                                                                 << layout_.points() - 1 << ")");
-    const int e = position(v);
-    COLLO_CHECK(e < nx || point > 0, "point 0 has no stage variables (Radau IIA has no "
-                                     "collocation point at t = 0); asked for "
-                                         << v.describe());
+  int variable(Variable v, int point,
+               std::source_location where = std::source_location::current()) const {
+    COLLO_CHECK_AT(
+        where, point >= 0 && point < layout_.points(),
+        "point " << point << " is out of range (expected 0.." << layout_.points() - 1 << ")");
+    const int e = position(v, where);
+    COLLO_CHECK_AT(where, e < nx || point > 0,
+                   "point 0 has no stage variables (Radau IIA has no "
+                   "collocation point at t = 0); asked for "
+                       << v.describe());
     return point_variable(point, e);
   }
   /// The NLP indices of the reads at point k.
   template <std::size_t N>
-  std::array<int, N> variables(const Reads<N>& reads, int point) const {
+  std::array<int, N> variables(const Reads<N>& reads, int point,
+                               std::source_location where = std::source_location::current()) const {
     std::array<int, N> out{};
-    for (std::size_t i = 0; i < N; ++i) out[i] = variable(reads.variables[i], point);
+    for (std::size_t i = 0; i < N; ++i) out[i] = variable(reads.variables[i], point, where);
     return out;
   }
 
   /// The position of v in the point vector [x, w] (the blocks' entries after the policy's).
-  static int position(Variable v) {
-    if (v.part != Part::block) return Layout::position(v);
+  static int position(Variable v, std::source_location where = std::source_location::current()) {
+    if (v.part != Part::block) {
+      try {
+        return Layout::position(v);
+      } catch (const Error& e) {
+        throw Error(e.reason(), where);
+      }
+    }
     int offset = -1, width = 0;
     ((v.block == &detail::block_identity<Blocks>
           ? (offset = detail::block_offset_of<Blocks, Blocks...>(), width = Blocks::width)
           : 0),
      ...);
-    COLLO_CHECK(offset >= 0, v.describe() << " names a block this problem does not declare "
-                                             "(declare it as OptimalControlProblem<Policy, Block>)");
-    COLLO_CHECK(v.index >= 0 && v.index < width, v.describe() << " is out of range (expected 0.."
-                                                              << width - 1 << ")");
+    COLLO_CHECK_AT(where, offset >= 0,
+                   v.describe() << " names a block this problem does not declare "
+                                   "(declare it as OptimalControlProblem<Policy, Block>)");
+    COLLO_CHECK_AT(where, v.index >= 0 && v.index < width,
+                   v.describe() << " is out of range (expected 0.." << width - 1 << ")");
     return nx + Layout::block_offset + offset + v.index;
   }
 
   /// lower <= sum_i c_i z[v_i] + c_T t_N <= upper: one linear row on NLP variables (see
   /// variable_index) and, if final_time_coefficient != 0, the horizon t_N.
   void add_linear_constraint(std::vector<int> variables, std::vector<double> coefficients,
-                             double lower, double upper, double final_time_coefficient = 0.0) {
-    COLLO_CHECK(variables.size() == coefficients.size(),
-                "linear constraint has " << variables.size() << " variables and "
-                                         << coefficients.size()
-                                         << " coefficients (expected equal)");
-    COLLO_CHECK(!std::isnan(lower) && !std::isnan(upper) && lower <= upper,
-                "linear constraint bounds are [" << lower << ", " << upper
-                                                 << "] (expected lower <= upper)");
+                             double lower, double upper, double final_time_coefficient = 0.0,
+                             std::source_location where = std::source_location::current()) {
+    COLLO_CHECK_AT(where, variables.size() == coefficients.size(),
+                   "linear constraint has " << variables.size() << " variables and "
+                                            << coefficients.size()
+                                            << " coefficients (expected equal)");
+    COLLO_CHECK_AT(where, !std::isnan(lower) && !std::isnan(upper) && lower <= upper,
+                   "linear constraint bounds are [" << lower << ", " << upper
+                                                    << "] (expected lower <= upper)");
     for (int v : variables)
-      COLLO_CHECK(v >= 0 && v < layout_.variables(), "linear constraint names NLP variable "
-                                                         << v << " (expected 0.."
-                                                         << layout_.variables() - 1 << ")");
+      COLLO_CHECK_AT(where, v >= 0 && v < layout_.variables(),
+                     "linear constraint names NLP variable " << v << " (expected 0.."
+                                                             << layout_.variables() - 1 << ")");
     for (double c : coefficients)
-      COLLO_CHECK(std::isfinite(c), "linear constraint coefficient " << c << " is not finite");
+      COLLO_CHECK_AT(where, std::isfinite(c),
+                     "linear constraint coefficient " << c << " is not finite");
     if (final_time_coefficient != 0.0) {
       // t_N = v * sum_n scale(n) for one time variable, sum_n scale(n) v_n for per-step ones.
       double constant = 0;
@@ -351,84 +393,92 @@ class OptimalControlProblem {
     }
     for (std::size_t i = 0; i < variables.size(); ++i)
       for (std::size_t j = i + 1; j < variables.size(); ++j)
-        COLLO_CHECK(variables[i] != variables[j],
-                    "linear constraint names NLP variable " << variables[i] << " twice");
+        COLLO_CHECK_AT(where, variables[i] != variables[j],
+                       "linear constraint names NLP variable " << variables[i] << " twice");
     add_component(std::make_shared<nlp::LinearConstraint>(std::move(variables),
-                                                             std::move(coefficients), lower, upper),
+                                                          std::move(coefficients), lower, upper),
                   "linear constraint");
   }
 
   /// Periodicity with a coordinate map: x_0[first] = x_N[last] for every pair. A symmetric gait
   /// solved over half a cycle maps each leg's states to the other leg's (the dissertation's
   /// eq. 35); the identity pair (i, i) is plain periodicity.
-  void add_periodicity(const std::vector<std::pair<Variable, Variable>>& first_last) {
+  void add_periodicity(const std::vector<std::pair<Variable, Variable>>& first_last,
+                       std::source_location where = std::source_location::current()) {
     const int last_point = layout_.points() - 1;
     for (const auto& [first, last] : first_last) {
       for (const Variable& v : {first, last})
-        COLLO_CHECK(position(v) < nx, "periodicity: " << v.describe() << " is not a state");
-      add_linear_constraint({variable(first, 0), variable(last, last_point)}, {1.0, -1.0}, 0.0,
-                            0.0);
+        COLLO_CHECK_AT(where, position(v, where) < nx,
+                       "periodicity: " << v.describe() << " is not a state");
+      add_linear_constraint({variable(first, 0, where), variable(last, last_point, where)},
+                            {1.0, -1.0}, 0.0, 0.0, 0.0, where);
     }
   }
 
   /// Average rate of a state over the horizon: (x_N[i] - x_0[i]) / t_N in [lower, upper], held
   /// as the linear row x_N[i] - x_0[i] - rate t_N (the dissertation's eq. 34 for the body's
   /// average speed). Needs lower == upper or t_N > 0 (always true here).
-  void add_average_rate(Variable state, double rate) {
-    COLLO_CHECK(position(state) < nx, "average rate: " << state.describe() << " is not a state");
-    COLLO_CHECK(std::isfinite(rate), "average rate is " << rate << " (expected finite)");
-    add_linear_constraint({variable(state, layout_.points() - 1), variable(state, 0)}, {1.0, -1.0},
-                          0.0, 0.0, -rate);
+  void add_average_rate(Variable state, double rate,
+                        std::source_location where = std::source_location::current()) {
+    COLLO_CHECK_AT(where, position(state, where) < nx,
+                   "average rate: " << state.describe() << " is not a state");
+    COLLO_CHECK_AT(where, std::isfinite(rate), "average rate is " << rate << " (expected finite)");
+    add_linear_constraint({variable(state, layout_.points() - 1, where), variable(state, 0, where)},
+                          {1.0, -1.0}, 0.0, 0.0, -rate, where);
   }
 
   /// Controls held constant over each interval (one value per node, as when a model indexes its
   /// inputs by node only): u at every collocation point equals u at the interval's end. A cost
   /// or constraint evaluated at node points then sees every control value there is.
-  void piecewise_constant_controls() {
+  void piecewise_constant_controls(std::source_location where = std::source_location::current()) {
     for (int n = 0; n < intervals(); ++n)
       for (int p = 1; p < stages(); ++p)
         for (int i = 0; i < nu; ++i)
           add_linear_constraint({layout_.stage(layout_.point(n, p), Layout::u_offset + i),
                                  layout_.stage(layout_.point(n, stages()), Layout::u_offset + i)},
-                                {1.0, -1.0}, 0.0, 0.0);
+                                {1.0, -1.0}, 0.0, 0.0, 0.0, where);
   }
 
   /// Stage variable `a` at every collocation point of node `node_a` equals stage variable `b` at
   /// the same collocation point of node `node_b` (nodes 1..N). The dissertation's torque
   /// transition (eq. 36) is a list of these.
-  void link(Variable a, int node_a, Variable b, int node_b) {
+  void link(Variable a, int node_a, Variable b, int node_b,
+            std::source_location where = std::source_location::current()) {
     for (int node : {node_a, node_b})
-      COLLO_CHECK(node >= 1 && node <= intervals(), "link: node "
-                                                        << node << " is out of range (expected 1.."
-                                                        << intervals() << ")");
+      COLLO_CHECK_AT(
+          where, node >= 1 && node <= intervals(),
+          "link: node " << node << " is out of range (expected 1.." << intervals() << ")");
     for (const Variable& v : {a, b})
-      COLLO_CHECK(position(v) >= nx, "link: " << v.describe()
-                                              << " is a state (expected a stage variable)");
+      COLLO_CHECK_AT(where, position(v, where) >= nx,
+                     "link: " << v.describe() << " is a state (expected a stage variable)");
     for (int p = 1; p <= stages(); ++p)
-      add_linear_constraint({variable(a, layout_.point(node_a - 1, p)),
-                             variable(b, layout_.point(node_b - 1, p))},
-                            {1.0, -1.0}, 0.0, 0.0);
+      add_linear_constraint({variable(a, layout_.point(node_a - 1, p), where),
+                             variable(b, layout_.point(node_b - 1, p), where)},
+                            {1.0, -1.0}, 0.0, 0.0, 0.0, where);
   }
 
   // ------------------------------------------------------------------ costs
   /// Adds a cost term (collo/costs/: ControlEffort, IntegralCost, SumCost, TerminalCost,
   /// FinalTime, or one's own): any object with term.attach(problem), which adds components.
   template <class Term>
-  void add_cost(const Term& term) requires requires(OptimalControlProblem& p) { term.attach(p); }
+  void add_cost(const Term& term) requires requires(OptimalControlProblem& p) {
+    term.attach(p);
+  }
   { term.attach(*this); }
 
   /// lower <= t_N <= upper. On a variable mesh this is one linear row on the steps (so the steps
   /// can still move, but the horizon is pinned); with a free final time it bounds T.
-  void bound_final_time(double lower, double upper) {
-    COLLO_CHECK(
-        !std::isnan(lower) && !std::isnan(upper) && lower <= upper,
+  void bound_final_time(double lower, double upper,
+                        std::source_location where = std::source_location::current()) {
+    COLLO_CHECK_AT(
+        where, !std::isnan(lower) && !std::isnan(upper) && lower <= upper,
         "final-time bounds are [" << lower << ", " << upper << "] (expected lower <= upper)");
     if (mesh_.kind() == Mesh::Kind::fixed) {
       double T = 0;
       for (int n = 0; n < intervals(); ++n) T += mesh_.scale(n);
-      COLLO_CHECK(T >= lower - 1e-12 && T <= upper + 1e-12,
-                  "the fixed mesh lasts " << T << " s, outside the final-time bounds [" << lower
-                                          << ", " << upper << "]");
+      COLLO_CHECK_AT(where, T >= lower - 1e-12 && T <= upper + 1e-12,
+                     "the fixed mesh lasts " << T << " s, outside the final-time bounds [" << lower
+                                             << ", " << upper << "]");
       return;
     }
     if (mesh_.kind() == Mesh::Kind::free_final_time) {
@@ -449,31 +499,34 @@ class OptimalControlProblem {
   // ---------------------------------------------------------- initial guess
   /// Linear interpolation in time between two states; stage variables at the slope (first
   /// order) or zero, clipped into their bounds.
-  void guess_linear(const Eigen::VectorXd& x_start, const Eigen::VectorXd& x_end) {
-    COLLO_CHECK_SIZE(x_start.size(), nx, "initial-guess start state");
-    COLLO_CHECK_SIZE(x_end.size(), nx, "initial-guess end state");
-    check_finite(x_start, "initial-guess start state");
-    check_finite(x_end, "initial-guess end state");
+  void guess_linear(const Eigen::VectorXd& x_start, const Eigen::VectorXd& x_end,
+                    std::source_location where = std::source_location::current()) {
+    COLLO_CHECK_SIZE_AT(where, x_start.size(), nx, "initial-guess start state");
+    COLLO_CHECK_SIZE_AT(where, x_end.size(), nx, "initial-guess end state");
+    check_finite(x_start, "initial-guess start state", where);
+    check_finite(x_end, "initial-guess end state", where);
     guess_ = make_linear_guess(x_start, x_end);
   }
   /// The whole NLP vector (for example Solution::primal of an earlier solve of this problem).
-  void set_guess(const Eigen::VectorXd& primal) {
-    COLLO_CHECK_SIZE(primal.size(), layout_.variables(), "initial guess");
-    check_finite(primal, "initial guess");
+  void set_guess(const Eigen::VectorXd& primal,
+                 std::source_location where = std::source_location::current()) {
+    COLLO_CHECK_SIZE_AT(where, primal.size(), layout_.variables(), "initial guess");
+    check_finite(primal, "initial guess", where);
     guess_ = primal;
   }
   /// Warm start from an earlier solution: its NLP vector if the layout matches, otherwise its
   /// trajectories interpolated linearly in normalised time onto this mesh.
-  void set_guess(const Solution& earlier) {
+  void set_guess(const Solution& earlier,
+                 std::source_location where = std::source_location::current()) {
     if (earlier.primal.size() == layout_.variables() && earlier.intervals == intervals() &&
         earlier.stages == stages()) {
-      set_guess(earlier.primal);
+      set_guess(earlier.primal, where);
       return;
     }
-    COLLO_CHECK(earlier.x.cols() == nx && earlier.stage.cols() == nw && earlier.t.size() >= 2,
-                "warm-start solution has " << earlier.x.cols() << " states and "
-                                           << earlier.stage.cols() << " stage variables (expected "
-                                           << nx << " and " << nw << ")");
+    COLLO_CHECK_AT(
+        where, earlier.x.cols() == nx && earlier.stage.cols() == nw && earlier.t.size() >= 2,
+        "warm-start solution has " << earlier.x.cols() << " states and " << earlier.stage.cols()
+                                   << " stage variables (expected " << nx << " and " << nw << ")");
     Eigen::VectorXd z =
         make_linear_guess(earlier.x.row(0).transpose(), earlier.x.bottomRows(1).transpose());
     const Eigen::VectorXd times = nominal_times();
@@ -499,17 +552,18 @@ class OptimalControlProblem {
   /// Adds a component of one's own (a kind of constraint or cost collo does not have): an
   /// nlp::Component whose variables are NLP indices from variable(handle, point). The problem
   /// keeps it as a description; each transcription clones it. `kind` labels its rows in reports.
-  void add_component(std::shared_ptr<const nlp::Component> component, const std::string& kind) {
-    COLLO_CHECK(component != nullptr, kind << ": the component is null");
+  void add_component(std::shared_ptr<const nlp::Component> component, const std::string& kind,
+                     std::source_location where = std::source_location::current()) {
+    COLLO_CHECK_AT(where, component != nullptr, kind << ": the component is null");
     components_.push_back(std::move(component));
     labels_.push_back(kind + " " + std::to_string(++component_count_[kind]));
   }
 
   // ---------------------------------------------------------- transcription
   /// The sparse NLP alone, ready for a solver (collo::transcribe(problem) gives it together with
-  /// the decoding of its answers, transcription.hpp). Validates bounds and guess and probes the policy.
-  /// Defined outside the class, so not inline: an explicit instantiation of the class in one
-  /// source file and an `extern template` declaration elsewhere compile a model's derivatives
+  /// the decoding of its answers, transcription.hpp). Validates bounds and guess and probes the
+  /// policy. Defined outside the class, so not inline: an explicit instantiation of the class in
+  /// one source file and an `extern template` declaration elsewhere compile a model's derivatives
   /// once (docs/architecture.md, "Compile time").
   nlp::SparseNlp transcribe() const;
 
@@ -541,13 +595,14 @@ class OptimalControlProblem {
   };
 
   template <std::size_t N>
-  std::array<int, N> positions(const Reads<N>& reads, const char* what) const {
+  std::array<int, N> positions(const Reads<N>& reads, const char* what,
+                               const std::source_location& where) const {
     std::array<int, N> at{};
     for (std::size_t i = 0; i < N; ++i) {
-      at[i] = position(reads.variables[i]);
+      at[i] = position(reads.variables[i], where);
       for (std::size_t j = 0; j < i; ++j)
-        COLLO_CHECK(at[j] != at[i],
-                    what << " reads " << reads.variables[i].describe() << " twice");
+        COLLO_CHECK_AT(where, at[j] != at[i],
+                       what << " reads " << reads.variables[i].describe() << " twice");
     }
     return at;
   }
@@ -632,12 +687,13 @@ class OptimalControlProblem {
   }
 
   template <class F>
-  void for_points(NodeRange nodes, bool collocation_only, F f) const {
+  void for_points(const std::source_location& where, NodeRange nodes, bool collocation_only,
+                  F f) const {
     const int last = std::min(nodes.last, intervals());
-    COLLO_CHECK(nodes.first >= 0 && nodes.first <= last,
-                "node range [" << nodes.first << ", " << nodes.last
-                               << "] is empty or invalid (expected 0 <= first <= last, nodes 0.."
-                               << intervals() << ")");
+    COLLO_CHECK_AT(where, nodes.first >= 0 && nodes.first <= last,
+                   "node range [" << nodes.first << ", " << nodes.last
+                                  << "] is empty or invalid (expected 0 <= first <= last, nodes 0.."
+                                  << intervals() << ")");
     for (int k = 0; k < layout_.points(); ++k) {
       const int node = layout_.node_of(k);
       if (node < nodes.first || node > last) continue;
@@ -650,44 +706,45 @@ class OptimalControlProblem {
     lower_[var] = lower;
     upper_[var] = upper;
   }
-  static void check_component(int i, int size, const char* what) {
-    COLLO_CHECK(i >= 0 && i < size,
-                what << " index " << i << " is out of range (expected 0.." << size - 1 << ")");
-  }
 
   void set_block(int first, const Eigen::VectorXd& lower, const Eigen::VectorXd& upper) {
     lower_.segment(first, lower.size()) = lower;
     upper_.segment(first, upper.size()) = upper;
   }
 
-  void fix_at_point(int point, Variable state, double value) {
-    const int e = position(state);
-    COLLO_CHECK(e < nx, "fix_initial/fix_final: " << state.describe() << " is not a state");
-    COLLO_CHECK(std::isfinite(value),
-                "fixed value of " << state.describe() << " is " << value << " (expected finite)");
+  void fix_at_point(int point, Variable state, double value, const std::source_location& where) {
+    const int e = position(state, where);
+    COLLO_CHECK_AT(where, e < nx,
+                   "fix_initial or fix_final: " << state.describe() << " is not a state");
+    COLLO_CHECK_AT(
+        where, std::isfinite(value),
+        "fixed value of " << state.describe() << " is " << value << " (expected finite)");
     set_one(point_variable(point, e), value, value);
   }
 
   static void check_bounds(const Eigen::VectorXd& lower, const Eigen::VectorXd& upper, int size,
-                           const char* what) {
-    COLLO_CHECK_SIZE(lower.size(), size, what << " (lower)");
-    COLLO_CHECK_SIZE(upper.size(), size, what << " (upper)");
+                           const char* what, const std::source_location& where) {
+    COLLO_CHECK_SIZE_AT(where, lower.size(), size, what << " (lower)");
+    COLLO_CHECK_SIZE_AT(where, upper.size(), size, what << " (upper)");
     for (int i = 0; i < size; ++i) {
-      COLLO_CHECK(!std::isnan(lower[i]) && !std::isnan(upper[i]),
-                  what << ": component " << i << " is NaN (expected a number or +-infinity)");
-      COLLO_CHECK(lower[i] <= upper[i], what << ": component " << i << " has lower bound "
-                                             << lower[i] << " above upper bound " << upper[i]);
-      COLLO_CHECK(lower[i] < std::numeric_limits<double>::infinity() &&
-                      upper[i] > -std::numeric_limits<double>::infinity(),
-                  what << ": component " << i << " has bounds [" << lower[i] << ", " << upper[i]
-                       << "] that no finite value satisfies");
+      COLLO_CHECK_AT(where, !std::isnan(lower[i]) && !std::isnan(upper[i]),
+                     what << ": component " << i << " is NaN (expected a number or +-infinity)");
+      COLLO_CHECK_AT(where, lower[i] <= upper[i],
+                     what << ": component " << i << " has lower bound " << lower[i]
+                          << " above upper bound " << upper[i]);
+      COLLO_CHECK_AT(where,
+                     lower[i] < std::numeric_limits<double>::infinity() &&
+                         upper[i] > -std::numeric_limits<double>::infinity(),
+                     what << ": component " << i << " has bounds [" << lower[i] << ", " << upper[i]
+                          << "] that no finite value satisfies");
     }
   }
 
-  static void check_finite(const Eigen::VectorXd& v, const char* what) {
+  static void check_finite(const Eigen::VectorXd& v, const char* what,
+                           const std::source_location& where) {
     for (int i = 0; i < v.size(); ++i)
-      COLLO_CHECK(std::isfinite(v[i]),
-                  what << ": entry " << i << " is " << v[i] << " (expected a finite value)");
+      COLLO_CHECK_AT(where, std::isfinite(v[i]),
+                     what << ": entry " << i << " is " << v[i] << " (expected a finite value)");
   }
 
   double clip(int var, double value) const { return std::clamp(value, lower_[var], upper_[var]); }

@@ -36,7 +36,7 @@ void add_rate_limit(Problem& problem, Variable w, double max_rate,
   COLLO_CHECK_AT(where, std::isfinite(max_rate) && max_rate > 0,
                  "rate limit is " << max_rate << " (expected a finite value > 0)");
   const auto& layout = problem.layout();
-  COLLO_CHECK_AT(where, problem.position(w) >= Problem::nx,
+  COLLO_CHECK_AT(where, problem.position(w, where) >= Problem::nx,
                  "rate limit: " << w.describe() << " is a state (expected a stage variable)");
   const auto& mesh = problem.mesh();
   const auto& c = problem.tableau().c;
@@ -48,16 +48,17 @@ void add_rate_limit(Problem& problem, Variable w, double max_rate,
       const int point = layout.point(n, j);
       if (point < 2) continue;
       const double fraction = c[j - 1] - (j == 1 ? 0.0 : c[j - 2]);
-      const int now = problem.variable(w, point), before = problem.variable(w, point - 1);
+      const int now = problem.variable(w, point, where),
+                before = problem.variable(w, point - 1, where);
       const int tv = mesh.time_variable_of(n);
       const double dt = max_rate * mesh.scale(n) * fraction;  // times v, the time variable
       if (tv < 0) {
-        problem.add_linear_constraint({now, before}, {1.0, -1.0}, -dt, dt);
+        problem.add_linear_constraint({now, before}, {1.0, -1.0}, -dt, dt, 0.0, where);
       } else {
         const double inf = std::numeric_limits<double>::infinity();
         const int v = layout.time(tv);
-        problem.add_linear_constraint({now, before, v}, {1.0, -1.0, -dt}, -inf, 0.0);
-        problem.add_linear_constraint({now, before, v}, {1.0, -1.0, dt}, 0.0, inf);
+        problem.add_linear_constraint({now, before, v}, {1.0, -1.0, -dt}, -inf, 0.0, 0.0, where);
+        problem.add_linear_constraint({now, before, v}, {1.0, -1.0, dt}, 0.0, inf, 0.0, where);
       }
     }
   }

@@ -76,7 +76,7 @@ class Transcription {
       for (int i = 0; i < nw; ++i) s.stage(k, i) = result.primal[layout_.stage(kw, i)];
     }
     s.u = s.stage.middleCols(Layout::u_offset, Layout::nu);
-    s.position_of = &Problem::position;
+    s.position_of = [](const Variable& v) { return Problem::position(v); };
     return s;
   }
 

@@ -17,8 +17,8 @@
 // constraint) owns. A block is a type with a width and a name, declared as a template argument of
 // the problem, OptimalControlProblem<Policy, Block...>, and named by var::in<Block>(i):
 //
-//   struct Slacks { static constexpr int width = 2; static constexpr const char* name = "slacks"; };
-//   collo::OptimalControlProblem<Model, Slacks> problem(model, collo::RadauIIA<2>{}, mesh);
+//   struct Slacks { static constexpr int width = 2; static constexpr const char* name = "slacks";
+//   }; collo::OptimalControlProblem<Model, Slacks> problem(model, collo::RadauIIA<2>{}, mesh);
 //   problem.bound(collo::var::in<Slacks>(0), 0.0, 1.0);
 //
 // A function given reads(h0, h1, ...) is called with exactly those values, in that order, so a
@@ -63,8 +63,8 @@ inline constexpr char block_identity = 0;
 struct Variable {
   Part part = Part::x;
   int index = 0;
-  const void* block = nullptr;        ///< the block's identity, for Part::block
-  const char* block_name = nullptr;   ///< the block's name, for messages
+  const void* block = nullptr;       ///< the block's identity, for Part::block
+  const char* block_name = nullptr;  ///< the block's name, for messages
 
   friend constexpr bool operator==(const Variable& a, const Variable& b) {
     return a.part == b.part && a.index == b.index && a.block == b.block;
