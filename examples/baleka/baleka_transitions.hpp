@@ -1,0 +1,279 @@
+// SPDX-License-Identifier: MIT
+#pragma once
+// The transitions of 5.3.2-5.3.3: the acceleration from standby to a gait's initial state and the
+// deceleration from its final state back to rest, each with its contact order given and solved
+// in two stages (a feasible point, then J_T).
+
+#include <algorithm>
+#include <array>
+
+#include "baleka_gait.hpp"
+#include "baleka_guess.hpp"
+#include "baleka_solve.hpp"
+#include "baleka_speed_class.hpp"
+
+namespace baleka {
+
+/// The states a stitch (eq. 32) leaves out of its match: x_b, the deflections and their rates.
+inline std::vector<int> unmatched_states() {
+  constexpr int nq = Model::nq;
+  return {XB, kLegA.deflection, kLegB.deflection, nq + kLegA.deflection, nq + kLegB.deflection};
+}
+
+/// Final (or initial) state bounds that hold `target` within a relative `relaxation` (10 % in
+/// 5.3.2), with at least `floor` of slack, except the unmatched states (left to the problem).
+inline std::pair<Eigen::VectorXd, Eigen::VectorXd> relaxed_match(const Eigen::VectorXd& target,
+                                                                 double relaxation, double floor) {
+  const double inf = std::numeric_limits<double>::infinity();
+  Eigen::VectorXd lo = Eigen::VectorXd::Constant(target.size(), -inf);
+  Eigen::VectorXd hi = Eigen::VectorXd::Constant(target.size(), inf);
+  const std::vector<int> skip = unmatched_states();
+  for (int i = 0; i < target.size(); ++i) {
+    if (std::find(skip.begin(), skip.end(), i) != skip.end()) continue;
+    const double slack = std::max(floor, relaxation * std::abs(target[i]));
+    lo[i] = target[i] - slack;
+    hi[i] = target[i] + slack;
+  }
+  return {lo, hi};
+}
+
+struct TransitionOptions {
+  /// N, TT and the touchdown limits; Radau-2 by default. Both feet's contact orders and the cost
+  /// are the transition's (accelerate, decelerate).
+  ProblemOptions problem{.nodes = 50, .duration = 0.6};
+  double relaxation = 0.1;  ///< relative state match (5.3.2: 10 %)
+  double floor = 0.02;      ///< absolute slack for states near zero
+  double knee_max_deg = 160;
+  /// Acceleration only: single-leg stances (A, B, A, ...; the last is B's) between the push-off
+  /// and the end, for gaits too fast to reach in one push. 0: push, flight, land.
+  int strides = 0;
+  /// Iteration limit of the first stage, which only has to come near the feasible set: J_T
+  /// starts from its last point whether or not it converged. At 1.5 m/s the acceleration's first
+  /// stage ran to 1000 iterations (61 s) without converging, and J_T then reached 0.857728 in
+  /// 36; stopped at 50, 150 or 300 iterations, J_T reached the same 0.857728 in 53, 54 and 41.
+  int feasibility_max_iterations = 150;
+  /// The robot (its knee_max is replaced by knee_max_deg).
+  Parameters parameters{};
+};
+
+/// Standby (6.4): body at (0, 0.35) m, feet on the ground under the hips, at rest.
+inline Eigen::VectorXd standby_state(const Model& model) {
+  return rest_state(model.kinematics(), 0.0, 0.35, 0.0, 0.0);
+}
+
+namespace detail {
+inline Model transition_model(const TransitionOptions& t) {
+  return model_with_knee_max(t.parameters, t.knee_max_deg);
+}
+
+/// The transition's problem options, with (yet empty) contact orders for both feet.
+inline ProblemOptions transition_problem(const TransitionOptions& t) {
+  const int N = t.problem.nodes;
+  const double TT = t.problem.duration;
+  COLLO_CHECK(N >= 2 && TT > 0 && t.relaxation >= 0 && t.floor >= 0,
+              "transition options: N " << N << ", TT " << TT << " s, relaxation " << t.relaxation
+                                       << ", floor " << t.floor
+                                       << " (expected N >= 2, TT > 0, relaxation and floor >= 0)");
+  ProblemOptions po = t.problem;
+  po.schedule_a = collo::contact::Schedule(N + 1, false);
+  po.schedule_b = collo::contact::Schedule(N + 1, false);
+  return po;
+}
+
+/// World foot positions of a state.
+inline std::array<Eigen::Vector2d, 2> feet_of(const Model& model, const Eigen::VectorXd& x) {
+  const Kinematics& k = model.kinematics();
+  std::array<Eigen::Vector2d, 2> f;
+  int l = 0;
+  for (const LegIndex& leg : {kLegA, kLegB})
+    f[l++] = k.foot(x[XB], x[YB], x[leg.ur], x[leg.lr], x[leg.deflection]);
+  return f;
+}
+
+/// A transition guess: the body moves linearly from `from` to `to`; a foot stands still during
+/// each stance (at its start position in a stance from n = 1, at its end position in one to
+/// n = N, under the body's mid-stance position otherwise) and moves on a 5 cm arc in between, from
+/// its start position or to its end position when a flight begins or ends the transition.
+inline collo::Solution transition_guess(const Model& model, double T, const Eigen::VectorXd& from,
+                                        const Eigen::VectorXd& to,
+                                        const collo::contact::Schedule* schedules[2]) {
+  const std::array<Eigen::Vector2d, 2> f0 = feet_of(model, from), f1 = feet_of(model, to);
+  const int N = static_cast<int>(schedules[0]->size()) - 1;
+  const auto body = [&](double s) {
+    return Eigen::Vector2d((1 - s) * from[XB] + s * to[XB], (1 - s) * from[YB] + s * to[YB]);
+  };
+  // Anchors of each foot: (first s, last s, position) of its stances, plus its start and end
+  // positions as zero-length anchors where a flight begins or ends the transition.
+  struct Anchor {
+    double first, last;
+    Eigen::Vector2d at;
+  };
+  std::array<std::vector<Anchor>, 2> anchors;
+  for (int l = 0; l < 2; ++l) {
+    const collo::contact::Schedule& c = *schedules[l];
+    std::vector<Anchor>& a = anchors[l];
+    for (int n = 1; n <= N; ++n) {
+      if (!c[n]) continue;
+      const double first = static_cast<double>(n - 1) / N, last = static_cast<double>(n) / N;
+      if (!a.empty() && a.back().last >= first - 1e-12)
+        a.back().last = last;
+      else
+        a.push_back({first, last, Eigen::Vector2d::Zero()});
+    }
+    for (Anchor& st : a) {
+      if (st.first == 0.0)
+        st.at = f0[l];
+      else if (st.last >= 1.0)
+        st.at = f1[l];
+      else
+        st.at = Eigen::Vector2d(body(0.5 * (st.first + st.last)).x(), 0.0);
+    }
+    if (a.empty() || a.front().first > 0.0) a.insert(a.begin(), {0.0, 0.0, f0[l]});
+    if (a.back().last < 1.0) a.push_back({1.0, 1.0, f1[l]});
+  }
+  return guess_from_paths(
+      model, T, body,
+      [&](int l, double s) {
+        const std::vector<Anchor>& a = anchors[l];
+        for (const Anchor& st : a)
+          if (s >= st.first && s <= st.last) return st.at;
+        std::size_t next = 1;
+        while (next < a.size() && a[next].first < s) ++next;
+        const Anchor& p = a[next - 1];
+        const Anchor& q = a[std::min(next, a.size() - 1)];
+        const double phase =
+            q.first > p.last ? std::clamp((s - p.last) / (q.first - p.last), 0.0, 1.0) : 1.0;
+        Eigen::Vector2d at = (1 - phase) * p.at + phase * q.at;
+        at.y() += 0.05 * std::sin(std::numbers::pi * phase);
+        return at;
+      },
+      schedules);
+}
+
+// A transition (acceleration or deceleration) with its contact order given, so J_GP = 0, in two
+// stages with the monotone barrier: a feasible point first (no cost), then J_T from it. In one
+// stage from the guess Ipopt stopped at 400 iterations on the 1.5 m/s deceleration and took 378
+// on the acceleration (adaptive barrier); docs/baleka.md has the two-stage counts.
+template <class MakeProblem>
+StagedResult solve_transition(MakeProblem make, const collo::Solution& guess,
+                              const TransitionOptions& t, const collo::IpoptOptions& ipopt) {
+  COLLO_CHECK(t.feasibility_max_iterations >= 1, "the transition's feasibility stage limit is "
+                                                     << t.feasibility_max_iterations
+                                                     << " iterations (expected >= 1)");
+  // J_T starts from the feasibility stage's last point even when that stage did not converge:
+  // at 1.5 m/s an acceleration whose first stage ended Infeasible_Problem_Detected (adaptive
+  // barrier, 807 iterations) converged from there in 36.
+  return solve_two_stage(make, {.ipopt = ipopt,
+                                .barrier = Barrier::monotone,
+                                .first_stage_max_iterations = t.feasibility_max_iterations,
+                                .guess = &guess});
+}
+}  // namespace detail
+
+/// The acceleration's TT and strides by speed class (rules_of(), baleka_speed_class.hpp).
+inline TransitionOptions acceleration_setup(double speed) {
+  const ClassRules& rules = rules_of(speed_class(speed));
+  TransitionOptions t;
+  t.problem.duration = rules.acceleration_duration;
+  t.strides = rules.acceleration_strides;
+  return t;
+}
+
+/// The acceleration's contact order: both feet push off for the first 30 % of the nodes. Without
+/// strides both are then in flight to 70 % and each foot takes the gait's contact state at n = 1.
+/// With s strides the nodes after the push-off are split into 2 s + 1 equal parts, flight and
+/// single-leg stances alternating (the last stance B's), and the feet end in flight.
+inline std::array<collo::contact::Schedule, 2> acceleration_order(int nodes, int strides,
+                                                                  bool a_starts_in_contact,
+                                                                  bool b_starts_in_contact) {
+  COLLO_CHECK(strides >= 0, "acceleration strides is " << strides << " (expected >= 0)");
+  std::array<collo::contact::Schedule, 2> order{collo::contact::Schedule(nodes + 1, false),
+                                                collo::contact::Schedule(nodes + 1, false)};
+  const int push = static_cast<int>(0.3 * nodes), rest = nodes - push;
+  for (int n = 1; n <= nodes; ++n) {
+    if (n <= push) {
+      order[0][n] = order[1][n] = true;
+    } else if (strides == 0) {
+      const bool land = n > 0.7 * nodes;
+      order[0][n] = land && a_starts_in_contact;
+      order[1][n] = land && b_starts_in_contact;
+    } else {
+      const int part = (n - push - 1) * (2 * strides + 1) / rest;  // equal parts of the rest
+      if (part % 2 == 1) {
+        const int stance = part / 2;  // 0 .. strides - 1; the last one is B's
+        order[(strides - 1 - stance) % 2 == 0 ? 1 : 0][n] = true;
+      }
+    }
+  }
+  return order;
+}
+
+/// Acceleration (5.3.2): from standby to the gait's initial state (10 % relaxation, x_b and
+/// deflections free), Radau-2, with acceleration_order()'s contact order.
+inline StagedResult accelerate(const Eigen::VectorXd& gait_start, bool a_starts_in_contact,
+                               bool b_starts_in_contact, const TransitionOptions& t,
+                               const collo::IpoptOptions& ipopt) {
+  const Model model = detail::transition_model(t);
+  const int N = t.problem.nodes;
+  ProblemOptions po = detail::transition_problem(t);
+  const auto order = acceleration_order(N, t.strides, a_starts_in_contact, b_starts_in_contact);
+  po.schedule_a = order[0];
+  po.schedule_b = order[1];
+  const Eigen::VectorXd x0 = standby_state(model);
+  const auto [lo, hi] = relaxed_match(gait_start, t.relaxation, t.floor);
+  Eigen::VectorXd end = gait_start;
+  end[XB] = std::max(0.05, gait_start[Model::nq + XB] * t.problem.duration * 0.5);
+  const collo::contact::Schedule* schedules[2] = {&*po.schedule_a, &*po.schedule_b};
+  const collo::Solution guess =
+      detail::transition_guess(model, t.problem.duration, x0, end, schedules);
+  return detail::solve_transition(
+      [&](Cost cost) {
+        po.cost = cost;
+        Problem problem = make_problem(model, po);
+        problem.fix_initial_state(x0);
+        problem.bound_final_state(lo, hi);
+        return problem;
+      },
+      guess, t, ipopt);
+}
+
+/// Deceleration (5.3.3): from the gait's final state (10 % relaxation, x_b and deflections
+/// free; x_b starts at 0) to rest, every velocity zero over the last 20 % of the nodes except
+/// the body's forward speed, which may not be negative. Contact order: a foot on the ground at
+/// the gait's end stays down, one in flight lands at 30 % of the nodes.
+inline StagedResult decelerate(const Eigen::VectorXd& gait_end, bool a_ends_in_contact,
+                               bool b_ends_in_contact, const TransitionOptions& t,
+                               const collo::IpoptOptions& ipopt) {
+  const Model model = detail::transition_model(t);
+  const int N = t.problem.nodes;
+  constexpr int nq = Model::nq;
+  ProblemOptions po = detail::transition_problem(t);
+  for (int n = 1; n <= N; ++n) {
+    (*po.schedule_a)[n] = a_ends_in_contact || n > 0.3 * N;
+    (*po.schedule_b)[n] = b_ends_in_contact || n > 0.3 * N;
+  }
+  Eigen::VectorXd start = gait_end;
+  start[XB] = 0.0;
+  auto [lo, hi] = relaxed_match(start, t.relaxation, t.floor);
+  lo[XB] = hi[XB] = 0.0;
+  const Eigen::VectorXd rest = standby_state(model);
+  Eigen::VectorXd end = rest;
+  end[XB] = std::max(0.05, 0.5 * gait_end[nq + XB] * t.problem.duration);
+  const collo::contact::Schedule* schedules[2] = {&*po.schedule_a, &*po.schedule_b};
+  const collo::Solution guess =
+      detail::transition_guess(model, t.problem.duration, start, end, schedules);
+  return detail::solve_transition(
+      [&](Cost cost) {
+        po.cost = cost;
+        Problem problem = make_problem(model, po);
+        problem.bound_initial_state(lo, hi);
+        const collo::NodeRange last_fifth = collo::NodeRange::from(static_cast<int>(0.8 * N) + 1);
+        const double inf = std::numeric_limits<double>::infinity();
+        for (int i = 0; i < nq; ++i)
+          problem.bound_state(nq + i, 0.0, i == XB ? inf : 0.0, last_fifth);
+        return problem;
+      },
+      guess, t, ipopt);
+}
+
+}  // namespace baleka
