@@ -21,6 +21,7 @@
 #include <CLI/CLI.hpp>
 #include <algorithm>
 #include <cstdio>
+#include <iomanip>
 #include <iostream>
 #include <map>
 #include <nlohmann/json.hpp>
@@ -91,9 +92,19 @@ void add_print_level(CLI::App* sub, int& print_level) {
   examples::add_print_level_option(*sub, print_level, "Ipopt print_level");
 }
 
-/// The fast-run class's threshold, as some defaults depend on it (baleka::speed_class).
-std::string below_fast() {
-  return " below " + (std::ostringstream() << baleka::kFastRunSpeed).str() + " m/s";
+/// "<run's> below 2.75 m/s, else <fast run's>": a default that follows the speed class
+/// (baleka_speed_class.hpp).
+template <class Rule>
+std::string by_class(Rule rule) {
+  using baleka::SpeedClass;
+  std::ostringstream s;
+  s << rule(baleka::rules_of(SpeedClass::run)) << " below " << baleka::kFastRunSpeed
+    << " m/s, else " << rule(baleka::rules_of(SpeedClass::fast_run));
+  return s.str();
+}
+/// A duration as the help prints it: one decimal.
+std::string seconds(double t) {
+  return (std::ostringstream() << std::fixed << std::setprecision(1) << t).str();
 }
 
 /// The trajectory CSV and the pictures of a task or gait that solved.
@@ -178,7 +189,8 @@ void add_gait(CLI::App& app, GaitCommand& g, Common& c) {
   baleka::GaitOptions& o = g.gait;
   sub->add_option("--speed", o.speed, "desired average speed [m/s]")->capture_default_str();
   sub->add_option("--duration", o.problem.duration,
-                  "TT [s]; default algorithms 1-3's: 0.7" + below_fast() + ", else 0.4");
+                  "TT [s]; default algorithms 1-3's: " +
+                      by_class([](const baleka::ClassRules& r) { return seconds(r.duration); }));
   sub->add_option("--knee-max", o.knee_max_deg, "maximum knee angle [deg]")->capture_default_str();
   examples::add_integrator_option(*sub, g.integrator, "bwe, or radauK");
   examples::add_nodes_option(*sub, o.problem.nodes, "N")->capture_default_str();
@@ -286,11 +298,16 @@ void add_locomotion(CLI::App& app, LocomotionCommand& l, Common& c) {
   add_print_level(sub, pipe.print_level);
   sub->add_option("--accel-nodes", pipe.acceleration.problem.nodes, "N of the acceleration")
       ->capture_default_str();
-  sub->add_option("--accel-duration", pipe.acceleration.problem.duration,
-                  "TT of the acceleration [s]; default 0.6" + below_fast() + ", else 1.0");
+  sub->add_option(
+      "--accel-duration", pipe.acceleration.problem.duration,
+      "TT of the acceleration [s]; default " +
+          by_class([](const baleka::ClassRules& r) { return seconds(r.acceleration_duration); }));
   sub->add_option("--accel-strides", pipe.acceleration.strides,
-                  "single-leg stances after the acceleration's push-off; default 0 (one push)" +
-                      below_fast() + ", else 2");
+                  "single-leg stances after the acceleration's push-off; default " +
+                      by_class([](const baleka::ClassRules& r) {
+                        return std::to_string(r.acceleration_strides) +
+                               (r.acceleration_strides == 0 ? " (one push)" : "");
+                      }));
   sub->add_option("--feasibility-iter", l.feasibility_iter,
                   "iteration limit of each transition's first stage (a feasible point; J_T then "
                   "starts from where it stopped)")

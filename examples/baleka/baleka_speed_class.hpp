@@ -27,6 +27,17 @@ inline double class_speed(SpeedClass c) {
   return c == SpeedClass::walk ? 0.5 : c == SpeedClass::run ? 1.5 : 4.0;
 }
 
+/// The name of a class's contact order in progress lines.
+inline const char* order_name(SpeedClass c) {
+  return c == SpeedClass::walk ? "walking" : c == SpeedClass::run ? "1.5 m/s" : "4.0 m/s";
+}
+
+/// The other running class (a run's gait may hold with the fast run's order and setup, and the
+/// other way round); a walk has none, and is returned itself.
+inline SpeedClass other_running_class(SpeedClass c) {
+  return c == SpeedClass::walk ? c : c == SpeedClass::run ? SpeedClass::fast_run : SpeedClass::run;
+}
+
 /// One line of table 4: TT and the maximum knee angle of a search solve.
 struct SearchSetup {
   double duration, knee_max_deg;

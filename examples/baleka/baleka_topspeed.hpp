@@ -53,9 +53,6 @@ inline TopSpeed find_top_speed(const TopSpeedOptions& o, std::ostream& log) {
         guess = &entry.second;
         guess_speed = speed;
       }
-    const char* order_name = cls == SpeedClass::walk  ? "walking"
-                             : cls == SpeedClass::run ? "1.5 m/s"
-                                                      : "4.0 m/s";
     char line[1024];
     StagedResult r;
     try {
@@ -63,11 +60,11 @@ inline TopSpeed find_top_speed(const TopSpeedOptions& o, std::ostream& log) {
     } catch (const collo::Error& e) {
       // E.g. the 1.5 m/s class's TT of 0.7 s carries a fast guess past the boom's reach.
       std::snprintf(line, sizeof line, "%.3f m/s, %s order: not solvable from this setup: ", v,
-                    order_name);
+                    order_name(cls));
       log << line << e.what() << '\n' << std::flush;
       return false;
     }
-    std::snprintf(line, sizeof line, "%.3f m/s, %s order: %s", v, order_name,
+    std::snprintf(line, sizeof line, "%.3f m/s, %s order: %s", v, order_name(cls),
                   stage_summary(r).c_str());
     log << line;
     if (guess) {
@@ -81,8 +78,7 @@ inline TopSpeed find_top_speed(const TopSpeedOptions& o, std::ostream& log) {
   const auto feasible = [&](double v) {
     const SpeedClass own = speed_class(v);
     if (solve_with(v, own)) return true;
-    return own != SpeedClass::walk &&
-           solve_with(v, own == SpeedClass::run ? SpeedClass::fast_run : SpeedClass::run);
+    return own != SpeedClass::walk && solve_with(v, other_running_class(own));
   };
   TopSpeed t;
   double low = std::max(0.0, o.start - o.step);
