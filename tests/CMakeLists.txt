@@ -45,7 +45,7 @@ collo_add_test(NAME trajectory SOURCES trajectory/stitch.test.cpp trajectory/res
   trajectory/multistart.test.cpp)
 if(TARGET collo::ipopt)
   collo_add_test(NAME baleka_tests SOURCES examples/baleka.test.cpp
-    examples/baleka_locomotion.test.cpp
+    examples/baleka_locomotion.test.cpp examples/baleka_nlp.test.cpp
     LIBRARIES baleka_problem collo::ipopt)
   collo_add_test(NAME solvers SOURCES solvers/double_integrator.test.cpp solvers/coupling.test.cpp
     solvers/isolated.test.cpp
