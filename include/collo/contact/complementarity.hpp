@@ -41,8 +41,9 @@
 
 #include "collo/ad/hessian_jet.hpp"
 #include "collo/ad/jet.hpp"
+#include "collo/ad/seeded.hpp"
+#include "collo/ad/vector.hpp"
 #include "collo/error.hpp"
-#include "collo/mechanics/terms.hpp"
 #include "collo/transcription/node_range.hpp"
 #include "collo/transcription/point_layout.hpp"
 
@@ -112,7 +113,7 @@ Vector<Jet<HessianJet<Contact::m>, 1>, 2> position_along_velocity(const Contact&
                                                                   const std::array<double, W>& z) {
   constexpr int m = Contact::m;
   Vector<Jet<HessianJet<m>, 1>, 2> p;
-  c.position(mechanics::seeded_along<m>(z, z.data() + m), p);
+  c.position(seeded_along<m>(z, z.data() + m), p);
   return p;
 }
 

@@ -39,12 +39,9 @@
 #include <concepts>
 
 #include "collo/ad/jet.hpp"
+#include "collo/ad/vector.hpp"
 
 namespace collo {
-
-/// A fixed-size column vector of scalar T, the type every policy function receives.
-template <class T, int N>
-using Vector = Eigen::Matrix<T, N, 1>;
 
 namespace detail {
 // The scalar a policy must accept besides double: a first-order dual, so a policy written only
