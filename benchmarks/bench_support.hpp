@@ -159,7 +159,7 @@ inline void register_eval(const std::string& model, const std::string& integrato
         fail(state, full_name, std::string("transcription failed: ") + e.what());
         return;
       }
-      const collo::nlp::SparseNlp& nlp = p->nlp;
+      collo::nlp::SparseNlp& nlp = p->nlp;
       Eigen::VectorXd out(f == Function::constraints ? nlp.constraints()
                           : f == Function::jacobian  ? nlp.jacobian_pattern().size()
                                                      : nlp.hessian_pattern().size());

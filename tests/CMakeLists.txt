@@ -40,9 +40,11 @@ endfunction()
 
 collo_add_test(NAME ad SOURCES ad/jet.test.cpp ad/derivatives.test.cpp ad/hessian_jet.test.cpp)
 collo_add_test(NAME integrators SOURCES integrators/radau_iia.test.cpp)
+collo_add_test(NAME nlp SOURCES nlp/component.test.cpp nlp/ad_block_set.test.cpp
+  nlp/sparse_nlp.test.cpp)
 collo_add_test(NAME transcription SOURCES transcription/derivatives.test.cpp
-  transcription/bad_input.test.cpp transcription/structured_dynamics.test.cpp
-  contact/complementarity.test.cpp)
+  transcription/bad_input.test.cpp)
+collo_add_test(NAME contact SOURCES contact/complementarity.test.cpp)
 collo_add_test(NAME trajectory SOURCES trajectory/stitch.test.cpp trajectory/resample.test.cpp
   trajectory/multistart.test.cpp)
 if(TARGET collo::ipopt)
@@ -53,8 +55,16 @@ if(TARGET collo::ipopt)
     LIBRARIES collo::ipopt)
   collo_add_test(NAME examples SOURCES examples/cartpole.test.cpp examples/cartpendulum.test.cpp
     LIBRARIES collo::ipopt $<TARGET_NAME_IF_EXISTS:collo::nlopt>)
-  collo_add_test(NAME mechanics SOURCES mechanics/lagrangian_system.test.cpp LIBRARIES collo::ipopt)
 endif()
+# The mechanics tests that solve (lagrangian_system) need Ipopt; the derivative and thread tests
+# are pure collo.
+set(mechanics_sources mechanics/structured_dynamics.test.cpp mechanics/threads.test.cpp)
+set(mechanics_libraries "")
+if(TARGET collo::ipopt)
+  list(APPEND mechanics_sources mechanics/lagrangian_system.test.cpp)
+  list(APPEND mechanics_libraries collo::ipopt)
+endif()
+collo_add_test(NAME mechanics SOURCES ${mechanics_sources} LIBRARIES ${mechanics_libraries})
 
 # --- command-line programs: exit codes and messages -----------------------------------------
 # collo_add_cli_test(NAME <name> EXIT <code> [MATCH <regex>] [NO_FILE <path>]

@@ -64,8 +64,8 @@ auto ad_only(Rows rows) {
 }
 
 // Dense Hessians of the Lagrangian of two NLPs at one random point and multipliers.
-double largest_difference(const collo::nlp::SparseNlp& a, const collo::nlp::SparseNlp& b,
-                          unsigned seed, double& scale) {
+double largest_difference(collo::nlp::SparseNlp& a, collo::nlp::SparseNlp& b, unsigned seed,
+                          double& scale) {
   REQUIRE(a.variables() == b.variables());
   REQUIRE(a.constraints() == b.constraints());
   std::mt19937 rng(seed);
@@ -90,7 +90,7 @@ TEST_CASE("complementarity rows: their own Hessian equals AD and finite differen
   options.max_penalty = 0.3;  // large enough that the penalty terms show in the differences
   Problem structured = make_problem(K);
   collo::contact::add_complementarity(structured, options, foot());
-  const auto nlp = structured.transcribe();
+  auto nlp = structured.transcribe();
   collo_test::check_derivatives(nlp, 41u + K);
 
   Problem ad = make_problem(K);
@@ -101,7 +101,8 @@ TEST_CASE("complementarity rows: their own Hessian equals AD and finite differen
                             collo::Vector<double, 7>::Constant(inf),
                             collo::contact::detail::reads<Policy>(foot()));
   double scale = 0;
-  CHECK(largest_difference(nlp, ad.transcribe(), 5u + K, scale) < 1e-12 * (1 + scale));
+  auto ad_nlp = ad.transcribe();
+  CHECK(largest_difference(nlp, ad_nlp, 5u + K, scale) < 1e-12 * (1 + scale));
   CHECK(scale > 0.1);
 }
 
@@ -113,7 +114,7 @@ TEST_CASE("stance rows: their own Hessian equals AD and finite differences",
   const collo::contact::Schedule stance_throughout{false, true, true, true, true};
   Problem structured = make_problem(K);
   collo::contact::add_scheduled_contact(structured, options, foot(), stance_throughout);
-  const auto nlp = structured.transcribe();
+  auto nlp = structured.transcribe();
   collo_test::check_derivatives(nlp, 43u + K);
 
   Problem ad = make_problem(K);
@@ -126,6 +127,7 @@ TEST_CASE("stance rows: their own Hessian equals AD and finite differences",
       ad_only(rows), collo::Vector<double, 3>(0, 0, 0), collo::Vector<double, 3>(0, 0, inf),
       std::array<int, 7>{PI::q(0), PI::q(1), PI::qd(0), PI::qd(1), PI::f(0), PI::f(1), PI::f(2)});
   double scale = 0;
-  CHECK(largest_difference(nlp, ad.transcribe(), 7u + K, scale) < 1e-12 * (1 + scale));
+  auto ad_nlp = ad.transcribe();
+  CHECK(largest_difference(nlp, ad_nlp, 7u + K, scale) < 1e-12 * (1 + scale));
   CHECK(scale > 0.1);
 }

@@ -8,6 +8,8 @@
 
 #include <collo/collo.hpp>
 
+#include "../support/local_function_check.hpp"
+
 namespace {
 
 // A two-link arm on a sliding base with every kind of term.
@@ -64,7 +66,7 @@ collo::nlp::SparseNlp make_nlp(int K) {
   return problem.transcribe();
 }
 
-Eigen::MatrixXd dense_jacobian(const collo::nlp::SparseNlp& nlp, const Eigen::VectorXd& x) {
+Eigen::MatrixXd dense_jacobian(collo::nlp::SparseNlp& nlp, const Eigen::VectorXd& x) {
   Eigen::VectorXd v(nlp.jacobian_pattern().size());
   nlp.jacobian_values(x.data(), v.data());
   Eigen::MatrixXd J = Eigen::MatrixXd::Zero(nlp.constraints(), nlp.variables());
@@ -73,7 +75,7 @@ Eigen::MatrixXd dense_jacobian(const collo::nlp::SparseNlp& nlp, const Eigen::Ve
   return J;
 }
 
-Eigen::MatrixXd dense_hessian(const collo::nlp::SparseNlp& nlp, const Eigen::VectorXd& x,
+Eigen::MatrixXd dense_hessian(collo::nlp::SparseNlp& nlp, const Eigen::VectorXd& x,
                               const Eigen::VectorXd& lambda) {
   Eigen::VectorXd v(nlp.hessian_pattern().size());
   nlp.hessian_values(x.data(), 1.0, lambda.data(), v.data());
@@ -89,13 +91,13 @@ Eigen::MatrixXd dense_hessian(const collo::nlp::SparseNlp& nlp, const Eigen::Vec
 }  // namespace
 
 TEST_CASE("termwise dynamics derivatives equal whole-point AD and finite differences",
-          "[transcription][structured][derivatives]") {
-  STATIC_REQUIRE(collo::detail::TermwisePolicy<collo::mechanics::LagrangianSystem<Arm>>);
-  STATIC_REQUIRE_FALSE(collo::detail::TermwisePolicy<OpaqueArm>);
+          "[mechanics][structured][derivatives]") {
+  STATIC_REQUIRE(collo::ProvidesDynamicsRows<collo::mechanics::LagrangianSystem<Arm>>);
+  STATIC_REQUIRE_FALSE(collo::ProvidesDynamicsRows<OpaqueArm>);
   const int K = GENERATE(1, 2, 3);
   CAPTURE(K);
-  const auto structured = make_nlp<collo::mechanics::LagrangianSystem<Arm>>(K);
-  const auto opaque = make_nlp<OpaqueArm>(K);
+  auto structured = make_nlp<collo::mechanics::LagrangianSystem<Arm>>(K);
+  auto opaque = make_nlp<OpaqueArm>(K);
   REQUIRE(structured.variables() == opaque.variables());
   REQUIRE(structured.constraints() == opaque.constraints());
 
@@ -139,11 +141,11 @@ TEST_CASE("termwise dynamics derivatives equal whole-point AD and finite differe
 }
 
 TEST_CASE("the bodies' motion shared by the Jacobian and the Hessian never goes stale",
-          "[transcription][structured][derivatives]") {
+          "[mechanics][structured][derivatives]") {
   // The dynamics keep each body's motion from one call for the next at the same point: a call
   // at another point must recompute it, whichever of the two comes first.
   using Policy = collo::mechanics::LagrangianSystem<Arm>;
-  const auto reused = make_nlp<Policy>(2);
+  auto reused = make_nlp<Policy>(2);
   std::mt19937 rng(23);
   std::uniform_real_distribution<double> unit(-1, 1);
   const auto near_guess = [&] {
@@ -155,10 +157,12 @@ TEST_CASE("the bodies' motion shared by the Jacobian and the Hessian never goes 
   Eigen::VectorXd lambda(reused.constraints());
   for (int i = 0; i < lambda.size(); ++i) lambda[i] = unit(rng);
   const auto fresh_jacobian = [&](const Eigen::VectorXd& x) {
-    return dense_jacobian(make_nlp<Policy>(2), x);
+    auto fresh = make_nlp<Policy>(2);
+    return dense_jacobian(fresh, x);
   };
   const auto fresh_hessian = [&](const Eigen::VectorXd& x) {
-    return dense_hessian(make_nlp<Policy>(2), x, lambda);
+    auto fresh = make_nlp<Policy>(2);
+    return dense_hessian(fresh, x, lambda);
   };
   // Jacobian at x1, then Hessian at x2, then both again at x1 in the other order.
   CHECK((dense_jacobian(reused, x1) - fresh_jacobian(x1)).cwiseAbs().maxCoeff() == 0.0);
@@ -171,71 +175,32 @@ TEST_CASE("the bodies' motion shared by the Jacobian and the Hessian never goes 
 
 namespace {
 
-// A term's own Jacobian and contracted Hessian against the full-width duals of its evaluate()
-// and contracted(), and the Hessian against second differences of contracted(). The Hessian's
-// entries (i, j) with i >= zero_row and zero_column <= j <= i must be zero: inputs that enter
-// linearly (a body's qdd, a point force's forces).
+// Every piece of a term against AD and AD against central differences (the one local-function
+// checker); the Hessian's entries (i, j) with i >= zero_row and zero_column <= j <= i must be
+// zero: inputs that enter linearly (a body's qdd, a point force's forces).
 template <class Term>
 void check_term_derivatives(const Term& term, unsigned seed, int zero_row, int zero_column) {
   constexpr int W = Term::inputs, R = Term::rows;
+  STATIC_REQUIRE(collo::nlp::HasJacobian<Term, W, R>);
+  STATIC_REQUIRE(collo::nlp::HasWeightedHessian<Term, W, R>);
   std::mt19937 rng(seed);
   std::uniform_real_distribution<double> unit(-1, 1);
   std::array<double, W> z;
   for (double& v : z) v = unit(rng);
   std::array<double, R> w;
   for (double& v : w) v = unit(rng);
-
-  std::array<double, Term::kHessianPairs> structured;
-  term.contracted_hessian(z, w, structured);
+  const auto pieces = collo_test::check_local_function<W, R>(term, z, 0.0, w);
+  CHECK(pieces.largest_jacobian > 0.1);
+  CHECK(pieces.largest_hessian > 0.1);
   using H = collo::HessianJet<W>;
-  std::array<H, W> zh;
-  for (int c = 0; c < W; ++c) zh[c] = H(z[c], c);
-  const H full = term.template contracted<H>(zh, w);
-  const auto phi = [&](std::array<double, W> at) {
-    return term.template contracted<double>(at, w);
-  };
-  const double h = 1e-4;
-  double worst_ad = 0, worst_fd = 0, largest = 0;
-  for (int i = 0; i < W; ++i)
-    for (int j = 0; j <= i; ++j) {
-      const double s = structured[H::index(i, j)];
-      worst_ad = std::max(worst_ad, std::abs(s - full.hessian(i, j)));
-      std::array<double, W> pp = z, pm = z, mp = z, mm = z;
-      pp[i] += h, pp[j] += h;
-      pm[i] += h, pm[j] -= h;
-      mp[i] -= h, mp[j] += h;
-      mm[i] -= h, mm[j] -= h;
-      const double fd = (phi(pp) - phi(pm) - phi(mp) + phi(mm)) / (4 * h * h);
-      worst_fd = std::max(worst_fd, std::abs(s - fd));
-      largest = std::max(largest, std::abs(s));
-    }
-  CHECK(worst_ad < 1e-12);
-  CHECK(worst_fd < 1e-5);
-  CHECK(largest > 0.1);
   for (int i = zero_row; i < W; ++i)
-    for (int j = zero_column; j <= i; ++j) CHECK(structured[H::index(i, j)] == 0.0);
-
-  std::array<double, R * W> jacobian;
-  term.jacobian(z, jacobian);
-  using J = collo::Jet<double, W>;
-  std::array<J, W> zj;
-  for (int c = 0; c < W; ++c) zj[c] = J(z[c], c);
-  collo::Vector<J, R> rows;
-  term.template evaluate<J>(zj, rows);
-  double worst_jacobian = 0, largest_jacobian = 0;
-  for (int r = 0; r < R; ++r)
-    for (int c = 0; c < W; ++c) {
-      worst_jacobian = std::max(worst_jacobian, std::abs(jacobian[r * W + c] - rows[r].v[c]));
-      largest_jacobian = std::max(largest_jacobian, std::abs(jacobian[r * W + c]));
-    }
-  CHECK(worst_jacobian < 1e-12);
-  CHECK(largest_jacobian > 0.1);
+    for (int j = zero_column; j <= i; ++j) CHECK(pieces.hessian[H::index(i, j)] == 0.0);
 }
 
 }  // namespace
 
 TEST_CASE("a body's Jacobian and Hessian from q-derivatives equal the full-width ones",
-          "[transcription][structured][derivatives]") {
+          "[mechanics][structured][derivatives]") {
   using namespace collo::mechanics;
   // Three coordinates, a pose nonlinear in each, and an angle: every block of the Hessian of
   // sum_i w_i r_i (q q, qd q, qd qd, qdd q) is nonzero; qdd qd and qdd qdd are zero (linear in
@@ -251,7 +216,7 @@ TEST_CASE("a body's Jacobian and Hessian from q-derivatives equal the full-width
 }
 
 TEST_CASE("a point force's Jacobian and Hessian from q-derivatives equal the full-width ones",
-          "[transcription][structured][derivatives]") {
+          "[mechanics][structured][derivatives]") {
   using namespace collo::mechanics;
   const auto tip = [](const auto& c, auto& p) {
     using std::cos;

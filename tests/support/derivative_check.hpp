@@ -23,9 +23,8 @@ struct DenseDerivatives {
   Eigen::VectorXd gradient;
 };
 
-inline DenseDerivatives dense_derivatives(const collo::nlp::SparseNlp& nlp,
-                                          const Eigen::VectorXd& x, double sigma,
-                                          const Eigen::VectorXd& lambda) {
+inline DenseDerivatives dense_derivatives(collo::nlp::SparseNlp& nlp, const Eigen::VectorXd& x,
+                                          double sigma, const Eigen::VectorXd& lambda) {
   const int n = nlp.variables(), m = nlp.constraints();
   DenseDerivatives d;
   d.gradient.resize(n);
@@ -48,7 +47,7 @@ inline DenseDerivatives dense_derivatives(const collo::nlp::SparseNlp& nlp,
 }
 
 /// Checks every derivative of the NLP at a random point near its initial guess.
-inline void check_derivatives(const collo::nlp::SparseNlp& nlp, unsigned seed) {
+inline void check_derivatives(collo::nlp::SparseNlp& nlp, unsigned seed) {
   std::mt19937 rng(seed);
   std::uniform_real_distribution<double> unit(-1.0, 1.0);
   const int n = nlp.variables(), m = nlp.constraints();
@@ -96,6 +95,11 @@ inline void check_derivatives(const collo::nlp::SparseNlp& nlp, unsigned seed) {
   // The derivatives are not trivially zero.
   CHECK(d.jacobian.norm() > 0);
   CHECK(d.hessian.norm() > 0);
+}
+
+/// For a freshly transcribed NLP: check_derivatives(problem.transcribe(), seed).
+inline void check_derivatives(collo::nlp::SparseNlp&& nlp, unsigned seed) {
+  check_derivatives(nlp, seed);
 }
 
 }  // namespace collo_test

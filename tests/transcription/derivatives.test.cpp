@@ -88,7 +88,7 @@ TEST_CASE("a path constraint's own weighted Hessian replaces the AD one",
   problem.add_path_constraint<1>(CountedProduct{&calls}, Eigen::Matrix<double, 1, 1>(-5),
                                  Eigen::Matrix<double, 1, 1>(5), std::array<int, 2>{0, 1});
   problem.guess_linear(Eigen::Vector2d(0.1, 0.2), Eigen::Vector2d(1, 3));
-  const auto nlp = problem.transcribe();
+  auto nlp = problem.transcribe();
   collo_test::check_derivatives(nlp, 3u);
   CHECK(calls > 0);
 }

@@ -26,9 +26,11 @@
 //    afterwards needs a new LagrangianSystem.
 
 #include <Eigen/Core>
+#include <memory>
 #include <tuple>
 #include <utility>
 
+#include "collo/mechanics/structured_dynamics.hpp"
 #include "collo/mechanics/terms.hpp"
 #include "collo/model/policy.hpp"
 
@@ -41,24 +43,6 @@ concept LagrangianModel = requires(const Model& m) {
   { Model::nf } -> std::convertible_to<int>;
   m.terms();
 };
-
-/// Index of a term input in the point vector z = [q, qd, qdd, u, f].
-template <int nq, int nu>
-constexpr int point_index(std::pair<Part, int> input) {
-  switch (input.first) {
-    case Part::q:
-      return input.second;
-    case Part::qd:
-      return nq + input.second;
-    case Part::qdd:
-      return 2 * nq + input.second;
-    case Part::u:
-      return 3 * nq + input.second;
-    case Part::f:
-      return 3 * nq + nu + input.second;
-  }
-  return -1;
-}
 
 template <LagrangianModel Model>
 class LagrangianSystem {
@@ -79,7 +63,7 @@ class LagrangianSystem {
   explicit LagrangianSystem(Model model) : model_(std::move(model)), terms_(model_.terms()) {}
   const Model& model() const { return model_; }
 
-  /// The terms, for collo's structured derivatives (transcription/structured_dynamics.hpp).
+  /// The terms, for collo's structured derivatives (mechanics/structured_dynamics.hpp).
   const auto& terms() const { return terms_; }
 
   template <class T>
@@ -150,7 +134,7 @@ class LagrangianSystem {
     Vector<T, Term::inputs> local;
     for (int i = 0; i < Term::inputs; ++i) local[i] = z[point_index<nq, nu>(inputs[i])];
     Vector<T, Term::rows> out;
-    term.template evaluate<T>(local, out);
+    term(local, 0.0, out);
     for (int i = 0; i < Term::rows; ++i) r[rows[i]] += out[i];
   }
 
@@ -196,5 +180,14 @@ class LagrangianSystem {
   // The model's terms, built once (terms() copies every term and what it captures).
   decltype(std::declval<const Model&>().terms()) terms_;
 };
+
+/// The dynamics rows of a LagrangianSystem, differentiated term by term: found by
+/// OptimalControlProblem::transcribe() through argument-dependent lookup
+/// (transcription/dynamics_rows.hpp), so that transcription/ never includes mechanics/.
+template <class Model>
+std::unique_ptr<nlp::Component> dynamics_rows(const LagrangianSystem<Model>& system,
+                                              const VariableLayout& layout) {
+  return std::make_unique<StructuredDynamics<LagrangianSystem<Model>>>(system, layout);
+}
 
 }  // namespace collo::mechanics

@@ -1,33 +1,39 @@
 // SPDX-License-Identifier: MIT
 #pragma once
 // The dynamics rows of a policy made of local terms (mechanics::LagrangianSystem), differentiated
-// term by term with the width of each term's own variables.
+// term by term with the width of each term's own variables. mechanics::dynamics_rows() hands it to
+// the transcription (transcription/dynamics_rows.hpp), which knows nothing of terms.
 //
-// A term that reads W variables costs Jet<double, W> for its Jacobian and HessianJet<W> for its
-// share of the Hessian; the whole point (for Baleka II about 50 variables) is never the
-// width. The residual of a point is the sum of its terms' contributions, so the Jacobian and the
-// Hessian are sums too, scattered into positions fixed once in structure().
+// Every term is a local function (nlp/local_function.hpp): a term that reads W variables costs
+// Jet<double, W> for its Jacobian and HessianJet<W> for its share of the Hessian unless it brings
+// its own jacobian() and weighted_hessian(); the whole point (for Baleka II about 50 variables) is
+// never the width. The residual of a point is the sum of its terms' contributions, so the
+// Jacobian and the Hessian are sums too, scattered into positions fixed once in structure().
 //
-// A term with a Motion (mechanics::Body: its pose, rate and acceleration with their
+// A term with a Cache (mechanics::Body: its motion, the pose, rate and acceleration with their
 // q-derivatives) shares it between the Jacobian and the Hessian: Ipopt evaluates both at each
-// iterate, and the Motion computed by the first is kept per point, with the inputs it was
-// computed at, for the second. A cached Motion is used only when those inputs are bitwise the
-// same, so the derivatives never depend on the order of the calls. The cache makes evaluating
-// one NLP from two threads at once unsafe (Ipopt does not).
+// iterate. The caches, one per term and point, are this component's data (each NLP owns its
+// copy), and a cached motion is used only when its inputs are bitwise the same, so the derivatives
+// never depend on the order of the calls.
 
-#include <cstring>
+#include <algorithm>
+#include <array>
 #include <map>
+#include <memory>
 #include <tuple>
+#include <type_traits>
 #include <utility>
 #include <vector>
 
 #include "collo/ad/hessian_jet.hpp"
 #include "collo/ad/jet.hpp"
-#include "collo/mechanics/lagrangian_system.hpp"
+#include "collo/ad/vector.hpp"
+#include "collo/mechanics/terms.hpp"
 #include "collo/nlp/component.hpp"
+#include "collo/nlp/local_function.hpp"
 #include "collo/transcription/layout.hpp"
 
-namespace collo::detail {
+namespace collo::mechanics {
 
 template <class Policy>
 concept TermwisePolicy = requires(const Policy& p) {
@@ -35,28 +41,18 @@ concept TermwisePolicy = requires(const Policy& p) {
   Policy::nz;
 };
 
+namespace detail {
+/// A term's caches, one per point, or nothing for a term without one.
 template <class Term>
-concept HasMotion = requires {
-  typename Term::Motion;
-};
-
-/// A term's Motion per point, and the inputs it was computed at.
-template <class Term>
-struct MotionCache {
-  std::vector<std::array<double, Term::inputs>> inputs;
-  std::vector<typename Term::Motion> motion;
-  std::vector<unsigned char> valid;
-};
-struct NoMotionCache {};
-template <class Term>
-using MotionCacheOf = std::conditional_t<HasMotion<Term>, MotionCache<Term>, NoMotionCache>;
-
+using CachesOf =
+    std::conditional_t<nlp::HasCache<Term>, std::vector<nlp::CacheOf<Term>>, nlp::NoCache>;
 template <class Terms>
-struct MotionCaches;
+struct TermCaches;
 template <class... Term>
-struct MotionCaches<std::tuple<Term...>> {
-  using type = std::tuple<MotionCacheOf<Term>...>;
+struct TermCaches<std::tuple<Term...>> {
+  using type = std::tuple<CachesOf<Term>...>;
 };
+}  // namespace detail
 
 template <TermwisePolicy Policy>
 class StructuredDynamics final : public nlp::Component {
@@ -84,12 +80,9 @@ class StructuredDynamics final : public nlp::Component {
     jacobian_begin_ = jacobian.size();
     jacobian_positions_.clear();
     hessian_positions_.clear();
-    for_each_term_and_cache([&](const auto&, auto& cache) {
-      if constexpr (requires { cache.valid; }) {
-        cache.inputs.resize(layout_.points());
-        cache.motion.resize(layout_.points());
-        cache.valid.assign(layout_.points(), 0);
-      }
+    for_each_term_and_cache([&](const auto& term, auto& cache) {
+      using Term = std::decay_t<decltype(term)>;
+      if constexpr (nlp::HasCache<Term>) cache.assign(layout_.points(), nlp::CacheOf<Term>{});
     });
     for (int k = 1; k < layout_.points(); ++k) {
       std::map<std::pair<int, int>, int> local;
@@ -100,7 +93,7 @@ class StructuredDynamics final : public nlp::Component {
         for (int r = 0; r < Term::rows; ++r)
           for (int c = 0; c < Term::inputs; ++c) {
             const int row = row_of(k, coords[r]);
-            const int col = variable(k, mechanics::point_index<nq, nu>(inputs[c]));
+            const int col = variable(k, point_index<nq, nu>(inputs[c]));
             auto [it, inserted] = local.try_emplace({row, col}, 0);
             if (inserted) it->second = jacobian.add(row, col);
             jacobian_positions_.push_back(it->second);
@@ -108,8 +101,8 @@ class StructuredDynamics final : public nlp::Component {
         for (int a = 0; a < Term::inputs; ++a)
           for (int b = 0; b <= a; ++b)
             hessian_positions_.push_back(
-                hessian.position(variable(k, mechanics::point_index<nq, nu>(inputs[a])),
-                                 variable(k, mechanics::point_index<nq, nu>(inputs[b]))));
+                hessian.position(variable(k, point_index<nq, nu>(inputs[a])),
+                                 variable(k, point_index<nq, nu>(inputs[b]))));
       });
     }
     jacobian_end_ = jacobian.size();
@@ -125,52 +118,45 @@ class StructuredDynamics final : public nlp::Component {
     }
   }
 
-  void first_derivatives(const double* x, double* values) const override {
+  void first_derivatives(const double* x, double* values) override {
     std::fill(values + jacobian_begin_, values + jacobian_end_, 0.0);
     const int* pos = jacobian_positions_.data();
     for (int k = 1; k < layout_.points(); ++k)
       for_each_term_and_cache([&](const auto& term, auto& cache) {
         using Term = std::decay_t<decltype(term)>;
-        using J = Jet<double, Term::inputs>;
+        constexpr int W = Term::inputs, M = Term::rows;
         constexpr auto inputs = Term::input_map();
-        if constexpr (requires(std::array<double, Term::rows * Term::inputs> & out) {
-                        term.jacobian(x, out);
-                      }) {
-          std::array<double, Term::inputs> z;
-          for (int c = 0; c < Term::inputs; ++c)
-            z[c] = x[variable(k, mechanics::point_index<nq, nu>(inputs[c]))];
-          std::array<double, Term::rows * Term::inputs> d;
-          if constexpr (HasMotion<Term>)
-            term.jacobian_from(motion_at(term, cache, k, z), d);
-          else
-            term.jacobian(z, d);
-          for (int e = 0; e < Term::rows * Term::inputs; ++e) values[*pos++] += d[e];
+        if constexpr (nlp::HasJacobian<Term, W, M>) {
+          std::array<double, W> z;
+          for (int c = 0; c < W; ++c) z[c] = x[variable(k, point_index<nq, nu>(inputs[c]))];
+          std::array<double, M * W> d;
+          nlp::analytic_jacobian<W, M>(term, z, 0.0, d, cache_at(cache, k));
+          for (int e = 0; e < M * W; ++e) values[*pos++] += d[e];
         } else {
           // In an else branch, so that a term with its own jacobian() never instantiates this.
-          Vector<J, Term::inputs> z;
-          for (int c = 0; c < Term::inputs; ++c)
-            z[c] = J(x[variable(k, mechanics::point_index<nq, nu>(inputs[c]))], c);
-          Vector<J, Term::rows> out;
-          term.template evaluate<J>(z, out);
-          for (int r = 0; r < Term::rows; ++r)
-            for (int c = 0; c < Term::inputs; ++c) values[*pos++] += out[r].v[c];
+          using J = Jet<double, W>;
+          Vector<J, W> z;
+          for (int c = 0; c < W; ++c) z[c] = J(x[variable(k, point_index<nq, nu>(inputs[c]))], c);
+          Vector<J, M> out;
+          term(z, 0.0, out);
+          for (int r = 0; r < M; ++r)
+            for (int c = 0; c < W; ++c) values[*pos++] += out[r].v[c];
         }
       });
   }
 
-  void add_hessian(const double* x, double, const double* lambda,
-                   double* hessian_values) const override {
+  void add_hessian(const double* x, double, const double* lambda, double* hessian_values) override {
     const int* pos = hessian_positions_.data();
     for (int k = 1; k < layout_.points(); ++k)
       for_each_term_and_cache([&](const auto& term, auto& cache) {
         using Term = std::decay_t<decltype(term)>;
-        constexpr int W = Term::inputs;
+        constexpr int W = Term::inputs, M = Term::rows;
         constexpr auto inputs = Term::input_map();
         constexpr auto coords = Term::coordinates();
         constexpr int pairs = W * (W + 1) / 2;
-        std::array<double, Term::rows> weight;
+        std::array<double, M> weight;
         bool any = false;
-        for (int r = 0; r < Term::rows; ++r) {
+        for (int r = 0; r < M; ++r) {
           weight[r] = lambda[row_of(k, coords[r])];
           any = any || weight[r] != 0.0;
         }
@@ -178,36 +164,24 @@ class StructuredDynamics final : public nlp::Component {
           pos += pairs;
           return;
         }
-        if constexpr (requires(std::array<double, pairs> & out) {
-                        term.contracted_hessian(x, weight, out);
-                      }) {
+        if constexpr (nlp::HasWeightedHessian<Term, W, M>) {
           std::array<double, W> z;
-          for (int c = 0; c < W; ++c)
-            z[c] = x[variable(k, mechanics::point_index<nq, nu>(inputs[c]))];
+          for (int c = 0; c < W; ++c) z[c] = x[variable(k, point_index<nq, nu>(inputs[c]))];
           std::array<double, pairs> h;
-          if constexpr (HasMotion<Term>)
-            term.contracted_hessian_from(z, motion_at(term, cache, k, z), weight, h);
-          else
-            term.contracted_hessian(z, weight, h);
+          nlp::analytic_weighted_hessian<W, M>(term, z, 0.0, weight, h, cache_at(cache, k));
           for (int i = 0; i < pairs; ++i) hessian_values[*pos++] += h[i];
         } else {
           // The full-width fallback, in an else branch so that it is not instantiated for a term
-          // with its own contracted_hessian() (for Baleka II, a fifth of its compile time).
+          // with its own weighted_hessian() (for Baleka II, a fifth of its compile time).
           using H = HessianJet<W>;
           Vector<H, W> z;
-          for (int c = 0; c < W; ++c)
-            z[c] = H(x[variable(k, mechanics::point_index<nq, nu>(inputs[c]))], c);
-          if constexpr (requires { term.template contracted<H>(z, weight); }) {
-            const H phi = term.template contracted<H>(z, weight);
-            for (int i = 0; i < H::kPairs; ++i) hessian_values[*pos++] += phi.h[i];
-          } else {
-            Vector<H, Term::rows> out;
-            term.template evaluate<H>(z, out);
-            for (int i = 0; i < H::kPairs; ++i) {
-              double h = 0;
-              for (int r = 0; r < Term::rows; ++r) h += weight[r] * out[r].h[i];
-              hessian_values[*pos++] += h;
-            }
+          for (int c = 0; c < W; ++c) z[c] = H(x[variable(k, point_index<nq, nu>(inputs[c]))], c);
+          Vector<H, M> out;
+          term(z, 0.0, out);
+          for (int i = 0; i < H::kPairs; ++i) {
+            double h = 0;
+            for (int r = 0; r < M; ++r) h += weight[r] * out[r].h[i];
+            hessian_values[*pos++] += h;
           }
         }
       });
@@ -220,31 +194,27 @@ class StructuredDynamics final : public nlp::Component {
     return e < 2 * nq ? layout_.state(point, e) : layout_.stage(point, e - 2 * nq);
   }
   template <class F>
-  void for_each_term_and_cache(F&& f) const {
+  void for_each_term_and_cache(F&& f) {
     [&]<std::size_t... i>(std::index_sequence<i...>) {
-      (f(std::get<i>(terms_), std::get<i>(motion_caches_)), ...);
+      (f(std::get<i>(terms_), std::get<i>(caches_)), ...);
     }
     (std::make_index_sequence<std::tuple_size_v<Terms>>{});
   }
-
-  /// The term's Motion at point k for inputs z: the cached one if z is bitwise what it was
-  /// computed at, else computed and cached.
-  template <class Term>
-  const typename Term::Motion& motion_at(const Term& term, MotionCache<Term>& cache, int k,
-                                         const std::array<double, Term::inputs>& z) const {
-    if (!cache.valid[k] || std::memcmp(cache.inputs[k].data(), z.data(), sizeof z) != 0) {
-      cache.motion[k] = term.motion(z);
-      cache.inputs[k] = z;
-      cache.valid[k] = 1;
-    }
-    return cache.motion[k];
+  /// A term's cache at point k (or the empty placeholder of a term without one).
+  template <class Caches>
+  static auto& cache_at(Caches& caches, int k) {
+    if constexpr (std::is_same_v<Caches, nlp::NoCache>)
+      return caches;
+    else
+      return caches[k];
   }
 
   using Terms = std::decay_t<decltype(std::declval<const Policy&>().terms())>;
   Policy policy_;
   // Built once: terms() returns fresh copies of every term (and what they capture).
   Terms terms_;
-  mutable typename MotionCaches<Terms>::type motion_caches_;
+  // The working data of the derivatives: one cache per term (that has one) and point.
+  typename detail::TermCaches<Terms>::type caches_;
   VariableLayout layout_;
   int first_row_ = 0;
   int jacobian_begin_ = 0, jacobian_end_ = 0;
@@ -252,4 +222,4 @@ class StructuredDynamics final : public nlp::Component {
   std::vector<int> hessian_positions_;
 };
 
-}  // namespace collo::detail
+}  // namespace collo::mechanics

@@ -7,16 +7,20 @@
 //
 // on the coordinates it touches:
 //
-//   body<I...>(m, J, pose)        m J_p^T a_p + J J_th^T alpha + m g (dp_y/dq)^T      (inertia,
-//   gravity) potential<I...>(V)            dV/dq (springs, ...) damping<I>(d)                 + d
-//   qd_I                                            (Q_I = -d qd_I) actuation<J, I...>(b)         -
-//   b u_J on coordinates I...                         (Q = B u) point_force<FX, FY, I...>(p, s)  -
-//   s J_p(q)^T [f_FX, f_FY]                         (contact, closure)
+//   body<I...>(m, J, pose)              m J_p^T a_p + J J_th^T alpha + m g (dp_y/dq)^T
+//                                       (inertia, gravity)
+//   potential<I...>(V)                  dV/dq (springs, ...)
+//   damping<I>(d)                       + d qd_I (Q_I = -d qd_I)
+//   actuation<J, I...>(b)               - b u_J on coordinates I... (Q = B u)
+//   point_force<FX, FY, I...>(p, s)     - s J_p(q)^T [f_FX, f_FY] (contact, closure)
 //
 // `I...` are the coordinates (indices into q) the term depends on; `pose(c, out)` and `p(c, out)`
-// receive only those coordinates, c = Vector<S, sizeof...(I)>, and are templates over S. Because a
-// term is differentiated with the width of its own variables (3 * sizeof...(I) for a body), not of
-// the whole point, the derivatives of a large model stay cheap (see structured_dynamics.hpp).
+// receive only those coordinates, c = Vector<S, sizeof...(I)>, and are templates over S. Every
+// term is a local function (nlp/local_function.hpp) of its `inputs` (input_map()) with `rows`
+// outputs (coordinates()): term(z, p, out), and bodies and point forces add their jacobian() and
+// weighted_hessian() from derivatives in q alone. Because a term is differentiated with the width
+// of its own variables (3 * sizeof...(I) for a body), not of the whole point, the derivatives of
+// a large model stay cheap (see structured_dynamics.hpp).
 //
 // Why J_p^T a_p: for a body whose CoM is p(q), Lagrange's equations of T = m/2 |J_p qd|^2 give
 // d/dt dT/dqd - dT/dq = m J_p^T (J_p qdd + Jdot_p qd) = m J_p^T a_p, the body's acceleration a_p
@@ -35,7 +39,9 @@
 
 #include "collo/ad/hessian_jet.hpp"
 #include "collo/ad/jet.hpp"
-#include "collo/model/policy.hpp"
+#include "collo/ad/seeded.hpp"
+#include "collo/ad/vector.hpp"
+#include "collo/nlp/local_function.hpp"
 
 namespace collo::mechanics {
 
@@ -48,6 +54,24 @@ struct Pose {
 
 /// Which point-vector entries a term reads, in the order z = [q, qd, qdd, u, f].
 enum class Part { q, qd, qdd, u, f };
+
+/// Index of a term input in the point vector z = [q, qd, qdd, u, f].
+template <int nq, int nu>
+constexpr int point_index(std::pair<Part, int> input) {
+  switch (input.first) {
+    case Part::q:
+      return input.second;
+    case Part::qd:
+      return nq + input.second;
+    case Part::qdd:
+      return 2 * nq + input.second;
+    case Part::u:
+      return 3 * nq + input.second;
+    case Part::f:
+      return 3 * nq + nu + input.second;
+  }
+  return -1;
+}
 
 namespace detail {
 
@@ -68,22 +92,6 @@ Vector<S, M> segment(const Z& z, int offset) {
 }
 
 }  // namespace detail
-
-/// q_i = z_i as the variables of HessianJet<m>, each with a derivative d_i along a direction:
-/// a function of these gives its value with q-gradient and q-Hessian (.a) and its derivative
-/// along d with the same q-derivatives (.v[0]).
-template <int m, class Z, class D>
-Vector<Jet<HessianJet<m>, 1>, m> seeded_along(const Z& z, const D& d) {
-  using H = HessianJet<m>;
-  Vector<Jet<H, 1>, m> q;
-  for (int i = 0; i < m; ++i) {
-    q[i] = Jet<H, 1>(H(z[i], i));
-    q[i].v[0] = H(d[i]);
-  }
-  return q;
-}
-
-namespace detail {}  // namespace detail
 
 /// A rigid body, or a rotor (mass 0), whose pose depends on coordinates I...
 template <class PoseFn, int... I>
@@ -113,38 +121,29 @@ struct Body {
     return a;
   }
 
-  /// sum_i w_i out_i, computed more cheaply than evaluate().
-  template <class S, class Z>
-  S contracted(const Z& z, const std::array<double, rows>& w) const;
-
   /// What the Jacobian and the Hessian both need: for x, y and the angle, the pose, its rate
-  /// J qd and its acceleration J qdd + qd^T H qd, each with its q-derivatives. A caller that
-  /// evaluates both at one point computes it once (detail::StructuredDynamics does).
+  /// J qd and its acceleration J qdd + qd^T H qd, each with its q-derivatives.
   struct Motion {
     std::array<HessianJet<m>, 3> pose, rate, acceleration;
   };
-  template <class Z>
-  Motion motion(const Z& z) const;
-
-  /// d out_r / d z_c at rows * inputs entries (row-major), from derivatives in q alone.
-  template <class Z>
-  void jacobian(const Z& z, std::array<double, rows * inputs>& jacobian) const {
-    jacobian_from(motion(z), jacobian);
-  }
-  void jacobian_from(const Motion& motion, std::array<double, rows * inputs>& jacobian) const;
+  Motion motion(const std::array<double, inputs>& z) const;
+  /// The motion at the inputs it was computed at, shared by jacobian() and weighted_hessian()
+  /// at one point (nlp/local_function.hpp: the caller keeps one per instance).
+  using Cache = nlp::InputMemo<inputs, Motion>;
 
   static constexpr int kHessianPairs = inputs * (inputs + 1) / 2;
-  /// The Hessian of contracted() over the 3m inputs, packed as HessianJet<3m> packs it, from
-  /// derivatives in q alone (width m, not 3m): used for Hessians of the Lagrangian.
-  template <class Z>
-  void contracted_hessian(const Z& z, const std::array<double, rows>& w,
-                          std::array<double, kHessianPairs>& hessian) const {
-    contracted_hessian_from(z, motion(z), w, hessian);
+  /// d out_r / d z_c at rows * inputs entries (row-major), from derivatives in q alone.
+  void jacobian(const std::array<double, inputs>& z, double,
+                std::array<double, rows * inputs>& jacobian, Cache& cache) const {
+    jacobian_of(cache.at(z, [&] { return motion(z); }), jacobian);
   }
-  /// As above, with motion(z) given.
-  template <class Z>
-  void contracted_hessian_from(const Z& z, const Motion& motion, const std::array<double, rows>& w,
-                               std::array<double, kHessianPairs>& hessian) const;
+  /// The Hessian of sum_i w_i out_i over the 3m inputs, packed as HessianJet<3m> packs it, from
+  /// derivatives in q alone (width m, not 3m).
+  void weighted_hessian(const std::array<double, inputs>& z, double,
+                        const std::array<double, rows>& w,
+                        std::array<double, kHessianPairs>& hessian, Cache& cache) const {
+    weighted_hessian_of(z, cache.at(z, [&] { return motion(z); }), w, hessian);
+  }
 
   /// The pose along the motion q + qd t + qdd t^2 / 2 at t = 0, with q_i given by
   /// `q_seed(i)` (a constant, or a variable of S): the .v[0].v[0] of each part is its
@@ -167,8 +166,8 @@ struct Body {
     return pt;
   }
 
-  template <class S, class Z>
-  void evaluate(const Z& z, Vector<S, rows>& out) const {
+  template <class Z, class S>
+  void operator()(const Z& z, double, Vector<S, rows>& out) const {
     const Vector<S, m> q = detail::segment<S, m>(z, 0);
     // Jacobians of position and angle with respect to the body's coordinates.
     using JQ = Jet<S, m>;
@@ -184,30 +183,16 @@ struct Body {
       out[i] = mass * (pj.position[0].v[i] * ax + pj.position[1].v[i] * (ay + gravity)) +
                inertia * pj.angle.v[i] * alpha;
   }
+
+ private:
+  void jacobian_of(const Motion& motion, std::array<double, rows * inputs>& jacobian) const;
+  void weighted_hessian_of(const std::array<double, inputs>& z, const Motion& motion,
+                           const std::array<double, rows>& w,
+                           std::array<double, kHessianPairs>& hessian) const;
 };
 
 template <class PoseFn, int... I>
-template <class S, class Z>
-S Body<PoseFn, I...>::contracted(const Z& z, const std::array<double, rows>& w) const {
-  // sum_i w_i r_i = m (D_w p).(a + g e_y) + I (D_w th) alpha, with D_w the derivative along w:
-  // one directional dual instead of the m-wide Jacobian.
-  using J1 = Jet<S, 1>;
-  Vector<J1, m> qw;
-  for (int i = 0; i < m; ++i) {
-    qw[i] = J1(S(z[i]));
-    qw[i].v[0] = S(w[i]);
-  }
-  Pose<J1> pw;
-  pose(qw, pw);
-  const auto pt = pose_along_motion<S>(z, [&](int i) { return S(z[i]); });
-  return mass * (pw.position[0].v[0] * pt.position[0].v[0].v[0] +
-                 pw.position[1].v[0] * (pt.position[1].v[0].v[0] + gravity)) +
-         inertia * pw.angle.v[0] * pt.angle.v[0].v[0];
-}
-
-template <class PoseFn, int... I>
-template <class Z>
-auto Body<PoseFn, I...>::motion(const Z& z) const -> Motion {
+auto Body<PoseFn, I...>::motion(const std::array<double, inputs>& z) const -> Motion {
   // One evaluation of the pose along q + qd t + qdd t^2 / 2 over HessianJet<m> in q.
   using H = HessianJet<m>;
   using J2 = Jet<Jet<H, 1>, 1>;
@@ -223,8 +208,8 @@ auto Body<PoseFn, I...>::motion(const Z& z) const -> Motion {
 }
 
 template <class PoseFn, int... I>
-void Body<PoseFn, I...>::jacobian_from(const Motion& motion,
-                                       std::array<double, rows * inputs>& jacobian) const {
+void Body<PoseFn, I...>::jacobian_of(const Motion& motion,
+                                     std::array<double, rows * inputs>& jacobian) const {
   // r_i = sum_c mass_c (dp_c/dq_i) (a_c + g_c) with a = J qdd + qd^T H qd, so
   //   dr_i/dq_j = mass_c (H_ij (a + g) + J_i da/dq_j),  dr_i/dqd_j = mass_c J_i 2 (H qd)_j,
   //   dr_i/dqdd_j = mass_c J_i J_j.
@@ -251,10 +236,10 @@ void Body<PoseFn, I...>::jacobian_from(const Motion& motion,
 }
 
 template <class PoseFn, int... I>
-template <class Z>
-void Body<PoseFn, I...>::contracted_hessian_from(const Z& z, const Motion& motion,
-                                                 const std::array<double, rows>& w,
-                                                 std::array<double, kHessianPairs>& hessian) const {
+void Body<PoseFn, I...>::weighted_hessian_of(const std::array<double, inputs>& z,
+                                             const Motion& motion,
+                                             const std::array<double, rows>& w,
+                                             std::array<double, kHessianPairs>& hessian) const {
   // phi = sum_c mass_c d_c (a_c + g_c) over c = x, y, angle, with d = D_w pose (the derivative
   // along w) and a the acceleration J qdd + qd^T (d2 pose/dq2) qd. phi is linear in qdd and
   // quadratic in qd, so every block of its Hessian is a product of q-derivatives:
@@ -317,8 +302,8 @@ struct Potential {
     for (int i = 0; i < m; ++i) a[i] = {Part::q, c[i]};
     return a;
   }
-  template <class S, class Z>
-  void evaluate(const Z& z, Vector<S, rows>& out) const {
+  template <class Z, class S>
+  void operator()(const Z& z, double, Vector<S, rows>& out) const {
     using JQ = Jet<S, m>;
     Vector<JQ, m> qj;
     for (int i = 0; i < m; ++i) qj[i] = JQ(z[i], i);
@@ -341,8 +326,8 @@ struct Damping {
   double coefficient;  ///< d [N s/m or N m s/rad]
   static constexpr std::array<int, 1> coordinates() { return {I}; }
   static constexpr std::array<std::pair<Part, int>, 1> input_map() { return {{{Part::qd, I}}}; }
-  template <class S, class Z>
-  void evaluate(const Z& z, Vector<S, 1>& out) const {
+  template <class Z, class S>
+  void operator()(const Z& z, double, Vector<S, 1>& out) const {
     out[0] = coefficient * z[0];
   }
 };
@@ -363,8 +348,8 @@ struct Actuation {
   std::array<double, m> gains;
   static constexpr std::array<int, rows> coordinates() { return {I...}; }
   static constexpr std::array<std::pair<Part, int>, 1> input_map() { return {{{Part::u, J}}}; }
-  template <class S, class Z>
-  void evaluate(const Z& z, Vector<S, rows>& out) const {
+  template <class Z, class S>
+  void operator()(const Z& z, double, Vector<S, rows>& out) const {
     for (int i = 0; i < m; ++i) out[i] = -gains[i] * z[0];
   }
 };
@@ -399,35 +384,20 @@ struct PointForce {
     if (FY >= 0) a[force_slot[1]] = {Part::f, FY};
     return a;
   }
-  template <class S, class Z>
-  S contracted(const Z& z, const std::array<double, rows>& w) const {
-    using J1 = Jet<S, 1>;
-    Vector<J1, m> qw;
-    for (int i = 0; i < m; ++i) {
-      qw[i] = J1(S(z[i]));
-      qw[i].v[0] = S(w[i]);
-    }
-    Vector<J1, 2> p;
-    point(qw, p);
-    const S fx = FX >= 0 ? S(z[force_slot[0]]) : S(0.0);
-    const S fy = FY >= 0 ? S(z[force_slot[1]]) : S(0.0);
-    return -scale * (p[0].v[0] * fx + p[1].v[0] * fy);
-  }
-
   /// d out_r / d z_c at rows * inputs entries (row-major), from one pass over HessianJet<m>.
-  template <class Z>
-  void jacobian(const Z& z, std::array<double, rows * inputs>& jacobian) const;
+  void jacobian(const std::array<double, inputs>& z, double,
+                std::array<double, rows * inputs>& jacobian) const;
 
   static constexpr int kHessianPairs = inputs * (inputs + 1) / 2;
-  /// The Hessian of contracted() over the inputs, packed as HessianJet<inputs> packs it, with
+  /// The Hessian of sum_i w_i out_i over the inputs, packed as HessianJet<inputs> packs it, with
   /// derivatives in q alone (width m): the forces enter linearly, so their rows are first
   /// derivatives of the point and their block is zero.
-  template <class Z>
-  void contracted_hessian(const Z& z, const std::array<double, rows>& w,
-                          std::array<double, kHessianPairs>& hessian) const;
+  void weighted_hessian(const std::array<double, inputs>& z, double,
+                        const std::array<double, rows>& w,
+                        std::array<double, kHessianPairs>& hessian) const;
 
-  template <class S, class Z>
-  void evaluate(const Z& z, Vector<S, rows>& out) const {
+  template <class Z, class S>
+  void operator()(const Z& z, double, Vector<S, rows>& out) const {
     using JQ = Jet<S, m>;
     Vector<JQ, m> qj;
     for (int i = 0; i < m; ++i) qj[i] = JQ(z[i], i);
@@ -440,9 +410,9 @@ struct PointForce {
 };
 
 template <class PointFn, int FX, int FY, int... I>
-template <class Z>
 void PointForce<PointFn, FX, FY, I...>::jacobian(
-    const Z& z, std::array<double, rows * inputs>& jacobian) const {
+    const std::array<double, inputs>& z, double,
+    std::array<double, rows * inputs>& jacobian) const {
   // r_i = -s sum_k (dp_k/dq_i) f_k: dr_i/dq_j = -s sum_k f_k d2p_k/dq_i dq_j, dr_i/df_k =
   // -s dp_k/dq_i.
   using H = HessianJet<m>;
@@ -462,9 +432,8 @@ void PointForce<PointFn, FX, FY, I...>::jacobian(
 }
 
 template <class PointFn, int FX, int FY, int... I>
-template <class Z>
-void PointForce<PointFn, FX, FY, I...>::contracted_hessian(
-    const Z& z, const std::array<double, rows>& w,
+void PointForce<PointFn, FX, FY, I...>::weighted_hessian(
+    const std::array<double, inputs>& z, double, const std::array<double, rows>& w,
     std::array<double, kHessianPairs>& hessian) const {
   // phi = -s sum_k f_k D_w p_k(q), D_w the derivative along w: its q q block is
   // -s sum_k f_k (D_w p_k)'', its f_k q block -s (D_w p_k)', its f f block zero.

@@ -1,22 +1,16 @@
 // SPDX-License-Identifier: MIT
 #pragma once
-// A family of identical local functions differentiated by forward-mode AD.
+// A family of identical local functions (nlp/local_function.hpp), differentiated by forward-mode
+// AD unless the function brings its own pieces.
 //
-// Each instance reads W variables (some of which may be constants) and produces M outputs:
-//
-//   f(z, parameter, out)     z: Vector<T, W>, parameter: double, out: Vector<T, M>
-//
-// The Jacobian uses Jet<double, W>; the Hessian of the weighted outputs uses HessianJet<W>
-// (value, gradient and packed Hessian in one flat number), unless f has a member
-//
-//   f.weighted_hessian(z, parameter, w, h)   z: std::array<double, W>, w: std::array<double, M>,
-//                                            h: std::array<double, W (W + 1) / 2>
-//
-// that writes the Hessian of sum_m w_m out_m packed as HessianJet<W> packs it: a function that
-// knows its structure (inputs that enter linearly, say) computes it with narrower duals. It must
-// equal the AD Hessian; test it against that. Because W is the width of one instance
-// (one collocation point), not of the whole NLP, the duals stay small; the global arrays are filled
-// by scatter positions that are computed once in structure().
+// Each instance reads W variables (some of which may be constants) and produces M outputs with
+// f(z, parameter, out). The Jacobian is f.jacobian if f has one, else AD over Jet<double, W>; the
+// Hessian of the weighted outputs is f.weighted_hessian if f has one, else AD over HessianJet<W>
+// (value, gradient and packed Hessian in one flat number). A function that knows its structure
+// (inputs that enter linearly, say) computes them with narrower duals. Because W is the width of
+// one instance (one collocation point), not of the whole NLP, the duals stay small; the global
+// arrays are filled by scatter positions that are computed once in structure(). A function with
+// a Cache gets one per instance, kept in the block set's data.
 
 #include <array>
 #include <cmath>
@@ -25,8 +19,9 @@
 
 #include "collo/ad/hessian_jet.hpp"
 #include "collo/ad/jet.hpp"
-#include "collo/model/policy.hpp"
+#include "collo/ad/vector.hpp"
 #include "collo/nlp/component.hpp"
+#include "collo/nlp/local_function.hpp"
 
 namespace collo::nlp {
 
@@ -42,6 +37,9 @@ template <int W, int M, class F>
 class AdBlockSet final : public Component {
  public:
   static_assert(W >= 1 && M >= 1, "collo: an AD block needs at least one input and one output");
+  static_assert(LocalFunction<F, W, M>,
+                "collo: an AD block's function is called as f(z, parameter, out) with "
+                "z = collo::Vector<S, W>, out = collo::Vector<S, M> (see nlp/local_function.hpp)");
 
   /// A constraint family: every instance has the same row bounds.
   AdBlockSet(F function, const Vector<double, M>& lower, const Vector<double, M>& upper)
@@ -74,6 +72,7 @@ class AdBlockSet final : public Component {
   void structure(int first_row, JacobianPattern& jacobian, HessianPattern& hessian) override {
     first_row_ = first_row;
     hessian_positions_.clear();
+    if constexpr (HasCache<F>) caches_.assign(instances_.size(), CacheOf<F>{});
     for (int k = 0; k < instances(); ++k) {
       Instance& in = instances_[k];
       in.active = 0;
@@ -117,7 +116,64 @@ class AdBlockSet final : public Component {
     }
   }
 
-  void first_derivatives(const double* x, double* values) const override {
+  void first_derivatives(const double* x, double* values) override {
+    if constexpr (HasJacobian<F, W, M>)
+      analytic_first_derivatives(x, values);
+    else
+      ad_first_derivatives(x, values);
+  }
+
+  void add_hessian(const double* x, double sigma, const double* lambda,
+                   double* hessian_values) override {
+    if constexpr (HasWeightedHessian<F, W, M>)
+      add_structured_hessian(x, sigma, lambda, hessian_values);
+    else
+      add_ad_hessian(x, sigma, lambda, hessian_values);
+  }
+
+  const F& function() const { return function_; }
+
+ private:
+  struct Instance {
+    BlockInputs<W> inputs;
+    std::array<int, W> active_slots;
+    int active;
+    int jacobian_start;
+    int hessian_start;
+  };
+
+  static constexpr int kPairs = W * (W + 1) / 2;
+
+  std::array<double, W> inputs_of(const Instance& in, const double* x) const {
+    std::array<double, W> z;
+    for (int s = 0; s < W; ++s)
+      z[s] = in.inputs.variable[s] >= 0 ? x[in.inputs.variable[s]] : in.inputs.constant[s];
+    return z;
+  }
+  CacheOf<F>& cache(int k) {
+    if constexpr (HasCache<F>)
+      return caches_[k];
+    else
+      return caches_;
+  }
+
+  void analytic_first_derivatives(const double* x, double* values) {
+    std::array<double, M * W> jacobian;
+    for (int k = 0; k < instances(); ++k) {
+      const Instance& in = instances_[k];
+      analytic_jacobian<W, M>(function_, inputs_of(in, x), in.inputs.parameter, jacobian, cache(k));
+      if (cost_) {
+        for (int a = 0; a < in.active; ++a)
+          values[in.inputs.variable[in.active_slots[a]]] += jacobian[in.active_slots[a]];
+      } else {
+        double* dst = values + in.jacobian_start;
+        for (int m = 0; m < M; ++m)
+          for (int a = 0; a < in.active; ++a) *dst++ = jacobian[m * W + in.active_slots[a]];
+      }
+    }
+  }
+
+  void ad_first_derivatives(const double* x, double* values) const {
     using J = Jet<double, W>;
     Vector<J, W> z;
     Vector<J, M> out;
@@ -137,24 +193,6 @@ class AdBlockSet final : public Component {
     }
   }
 
-  void add_hessian(const double* x, double sigma, const double* lambda,
-                   double* hessian_values) const override {
-    if constexpr (kStructuredHessian)
-      add_structured_hessian(x, sigma, lambda, hessian_values);
-    else
-      add_ad_hessian(x, sigma, lambda, hessian_values);
-  }
-
-  const F& function() const { return function_; }
-
- private:
-  static constexpr int kPairs = W * (W + 1) / 2;
-  static constexpr bool kStructuredHessian =
-      requires(const F& f, const std::array<double, W>& z, const std::array<double, M>& w,
-               std::array<double, kPairs>& h) {
-    f.weighted_hessian(z, 0.0, w, h);
-  };
-
   /// The instance's weights (sigma for a cost, else its rows' multipliers); false if all zero.
   bool weights(int k, double sigma, const double* lambda, std::array<double, M>& weight) const {
     bool any = false;
@@ -166,7 +204,7 @@ class AdBlockSet final : public Component {
   }
 
   void add_structured_hessian(const double* x, double sigma, const double* lambda,
-                              double* hessian_values) const {
+                              double* hessian_values) {
     std::array<double, W> z;
     std::array<double, M> weight;
     std::array<double, kPairs> packed;
@@ -175,7 +213,7 @@ class AdBlockSet final : public Component {
       if (!weights(k, sigma, lambda, weight)) continue;
       for (int s = 0; s < W; ++s)
         z[s] = in.inputs.variable[s] >= 0 ? x[in.inputs.variable[s]] : in.inputs.constant[s];
-      function_.weighted_hessian(z, in.inputs.parameter, weight, packed);
+      analytic_weighted_hessian<W, M>(function_, z, in.inputs.parameter, weight, packed, cache(k));
       const int* pos = hessian_positions_.data() + in.hessian_start;
       // Active slots ascend, so slot a >= slot b: the packed lower triangle's order.
       for (int a = 0; a < in.active; ++a)
@@ -211,20 +249,14 @@ class AdBlockSet final : public Component {
     }
   }
 
-  struct Instance {
-    BlockInputs<W> inputs;
-    std::array<int, W> active_slots;
-    int active;
-    int jacobian_start;
-    int hessian_start;
-  };
-
   F function_;
   Vector<double, M> lower_, upper_;
   bool cost_;
   int first_row_ = 0;
   std::vector<Instance> instances_;
   std::vector<int> hessian_positions_;
+  // One cache per instance for a function that declares one (else an empty placeholder).
+  std::conditional_t<HasCache<F>, std::vector<CacheOf<F>>, NoCache> caches_;
 };
 
 }  // namespace collo::nlp

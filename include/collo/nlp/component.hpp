@@ -7,7 +7,11 @@
 // entries live (ifopt's design, without string lookups). Calling contract:
 //   1. structure() exactly once, before any evaluation;
 //   2. then any of the evaluation functions, in any order, from one thread per component copy.
-// Evaluations never allocate.
+// Evaluations never allocate. The derivatives are non-const: a component keeps its working data
+// (the motion a term's Jacobian and Hessian share at a point) in its own members, and each NLP
+// owns its copies (SparseNlp::add takes them; OptimalControlProblem::transcribe() clones), so two
+// NLPs transcribed from one problem can be evaluated from two threads at once. Nothing in a const
+// evaluation is mutable.
 
 #include <cstdint>
 #include <memory>
@@ -67,10 +71,10 @@ class Component {
   /// Constraints: writes g[first_row + k]. Costs: adds the value to *g.
   virtual void values(const double* x, double* g) const = 0;
   /// Constraints: writes its Jacobian values. Costs: adds its gradient into grad[0..n).
-  virtual void first_derivatives(const double* x, double* out) const = 0;
+  virtual void first_derivatives(const double* x, double* out) = 0;
   /// Adds sigma * Hessian (costs) or sum_k lambda[first_row + k] * Hessian_k (constraints).
   virtual void add_hessian(const double* x, double sigma, const double* lambda,
-                           double* hessian_values) const = 0;
+                           double* hessian_values) = 0;
 };
 
 }  // namespace collo::nlp

@@ -7,6 +7,10 @@
 // with a triplet Jacobian of g and a lower-triangle triplet Hessian of the Lagrangian
 // sigma f + lambda^T g, both patterns fixed by finalize(). Solver adapters (collo/solvers/) only
 // delegate to this class. It records the time spent in each kind of evaluation.
+//
+// The NLP owns its components and, through them, the working data of its derivatives: the
+// gradient, Jacobian and Hessian are non-const (values are const). One SparseNlp is evaluated
+// from one thread at a time; NLPs transcribed separately share nothing.
 
 #include <Eigen/Core>
 #include <algorithm>
@@ -95,10 +99,10 @@ class SparseNlp {
     return f;
   }
 
-  void gradient(const double* x, double* grad) const {
+  void gradient(const double* x, double* grad) {
     Timer t(stats_.gradient_seconds, stats_.gradient_calls);
     std::fill(grad, grad + variables(), 0.0);
-    for (const auto& c : components_)
+    for (auto& c : components_)
       if (c->is_cost()) c->first_derivatives(x, grad);
   }
 
@@ -108,16 +112,16 @@ class SparseNlp {
       if (!c->is_cost()) c->values(x, g);
   }
 
-  void jacobian_values(const double* x, double* values) const {
+  void jacobian_values(const double* x, double* values) {
     Timer t(stats_.jacobian_seconds, stats_.jacobian_calls);
-    for (const auto& c : components_)
+    for (auto& c : components_)
       if (!c->is_cost()) c->first_derivatives(x, values);
   }
 
-  void hessian_values(const double* x, double sigma, const double* lambda, double* values) const {
+  void hessian_values(const double* x, double sigma, const double* lambda, double* values) {
     Timer t(stats_.hessian_seconds, stats_.hessian_calls);
     std::fill(values, values + hessian_.size(), 0.0);
-    for (const auto& c : components_) c->add_hessian(x, sigma, lambda, values);
+    for (auto& c : components_) c->add_hessian(x, sigma, lambda, values);
   }
 
   const EvaluationStats& stats() const { return stats_; }

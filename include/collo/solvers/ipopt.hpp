@@ -102,7 +102,7 @@ inline SolveStatus ipopt_status(Ipopt::ApplicationReturnStatus s) {
 
 class IpoptAdapter final : public Ipopt::TNLP {
  public:
-  explicit IpoptAdapter(const nlp::SparseNlp& nlp) : nlp_(nlp) {}
+  explicit IpoptAdapter(nlp::SparseNlp& nlp) : nlp_(nlp) {}
 
   bool get_nlp_info(Ipopt::Index& n, Ipopt::Index& m, Ipopt::Index& nnz_jac, Ipopt::Index& nnz_hess,
                     IndexStyleEnum& style) override {
@@ -176,13 +176,13 @@ class IpoptAdapter final : public Ipopt::TNLP {
   double objective = std::numeric_limits<double>::quiet_NaN();
 
  private:
-  const nlp::SparseNlp& nlp_;
+  nlp::SparseNlp& nlp_;
 };
 
 }  // namespace detail
 
 /// Solves a finalised SparseNlp with Ipopt.
-inline NlpResult solve_nlp(const nlp::SparseNlp& nlp, const IpoptOptions& options) {
+inline NlpResult solve_nlp(nlp::SparseNlp& nlp, const IpoptOptions& options) {
   COLLO_CHECK(nlp.finalized(), "internal: solve_nlp needs a finalised NLP");
   NlpResult result;
   result.solver = options.exact_hessian ? "ipopt" : "ipopt-lbfgs";
@@ -242,7 +242,7 @@ inline NlpResult solve_nlp(const nlp::SparseNlp& nlp, const IpoptOptions& option
 /// Transcribes and solves an optimal control problem with Ipopt.
 template <class Problem>
 Solution solve(const Problem& problem, const IpoptOptions& options) {
-  const nlp::SparseNlp nlp = problem.transcribe();
+  nlp::SparseNlp nlp = problem.transcribe();
   const NlpResult result = solve_nlp(nlp, options);
   return problem.make_solution(nlp, result);
 }

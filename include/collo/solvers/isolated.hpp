@@ -104,7 +104,7 @@ Solution solve_isolated(const Problem& problem, const Options& options) {
 #ifndef COLLO_HAS_FORK
   return solve(problem, options);
 #else
-  const nlp::SparseNlp nlp = problem.transcribe();  // bad input is reported here, in the parent
+  nlp::SparseNlp nlp = problem.transcribe();  // bad input is reported here, in the parent
   int fds[2];
   COLLO_CHECK(::pipe(fds) == 0,
               "cannot create a pipe for an isolated solve: " << std::strerror(errno));

@@ -60,7 +60,7 @@ inline const char* nlopt_result_name(nlopt::result r) {
 // its sparse Jacobian once per point and scattering it into NLopt's dense row-major layout.
 class NloptAdapter {
  public:
-  explicit NloptAdapter(const nlp::SparseNlp& nlp) : nlp_(nlp) {
+  explicit NloptAdapter(nlp::SparseNlp& nlp) : nlp_(nlp) {
     for (int i = 0; i < nlp.constraints(); ++i) {
       const double lo = nlp.constraint_lower()[i], hi = nlp.constraint_upper()[i];
       if (lo == hi) {
@@ -133,7 +133,7 @@ class NloptAdapter {
         grad[static_cast<std::size_t>(r) * n + cols[e]] += rows[r].sign * jac_[e];
   }
 
-  const nlp::SparseNlp& nlp_;
+  nlp::SparseNlp& nlp_;
   std::vector<Row> equalities_, inequalities_;
   std::vector<std::vector<int>> row_entries_;
   std::vector<double> x_, g_, jac_;
@@ -143,7 +143,7 @@ class NloptAdapter {
 }  // namespace detail
 
 /// Solves a finalised SparseNlp with NLopt.
-inline NlpResult solve_nlp(const nlp::SparseNlp& nlp, const NloptOptions& options) {
+inline NlpResult solve_nlp(nlp::SparseNlp& nlp, const NloptOptions& options) {
   COLLO_CHECK(nlp.finalized(), "internal: solve_nlp needs a finalised NLP");
   const unsigned n = static_cast<unsigned>(nlp.variables());
   NlpResult result;
@@ -242,7 +242,7 @@ inline NlpResult solve_nlp(const nlp::SparseNlp& nlp, const NloptOptions& option
 /// Transcribes and solves an optimal control problem with NLopt.
 template <class Problem>
 Solution solve(const Problem& problem, const NloptOptions& options) {
-  const nlp::SparseNlp nlp = problem.transcribe();
+  nlp::SparseNlp nlp = problem.transcribe();
   const NlpResult result = solve_nlp(nlp, options);
   return problem.make_solution(nlp, result);
 }

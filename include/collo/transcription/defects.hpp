@@ -75,7 +75,7 @@ class CollocationDefects final : public nlp::Component {
     }
   }
 
-  void first_derivatives(const double* x, double* values) const override {
+  void first_derivatives(const double* x, double* values) override {
     double* dst = values + jacobian_start_;
     for (int r = 0; r < rows(); ++r) {
       const Row& row = rows_[r];
@@ -87,8 +87,7 @@ class CollocationDefects final : public nlp::Component {
     }
   }
 
-  void add_hessian(const double*, double, const double* lambda,
-                   double* hessian_values) const override {
+  void add_hessian(const double*, double, const double* lambda, double* hessian_values) override {
     const int* pos = hessian_positions_.data();
     for (int r = 0; r < rows(); ++r) {
       const Row& row = rows_[r];

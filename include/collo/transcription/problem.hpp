@@ -37,11 +37,11 @@
 #include "collo/nlp/sparse_nlp.hpp"
 #include "collo/solution.hpp"
 #include "collo/transcription/defects.hpp"
+#include "collo/transcription/dynamics_rows.hpp"
 #include "collo/transcription/layout.hpp"
 #include "collo/transcription/mesh.hpp"
 #include "collo/transcription/node_range.hpp"
 #include "collo/transcription/point_layout.hpp"
-#include "collo/transcription/structured_dynamics.hpp"
 
 namespace collo {
 
@@ -65,10 +65,10 @@ class LinearCost final : public nlp::Component {
     for (std::size_t i = 0; i < variables_.size(); ++i) sum += coefficients_[i] * x[variables_[i]];
     *f += sum;
   }
-  void first_derivatives(const double*, double* grad) const override {
+  void first_derivatives(const double*, double* grad) override {
     for (std::size_t i = 0; i < variables_.size(); ++i) grad[variables_[i]] += coefficients_[i];
   }
-  void add_hessian(const double*, double, const double*, double*) const override {}
+  void add_hessian(const double*, double, const double*, double*) override {}
 
  private:
   std::vector<int> variables_;
@@ -107,10 +107,10 @@ class LinearConstraint final : public nlp::Component {
     for (std::size_t i = 0; i < variables_.size(); ++i) sum += coefficients_[i] * x[variables_[i]];
     g[row_] = sum;
   }
-  void first_derivatives(const double*, double* values) const override {
+  void first_derivatives(const double*, double* values) override {
     std::copy(coefficients_.begin(), coefficients_.end(), values + start_);
   }
-  void add_hessian(const double*, double, const double*, double*) const override {}
+  void add_hessian(const double*, double, const double*, double*) override {}
 
  private:
   std::vector<int> variables_;
@@ -934,8 +934,8 @@ nlp::SparseNlp OptimalControlProblem<Policy>::transcribe() const {
                                                       : layout_.stage(point, src.offset);
               }),
           "collocation defects");
-  if constexpr (detail::TermwisePolicy<Policy>)
-    nlp.add(std::make_unique<detail::StructuredDynamics<Policy>>(policy_, layout_), "dynamics");
+  if constexpr (ProvidesDynamicsRows<Policy>)
+    nlp.add(dynamics_rows(policy_, layout_), "dynamics");
   else
     nlp.add(dynamics_component(), "dynamics");
   for (std::size_t i = 0; i < components_.size(); ++i) nlp.add(components_[i]->clone(), labels_[i]);
