@@ -90,7 +90,7 @@ TEST_CASE("a path constraint's own weighted Hessian replaces the AD one",
   problem.add_path_constraint(collo::reads(collo::var::x(0), collo::var::x(1)),
                               CountedProduct{&calls}, -5.0, 5.0);
   problem.guess_linear(Eigen::Vector2d(0.1, 0.2), Eigen::Vector2d(1, 3));
-  const auto nlp = problem.transcribe();
+  auto nlp = problem.transcribe();
   collo_test::check_derivatives(nlp, 3u);
   CHECK(calls > 0);
 }

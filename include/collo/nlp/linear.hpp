@@ -30,10 +30,10 @@ class LinearCost final : public nlp::Component {
     for (std::size_t i = 0; i < variables_.size(); ++i) sum += coefficients_[i] * x[variables_[i]];
     *f += sum;
   }
-  void first_derivatives(const double*, double* grad) const override {
+  void first_derivatives(const double*, double* grad) override {
     for (std::size_t i = 0; i < variables_.size(); ++i) grad[variables_[i]] += coefficients_[i];
   }
-  void add_hessian(const double*, double, const double*, double*) const override {}
+  void add_hessian(const double*, double, const double*, double*) override {}
 
  private:
   std::vector<int> variables_;
@@ -69,10 +69,10 @@ class LinearConstraint final : public nlp::Component {
     for (std::size_t i = 0; i < variables_.size(); ++i) sum += coefficients_[i] * x[variables_[i]];
     g[row_] = sum;
   }
-  void first_derivatives(const double*, double* values) const override {
+  void first_derivatives(const double*, double* values) override {
     std::copy(coefficients_.begin(), coefficients_.end(), values + start_);
   }
-  void add_hessian(const double*, double, const double*, double*) const override {}
+  void add_hessian(const double*, double, const double*, double*) override {}
 
  private:
   std::vector<int> variables_;

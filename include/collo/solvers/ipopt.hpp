@@ -103,7 +103,7 @@ inline SolveStatus ipopt_status(Ipopt::ApplicationReturnStatus s) {
 
 class IpoptAdapter final : public Ipopt::TNLP {
  public:
-  explicit IpoptAdapter(const nlp::SparseNlp& nlp) : nlp_(nlp) {}
+  explicit IpoptAdapter(nlp::SparseNlp& nlp) : nlp_(nlp) {}
 
   bool get_nlp_info(Ipopt::Index& n, Ipopt::Index& m, Ipopt::Index& nnz_jac, Ipopt::Index& nnz_hess,
                     IndexStyleEnum& style) override {
@@ -177,13 +177,13 @@ class IpoptAdapter final : public Ipopt::TNLP {
   double objective = std::numeric_limits<double>::quiet_NaN();
 
  private:
-  const nlp::SparseNlp& nlp_;
+  nlp::SparseNlp& nlp_;
 };
 
 }  // namespace detail
 
 /// Solves a finalised SparseNlp with Ipopt.
-inline NlpResult solve_nlp(const nlp::SparseNlp& nlp, const IpoptOptions& options) {
+inline NlpResult solve_nlp(nlp::SparseNlp& nlp, const IpoptOptions& options) {
   COLLO_CHECK(nlp.finalized(), "internal: solve_nlp needs a finalised NLP");
   NlpResult result;
   result.solver = options.exact_hessian ? "ipopt" : "ipopt-lbfgs";

@@ -61,7 +61,7 @@ inline const char* nlopt_result_name(nlopt::result r) {
 // its sparse Jacobian once per point and scattering it into NLopt's dense row-major layout.
 class NloptAdapter {
  public:
-  explicit NloptAdapter(const nlp::SparseNlp& nlp) : nlp_(nlp) {
+  explicit NloptAdapter(nlp::SparseNlp& nlp) : nlp_(nlp) {
     for (int i = 0; i < nlp.constraints(); ++i) {
       const double lo = nlp.constraint_lower()[i], hi = nlp.constraint_upper()[i];
       if (lo == hi) {
@@ -134,7 +134,7 @@ class NloptAdapter {
         grad[static_cast<std::size_t>(r) * n + cols[e]] += rows[r].sign * jac_[e];
   }
 
-  const nlp::SparseNlp& nlp_;
+  nlp::SparseNlp& nlp_;
   std::vector<Row> equalities_, inequalities_;
   std::vector<std::vector<int>> row_entries_;
   std::vector<double> x_, g_, jac_;
@@ -144,7 +144,7 @@ class NloptAdapter {
 }  // namespace detail
 
 /// Solves a finalised SparseNlp with NLopt.
-inline NlpResult solve_nlp(const nlp::SparseNlp& nlp, const NloptOptions& options) {
+inline NlpResult solve_nlp(nlp::SparseNlp& nlp, const NloptOptions& options) {
   COLLO_CHECK(nlp.finalized(), "internal: solve_nlp needs a finalised NLP");
   const unsigned n = static_cast<unsigned>(nlp.variables());
   NlpResult result;

@@ -46,12 +46,12 @@
 #include "collo/nlp/sparse_nlp.hpp"
 #include "collo/solution.hpp"
 #include "collo/transcription/defects.hpp"
+#include "collo/transcription/dynamics_rows.hpp"
 #include "collo/transcription/layout.hpp"
 #include "collo/transcription/mesh.hpp"
 #include "collo/transcription/node_range.hpp"
 #include "collo/transcription/point_function.hpp"
 #include "collo/transcription/point_layout.hpp"
-#include "collo/transcription/structured_dynamics.hpp"
 #include "collo/transcription/variables.hpp"
 
 namespace collo {
@@ -847,8 +847,8 @@ nlp::SparseNlp OptimalControlProblem<Policy, Blocks...>::transcribe() const {
                                                       : layout_.stage(point, src.offset);
               }),
           "collocation defects");
-  if constexpr (detail::TermwisePolicy<Policy>)
-    nlp.add(std::make_unique<detail::StructuredDynamics<Policy>>(policy_, layout_), "dynamics");
+  if constexpr (ProvidesDynamicsRows<Policy>)
+    nlp.add(dynamics_rows(policy_, layout_), "dynamics");
   else
     nlp.add(dynamics_component(), "dynamics");
   for (std::size_t i = 0; i < components_.size(); ++i) nlp.add(components_[i]->clone(), labels_[i]);
