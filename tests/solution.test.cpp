@@ -108,7 +108,7 @@ TEST_CASE("decode keeps the solver's status and reports the worst violation", "[
   Problem with_path = problem;
   with_path.add_path_constraint(
       collo::reads(collo::var::u(0)), [](const auto& u) { return u; }, -2.0, -1.0);
-  const collo::nlp::SparseNlp path_nlp = with_path.transcribe();
+  collo::nlp::SparseNlp path_nlp = with_path.transcribe();
   CHECK(collo::constraint_violation(path_nlp, z) == Approx(1.0).epsilon(1e-14));
   const std::string worst = collo::describe_worst_violation(path_nlp, z);
   CHECK_THAT(worst, Contains("path constraint"));

@@ -38,7 +38,7 @@ TEST_CASE("ControlEffort of a constant control on a fixed mesh is w u^2 T", "[co
   collo::OptimalControlProblem<DoubleIntegrator> problem(DoubleIntegrator{}, collo::RadauIIA<3>{},
                                                          collo::Mesh::fixed(4, 2.0));
   problem.add_cost(collo::ControlEffort(0.5));
-  const collo::nlp::SparseNlp nlp = problem.transcribe();
+  collo::nlp::SparseNlp nlp = problem.transcribe();
   const Eigen::VectorXd z = with_controls(problem, nlp, Eigen::VectorXd::Constant(1, 3.0));
   CHECK(nlp.objective(z.data()) == Approx(9.0).epsilon(1e-13));
 
@@ -59,7 +59,7 @@ TEST_CASE("ControlEffort on a variable mesh is w u^2 hm sum h[n]", "[costs]") {
   collo::OptimalControlProblem<DoubleIntegrator> problem(DoubleIntegrator{}, collo::RadauIIA<2>{},
                                                          collo::Mesh::variable(2, 1.0, 0.5, 1.2));
   problem.add_cost(collo::ControlEffort(1.0));
-  const collo::nlp::SparseNlp nlp = problem.transcribe();
+  collo::nlp::SparseNlp nlp = problem.transcribe();
   Eigen::VectorXd z = with_controls(problem, nlp, Eigen::VectorXd::Constant(1, 2.0));
   z[problem.layout().time(0)] = 0.6;
   z[problem.layout().time(1)] = 1.2;
@@ -76,7 +76,7 @@ TEST_CASE("ControlEffort weights each control by its own weight", "[costs]") {
     collo::OptimalControlProblem<TwoControls> problem(TwoControls{}, collo::RadauIIA<1>{},
                                                       collo::Mesh::fixed(5, 3.0));
     problem.add_cost(effort);
-    const collo::nlp::SparseNlp nlp = problem.transcribe();
+    collo::nlp::SparseNlp nlp = problem.transcribe();
     const Eigen::VectorXd z = with_controls(problem, nlp, Eigen::Vector2d(1.0, 2.0));
     return nlp.objective(z.data());
   };

@@ -24,7 +24,7 @@ TEST_CASE("IntegralCost of t and t^2 over [0, T] is T^2 / 2 and T^3 / 3", "[cost
   const auto integral_of = [](auto integrand) {
     Problem problem(DoubleIntegrator{}, collo::RadauIIA<2>{}, collo::Mesh::fixed(3, 3.0));
     problem.add_cost(collo::IntegralCost(collo::reads(collo::var::x(0)), integrand));
-    const collo::nlp::SparseNlp nlp = problem.transcribe();
+    collo::nlp::SparseNlp nlp = problem.transcribe();
     const Eigen::VectorXd z = time_as_state(problem, nlp);
     return nlp.objective(z.data());
   };
@@ -38,7 +38,7 @@ TEST_CASE("IntegralCost on a variable mesh integrates over the steps' horizon", 
   Problem problem(DoubleIntegrator{}, collo::RadauIIA<3>{}, collo::Mesh::variable(2, 2.0));
   problem.add_cost(
       collo::IntegralCost(collo::reads(collo::var::x(0)), [](const auto& x0) { return x0; }));
-  const collo::nlp::SparseNlp nlp = problem.transcribe();
+  collo::nlp::SparseNlp nlp = problem.transcribe();
   Eigen::VectorXd z = nlp.initial_guess();
   z[problem.layout().time(0)] = 0.5;
   z[problem.layout().time(1)] = 1.1;

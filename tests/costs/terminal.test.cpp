@@ -14,7 +14,7 @@ TEST_CASE("TerminalCost is phi(x_N) with its gradient and Hessian at x_N", "[cos
   // Hessian [[2 x1, 2 x0], [2 x0, 0]] = [[-2, 4], [4, 0]].
   problem.add_cost(
       collo::TerminalCost([](const auto& x) { return x[0] * x[0] * x[1] + 3 * x[1]; }));
-  const collo::nlp::SparseNlp nlp = problem.transcribe();
+  collo::nlp::SparseNlp nlp = problem.transcribe();
   Eigen::VectorXd z = nlp.initial_guess();
   z.setConstant(5.0);  // every other point: must not count
   const int last = problem.layout().points() - 1;

@@ -32,7 +32,7 @@ double relative(double fd, double exact) {
 
 class Checker {
  public:
-  explicit Checker(const collo::nlp::SparseNlp& nlp)
+  explicit Checker(collo::nlp::SparseNlp& nlp)
       : nlp_(nlp), n_(nlp.variables()), m_(nlp.constraints()) {
     const auto& jp = nlp.jacobian_pattern();
     for (int e = 0; e < jp.size(); ++e) in_jacobian_.push_back(jp.rows[e] * n_ + jp.cols[e]);
@@ -147,14 +147,14 @@ class Checker {
     return out;
   }
 
-  const collo::nlp::SparseNlp& nlp_;
+  collo::nlp::SparseNlp& nlp_;
   int n_, m_;
   std::vector<long> in_jacobian_, in_hessian_;
 };
 
 /// Checks the NLP at three random points near its guess.
-void check_against_differences(const collo::nlp::SparseNlp& nlp) {
-  const Checker checker(nlp);
+void check_against_differences(collo::nlp::SparseNlp nlp) {
+  Checker checker(nlp);
   INFO(checker.variables() << " variables, " << checker.constraints() << " constraints");
   for (unsigned seed : {1u, 2u, 3u}) {
     CAPTURE(seed);
@@ -184,7 +184,7 @@ void check_against_differences(const collo::nlp::SparseNlp& nlp) {
 baleka::GaitOptions small_gait() {
   baleka::GaitOptions o;
   o.speed = 1.5;
-  o.nodes = 6;
+  o.problem.nodes = 6;
   o.transition_nodes = 2;
   return o;
 }
@@ -195,8 +195,8 @@ TEST_CASE("Baleka NLP with scheduled contact and touchdown limits matches finite
           "[baleka][derivatives]") {
   baleka::GaitOptions o = small_gait();
   baleka::use_dissertation_order(o, baleka::SpeedClass::run);
-  o.touchdown.max_foot_speed = 0.5;
-  o.touchdown.max_grf_rate = 4e4;
+  o.problem.touchdown.max_foot_speed = 0.5;
+  o.problem.touchdown.max_grf_rate = 4e4;
   const baleka::Model model = baleka::detail::gait_model(o);
   const baleka::Problem problem = baleka::make_gait(model, o, baleka::Cost::penalty_and_torque);
   check_against_differences(problem.transcribe());

@@ -85,11 +85,13 @@ TEST_CASE("two NLPs of one problem evaluated from two threads give the serial re
                                                collo::Mesh::variable(12, 1.0));
   problem.guess_linear(Eigen::VectorXd::LinSpaced(6, 0.1, 0.6),
                        Eigen::VectorXd::LinSpaced(6, -0.4, 0.9));
-  problem.add_integral_cost([](const auto& pt) { return pt.u[0] * pt.u[0] + pt.u[1] * pt.u[1]; });
+  problem.add_cost(
+      collo::IntegralCost(collo::reads(collo::var::u(0), collo::var::u(1)),
+                          [](const auto& u0, const auto& u1) { return u0 * u0 + u1 * u1; }));
 
   std::mt19937 rng(5);
   std::uniform_real_distribution<double> unit(-1, 1);
-  const collo::nlp::SparseNlp reference = problem.transcribe();
+  collo::nlp::SparseNlp reference = problem.transcribe();
   // Two points per thread, so each NLP's caches are invalidated at every other call.
   std::vector<Eigen::VectorXd> points(4);
   for (auto& x : points) {

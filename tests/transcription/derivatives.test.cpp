@@ -100,7 +100,7 @@ TEST_CASE("transcription sizes follow the layout", "[transcription][layout]") {
   const int N = 7;
   collo::OptimalControlProblem<cartpole::CartPole> problem(
       cartpole::CartPole{}, collo::radau_iia(K), collo::Mesh::variable(N, 2.0));
-  const auto nlp = problem.transcribe();
+  auto nlp = problem.transcribe();
   // x at N*K+1 points, [xdot, u] at N*K points, N step variables.
   CHECK(nlp.variables() == 4 * (N * K + 1) + 5 * N * K + N);
   // defects (4 per collocation point) + dynamics (4 per collocation point)
