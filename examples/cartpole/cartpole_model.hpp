@@ -49,11 +49,9 @@ inline collo::OptimalControlProblem<CartPole> make_swing_up(const collo::Butcher
                                                             const SwingUpTask& task = {}) {
   collo::OptimalControlProblem<CartPole> problem(CartPole{}, tableau,
                                                  collo::Mesh::fixed(intervals, task.duration));
-  const double inf = std::numeric_limits<double>::infinity();
-  problem.bound_states(Eigen::Vector4d(-task.max_position, -inf, -inf, -inf),
-                       Eigen::Vector4d(task.max_position, inf, inf, inf));
-  problem.bound_controls(Eigen::VectorXd::Constant(1, -task.max_force),
-                         Eigen::VectorXd::Constant(1, task.max_force));
+  using namespace collo::var;
+  problem.bound(x(0), -task.max_position, task.max_position);
+  problem.bound(u(0), -task.max_force, task.max_force);
   problem.fix_initial_state(Eigen::Vector4d::Zero());
   problem.fix_final_state(Eigen::Vector4d(task.distance, std::numbers::pi, 0, 0));
   problem.add_cost(collo::ControlEffort(1.0));

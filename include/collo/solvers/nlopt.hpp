@@ -22,8 +22,8 @@
 
 #include "collo/nlp/sparse_nlp.hpp"
 #include "collo/solution.hpp"
-#include "collo/solvers/solve.hpp"
 #include "collo/solvers/nlopt_options.hpp"
+#include "collo/solvers/solve.hpp"
 
 namespace collo {
 namespace detail {
