@@ -231,7 +231,7 @@ class OptimalControlProblem {
 
   // ------------------------------------------------------------ constraints
   /// lower <= g(point) <= upper at every collocation point of `nodes`;
-  /// g is called as g(const PointView<T>&, Vector<T, M>&).
+  /// g is called as g(const View<T>& point, Vector<T, M>& out), the whole point (Layout::View).
   template <int M, class G>
   void add_path_constraint(G g, const Vector<double, M>& lower, const Vector<double, M>& upper,
                            NodeRange nodes = NodeRange::all(),
