@@ -104,3 +104,9 @@ TEST_CASE("penalty ground: bad options are refused by name", "[contact][penalty]
   o.stiffness = -1;
   CHECK_THROWS_WITH(sliding(1.0, 0.1, 4, o), Catch::Contains("penalty contact needs stiffness"));
 }
+
+TEST_CASE("contact blocks are named by their point", "[contact][variables]") {
+  CHECK(std::string(Depth::name) == "contact 0 penetration");
+  CHECK(collo::contact::Slacks<1>::gp_contact().describe() == "contact 1 slacks[2]");
+  CHECK(collo::contact::Penetration<12>::depth().describe() == "contact 12 penetration[0]");
+}

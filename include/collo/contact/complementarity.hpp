@@ -47,6 +47,7 @@
 #include "collo/ad/jet.hpp"
 #include "collo/ad/seeded.hpp"
 #include "collo/ad/vector.hpp"
+#include "collo/contact/point_label.hpp"
 #include "collo/costs/sum.hpp"
 #include "collo/error.hpp"
 #include "collo/transcription/node_range.hpp"
@@ -59,19 +60,13 @@ struct Forces {
   int grf_y, grf_x_pos, grf_x_neg;
 };
 
-namespace detail {
-inline constexpr const char* slack_names[] = {
-    "contact 0 slacks", "contact 1 slacks", "contact 2 slacks", "contact 3 slacks",
-    "contact 4 slacks", "contact 5 slacks", "contact 6 slacks", "contact 7 slacks"};
-}
-
 /// The contact model's own variables at contact point S, a block the problem declares:
 /// V+, V- (eq. 24) and GP_contact, GP_friction, GP_slip+, GP_slip- (eq. 26) as GP / GP_max.
 template <int S>
 struct Slacks {
-  static_assert(S >= 0 && S < 8, "collo: contact points are numbered 0..7");
   static constexpr int width = 6;
-  static constexpr const char* name = detail::slack_names[S];
+  static constexpr auto label = detail::point_label<S>("slacks");
+  static constexpr const char* name = label.text;
   static constexpr Variable v_pos() { return var::in<Slacks>(0); }
   static constexpr Variable v_neg() { return var::in<Slacks>(1); }
   static constexpr Variable gp_contact() { return var::in<Slacks>(2); }

@@ -27,6 +27,7 @@
 #include <utility>
 
 #include "collo/ad/jet.hpp"
+#include "collo/contact/point_label.hpp"
 #include "collo/error.hpp"
 #include "collo/model/policy.hpp"
 #include "collo/transcription/node_range.hpp"
@@ -34,19 +35,12 @@
 
 namespace collo::contact {
 
-namespace detail {
-inline constexpr const char* penetration_names[] = {
-    "contact 0 penetration", "contact 1 penetration", "contact 2 penetration",
-    "contact 3 penetration", "contact 4 penetration", "contact 5 penetration",
-    "contact 6 penetration", "contact 7 penetration"};
-}
-
 /// Contact point S's penetration d [m], a block the problem declares.
 template <int S>
 struct Penetration {
-  static_assert(S >= 0 && S < 8, "collo: contact points are numbered 0..7");
   static constexpr int width = 1;
-  static constexpr const char* name = detail::penetration_names[S];
+  static constexpr auto label = detail::point_label<S>("penetration");
+  static constexpr const char* name = label.text;
   static constexpr Variable depth() { return var::in<Penetration>(0); }
 };
 
