@@ -34,7 +34,8 @@ function(collo_add_test)
 endfunction()
 
 collo_add_test(NAME ad SOURCES ad/jet.test.cpp ad/derivatives.test.cpp ad/hessian_jet.test.cpp)
-collo_add_test(NAME core SOURCES error.test.cpp collo_header.test.cpp solution.test.cpp)
+collo_add_test(NAME core SOURCES error.test.cpp collo_header.test.cpp solution.test.cpp
+  atomic_outputs.test.cpp)
 collo_add_test(NAME costs SOURCES costs/control_effort.test.cpp costs/final_time.test.cpp
   costs/terminal.test.cpp costs/integral.test.cpp)
 collo_add_test(NAME integrators SOURCES integrators/radau_iia.test.cpp)
@@ -132,6 +133,18 @@ if(EXISTS "${COLLO_VISUALS_PYTHON}")
   endif()
 else()
   message(STATUS "collo: plot tests not registered (no ${COLLO_VISUALS_PYTHON})")
+endif()
+
+# --- whole pipeline runs that must hold up (tests/reliability/pipeline_runs.py): SIGKILLed at
+# random moments (the output directory absent or complete), and repeated (bitwise the same).
+if(TARGET baleka AND EXISTS "${COLLO_VISUALS_PYTHON}")
+  foreach(group kill determinism)
+    add_test(NAME reliability:${group}
+      COMMAND ${COLLO_VISUALS_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/reliability/pipeline_runs.py
+        ${group})
+    set_tests_properties(reliability:${group} PROPERTIES TIMEOUT 1200 LABELS reliability
+      ENVIRONMENT "BALEKA=$<TARGET_FILE:baleka>")
+  endforeach()
 endif()
 
 if(TARGET cartpole)

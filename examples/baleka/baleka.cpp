@@ -382,28 +382,35 @@ int run_locomotion(LocomotionCommand& l, const Common& c) {
   if (l.sub->count("--accel-duration") == 0)
     pipe.acceleration.problem.duration = setup.problem.duration;
   if (l.sub->count("--accel-strides") == 0) pipe.acceleration.strides = setup.strides;
-  const baleka::PipelineResult r = baleka::run_pipeline(pipe, std::cout);
+  // The replay in MuJoCo and the pictures go into the output directory before it is moved into
+  // place, so that a run killed at any moment leaves all of it or none (docs/reliability.md).
+  std::string simulation_failure;
+  const baleka::FinishOutputs finish = [&](const std::string& dir) {
+#ifdef BALEKA_HAS_MUJOCO
+    if (l.name == "pipeline" && !l.no_simulate) {
+      baleka::sim::SimulateRequest run;
+      run.commands = dir + "/commands.csv";
+      run.out = dir;
+      try {
+        baleka::sim::run_simulate(run, pipe.parameters, std::cout);
+      } catch (const collo::Error& e) {
+        simulation_failure = e.what();
+      }
+    }
+#endif
+    baleka::write_visuals(dir, pipe.parameters, c.visuals, std::cout);
+  };
+  const baleka::PipelineResult r = baleka::run_pipeline(pipe, std::cout, {}, finish);
   if (c.json) std::cout << r.summary.dump() << std::endl;
   if (!r.ok) {
     std::cerr << "error: " << r.failure << "; no results written\n";
     return kExitSolverFailed;
   }
-#ifdef BALEKA_HAS_MUJOCO
-  // The result in MuJoCo, last (docs/simulation.md).
-  if (l.name == "pipeline" && !l.no_simulate && !pipe.out_dir.empty()) {
-    baleka::sim::SimulateRequest run;
-    run.commands = pipe.out_dir + "/commands.csv";
-    run.out = pipe.out_dir;
-    try {
-      baleka::sim::run_simulate(run, pipe.parameters, std::cout);
-    } catch (const collo::Error& e) {
-      std::cerr << "error: simulate: " << e.what() << " (the pipeline's outputs are written)\n";
-      return kExitSolverFailed;
-    }
+  if (!simulation_failure.empty()) {
+    std::cerr << "error: simulate: " << simulation_failure
+              << " (the pipeline's outputs are written)\n";
+    return kExitSolverFailed;
   }
-#endif
-  if (!pipe.out_dir.empty())
-    baleka::write_visuals(pipe.out_dir, pipe.parameters, c.visuals, std::cout);
   return kExitSolved;
 }
 

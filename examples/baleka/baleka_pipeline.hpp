@@ -14,6 +14,9 @@
 #include <optional>
 #include <sstream>
 
+#include <collo/atomic_directory.hpp>
+#include <functional>
+
 #include "baleka_csv.hpp"
 #include "baleka_locomotion.hpp"
 #include "baleka_report.hpp"
@@ -99,68 +102,22 @@ struct PipelineOptions {
   TouchdownLimits touchdown;  ///< for the gaits and transitions (off by default)
 };
 
-/// An output directory built under a temporary name and moved into place by commit(): a run
-/// that fails leaves no half-written directory, and an existing one is never mixed with new
-/// files (it is refused, or replaced whole with `overwrite`).
-class OutputDirectory {
- public:
-  OutputDirectory(std::string path, bool overwrite)
-      : path_(std::move(path)), overwrite_(overwrite) {
-    namespace fs = std::filesystem;
-    COLLO_CHECK(!path_.empty(), "output directory is empty (expected a path)");
-    COLLO_CHECK(overwrite_ || !fs::exists(path_),
-                "output directory '"
-                    << path_ << "' exists (expected a new path, or --overwrite to replace it)");
-    const fs::path parent = fs::absolute(path_).parent_path();
-    std::error_code ec;
-    fs::create_directories(parent, ec);
-    staging_ = (parent / (fs::path(path_).filename().string() + ".partial")).string();
-    fs::remove_all(staging_, ec);
-    fs::create_directory(staging_, ec);
-    COLLO_CHECK(!ec && fs::is_directory(staging_),
-                "cannot create output directory '" << staging_ << "': " << ec.message());
-  }
-  ~OutputDirectory() {
-    if (!committed_) {
-      std::error_code ec;
-      std::filesystem::remove_all(staging_, ec);
-    }
-  }
-  OutputDirectory(const OutputDirectory&) = delete;
-  OutputDirectory& operator=(const OutputDirectory&) = delete;
-
-  std::string file(const std::string& name) const { return staging_ + "/" + name; }
-  const std::string& path() const { return path_; }
-
-  void commit() {
-    namespace fs = std::filesystem;
-    std::error_code ec;
-    if (fs::exists(path_)) {
-      COLLO_CHECK(overwrite_, "output directory '" << path_ << "' appeared during the run");
-      fs::remove_all(path_, ec);
-      COLLO_CHECK(!ec, "cannot replace '" << path_ << "': " << ec.message());
-    }
-    fs::rename(staging_, path_, ec);
-    COLLO_CHECK(!ec, "cannot move '" << staging_ << "' to '" << path_ << "': " << ec.message());
-    committed_ = true;
-  }
-
- private:
-  std::string path_, staging_;
-  bool overwrite_;
-  bool committed_ = false;
-};
-
 struct PipelineResult {
   bool ok = false;
   std::string failure;  ///< the stage that failed and its Ipopt status
   nlohmann::json summary;
 };
 
+/// What a program adds to a pipeline's output directory before it is moved into place (the
+/// simulation, the plots): called with the staging directory, which holds every result.
+using FinishOutputs = std::function<void(const std::string& staging_dir)>;
+
 /// Runs the pipeline, printing progress to `log`. `preamble` goes into the summary first (a
-/// rerun's record of why it runs).
+/// rerun's record of why it runs). With an output directory, `finish` runs on its complete
+/// contents before the directory is moved into place (collo/atomic_directory.hpp).
 inline PipelineResult run_pipeline(const PipelineOptions& options, std::ostream& log,
-                                   const nlohmann::json& preamble = nlohmann::json::object()) {
+                                   const nlohmann::json& preamble = nlohmann::json::object(),
+                                   const FinishOutputs& finish = {}) {
   PipelineOptions o = options;
   for (TransitionOptions* t : {&o.acceleration, &o.deceleration}) {
     t->parameters = o.parameters;
@@ -176,8 +133,8 @@ inline PipelineResult run_pipeline(const PipelineOptions& options, std::ostream&
   COLLO_CHECK(o.rate_hz > 0, "export rate is " << o.rate_hz << " Hz (expected > 0)");
   o.run_length.check();
   const Selection rule = Selection::parse(o.selection);
-  std::optional<OutputDirectory> out;
-  if (!o.out_dir.empty()) out.emplace(o.out_dir, o.overwrite);
+  std::optional<collo::AtomicDirectory> out;
+  if (!o.out_dir.empty()) out.emplace(o.out_dir, o.overwrite, std::source_location::current());
 
   const auto start = std::chrono::steady_clock::now();
   const auto elapsed = [&] {
@@ -361,7 +318,8 @@ inline PipelineResult run_pipeline(const PipelineOptions& options, std::ostream&
     PipelineOptions again = o;
     again.search = false;
     return run_pipeline(
-        again, log, {{"search_fallback", {{"failure", result.failure}, {"search", j["search"]}}}});
+        again, log, {{"search_fallback", {{"failure", result.failure}, {"search", j["search"]}}}},
+        finish);
   };
   const auto transition = [&](const char* name, StagedResult& r, auto&& solve_it,
                               const TransitionOptions& t) {
@@ -421,6 +379,7 @@ inline PipelineResult run_pipeline(const PipelineOptions& options, std::ostream&
   if (out) {
     collo::write_atomically(out->file("summary.json"),
                             [&](std::ostream& f) { f << j.dump(2) << '\n'; });
+    if (finish) finish(out->staging());
     out->commit();
     say("outputs in " + out->path() + "/");
   }

@@ -10,8 +10,12 @@
 // A run that solved stays a success when its pictures fail: write_visuals reports the failure
 // (a warning on stderr, and VisualsResult::ok false) and the caller's exit code is unchanged.
 
-#include <spawn.h>
+#include <signal.h>
 #include <sys/wait.h>
+#include <unistd.h>
+#ifdef __linux__
+#include <sys/prctl.h>
+#endif
 
 #include <cerrno>
 #include <cstdlib>
@@ -137,13 +141,21 @@ inline VisualsResult write_visuals(const std::string& run, const Parameters& par
   argv.push_back(nullptr);
   log << std::flush;
   std::cout << std::flush;
-  posix_spawn_file_actions_t actions;
-  posix_spawn_file_actions_init(&actions);
-  if (options.messages_to_stderr) posix_spawn_file_actions_adddup2(&actions, 2, 1);
-  pid_t pid = 0;
-  const int spawned = posix_spawn(&pid, python.c_str(), &actions, nullptr, argv.data(), environ);
-  posix_spawn_file_actions_destroy(&actions);
-  if (spawned != 0) return fail("plots and animation not written: cannot start '" + python + "'");
+  // fork + exec rather than posix_spawn, for PR_SET_PDEATHSIG: a run killed while it draws takes
+  // its plotter with it, instead of leaving it writing into a directory the next run reuses.
+  // Between fork and exec only async-signal-safe calls (system calls) are made.
+  const pid_t parent = getpid();
+  const pid_t pid = fork();
+  if (pid == 0) {
+#ifdef __linux__
+    prctl(PR_SET_PDEATHSIG, SIGKILL);
+    if (getppid() != parent) _exit(127);  // the parent died before prctl took effect
+#endif
+    if (options.messages_to_stderr) dup2(2, 1);
+    execve(python.c_str(), argv.data(), environ);
+    _exit(127);
+  }
+  if (pid < 0) return fail("plots and animation not written: cannot start '" + python + "'");
   int status = 0;
   pid_t waited = 0;
   do {

@@ -10,6 +10,8 @@
 
 #include "collo/ad/derivatives.hpp"
 #include "collo/ad/jet.hpp"
+#include "collo/atomic_directory.hpp"
+#include "collo/atomic_file.hpp"
 #include "collo/contact/complementarity.hpp"
 #include "collo/contact/penalty.hpp"
 #include "collo/costs/control_effort.hpp"
