@@ -23,6 +23,10 @@ TEST_CASE("collo.hpp alone provides every Eigen-only public header", "[umbrella]
   const auto g = collo::gradient([](const auto& p) { return p(0) * p(0); }, Eigen::Vector2d(3, 1));
   CHECK(g.gradient[0] == 6);
   CHECK(collo::value(collo::Jet<double, 1>(2.0)) == 2.0);
+  // atomic_directory.hpp, atomic_file.hpp
+  CHECK_THROWS_AS(collo::AtomicDirectory("", false), collo::Error);
+  CHECK_THROWS_AS(collo::write_atomically("/nonexistent-collo-dir/f", [](std::ostream&) {}),
+                  collo::Error);
   // contact/complementarity.hpp
   const collo::contact::Options contact_options;
   CHECK(contact_options.friction > 0);
