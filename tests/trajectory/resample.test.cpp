@@ -198,6 +198,10 @@ TEST_CASE("resample refuses bad input, naming it", "[trajectory][resample][error
   CHECK_THROWS_WITH(collo::resample(src, -5, spec), Contains("rate_hz is -5"));
   CHECK_THROWS_WITH(collo::resample(src, std::numeric_limits<double>::quiet_NaN(), spec),
                     Contains("rate_hz is nan"));
+  // 1e12 Hz over 0.3 s would be 3e11 samples: refused before any is made.
+  CHECK_THROWS_MATCHES(collo::resample(src, 1e12, spec), collo::Error,
+                       Catch::Matchers::Contains("rate_hz 1e+12 over 0.3 s is") &&
+                           Catch::Matchers::Contains("(expected at most 1e7)"));
   CHECK_THROWS_WITH(
       collo::resample(src, 100, collo::ResampleSpec{{collo::Interpolation::linear}, {}}),
       Contains("ResampleSpec::states has size 1") && Contains("expected 2"));

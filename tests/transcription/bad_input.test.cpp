@@ -6,6 +6,9 @@
 // ForgetfulPolicy leaves an output unwritten on purpose; collo must report it, and g++ warns.
 #pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
 
+#include <collo/solvers/ipopt_options.hpp>
+#include <collo/solvers/nlopt_options.hpp>
+
 #include "../support/test_policies.hpp"
 
 using Catch::Contains;
@@ -142,4 +145,70 @@ TEST_CASE("an empty node range is refused", "[transcription][errors]") {
 TEST_CASE("CSV output is atomic and its failure is an error", "[solution][errors]") {
   collo::Solution s;
   CHECK_THROWS_WITH(s.write_csv("/nonexistent-dir/x.csv"), Contains("cannot open"));
+}
+
+TEST_CASE("solver options outside their ranges are refused by name", "[solvers][errors]") {
+  const auto ipopt = [](auto change) {
+    collo::IpoptOptions o;
+    change(o);
+    return o;
+  };
+  CHECK_NOTHROW(collo::IpoptOptions{}.check());
+  CHECK_THROWS_MATCHES(
+      ipopt([](auto& o) { o.tol = 0; }).check(), collo::Error,
+      Catch::Matchers::Contains("IpoptOptions::tol is 0 (expected finite and > 0)"));
+  CHECK_THROWS_MATCHES(ipopt([](auto& o) { o.tol = kNaN; }).check(), collo::Error,
+                       Catch::Matchers::Contains("IpoptOptions::tol is nan"));
+  CHECK_THROWS_MATCHES(ipopt([](auto& o) { o.max_iter = -1; }).check(), collo::Error,
+                       Catch::Matchers::Contains("IpoptOptions::max_iter is -1 (expected >= 0)"));
+  CHECK_THROWS_MATCHES(ipopt([](auto& o) { o.max_cpu_time = 0; }).check(), collo::Error,
+                       Catch::Matchers::Contains("IpoptOptions::max_cpu_time is 0 s"));
+  CHECK_THROWS_MATCHES(
+      ipopt([](auto& o) { o.print_level = 13; }).check(), collo::Error,
+      Catch::Matchers::Contains("IpoptOptions::print_level is 13 (expected 0 .. 12)"));
+  CHECK_THROWS_MATCHES(ipopt([](auto& o) { o.linear_solver.clear(); }).check(), collo::Error,
+                       Catch::Matchers::Contains("IpoptOptions::linear_solver is empty"));
+
+  const auto nlopt = [](auto change) {
+    collo::NloptOptions o;
+    change(o);
+    return o;
+  };
+  CHECK_NOTHROW(collo::NloptOptions{}.check());
+  CHECK_THROWS_MATCHES(nlopt([](auto& o) { o.constraint_tolerance = -1e-8; }).check(), collo::Error,
+                       Catch::Matchers::Contains("NloptOptions::constraint_tolerance is -1e-08"));
+  CHECK_THROWS_MATCHES(nlopt([](auto& o) { o.xtol_rel = kInf; }).check(), collo::Error,
+                       Catch::Matchers::Contains("xtol_rel inf (expected finite and >= 0)"));
+  CHECK_THROWS_MATCHES(
+      nlopt([](auto& o) { o.max_evaluations = 0; }).check(), collo::Error,
+      Catch::Matchers::Contains("NloptOptions::max_evaluations is 0 (expected >= 1)"));
+  CHECK_THROWS_MATCHES(nlopt([](auto& o) { o.max_seconds = -1; }).check(), collo::Error,
+                       Catch::Matchers::Contains("NloptOptions::max_seconds is -1"));
+}
+
+TEST_CASE("final-time bounds that no horizon meets are refused", "[transcription][errors]") {
+  collo::OptimalControlProblem<DoubleIntegrator> problem(DoubleIntegrator{}, collo::RadauIIA<2>{},
+                                                         collo::Mesh::variable(5, 1.0, 0.5, 1.5));
+  CHECK_THROWS_MATCHES(problem.bound_final_time(kInf, kInf), collo::Error,
+                       Catch::Matchers::Contains("no finite horizon t_N > 0 satisfies"));
+  CHECK_THROWS_MATCHES(problem.bound_final_time(-2.0, -1.0), collo::Error,
+                       Catch::Matchers::Contains("final-time bounds are [-2, -1]"));
+  CHECK_THROWS_MATCHES(problem.bound_final_time(2.0, 1.0), collo::Error,
+                       Catch::Matchers::Contains("expected lower <= upper"));
+  CHECK_NOTHROW(problem.bound_final_time(0.5, 2.0));
+}
+
+TEST_CASE("a link, an average rate and a node range outside the mesh are refused",
+          "[transcription][errors]") {
+  auto problem = make_problem(5);
+  CHECK_THROWS_MATCHES(problem.link(collo::var::u(0), 0, collo::var::u(0), 3), collo::Error,
+                       Catch::Matchers::Contains("link: node 0 is out of range (expected 1..5)"));
+  CHECK_THROWS_MATCHES(problem.link(collo::var::u(0), 2, collo::var::u(0), 6), collo::Error,
+                       Catch::Matchers::Contains("link: node 6 is out of range"));
+  CHECK_THROWS_MATCHES(problem.add_average_rate(collo::var::x(0), kNaN), collo::Error,
+                       Catch::Matchers::Contains("average rate is nan (expected finite)"));
+  CHECK_THROWS_MATCHES(problem.bound(collo::var::x(0), 0.0, 1.0, collo::NodeRange::only(9)),
+                       collo::Error, Catch::Matchers::Contains("node range [9, 9]"));
+  CHECK_THROWS_MATCHES(problem.bound(collo::var::x(0), 0.0, 1.0, collo::NodeRange{-1, 2}),
+                       collo::Error, Catch::Matchers::Contains("node range [-1, 2]"));
 }

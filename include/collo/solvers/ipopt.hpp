@@ -185,6 +185,7 @@ class IpoptAdapter final : public Ipopt::TNLP {
 /// Solves a finalised SparseNlp with Ipopt.
 inline NlpResult solve_nlp(nlp::SparseNlp& nlp, const IpoptOptions& options) {
   COLLO_CHECK(nlp.finalized(), "internal: solve_nlp needs a finalised NLP");
+  options.check();
   NlpResult result;
   result.solver = options.exact_hessian ? "ipopt" : "ipopt-lbfgs";
   Ipopt::SmartPtr<Ipopt::IpoptApplication> app = IpoptApplicationFactory();

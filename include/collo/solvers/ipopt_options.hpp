@@ -3,8 +3,12 @@
 // Options for the Ipopt backend. Every default is written here, next to its reason; nothing is
 // set behind the user's back. Anything else Ipopt accepts goes through the three maps.
 
+#include <cmath>
 #include <map>
+#include <source_location>
 #include <string>
+
+#include "collo/error.hpp"
 
 namespace collo {
 
@@ -24,6 +28,21 @@ struct IpoptOptions {
   std::map<std::string, std::string> string_options;
   std::map<std::string, int> integer_options;
   std::map<std::string, double> numeric_options;
+
+  /// The named fields in Ipopt's ranges, checked before any work (collo::solve and solve_nlp
+  /// call it first): Ipopt itself would only end with Invalid_Option, a failed solve.
+  void check(std::source_location where = std::source_location::current()) const {
+    COLLO_CHECK_AT(where, std::isfinite(tol) && tol > 0,
+                   "IpoptOptions::tol is " << tol << " (expected finite and > 0)");
+    COLLO_CHECK_AT(where, max_iter >= 0,
+                   "IpoptOptions::max_iter is " << max_iter << " (expected >= 0)");
+    COLLO_CHECK_AT(where, !std::isnan(max_cpu_time) && max_cpu_time > 0,
+                   "IpoptOptions::max_cpu_time is " << max_cpu_time << " s (expected > 0)");
+    COLLO_CHECK_AT(where, print_level >= 0 && print_level <= 12,
+                   "IpoptOptions::print_level is " << print_level << " (expected 0 .. 12)");
+    COLLO_CHECK_AT(where, !linear_solver.empty(),
+                   "IpoptOptions::linear_solver is empty (expected a solver name, e.g. mumps)");
+  }
 };
 
 }  // namespace collo

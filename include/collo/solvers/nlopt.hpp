@@ -146,6 +146,7 @@ class NloptAdapter {
 /// Solves a finalised SparseNlp with NLopt.
 inline NlpResult solve_nlp(nlp::SparseNlp& nlp, const NloptOptions& options) {
   COLLO_CHECK(nlp.finalized(), "internal: solve_nlp needs a finalised NLP");
+  options.check();
   const unsigned n = static_cast<unsigned>(nlp.variables());
   NlpResult result;
   const bool slsqp = options.algorithm == NloptOptions::Algorithm::slsqp;

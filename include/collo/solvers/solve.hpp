@@ -5,6 +5,7 @@
 // returning an NlpResult (solvers/ipopt.hpp, solvers/nlopt.hpp).
 
 #include <concepts>
+#include <source_location>
 
 #include "collo/solution.hpp"
 #include "collo/transcription/transcription.hpp"
@@ -19,7 +20,10 @@ concept NlpBackendOptions = requires(nlp::SparseNlp& nlp, const Options& options
 
 /// Transcribes and solves an optimal control problem with the back-end of `options`.
 template <class Problem, NlpBackendOptions Options>
-Solution solve(const Problem& problem, const Options& options) {
+Solution solve(const Problem& problem, const Options& options,
+               std::source_location where = std::source_location::current()) {
+  // The options before the (possibly long) transcription, at the caller's line.
+  if constexpr (requires { options.check(where); }) options.check(where);
   Transcription<Problem> transcription(problem);
   const NlpResult result = solve_nlp(transcription.nlp(), options);
   return transcription.decode(result);

@@ -233,6 +233,11 @@ inline Trajectory resample(const Trajectory& source, double rate_hz, const Resam
   detail::check_strictly_increasing(source.t, "source.t", where);
 
   const double t0 = source.start_time(), t_end = source.final_time();
+  // A rate that would fill memory is refused before any sample is made.
+  const double samples = (t_end - t0) * rate_hz + 1;
+  COLLO_CHECK_AT(where, samples <= 1e7,
+                 "rate_hz " << rate_hz << " over " << t_end - t0 << " s is " << samples
+                            << " samples (expected at most 1e7)");
   std::vector<double> times;
   for (long i = 0;; ++i) {
     const double s = t0 + static_cast<double>(i) / rate_hz;

@@ -473,6 +473,9 @@ class OptimalControlProblem {
     COLLO_CHECK_AT(
         where, !std::isnan(lower) && !std::isnan(upper) && lower <= upper,
         "final-time bounds are [" << lower << ", " << upper << "] (expected lower <= upper)");
+    COLLO_CHECK_AT(where, lower < std::numeric_limits<double>::infinity() && upper > 0,
+                   "final-time bounds are [" << lower << ", " << upper
+                                             << "], which no finite horizon t_N > 0 satisfies");
     if (mesh_.kind() == Mesh::Kind::fixed) {
       double T = 0;
       for (int n = 0; n < intervals(); ++n) T += mesh_.scale(n);
