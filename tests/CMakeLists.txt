@@ -48,6 +48,7 @@ collo_add_test(NAME trajectory SOURCES trajectory/stitch.test.cpp trajectory/res
 if(TARGET collo::ipopt)
   collo_add_test(NAME baleka_tests SOURCES examples/baleka.test.cpp
     examples/baleka_locomotion.test.cpp examples/baleka_nlp.test.cpp
+    examples/baleka_input.test.cpp
     LIBRARIES baleka_problem collo::ipopt)
   collo_add_test(NAME solvers SOURCES solvers/double_integrator.test.cpp solvers/coupling.test.cpp
     solvers/isolated.test.cpp transcription/variables.test.cpp contact/penalty.test.cpp
@@ -66,15 +67,29 @@ endif()
 collo_add_test(NAME mechanics SOURCES ${mechanics_sources} LIBRARIES ${mechanics_libraries})
 
 # --- command-line programs: exit codes and messages -----------------------------------------
-# collo_add_cli_test(NAME <name> EXIT <code> [MATCH <regex>] [NO_FILE <path>]
+# collo_add_cli_test(NAME <name> EXIT <code> [MATCH <regex>] [NO_FILE <path>] [TIMEOUT <s>]
 #                    COMMAND <program> <args...>)
+#
+# A bad input (EXIT 2) has a 5 s TIMEOUT unless given: it must be refused before any work, so a
+# program that starts solving instead fails the test.
 function(collo_add_cli_test)
-  cmake_parse_arguments(PARSE_ARGV 0 arg "" "NAME;EXIT;MATCH;NO_FILE" "COMMAND")
+  cmake_parse_arguments(PARSE_ARGV 0 arg "" "NAME;EXIT;MATCH;NO_FILE;TIMEOUT" "COMMAND")
   add_test(NAME cli:${arg_NAME}
     COMMAND ${CMAKE_COMMAND} "-DEXPECT_EXIT=${arg_EXIT}" "-DEXPECT_MATCH=${arg_MATCH}"
       "-DEXPECT_NO_FILE=${arg_NO_FILE}"
       "-DCOMMAND=${arg_COMMAND}" -P "${CMAKE_CURRENT_SOURCE_DIR}/cli/expect.cmake")
+  if(NOT arg_TIMEOUT AND "${arg_EXIT}" STREQUAL "2")
+    set(arg_TIMEOUT 5)
+  endif()
+  if(arg_TIMEOUT)
+    set_tests_properties(cli:${arg_NAME} PROPERTIES TIMEOUT ${arg_TIMEOUT})
+  endif()
 endfunction()
+
+# A regular file where a directory is expected (and the other way round), for the path checks.
+set(cli_a_file "${CMAKE_CURRENT_BINARY_DIR}/cli-a-file.txt")
+file(WRITE "${cli_a_file}" "not a directory\n")
+set(cli_a_dir "${CMAKE_CURRENT_BINARY_DIR}")
 
 if(TARGET baleka)
   set(bk $<TARGET_FILE:baleka>)
@@ -84,7 +99,7 @@ if(TARGET baleka)
   collo_add_cli_test(NAME baleka-solver-failure EXIT 1 MATCH "Maximum_Iterations_Exceeded"
     NO_FILE ${CMAKE_CURRENT_BINARY_DIR}/baleka-failed.csv
     COMMAND ${bk} high-drop --nodes 10 --max-iter 2 --out ${CMAKE_CURRENT_BINARY_DIR}/baleka-failed.csv)
-  collo_add_cli_test(NAME baleka-negative-speed EXIT 2 MATCH "speed is -1 m/s \\(expected > 0\\)"
+  collo_add_cli_test(NAME baleka-negative-speed EXIT 2 MATCH "--speed is -1 m/s \\(expected > 0 and <= 6 m/s"
     COMMAND ${bk} pipeline --speed -1)
   collo_add_cli_test(NAME baleka-gait-too-few-nodes EXIT 2 MATCH "expected N >= 2"
     COMMAND ${bk} gait --nodes 1)
@@ -94,9 +109,9 @@ if(TARGET baleka)
     COMMAND ${bk} pipeline --out ${CMAKE_CURRENT_SOURCE_DIR})
   collo_add_cli_test(NAME baleka-bad-selection EXIT 2 MATCH "unknown category 'Z'"
     COMMAND ${bk} pipeline --select Z)
-  collo_add_cli_test(NAME baleka-topspeed-bad-step EXIT 2 MATCH "topspeed needs --start, --step and --resolution > 0"
+  collo_add_cli_test(NAME baleka-topspeed-bad-step EXIT 2 MATCH "--step is 0 m/s \\(expected > 0"
     COMMAND ${bk} topspeed --step 0)
-  collo_add_cli_test(NAME baleka-negative-accel-strides EXIT 2 MATCH "acceleration strides is -1 \\(expected >= 0\\)"
+  collo_add_cli_test(NAME baleka-negative-accel-strides EXIT 2 MATCH "--accel-strides is -1 \\(expected 0 .. 17 for --accel-nodes 50"
     COMMAND ${bk} accelerate --accel-strides -1 --nodes 10 --max-iter 2)
   collo_add_cli_test(NAME baleka-pipeline-failure EXIT 1 MATCH "ended with Maximum_Iterations_Exceeded; no results written"
     NO_FILE ${CMAKE_CURRENT_BINARY_DIR}/baleka-failed-out
@@ -114,6 +129,106 @@ if(TARGET baleka)
     COMMAND ${bk} gait --touchdown-speed -1)
   collo_add_cli_test(NAME baleka-touchdown-without-order EXIT 2 MATCH "needs both feet's contact orders"
     COMMAND ${bk} gait --touchdown-speed 0.5 --nodes 10)
+  # Every option checked before any work (docs/input-checks.md), in the library's option structs
+  # (GaitOptions::check, TransitionOptions::check, PipelineOptions::check, TopSpeedOptions::check)
+  # and the program's file checks.
+  collo_add_cli_test(NAME baleka-gait-speed-too-high EXIT 2
+    MATCH "--speed is 100 m/s \\(expected >= 0 and <= 6 m/s, the fast run's class"
+    COMMAND ${bk} gait --speed 100)
+  collo_add_cli_test(NAME baleka-gait-speed-nan EXIT 2 MATCH "--speed is nan m/s"
+    COMMAND ${bk} gait --speed nan)
+  collo_add_cli_test(NAME baleka-gait-transition-nodes EXIT 2
+    MATCH "--transition-nodes is 100 \\(expected 0 .. 24 for --nodes 50: eq. 36"
+    COMMAND ${bk} gait --transition-nodes 100)
+  collo_add_cli_test(NAME baleka-gait-transition-nodes-small-mesh EXIT 2
+    MATCH "--transition-nodes is 6 \\(expected 0 .. 5 for --nodes 8"
+    COMMAND ${bk} gait --nodes 8 --transition-nodes 6)
+  collo_add_cli_test(NAME baleka-gait-negative-transition-nodes EXIT 2
+    MATCH "--transition-nodes is -1" COMMAND ${bk} gait --transition-nodes -1)
+  collo_add_cli_test(NAME baleka-gait-knee-max EXIT 2
+    MATCH "--knee-max is 200 deg \\(expected above the knee minimum 10 deg and at most 180"
+    COMMAND ${bk} gait --knee-max 200)
+  collo_add_cli_test(NAME baleka-gait-h-max EXIT 2
+    MATCH "--h-max is 0.1 with h_min 0.5 \\(expected 0 < h_min <= h_max"
+    COMMAND ${bk} gait --h-max 0.1)
+  collo_add_cli_test(NAME baleka-gait-h-guess EXIT 2 MATCH "--h-guess is nan"
+    COMMAND ${bk} gait --h-guess nan)
+  collo_add_cli_test(NAME baleka-gait-zero-duration EXIT 2 MATCH "--duration is 0 s \\(expected TT > 0"
+    COMMAND ${bk} gait --duration 0)
+  collo_add_cli_test(NAME baleka-gait-too-many-nodes EXIT 2
+    MATCH "--nodes is 5000 \\(expected N >= 2, at most 1000\\)" COMMAND ${bk} gait --nodes 5000)
+  collo_add_cli_test(NAME baleka-gait-nodes-out-of-range EXIT 2 MATCH "--nodes.*20000.*not in range"
+    COMMAND ${bk} gait --nodes 20000)
+  collo_add_cli_test(NAME baleka-gait-bad-schedule EXIT 2
+    MATCH "--schedule 'weird' \\(expected none or dissertation\\)" COMMAND ${bk} gait --schedule weird)
+  collo_add_cli_test(NAME baleka-gait-out-is-directory EXIT 2
+    MATCH "--out '.*' is a directory \\(expected a file path\\)" COMMAND ${bk} gait --out ${cli_a_dir})
+  collo_add_cli_test(NAME baleka-gait-out-missing-directory EXIT 2
+    MATCH "--out '/nonexistent-dir/gait.csv': cannot open, directory '/nonexistent-dir' does not exist"
+    COMMAND ${bk} gait --out /nonexistent-dir/gait.csv)
+  collo_add_cli_test(NAME baleka-gait-print-level EXIT 2 MATCH "--print-level.*13.*not in range"
+    COMMAND ${bk} gait --print-level 13)
+  collo_add_cli_test(NAME baleka-gait-negative-grf-rate EXIT 2 MATCH "--grf-rate"
+    COMMAND ${bk} gait --grf-rate -5)
+  collo_add_cli_test(NAME baleka-gait-bad-ipopt-setting EXIT 2
+    MATCH "--ipopt 'tol' \\(expected name=value\\)" COMMAND ${bk} gait --ipopt tol)
+  collo_add_cli_test(NAME baleka-task-out-is-directory EXIT 2 MATCH "--out '.*' is a directory"
+    COMMAND ${bk} high-drop --out ${cli_a_dir})
+  collo_add_cli_test(NAME baleka-task-too-many-nodes EXIT 2
+    MATCH "--nodes is 2000 \\(expected N >= 1, at most 1000" COMMAND ${bk} low-drop --nodes 2000)
+  collo_add_cli_test(NAME baleka-pipeline-speed-too-high EXIT 2
+    MATCH "--speed is 7 m/s \\(expected > 0 and <= 6 m/s" COMMAND ${bk} pipeline --speed 7)
+  collo_add_cli_test(NAME baleka-pipeline-zero-speed EXIT 2 MATCH "--speed is 0 m/s \\(expected > 0"
+    COMMAND ${bk} pipeline --speed 0)
+  collo_add_cli_test(NAME baleka-pipeline-negative-seeds EXIT 2
+    MATCH "--seeds is -1 \\(expected 0 .. 1000\\)" COMMAND ${bk} pipeline --seeds -1)
+  collo_add_cli_test(NAME baleka-pipeline-zero-threads EXIT 2
+    MATCH "--threads is 0 \\(expected 1 .. 256\\)" COMMAND ${bk} pipeline --threads 0)
+  collo_add_cli_test(NAME baleka-pipeline-seed-fraction EXIT 2
+    MATCH "--seed-fraction is 2 \\(expected 0 .. 1" COMMAND ${bk} pipeline --seed-fraction 2)
+  collo_add_cli_test(NAME baleka-pipeline-zero-rate EXIT 2
+    MATCH "--rate is 0 Hz \\(expected 100 .. 10000 Hz\\)" COMMAND ${bk} pipeline --rate 0)
+  collo_add_cli_test(NAME baleka-pipeline-huge-rate EXIT 2 MATCH "--rate is 1e\\+09 Hz"
+    COMMAND ${bk} stitch --rate 1e9)
+  collo_add_cli_test(NAME baleka-pipeline-search-nodes EXIT 2
+    MATCH "--search-nodes is 1 \\(expected N >= 2" COMMAND ${bk} pipeline --search-nodes 1)
+  collo_add_cli_test(NAME baleka-pipeline-search-seconds-nan EXIT 2 MATCH "--search-max-seconds"
+    COMMAND ${bk} pipeline --search-max-seconds nan)
+  collo_add_cli_test(NAME baleka-pipeline-out-is-file EXIT 2
+    MATCH "--out '.*cli-a-file.txt' is a file \\(expected a directory\\)"
+    COMMAND ${bk} pipeline --out ${cli_a_file} --overwrite)
+  collo_add_cli_test(NAME baleka-pipeline-huge-distance EXIT 2
+    MATCH "run length is 1e\\+06 m \\(expected a finite value >= 0 and <= 1000 m"
+    COMMAND ${bk} stitch --distance 1e6)
+  collo_add_cli_test(NAME baleka-pipeline-distance-for-speed EXIT 2
+    MATCH "--distance 900 m at --speed 0.5 m/s is a 1800 s run \\(expected at most 1000 s\\)"
+    COMMAND ${bk} pipeline --distance 900 --speed 0.5)
+  collo_add_cli_test(NAME baleka-stitch-too-many-cycles EXIT 2 MATCH "run length is 5000 cycles"
+    COMMAND ${bk} stitch --cycles 5000)
+  collo_add_cli_test(NAME baleka-stitch-nan-duration EXIT 2 MATCH "run length is nan s"
+    COMMAND ${bk} stitch --duration nan)
+  collo_add_cli_test(NAME baleka-accelerate-too-few-nodes EXIT 2
+    MATCH "--accel-nodes is 3 \\(expected N >= 4" COMMAND ${bk} accelerate --accel-nodes 3)
+  collo_add_cli_test(NAME baleka-accelerate-too-many-strides EXIT 2
+    MATCH "--accel-strides is 30 \\(expected 0 .. 17 for --accel-nodes 50"
+    COMMAND ${bk} accelerate --accel-strides 30)
+  collo_add_cli_test(NAME baleka-accelerate-nan-duration EXIT 2 MATCH "--accel-duration is nan s"
+    COMMAND ${bk} accelerate --accel-duration nan)
+  collo_add_cli_test(NAME baleka-decelerate-negative-duration EXIT 2
+    MATCH "--decel-duration is -1 s \\(expected TT > 0" COMMAND ${bk} decelerate --decel-duration -1)
+  collo_add_cli_test(NAME baleka-decelerate-huge-nodes EXIT 2 MATCH "--decel-nodes is 100000"
+    COMMAND ${bk} decelerate --decel-nodes 100000)
+  collo_add_cli_test(NAME baleka-feasibility-iter-zero EXIT 2 MATCH "--feasibility-iter"
+    COMMAND ${bk} stitch --feasibility-iter 0)
+  collo_add_cli_test(NAME baleka-topspeed-start-too-high EXIT 2
+    MATCH "--start is 10 m/s \\(expected > 0 and <= 6 m/s" COMMAND ${bk} topspeed --start 10)
+  collo_add_cli_test(NAME baleka-topspeed-resolution-above-step EXIT 2
+    MATCH "--resolution is 1 m/s \\(expected > 0 and <= --step 0.5 m/s\\)"
+    COMMAND ${bk} topspeed --resolution 1)
+  collo_add_cli_test(NAME baleka-topspeed-too-few-nodes EXIT 2 MATCH "--nodes is 1 \\(expected N >= 2"
+    COMMAND ${bk} topspeed --nodes 1)
+  collo_add_cli_test(NAME baleka-topspeed-zero-max-iter EXIT 2 MATCH "--max-iter"
+    COMMAND ${bk} topspeed --max-iter 0)
 endif()
 
 # --- plots and animation of a run (scripts/baleka_plots.py): Debian's Python with matplotlib,
@@ -146,6 +261,16 @@ if(TARGET cartpole)
     COMMAND ${cp} --nodes 0)
   collo_add_cli_test(NAME cartpole-bad-solver EXIT 2 MATCH "--solver"
     COMMAND ${cp} --solver cplex)
+  collo_add_cli_test(NAME cartpole-zero-duration EXIT 2 MATCH "--duration.*is 0 \\(expected a finite number > 0\\)"
+    COMMAND ${cp} --duration 0)
+  collo_add_cli_test(NAME cartpole-nan-distance EXIT 2 MATCH "--distance.*is nan \\(expected a finite number\\)"
+    COMMAND ${cp} --distance nan)
+  collo_add_cli_test(NAME cartpole-out-is-directory EXIT 2 MATCH "--out '.*' is a directory"
+    COMMAND ${cp} --out ${cli_a_dir})
+  collo_add_cli_test(NAME cartpole-print-level EXIT 2 MATCH "--print-level.*20.*not in range"
+    COMMAND ${cp} --print-level 20)
+  collo_add_cli_test(NAME cartpole-too-many-nodes EXIT 2 MATCH "--nodes.*100000.*not in range"
+    COMMAND ${cp} --nodes 100000)
   collo_add_cli_test(NAME cartpole-unwritable-out EXIT 2 MATCH "cannot open"
     COMMAND ${cp} --integrator bwe --nodes 10 --out /nonexistent-dir/traj.csv)
   collo_add_cli_test(NAME cartpole-solver-failure EXIT 1 MATCH "Maximum_Iterations_Exceeded"
@@ -160,6 +285,8 @@ if(TARGET cartpendulum)
     COMMAND ${cpn} --links 2 --integrator radau3 --nodes 20 --json)
   collo_add_cli_test(NAME cartpendulum-bad-links EXIT 2 MATCH "--links is 4 .expected 1, 2 or 3."
     COMMAND ${cpn} --links 4)
+  collo_add_cli_test(NAME cartpendulum-negative-duration EXIT 2
+    MATCH "--duration.*is -1 \\(expected a finite number > 0\\)" COMMAND ${cpn} --duration -1)
 endif()
 
 # --- downstream: consume collo the two supported ways, from scratch, inside the build tree ----
@@ -232,5 +359,28 @@ if(TARGET baleka_sim)
         --out ${CMAKE_CURRENT_BINARY_DIR}/baleka-sim-bad)
     collo_add_cli_test(NAME baleka-simulate-write-model EXIT 0 MATCH "wrote .*baleka-rig.xml"
       COMMAND ${bk} simulate --write-model ${CMAKE_CURRENT_BINARY_DIR}/baleka-rig.xml)
+    set(commands ${CMAKE_CURRENT_SOURCE_DIR}/data/baleka_commands_1.5.csv)
+    set(sim_out ${CMAKE_CURRENT_BINARY_DIR}/baleka-sim-bad)
+    collo_add_cli_test(NAME baleka-simulate-commands-is-directory EXIT 2
+      MATCH "--commands '.*' is not a regular file \\(expected a readable file\\)" NO_FILE ${sim_out}
+      COMMAND ${bk} simulate --commands ${cli_a_dir} --out ${sim_out})
+    collo_add_cli_test(NAME baleka-simulate-missing-plan EXIT 2
+      MATCH "--plan '/nonexistent/stitched.csv' cannot be opened: no such file" NO_FILE ${sim_out}
+      COMMAND ${bk} simulate --commands ${commands} --plan /nonexistent/stitched.csv --out ${sim_out})
+    collo_add_cli_test(NAME baleka-simulate-no-out EXIT 2 MATCH "simulate needs --out DIR"
+      COMMAND ${bk} simulate --commands ${commands})
+    collo_add_cli_test(NAME baleka-simulate-out-is-file EXIT 2
+      MATCH "--out '.*cli-a-file.txt' is a file \\(expected a directory\\)"
+      COMMAND ${bk} simulate --commands ${commands} --out ${cli_a_file})
+    collo_add_cli_test(NAME baleka-simulate-zero-timestep EXIT 2
+      MATCH "--timestep is 0 s \\(expected 1e-6 .. 1e-3 s\\)" NO_FILE ${sim_out}
+      COMMAND ${bk} simulate --commands ${commands} --timestep 0 --out ${sim_out})
+    collo_add_cli_test(NAME baleka-simulate-negative-kp EXIT 2 MATCH "--kp is -1 \\(expected finite, >= 0\\)"
+      NO_FILE ${sim_out} COMMAND ${bk} simulate --commands ${commands} --kp -1 --out ${sim_out})
+    collo_add_cli_test(NAME baleka-simulate-huge-duration EXIT 2
+      MATCH "--duration is 1e\\+09 s \\(expected finite, at most 3600 s\\)" NO_FILE ${sim_out}
+      COMMAND ${bk} simulate --commands ${commands} --duration 1e9 --out ${sim_out})
+    collo_add_cli_test(NAME baleka-simulate-write-model-directory EXIT 2
+      MATCH "--write-model '.*' is a directory" COMMAND ${bk} simulate --write-model ${cli_a_dir})
   endif()
 endif()

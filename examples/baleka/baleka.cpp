@@ -142,11 +142,16 @@ void add_task(CLI::App& app, const char* name, TaskCommand& t, Common& c) {
 }
 
 int run_task(const TaskCommand& t, const Common& c) {
+  // Every option before any work (docs/input-checks.md).
+  COLLO_CHECK(t.nodes >= 0 && t.nodes <= baleka::kMaxNodes,
+              "--nodes is " << t.nodes << " (expected N >= 1, at most " << baleka::kMaxNodes
+                            << "; 0: the dissertation's)");
+  baleka::check_ipopt_limits(t.max_iter, t.print_level);
+  if (!t.out.empty()) examples::check_output_file("--out", t.out);
   const baleka::Model model(c.parameters());
   baleka::ProblemOptions options;
   options.tableau = collo::integrator_from_name(t.integrator);
   options.nodes = t.nodes > 0 ? t.nodes : baleka::setup_of(t.task).nodes;
-  COLLO_CHECK(t.nodes >= 0, "--nodes is " << t.nodes << " (expected N >= 1)");
   options.fixed_steps = t.fixed_steps;
   const baleka::StagedResult r =
       baleka::solve_task(model, t.task, options, baleka::ipopt_options(t.max_iter, t.print_level));
@@ -236,6 +241,12 @@ void apply_ipopt_settings(collo::IpoptOptions& ipopt, const std::vector<std::str
 
 int run_gait(GaitCommand& g, const Common& c) {
   baleka::GaitOptions& gait = g.gait;
+  // Every option before any work (docs/input-checks.md); gait.check() below has the rest.
+  baleka::check_speed(gait.speed, "--speed");
+  COLLO_CHECK(g.schedule == "none" || g.schedule == "dissertation",
+              "--schedule '" << g.schedule << "' (expected none or dissertation)");
+  baleka::check_ipopt_limits(g.max_iter, g.print_level);
+  if (!g.out.empty()) examples::check_output_file("--out", g.out);
   gait.parameters = c.parameters();
   gait.problem.tableau = collo::integrator_from_name(g.integrator);
   // TT and the body-height bound follow the speed class as in algorithms 1-3 (at 4 m/s a 0.7 s
@@ -244,10 +255,14 @@ int run_gait(GaitCommand& g, const Common& c) {
   if (g.sub->count("--duration") == 0) gait.problem.duration = setup.problem.duration;
   gait.min_body_height = setup.min_body_height;
   gait.periodic_body = !g.legs_only_periodicity;
-  COLLO_CHECK(g.schedule == "none" || g.schedule == "dissertation",
-              "--schedule '" << g.schedule << "' (expected none or dissertation)");
-  if (g.schedule == "dissertation")
+  if (g.schedule == "dissertation") {
+    // N first: the contact order is built for it (gait.check() below has the rest).
+    COLLO_CHECK(gait.problem.nodes >= 2 && gait.problem.nodes <= baleka::kMaxNodes,
+                "--nodes is " << gait.problem.nodes << " (expected N >= 2, at most "
+                              << baleka::kMaxNodes << ")");
     baleka::use_dissertation_order(gait, baleka::speed_class(gait.speed));
+  }
+  gait.check();
   collo::IpoptOptions ipopt = baleka::ipopt_options(g.max_iter, g.print_level);
   apply_ipopt_settings(ipopt, g.ipopt);
   collo::IpoptOptions ipopt2 = ipopt;
@@ -428,7 +443,12 @@ int run_topspeed(baleka::TopSpeedOptions& t, const Common& c) {
     std::cerr << "error: no speed solved (the first failure was at " << top.failed << " m/s)\n";
     return kExitSolverFailed;
   }
-  std::printf("top speed: %.3f m/s (the gait at %.3f m/s did not solve)\n", top.solved, top.failed);
+  if (top.failed == 0)
+    std::printf("top speed: at least %.3f m/s, the highest speed a gait is set up for\n",
+                top.solved);
+  else
+    std::printf("top speed: %.3f m/s (the gait at %.3f m/s did not solve)\n", top.solved,
+                top.failed);
   if (c.json)
     std::cout << nlohmann::json{{"top_speed", top.solved}, {"failed_at", top.failed}}.dump()
               << std::endl;

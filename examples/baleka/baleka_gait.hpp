@@ -19,6 +19,11 @@
 
 namespace baleka {
 
+/// The largest n of eq. 36 accepted for N nodes. Node i is linked with node N - i - 1, and
+/// i < N - i - 1 keeps the pairs apart: (N - 2) / 2. The dissertation's 5 is accepted on any mesh
+/// (make_gait keeps it to i < N - i - 1 on a small one); a larger n must fit the mesh, or it would
+/// be cut silently (at N = 50, n = 100 became 24 and ran to Ipopt's iteration limit).
+inline constexpr int kDissertationTransitionNodes = 5;
 struct GaitOptions {
   /// Integrator, mesh (N, TT: the horizon is TT * sum(h), h in [h_min, h_max]), contact order per
   /// foot (entries 1..N; none: complementarity) and touchdown limits. The cost and the closure at
@@ -31,7 +36,7 @@ struct GaitOptions {
   double min_body_height = 0.25;   ///< Y_b lower bound [m] (algorithms 2-3)
   double start_foot_x = 0.05;      ///< PF_x of both feet at n = 1 is at most this [m]
   double flight_clearance = 0.03;  ///< PF_y at n = 1 of a foot scheduled in flight there [m]
-  int transition_nodes = 5;        ///< i = 1..this in eq. 36
+  int transition_nodes = kDissertationTransitionNodes;  ///< i = 1..this in eq. 36
   /// Also hold y_b and the body's velocities periodic. Eq. 35 as written pairs only the legs'
   /// states, but a half gait that ends lower or slower than it began does not repeat; off only
   /// to compare with the dissertation.
@@ -47,7 +52,47 @@ struct GaitOptions {
   /// setup).
   std::optional<StartConditions> start;
   std::vector<Clearance> clearances;
+
+  /// Every option checked before any work (make_gait() and solve_gait() call it first), with
+  /// the `baleka gait` option's name in the message (docs/input-checks.md).
+  void check() const;
 };
+
+inline int max_transition_nodes(int nodes) {
+  return std::max(kDissertationTransitionNodes, (nodes - 2) / 2);
+}
+
+inline void GaitOptions::check() const {
+  check_speed(speed, "--speed");
+  check_problem_options(problem, "--nodes", "--duration");
+  const int N = problem.nodes;
+  COLLO_CHECK(
+      transition_nodes >= 0 && transition_nodes <= max_transition_nodes(N),
+      "--transition-nodes is "
+          << transition_nodes << " (expected 0 .. " << max_transition_nodes(N) << " for --nodes "
+          << N << ": eq. 36 links node i with N - i - 1 for i < N - i - 1, i.e. up to (N - 2) / 2"
+          << ", or the dissertation's 5 on a smaller mesh)");
+  const double knee_min_deg = parameters.knee_min * 180 / std::numbers::pi;
+  COLLO_CHECK(std::isfinite(knee_max_deg) && knee_max_deg > knee_min_deg && knee_max_deg <= 180,
+              "--knee-max is " << knee_max_deg << " deg (expected above the knee minimum "
+                               << knee_min_deg << " deg and at most 180 deg)");
+  const double boom_top =
+      parameters.boom_pivot_height + parameters.boom_valid_fraction * parameters.boom_radius_y;
+  COLLO_CHECK(std::isfinite(min_body_height) && min_body_height < boom_top,
+              "gait body-height bound is " << min_body_height << " m (expected below the boom's "
+                                           << boom_top << " m)");
+  COLLO_CHECK(std::isfinite(start_foot_x) && std::isfinite(flight_clearance),
+              "gait start_foot_x " << start_foot_x << " m, flight_clearance " << flight_clearance
+                                   << " m (expected finite)");
+  for (const Clearance& c : clearances)
+    COLLO_CHECK((c.foot == 0 || c.foot == 1) && c.first >= 0 && c.first <= c.last && c.last <= 1 &&
+                    std::isfinite(c.height),
+                "clearance of foot " << c.foot << " over (" << c.first << ", " << c.last
+                                     << ") N at " << c.height
+                                     << " m (expected foot 0 or 1, 0 <= first <= last <= 1, a "
+                                        "finite height)");
+  parameters.validate();
+}
 
 /// The leg-swap map of eq. 35 plus the body's own periodic states (y_b and the body velocities):
 /// pairs (first-point state, last-point state). x_b and the deflections are excluded.
@@ -87,19 +132,6 @@ inline Model model_with_knee_max(Parameters p, double knee_max_deg) {
 namespace detail {
 inline Model gait_model(const GaitOptions& o) {
   return model_with_knee_max(o.parameters, o.knee_max_deg);
-}
-
-inline void check_gait_options(const GaitOptions& o) {
-  COLLO_CHECK(std::isfinite(o.speed) && o.speed >= 0,
-              "gait speed is " << o.speed << " m/s (expected >= 0)");
-  COLLO_CHECK(o.problem.nodes >= 2, "gait N is " << o.problem.nodes << " (expected N >= 2)");
-  COLLO_CHECK(o.transition_nodes >= 0,
-              "torque transition nodes is " << o.transition_nodes << " (expected >= 0)");
-  for (const auto* s : {&o.problem.schedule_a, &o.problem.schedule_b})
-    if (*s)
-      COLLO_CHECK(static_cast<int>((*s)->size()) == o.problem.nodes + 1,
-                  "contact schedule has " << (*s)->size() << " entries (expected N + 1 = "
-                                          << o.problem.nodes + 1 << ")");
 }
 
 }  // namespace detail
@@ -176,7 +208,7 @@ inline collo::Solution kinematic_guess(const Model& model, const GaitOptions& o)
 
 /// The half-gait problem with the given cost.
 inline Problem make_gait(const Model& model, const GaitOptions& o, Cost cost) {
-  detail::check_gait_options(o);
+  o.check();
   ProblemOptions po = o.problem;
   po.cost = cost;
   po.closure_at_start = false;
@@ -228,7 +260,6 @@ inline Problem make_gait(const Model& model, const GaitOptions& o, Cost cost) {
                                 Eigen::Vector2d(o.start_foot_x, inf), collo::NodeRange::only(0));
   }
   for (const Clearance& c : o.clearances) {
-    COLLO_CHECK(c.foot == 0 || c.foot == 1, "clearance foot is " << c.foot << " (expected 0 or 1)");
     // Nodes strictly inside (first N, last N), as the algorithms' "n > 0.45 N and n < 0.65 N".
     const int first = static_cast<int>(std::floor(c.first * N)) + 1;
     const int last = static_cast<int>(std::ceil(c.last * N)) - 1;
@@ -249,6 +280,7 @@ inline Problem make_gait(const Model& model, const GaitOptions& o, Cost cost) {
 inline StagedResult solve_gait(const GaitOptions& o, const collo::IpoptOptions& ipopt,
                                const collo::Solution* guess = nullptr,
                                const collo::IpoptOptions* second_stage = nullptr) {
+  o.check();
   const Model model = detail::gait_model(o);
   const bool order_given = o.problem.schedule_a && o.problem.schedule_b;
   TwoStage stages{.ipopt = ipopt,

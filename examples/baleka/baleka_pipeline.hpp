@@ -14,6 +14,7 @@
 #include <optional>
 #include <sstream>
 
+#include "../common/file_checks.hpp"
 #include "baleka_csv.hpp"
 #include "baleka_locomotion.hpp"
 #include "baleka_report.hpp"
@@ -32,11 +33,16 @@ struct RunLength {
   const char* unit() const {
     return kind == Kind::distance ? "m" : kind == Kind::duration ? "s" : "cycles";
   }
+  /// The longest run accepted, 1000 m, s or cycles: far beyond the dissertation's runs (one
+  /// rotation of the boom, 16.18 m in 15-50 s, 6.5), and short enough that the 1 kHz export stays
+  /// near a million rows and the cycle count an int.
+  static constexpr double max_value() { return 1000; }  ///< [m], [s] or cycles
   void check() const {
-    COLLO_CHECK(
-        std::isfinite(value) && value >= 0 && (kind != Kind::cycles || value == std::floor(value)),
-        "run length is " << value << " " << unit() << " (expected a finite value >= 0"
-                         << (kind == Kind::cycles ? ", a whole number)" : ")"));
+    COLLO_CHECK(std::isfinite(value) && value >= 0 && value <= max_value() &&
+                    (kind != Kind::cycles || value == std::floor(value)),
+                "run length is " << value << " " << unit()
+                                 << " (expected a finite value >= 0 and <= " << max_value() << " "
+                                 << unit() << (kind == Kind::cycles ? ", a whole number)" : ")"));
   }
   std::string describe() const {
     std::ostringstream s;
@@ -60,7 +66,11 @@ inline int cycles_for(const RunLength& length, const collo::Solution& accelerati
   COLLO_CHECK(cycle > 0, "a gait cycle covers " << cycle << " " << length.unit()
                                                 << " (expected > 0 to reach a run length)");
   const double rest = length.value - span(acceleration) - span(deceleration);
-  return rest <= 0 ? 0 : static_cast<int>(std::ceil(rest / cycle - 1e-9));
+  const double cycles = rest <= 0 ? 0 : std::ceil(rest / cycle - 1e-9);
+  COLLO_CHECK(cycles <= 10000, "a run of " << length.describe() << " takes " << cycles
+                                           << " gait cycles of " << cycle << " " << length.unit()
+                                           << " (expected at most 10000)");
+  return static_cast<int>(cycles);
 }
 
 struct PipelineOptions {
@@ -97,7 +107,62 @@ struct PipelineOptions {
   bool overwrite = false;     ///< replace an existing output directory
   Parameters parameters;      ///< the robot, for every solve (knee limits per stage)
   TouchdownLimits touchdown;  ///< for the gaits and transitions (off by default)
+
+  /// Every option checked before any work (run_pipeline() calls it first), with the `baleka
+  /// pipeline` option's name in the message (docs/input-checks.md).
+  void check() const;
 };
+
+/// The longest run, in seconds, that a --distance asks for at --speed (distance / speed).
+inline constexpr double kMaxRunSeconds = 1000;
+
+inline void PipelineOptions::check() const {
+  check_speed(speed, "--speed", true);
+  const auto check_nodes = [](int n, const char* option) {
+    COLLO_CHECK(n >= 2 && n <= kMaxNodes,
+                option << " is " << n << " (expected N >= 2, at most " << kMaxNodes << ")");
+  };
+  check_nodes(nodes, "--nodes");
+  check_nodes(search_nodes, "--search-nodes");
+  COLLO_CHECK(search_max_iterations >= 1,
+              "--search-max-iter is " << search_max_iterations << " (expected >= 1)");
+  COLLO_CHECK(std::isfinite(search_max_seconds) && search_max_seconds > 0,
+              "--search-max-seconds is " << search_max_seconds << " s (expected > 0, finite)");
+  check_ipopt_limits(max_iterations, print_level);
+  COLLO_CHECK(seeds >= 0 && seeds <= 1000, "--seeds is " << seeds << " (expected 0 .. 1000)");
+  COLLO_CHECK(threads >= 1 && threads <= 256, "--threads is " << threads << " (expected 1 .. 256)");
+  COLLO_CHECK(std::isfinite(seed_fraction) && seed_fraction >= 0 && seed_fraction <= 1,
+              "--seed-fraction is " << seed_fraction
+                                    << " (expected 0 .. 1, a fraction of each state's range)");
+  // The controller runs at 1 kHz (6.3.1); below 100 Hz a half gait (0.2-0.4 s) would be a few
+  // commands, above 10 kHz the export only grows.
+  COLLO_CHECK(std::isfinite(rate_hz) && rate_hz >= 100 && rate_hz <= 10000,
+              "--rate is " << rate_hz << " Hz (expected 100 .. 10000 Hz)");
+  run_length.check();
+  if (run_length.kind == RunLength::Kind::distance)
+    COLLO_CHECK(run_length.value / speed <= kMaxRunSeconds,
+                "--distance " << run_length.value << " m at --speed " << speed << " m/s is a "
+                              << run_length.value / speed << " s run (expected at most "
+                              << kMaxRunSeconds << " s)");
+  COLLO_CHECK(touchdown.max_foot_speed > 0,
+              "--touchdown-speed is " << touchdown.max_foot_speed << " m/s (expected > 0)");
+  COLLO_CHECK(touchdown.max_grf_rate > 0,
+              "--grf-rate is " << touchdown.max_grf_rate << " N/s (expected > 0)");
+  // The transitions as run_pipeline() runs them: with the pipeline's robot and touchdown limits.
+  for (auto [t, which] : {std::pair{acceleration, "accel"}, std::pair{deceleration, "decel"}}) {
+    t.parameters = parameters;
+    t.problem.touchdown = touchdown;
+    t.check(which);
+  }
+  Selection::parse(selection);
+  if (!out_dir.empty()) {
+    examples::check_output_directory("--out", out_dir);
+    COLLO_CHECK(overwrite || !std::filesystem::exists(out_dir),
+                "output directory '"
+                    << out_dir << "' exists (expected a new path, or --overwrite to replace it)");
+  }
+  parameters.validate();
+}
 
 /// An output directory built under a temporary name and moved into place by commit(): a run
 /// that fails leaves no half-written directory, and an existing one is never mixed with new
@@ -161,20 +226,12 @@ struct PipelineResult {
 /// rerun's record of why it runs).
 inline PipelineResult run_pipeline(const PipelineOptions& options, std::ostream& log,
                                    const nlohmann::json& preamble = nlohmann::json::object()) {
+  options.check();
   PipelineOptions o = options;
   for (TransitionOptions* t : {&o.acceleration, &o.deceleration}) {
     t->parameters = o.parameters;
     t->problem.touchdown = o.touchdown;
   }
-  COLLO_CHECK(std::isfinite(o.speed) && o.speed > 0,
-              "speed is " << o.speed << " m/s (expected > 0)");
-  COLLO_CHECK(o.nodes >= 2 && o.search_nodes >= 2,
-              "N is " << std::min(o.nodes, o.search_nodes) << " (expected N >= 2)");
-  COLLO_CHECK(o.seeds >= 0, "seeds is " << o.seeds << " (expected >= 0)");
-  COLLO_CHECK(o.acceleration.strides >= 0,
-              "acceleration strides is " << o.acceleration.strides << " (expected >= 0)");
-  COLLO_CHECK(o.rate_hz > 0, "export rate is " << o.rate_hz << " Hz (expected > 0)");
-  o.run_length.check();
   const Selection rule = Selection::parse(o.selection);
   std::optional<OutputDirectory> out;
   if (!o.out_dir.empty()) out.emplace(o.out_dir, o.overwrite);

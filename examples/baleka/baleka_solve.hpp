@@ -9,7 +9,9 @@
 //   c) { return make(c); }, stages);
 
 #include <algorithm>
+#include <cmath>
 #include <optional>
+#include <string>
 
 #include <collo/solvers/ipopt.hpp>
 #include <collo/solvers/isolated.hpp>
@@ -17,6 +19,49 @@
 #include "baleka_problem.hpp"
 
 namespace baleka {
+
+/// The largest mesh a Baleka problem accepts: ten times the search's N = 100 (a Radau-2 gait at
+/// N = 1000 is already about 10^5 variables).
+inline constexpr int kMaxNodes = 1000;
+
+/// A problem's mesh and touchdown options, checked before any work; `nodes` and `duration` are
+/// the options' names as the program's user typed them (e.g. "--accel-nodes").
+inline void check_problem_options(const ProblemOptions& o, const std::string& nodes,
+                                  const std::string& duration, int min_nodes = 2) {
+  COLLO_CHECK(o.nodes >= min_nodes && o.nodes <= kMaxNodes,
+              nodes << " is " << o.nodes << " (expected N >= " << min_nodes << ", at most "
+                    << kMaxNodes << ")");
+  COLLO_CHECK(std::isfinite(o.duration) && o.duration > 0,
+              duration << " is " << o.duration << " s (expected TT > 0, finite)");
+  if (!o.fixed_steps) {
+    COLLO_CHECK(
+        std::isfinite(o.h_min) && o.h_min > 0 && std::isfinite(o.h_max) && o.h_min <= o.h_max,
+        "--h-max is " << o.h_max << " with h_min " << o.h_min
+                      << " (expected 0 < h_min <= h_max, finite)");
+    COLLO_CHECK(std::isfinite(o.h_guess) && o.h_guess > 0,
+                "--h-guess is " << o.h_guess
+                                << " (expected > 0, finite; it is clipped into [h_min, h_max])");
+  }
+  COLLO_CHECK(o.touchdown.max_foot_speed > 0,
+              "--touchdown-speed is " << o.touchdown.max_foot_speed << " m/s (expected > 0)");
+  COLLO_CHECK(o.touchdown.max_grf_rate > 0,
+              "--grf-rate is " << o.touchdown.max_grf_rate << " N/s (expected > 0)");
+  COLLO_CHECK(!std::isfinite(o.touchdown.max_foot_speed) || (o.schedule_a && o.schedule_b),
+              "--touchdown-speed needs both feet's contact orders (complementarity has no known "
+              "touchdown; e.g. gait --schedule dissertation)");
+  for (const auto* s : {&o.schedule_a, &o.schedule_b})
+    if (*s)
+      COLLO_CHECK(static_cast<int>((*s)->size()) == o.nodes + 1,
+                  "contact schedule has " << (*s)->size()
+                                          << " entries (expected N + 1 = " << o.nodes + 1 << ")");
+}
+
+/// An Ipopt iteration limit and print level given as options.
+inline void check_ipopt_limits(int max_iterations, int print_level) {
+  COLLO_CHECK(max_iterations >= 1, "--max-iter is " << max_iterations << " (expected >= 1)");
+  COLLO_CHECK(print_level >= 0 && print_level <= 12,
+              "--print-level is " << print_level << " (expected 0 .. 12, Ipopt's levels)");
+}
 
 /// Ipopt settings for Baleka: the dissertation's 1e-6 tolerance. The barrier strategy is chosen
 /// per problem by with_barrier() unless the caller sets "mu_strategy" here.

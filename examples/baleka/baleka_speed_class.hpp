@@ -8,13 +8,31 @@
 //   const baleka::ClassRules& r = baleka::rules_of(baleka::speed_class(1.5));  // TT 0.7 s, ...
 
 #include <array>
+#include <cmath>
 #include <collo/contact/complementarity.hpp>
+#include <string>
 #include <vector>
 
 namespace baleka {
 
 enum class SpeedClass { walk, run, fast_run };
 inline constexpr double kRunSpeed = 1.0, kFastRunSpeed = 2.75;
+
+/// The highest speed a gait is set up for [m/s]: the fast run's class covers 2.75 m/s up to here.
+/// Above every speed this code has solved (5.0 m/s with eq. 8's printed rotor, 4.25 m/s with the
+/// physical one; 5.25 and 5.5 m/s failed; the dissertation's top speed is 4.0 m/s), with room for
+/// `topspeed` to bisect past them, and below what the motors allow: at their no-load speed
+/// (27.9 rad/s at the output) a 0.35 m leg sweeps its foot at about 9.8 m/s, which a stance foot
+/// must match backwards. At 100 m/s the guess ran 40 m in one half gait and Ipopt went nowhere.
+inline constexpr double kMaxSpeed = 6.0;
+
+/// A desired speed given as `option`: finite, 0 (> 0 if `positive`) .. kMaxSpeed.
+inline void check_speed(double speed, const std::string& option, bool positive = false) {
+  COLLO_CHECK(std::isfinite(speed) && (positive ? speed > 0 : speed >= 0) && speed <= kMaxSpeed,
+              option << " is " << speed << " m/s (expected " << (positive ? "> 0" : ">= 0")
+                     << " and <= " << kMaxSpeed
+                     << " m/s, the fast run's class; walk below 1, run below 2.75)");
+}
 
 inline SpeedClass speed_class(double speed) {
   return speed < kRunSpeed       ? SpeedClass::walk
@@ -74,6 +92,7 @@ inline std::vector<SearchSetup> table4_setups(double speed) {
 /// A contact schedule for N nodes: in contact for first * N <= n < last * N, as the
 /// dissertation's "if n < 0.75 N" conditions read (fractions of N; last >= 1 includes n = N).
 inline collo::contact::Schedule schedule_between(int nodes, double first, double last) {
+  COLLO_CHECK(nodes >= 1, "a contact schedule for N = " << nodes << " (expected N >= 1)");
   collo::contact::Schedule s(nodes + 1, false);
   for (int n = 1; n <= nodes; ++n) s[n] = n >= first * nodes && n < last * nodes;
   if (last >= 1.0 && first < 1.0) s[nodes] = true;  // "n >= 0.9 N" includes n = N

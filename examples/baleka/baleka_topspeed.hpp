@@ -24,11 +24,26 @@ struct TopSpeedOptions {
   int nodes = 50;             ///< N of the Radau-2 gait
   int max_iterations = 1000;  ///< Ipopt, per stage
   Parameters parameters{};
+
+  /// Every option checked before any solve (find_top_speed() calls it first), with the
+  /// `baleka topspeed` option's name in the message.
+  void check() const {
+    check_speed(start, "--start", true);
+    COLLO_CHECK(std::isfinite(step) && step > 0 && step <= kMaxSpeed,
+                "--step is " << step << " m/s (expected > 0 and <= " << kMaxSpeed << " m/s)");
+    COLLO_CHECK(
+        std::isfinite(resolution) && resolution > 0 && resolution <= step,
+        "--resolution is " << resolution << " m/s (expected > 0 and <= --step " << step << " m/s)");
+    COLLO_CHECK(nodes >= 2 && nodes <= kMaxNodes,
+                "--nodes is " << nodes << " (expected N >= 2, at most " << kMaxNodes << ")");
+    check_ipopt_limits(max_iterations, 0);
+    parameters.validate();
+  }
 };
 
 struct TopSpeed {
   double solved = 0;  ///< the highest speed solved [m/s]; 0: none
-  double failed = 0;  ///< the lowest speed above it that did not [m/s]
+  double failed = 0;  ///< the lowest speed above it that did not [m/s]; 0: all up to kMaxSpeed did
 };
 
 /// Raises the speed from `start` by `step` until a gait fails, then bisects between the last
@@ -37,8 +52,7 @@ struct TopSpeed {
 /// the highest speed this solver reaches, a lower bound on what the model can do. One line per
 /// solve on `log`.
 inline TopSpeed find_top_speed(const TopSpeedOptions& o, std::ostream& log) {
-  COLLO_CHECK(o.start > 0 && o.step > 0 && o.resolution > 0,
-              "topspeed needs --start, --step and --resolution > 0");
+  o.check();
   const collo::IpoptOptions ipopt = ipopt_options(o.max_iterations);
   std::map<double, std::pair<SpeedClass, collo::Solution>> solved_gaits;
   const auto solve_with = [&](double v, SpeedClass cls) {
@@ -82,14 +96,16 @@ inline TopSpeed find_top_speed(const TopSpeedOptions& o, std::ostream& log) {
   };
   TopSpeed t;
   double low = std::max(0.0, o.start - o.step);
-  for (double v = o.start; v < 20; v += o.step) {
+  // Up to kMaxSpeed, the highest speed a gait is set up for (the last step lands on it).
+  for (double v = o.start;; v = std::min(v + o.step, kMaxSpeed)) {
     if (!feasible(v)) {
       t.failed = v;
       break;
     }
     t.solved = low = v;
+    if (v >= kMaxSpeed) break;
   }
-  COLLO_CHECK(t.failed > 0, "no failing speed below 20 m/s");
+  if (t.failed == 0) return t;  // every speed up to kMaxSpeed solved
   while (t.failed - low > o.resolution) {
     const double mid = 0.5 * (low + t.failed);
     if (feasible(mid)) {

@@ -6,6 +6,7 @@
 
 #include <algorithm>
 #include <array>
+#include <string>
 
 #include "baleka_gait.hpp"
 #include "baleka_guess.hpp"
@@ -54,7 +55,46 @@ struct TransitionOptions {
   int feasibility_max_iterations = 150;
   /// The robot (its knee_max is replaced by knee_max_deg).
   Parameters parameters{};
+
+  /// Every option checked before any work (accelerate() and decelerate() call it first).
+  /// `which` is "accel" or "decel": the messages name --accel-nodes, --decel-duration, ... as
+  /// the program's user typed them (docs/input-checks.md).
+  void check(const std::string& which) const;
 };
+
+/// The acceleration's push-off: both feet on the ground for the first 30 % of the nodes.
+inline int push_off_nodes(int nodes) { return static_cast<int>(0.3 * nodes); }
+
+/// The most single-leg strides acceleration_order() can place after the push-off of N nodes:
+/// each of the 2 s + 1 flights and stances needs a node.
+inline int max_acceleration_strides(int nodes) {
+  return std::max(0, (nodes - push_off_nodes(nodes) - 1) / 2);
+}
+
+inline void TransitionOptions::check(const std::string& which) const {
+  const bool acceleration = which == "accel";
+  // The acceleration needs a push-off node: 0.3 N >= 1.
+  check_problem_options(problem, "--" + which + "-nodes", "--" + which + "-duration",
+                        acceleration ? 4 : 2);
+  if (acceleration)
+    COLLO_CHECK(strides >= 0 && strides <= max_acceleration_strides(problem.nodes),
+                "--accel-strides is "
+                    << strides << " (expected 0 .. " << max_acceleration_strides(problem.nodes)
+                    << " for --accel-nodes " << problem.nodes
+                    << ": each flight and stance after the 30 % push-off needs a node)");
+  COLLO_CHECK(feasibility_max_iterations >= 1,
+              "--feasibility-iter is "
+                  << feasibility_max_iterations << " (the transition's feasibility stage limit is "
+                  << feasibility_max_iterations << " iterations; expected >= 1)");
+  COLLO_CHECK(
+      std::isfinite(relaxation) && relaxation >= 0 && std::isfinite(floor) && floor >= 0,
+      which << " relaxation " << relaxation << ", floor " << floor << " (expected finite, >= 0)");
+  const double knee_min_deg = parameters.knee_min * 180 / std::numbers::pi;
+  COLLO_CHECK(std::isfinite(knee_max_deg) && knee_max_deg > knee_min_deg && knee_max_deg <= 180,
+              which << " knee maximum is " << knee_max_deg << " deg (expected above "
+                    << knee_min_deg << " deg and at most 180 deg)");
+  parameters.validate();
+}
 
 /// Standby (6.4): body at (0, 0.35) m, feet on the ground under the hips, at rest.
 inline Eigen::VectorXd standby_state(const Model& model) {
@@ -189,7 +229,7 @@ inline std::array<collo::contact::Schedule, 2> acceleration_order(int nodes, int
   COLLO_CHECK(strides >= 0, "acceleration strides is " << strides << " (expected >= 0)");
   std::array<collo::contact::Schedule, 2> order{collo::contact::Schedule(nodes + 1, false),
                                                 collo::contact::Schedule(nodes + 1, false)};
-  const int push = static_cast<int>(0.3 * nodes), rest = nodes - push;
+  const int push = push_off_nodes(nodes), rest = nodes - push;
   for (int n = 1; n <= nodes; ++n) {
     if (n <= push) {
       order[0][n] = order[1][n] = true;
@@ -213,6 +253,7 @@ inline std::array<collo::contact::Schedule, 2> acceleration_order(int nodes, int
 inline StagedResult accelerate(const Eigen::VectorXd& gait_start, bool a_starts_in_contact,
                                bool b_starts_in_contact, const TransitionOptions& t,
                                const collo::IpoptOptions& ipopt) {
+  t.check("accel");
   const Model model = detail::transition_model(t);
   const int N = t.problem.nodes;
   ProblemOptions po = detail::transition_problem(t);
@@ -244,6 +285,7 @@ inline StagedResult accelerate(const Eigen::VectorXd& gait_start, bool a_starts_
 inline StagedResult decelerate(const Eigen::VectorXd& gait_end, bool a_ends_in_contact,
                                bool b_ends_in_contact, const TransitionOptions& t,
                                const collo::IpoptOptions& ipopt) {
+  t.check("decel");
   const Model model = detail::transition_model(t);
   const int N = t.problem.nodes;
   constexpr int nq = Model::nq;

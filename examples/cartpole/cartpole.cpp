@@ -11,14 +11,19 @@ int main(int argc, char** argv) {
   examples::CommonOptions options;
   examples::add_common_options(app, options);
   cartpole::SwingUpTask task;
-  app.add_option("--duration", task.duration, "swing-up time T [s]")->capture_default_str();
-  app.add_option("--distance", task.distance, "final cart position d [m]")->capture_default_str();
+  app.add_option("--duration", task.duration, "swing-up time T [s]")
+      ->capture_default_str()
+      ->check(examples::positive_finite());
+  app.add_option("--distance", task.distance, "final cart position d [m]")
+      ->capture_default_str()
+      ->check(examples::finite_number());
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
     return app.exit(e) == 0 ? 0 : examples::kExitBadInput;
   }
   return examples::guarded_main([&] {
+    examples::check_common_options(options);
     const collo::ButcherTableau tableau = collo::integrator_from_name(options.integrator);
     const auto problem = cartpole::make_swing_up(tableau, options.nodes, task);
     const collo::Solution solution = examples::solve_with(problem, options);

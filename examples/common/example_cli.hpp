@@ -6,11 +6,15 @@
 // Exit codes: 0 solved; 1 the solver did not reach its optimal status; 2 bad input.
 
 #include <CLI/CLI.hpp>
+#include <cmath>
 #include <collo/collo.hpp>
 #include <cstdio>
+#include <filesystem>
 #include <iostream>
 #include <nlohmann/json.hpp>
 #include <string>
+
+#include "file_checks.hpp"
 
 #ifdef COLLO_HAS_IPOPT
 #include <collo/solvers/ipopt.hpp>
@@ -24,6 +28,32 @@ namespace examples {
 constexpr int kExitSolved = 0;
 constexpr int kExitSolverFailed = 1;
 constexpr int kExitBadInput = 2;
+
+/// The largest mesh a program accepts: the examples' meshes have at most N = 100 intervals, and
+/// a Baleka gait at N = 10000 would be about 1.2 million variables (hours, gigabytes).
+constexpr int kMaxNodes = 10000;
+
+/// CLI11 validators for numbers: "nan" and "inf" parse as doubles, so a range alone lets them in.
+inline CLI::Validator finite_number() {
+  return CLI::Validator(
+      [](std::string& text) -> std::string {
+        double v = 0;
+        if (!CLI::detail::lexical_cast(text, v) || !std::isfinite(v))
+          return "is " + text + " (expected a finite number)";
+        return {};
+      },
+      "FINITE");
+}
+inline CLI::Validator positive_finite() {
+  return CLI::Validator(
+      [](std::string& text) -> std::string {
+        double v = 0;
+        if (!CLI::detail::lexical_cast(text, v) || !std::isfinite(v) || v <= 0)
+          return "is " + text + " (expected a finite number > 0)";
+        return {};
+      },
+      "POSITIVE");
+}
 
 struct CommonOptions {
   std::string integrator = "radau3";
@@ -44,7 +74,8 @@ inline CLI::Option* add_integrator_option(
 }
 inline CLI::Option* add_nodes_option(
     CLI::App& app, int& nodes, const std::string& help = "number of mesh intervals N (>= 1)") {
-  return app.add_option("--nodes,-N", nodes, help);
+  // 0 passes: the mesh refuses it with its own message (a Baleka task reads it as its default).
+  return app.add_option("--nodes,-N", nodes, help)->check(CLI::Range(0, kMaxNodes));
 }
 inline CLI::Option* add_out_option(
     CLI::App& app, std::string& out,
@@ -64,7 +95,9 @@ inline CLI::Option* add_max_iter_option(CLI::App& app, int& max_iterations,
 inline CLI::Option* add_print_level_option(
     CLI::App& app, int& print_level,
     const std::string& help = "solver verbosity (Ipopt print_level 0..12)") {
-  return app.add_option("--print-level", print_level, help)->capture_default_str();
+  return app.add_option("--print-level", print_level, help)
+      ->capture_default_str()
+      ->check(CLI::Range(0, 12));  // Ipopt's levels
 }
 
 inline void add_common_options(CLI::App& app, CommonOptions& o) {
@@ -77,6 +110,12 @@ inline void add_common_options(CLI::App& app, CommonOptions& o) {
   add_json_flag(app, o.json);
   add_max_iter_option(app, o.max_iterations);
   add_print_level_option(app, o.print_level);
+}
+
+/// The common options' checks that need more than one value or the file system, before any
+/// solve.
+inline void check_common_options(const CommonOptions& o) {
+  if (!o.out.empty()) check_output_file("--out", o.out);
 }
 
 template <class Problem>

@@ -318,7 +318,7 @@ TEST_CASE("Baleka gait options are checked by name", "[baleka][locomotion][error
   baleka::GaitOptions o = reduced_gait(1.5, 20);
   o.speed = -1;
   CHECK_THROWS_WITH(baleka::make_gait(baleka::detail::gait_model(o), o, baleka::Cost::penalty),
-                    Catch::Contains("gait speed is -1"));
+                    Catch::Contains("--speed is -1"));
   o = reduced_gait(1.5, 20);
   o.problem.schedule_a = baleka::schedule_between(10, 0, 1);
   CHECK_THROWS_WITH(baleka::make_gait(baleka::detail::gait_model(o), o, baleka::Cost::penalty),

@@ -273,3 +273,32 @@ TEST_CASE("The low drop lands at the free-fall time of its release acceleration"
   CHECK(peak > p.total_mass() * p.gravity);
   CHECK(peak / 2 < p.foot_damping * speed + p.foot_stiffness * p.max_deflection);
 }
+
+TEST_CASE("simulate checks every option before reading the commands", "[baleka][sim][input]") {
+  const auto request = [](auto change) {
+    baleka::sim::SimulateRequest r;
+    r.commands = kCommands;
+    r.out = (fs::temp_directory_path() / "baleka_sim_test" / "not-written").string();
+    change(r);
+    return r;
+  };
+  CHECK_NOTHROW(request([](auto&) {}).check());
+  CHECK_THROWS_MATCHES(
+      request([](auto& r) { r.commands = kData; }).check(), collo::Error,
+      Catch::Matchers::Contains("--commands '" + kData + "' is not a regular file"));
+  CHECK_THROWS_MATCHES(request([](auto& r) { r.out = kCommands; }).check(), collo::Error,
+                       Catch::Matchers::Contains("is a file (expected a directory)"));
+  CHECK_THROWS_MATCHES(request([](auto& r) { r.options.model.timestep = 1e-2; }).check(),
+                       collo::Error, Catch::Matchers::Contains("--timestep is 0.01 s"));
+  CHECK_THROWS_MATCHES(request([](auto& r) { r.options.controller.kd = std::nan(""); }).check(),
+                       collo::Error, Catch::Matchers::Contains("--kd is nan"));
+  CHECK_THROWS_MATCHES(request([](auto& r) { r.options.hold_after = 1e5; }).check(), collo::Error,
+                       Catch::Matchers::Contains("--hold is 100000 s"));
+  CHECK_THROWS_MATCHES(request([](auto& r) {
+                         r.plan = kCommands;
+                         r.no_plan = true;
+                       }).check(),
+                       collo::Error, Catch::Matchers::Contains("exclude each other"));
+  CHECK_THROWS_MATCHES(request([](auto& r) { r.write_model = kData; }).check(), collo::Error,
+                       Catch::Matchers::Contains("--write-model '" + kData + "' is a directory"));
+}

@@ -19,6 +19,11 @@ struct SimulateRequest {
   std::string out;          ///< output directory of sim.csv and sim_summary.json
   std::string write_model;  ///< write the MJCF here
   SimulationOptions options;
+
+  /// Every option checked before any work (run_simulate() calls it first): the variant, the
+  /// files (--commands and --plan readable, --out and --write-model writable), the timestep,
+  /// gains and times; the messages name the options (docs/input-checks.md).
+  void check() const;
 };
 
 /// Runs a request: reads and checks every input before anything is written, simulates, writes

@@ -8,17 +8,45 @@
 #include <iomanip>
 #include <limits>
 
+#include "../../common/file_checks.hpp"
 #include "baleka_sim_cli.hpp"
 
 namespace baleka::sim {
 
+void SimulateRequest::check() const {
+  parse_variant(variant);
+  COLLO_CHECK(!commands.empty() || !write_model.empty(),
+              "simulate needs --commands FILE (or --write-model FILE.xml)");
+  if (!commands.empty()) {
+    examples::check_input_file("--commands", commands);
+    COLLO_CHECK(!out.empty(), "simulate needs --out DIR");
+    examples::check_output_directory("--out", out);
+  }
+  if (!plan.empty()) {
+    COLLO_CHECK(!no_plan, "--plan '" << plan << "' and --no-plan exclude each other");
+    examples::check_input_file("--plan", plan);
+  }
+  if (!write_model.empty()) examples::check_output_file("--write-model", write_model);
+  const double dt = options.model.timestep;
+  // The commands come at 1 kHz: at least one MuJoCo step per command, and below 1 us a run of
+  // a few seconds takes hours.
+  COLLO_CHECK(std::isfinite(dt) && dt >= 1e-6 && dt <= 1e-3,
+              "--timestep is " << dt << " s (expected 1e-6 .. 1e-3 s)");
+  for (const auto& [gain, name] :
+       {std::pair{options.controller.kp, "--kp"}, std::pair{options.controller.kd, "--kd"}})
+    COLLO_CHECK(std::isfinite(gain) && gain >= 0,
+                name << " is " << gain << " (expected finite, >= 0)");
+  for (const auto& [seconds, name] :
+       {std::pair{options.hold_after, "--hold"}, std::pair{duration, "--duration"}})
+    COLLO_CHECK(std::isfinite(seconds) && seconds <= 3600,
+                name << " is " << seconds << " s (expected finite, at most 3600 s)");
+}
+
 Headline run_simulate(SimulateRequest r, const Parameters& p, std::ostream& log) {
   namespace fs = std::filesystem;
   const double nan = std::numeric_limits<double>::quiet_NaN();
+  r.check();
   r.options.model.variant = parse_variant(r.variant);
-  COLLO_CHECK(!r.commands.empty() || !r.write_model.empty(),
-              "simulate needs --commands FILE (or --write-model FILE.xml)");
-  COLLO_CHECK(r.commands.empty() || !r.out.empty(), "simulate needs --out DIR");
   const std::string mjcf = make_mjcf(p, r.options.model);
   if (r.commands.empty()) {
     collo::write_atomically(r.write_model, [&](std::ostream& out) { out << mjcf; });
