@@ -155,6 +155,8 @@ if(TARGET baleka)
     COMMAND ${bk} gait --h-guess nan)
   collo_add_cli_test(NAME baleka-gait-zero-duration EXIT 2 MATCH "--duration is 0 s \\(expected TT > 0"
     COMMAND ${bk} gait --duration 0)
+  collo_add_cli_test(NAME baleka-gait-long-duration EXIT 2
+    MATCH "--duration is 100 s \\(expected TT > 0, at most 10 s\\)" COMMAND ${bk} gait --duration 100)
   collo_add_cli_test(NAME baleka-gait-too-many-nodes EXIT 2
     MATCH "--nodes is 5000 \\(expected N >= 2, at most 1000\\)" COMMAND ${bk} gait --nodes 5000)
   collo_add_cli_test(NAME baleka-gait-nodes-out-of-range EXIT 2 MATCH "--nodes.*20000.*not in range"
@@ -184,6 +186,8 @@ if(TARGET baleka)
     MATCH "--seeds is -1 \\(expected 0 .. 1000\\)" COMMAND ${bk} pipeline --seeds -1)
   collo_add_cli_test(NAME baleka-pipeline-zero-threads EXIT 2
     MATCH "--threads is 0 \\(expected 1 .. 256\\)" COMMAND ${bk} pipeline --threads 0)
+  collo_add_cli_test(NAME baleka-pipeline-negative-seed EXIT 2 MATCH "--seed"
+    COMMAND ${bk} pipeline --seed -1)
   collo_add_cli_test(NAME baleka-pipeline-seed-fraction EXIT 2
     MATCH "--seed-fraction is 2 \\(expected 0 .. 1" COMMAND ${bk} pipeline --seed-fraction 2)
   collo_add_cli_test(NAME baleka-pipeline-zero-rate EXIT 2
@@ -380,6 +384,9 @@ if(TARGET baleka_sim)
     collo_add_cli_test(NAME baleka-simulate-huge-duration EXIT 2
       MATCH "--duration is 1e\\+09 s \\(expected finite, at most 3600 s\\)" NO_FILE ${sim_out}
       COMMAND ${bk} simulate --commands ${commands} --duration 1e9 --out ${sim_out})
+    collo_add_cli_test(NAME baleka-simulate-from-plan-without-plan EXIT 2
+      MATCH "--from-plan needs the plan \\(stitched.csv\\); it excludes --no-plan" NO_FILE ${sim_out}
+      COMMAND ${bk} simulate --commands ${commands} --from-plan --no-plan --out ${sim_out})
     collo_add_cli_test(NAME baleka-simulate-write-model-directory EXIT 2
       MATCH "--write-model '.*' is a directory" COMMAND ${bk} simulate --write-model ${cli_a_dir})
   endif()

@@ -363,7 +363,10 @@ void add_locomotion(CLI::App& app, LocomotionCommand& l, Common& c) {
       ->capture_default_str()
       ->check(CLI::PositiveNumber);
   sub->add_option("--seeds", pipe.seeds, "seeded restarts")->capture_default_str();
-  sub->add_option("--seed", pipe.seed, "base seed of the restarts")->capture_default_str();
+  // NonNegativeNumber: CLI11 would wrap "-1" round to 2^64 - 1 and start the pipeline.
+  sub->add_option("--seed", pipe.seed, "base seed of the restarts")
+      ->capture_default_str()
+      ->check(CLI::NonNegativeNumber);
   sub->add_option("--threads", pipe.threads, "restart threads")->capture_default_str();
   sub->add_option("--seed-fraction", pipe.seed_fraction,
                   "restart perturbation, a fraction of each state's range")

@@ -24,6 +24,9 @@ namespace baleka {
 /// N = 1000 is already about 10^5 variables).
 inline constexpr int kMaxNodes = 1000;
 
+/// The longest TT a Baleka problem accepts [s].
+inline constexpr double kMaxDuration = 10;
+
 /// A problem's mesh and touchdown options, checked before any work; `nodes` and `duration` are
 /// the options' names as the program's user typed them (e.g. "--accel-nodes").
 inline void check_problem_options(const ProblemOptions& o, const std::string& nodes,
@@ -31,8 +34,10 @@ inline void check_problem_options(const ProblemOptions& o, const std::string& no
   COLLO_CHECK(o.nodes >= min_nodes && o.nodes <= kMaxNodes,
               nodes << " is " << o.nodes << " (expected N >= " << min_nodes << ", at most "
                     << kMaxNodes << ")");
-  COLLO_CHECK(std::isfinite(o.duration) && o.duration > 0,
-              duration << " is " << o.duration << " s (expected TT > 0, finite)");
+  // Table 4's longest TT is 1.5 s, the transitions' 1.0 s: ten seconds is far beyond any.
+  COLLO_CHECK(std::isfinite(o.duration) && o.duration > 0 && o.duration <= kMaxDuration,
+              duration << " is " << o.duration << " s (expected TT > 0, at most " << kMaxDuration
+                       << " s)");
   if (!o.fixed_steps) {
     COLLO_CHECK(
         std::isfinite(o.h_min) && o.h_min > 0 && std::isfinite(o.h_max) && o.h_min <= o.h_max,

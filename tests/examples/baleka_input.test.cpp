@@ -11,10 +11,11 @@
 
 #include "../../examples/baleka/baleka_pipeline.hpp"
 #include "../../examples/baleka/baleka_topspeed.hpp"
+#include "../support/error_matchers.hpp"
 
 namespace {
 
-using Catch::Matchers::Contains;
+using collo_test::MessageContains;
 const double kNaN = std::numeric_limits<double>::quiet_NaN();
 const double kInf = std::numeric_limits<double>::infinity();
 
@@ -52,85 +53,87 @@ TEST_CASE("Baleka gait options: each bad value refused by its option's name",
   CHECK_NOTHROW(gait(baleka::kMaxSpeed).check());
   // The speed 100 m/s of issue 17: refused, not a guess 40 m long that ends in Ipopt.
   CHECK_THROWS_MATCHES(gait_with([](auto& o) { o.speed = 100; }).check(), collo::Error,
-                       Contains("--speed is 100 m/s (expected >= 0 and <= 6 m/s"));
+                       MessageContains("--speed is 100 m/s (expected >= 0 and <= 6 m/s"));
   CHECK_THROWS_MATCHES(gait_with([](auto& o) { o.speed = -1; }).check(), collo::Error,
-                       Contains("--speed is -1 m/s"));
+                       MessageContains("--speed is -1 m/s"));
   CHECK_THROWS_MATCHES(gait_with([](auto& o) { o.speed = kNaN; }).check(), collo::Error,
-                       Contains("--speed is nan m/s"));
-  CHECK_THROWS_MATCHES(gait_with([](auto& o) { o.transition_nodes = 100; }).check(), collo::Error,
-                       Contains("--transition-nodes is 100 (expected 0 .. 24 for --nodes 50"));
+                       MessageContains("--speed is nan m/s"));
+  CHECK_THROWS_MATCHES(
+      gait_with([](auto& o) { o.transition_nodes = 100; }).check(), collo::Error,
+      MessageContains("--transition-nodes is 100 (expected 0 .. 24 for --nodes 50"));
   CHECK_NOTHROW(gait_with([](auto& o) { o.transition_nodes = 24; }).check());
   CHECK_THROWS_MATCHES(gait_with([](auto& o) { o.transition_nodes = -2; }).check(), collo::Error,
-                       Contains("--transition-nodes is -2"));
+                       MessageContains("--transition-nodes is -2"));
   // The dissertation's 5 holds on any mesh (kept to i < N - i - 1 there), more does not.
   CHECK_NOTHROW(gait(1.5, 8).check());
   baleka::GaitOptions small = gait(1.5, 8);
   small.transition_nodes = 6;
   CHECK_THROWS_MATCHES(small.check(), collo::Error,
-                       Contains("--transition-nodes is 6 (expected 0 .. 5 for --nodes 8"));
+                       MessageContains("--transition-nodes is 6 (expected 0 .. 5 for --nodes 8"));
   CHECK_THROWS_MATCHES(gait_with([](auto& o) { o.problem.nodes = 1; }).check(), collo::Error,
-                       Contains("--nodes is 1 (expected N >= 2"));
+                       MessageContains("--nodes is 1 (expected N >= 2"));
   CHECK_THROWS_MATCHES(gait_with([](auto& o) { o.problem.nodes = 5000; }).check(), collo::Error,
-                       Contains("--nodes is 5000 (expected N >= 2, at most 1000)"));
+                       MessageContains("--nodes is 5000 (expected N >= 2, at most 1000)"));
   CHECK_THROWS_MATCHES(gait_with([](auto& o) { o.problem.duration = kInf; }).check(), collo::Error,
-                       Contains("--duration is inf s (expected TT > 0"));
+                       MessageContains("--duration is inf s (expected TT > 0"));
   CHECK_THROWS_MATCHES(gait_with([](auto& o) { o.problem.h_max = 0.2; }).check(), collo::Error,
-                       Contains("--h-max is 0.2 with h_min 0.5"));
+                       MessageContains("--h-max is 0.2 with h_min 0.5"));
   CHECK_THROWS_MATCHES(gait_with([](auto& o) { o.problem.h_guess = -1; }).check(), collo::Error,
-                       Contains("--h-guess is -1"));
-  CHECK_THROWS_MATCHES(gait_with([](auto& o) { o.knee_max_deg = 5; }).check(), collo::Error,
-                       Contains("--knee-max is 5 deg (expected above the knee minimum 10 deg"));
+                       MessageContains("--h-guess is -1"));
+  CHECK_THROWS_MATCHES(
+      gait_with([](auto& o) { o.knee_max_deg = 5; }).check(), collo::Error,
+      MessageContains("--knee-max is 5 deg (expected above the knee minimum 10 deg"));
   CHECK_THROWS_MATCHES(gait_with([](auto& o) { o.problem.touchdown.max_grf_rate = 0; }).check(),
-                       collo::Error, Contains("--grf-rate is 0 N/s (expected > 0)"));
+                       collo::Error, MessageContains("--grf-rate is 0 N/s (expected > 0)"));
   CHECK_THROWS_MATCHES(gait_with([](auto& o) {
                          o.problem.schedule_a.reset();
                          o.problem.touchdown.max_foot_speed = 0.5;
                        }).check(),
                        collo::Error,
-                       Contains("--touchdown-speed needs both feet's contact orders"));
+                       MessageContains("--touchdown-speed needs both feet's contact orders"));
   CHECK_THROWS_MATCHES(gait_with([](auto& o) {
                          o.clearances.push_back({2, 0.4, 0.6, 0.03});
                        }).check(),
-                       collo::Error, Contains("clearance of foot 2"));
+                       collo::Error, MessageContains("clearance of foot 2"));
   CHECK_THROWS_MATCHES(gait_with([](auto& o) { o.min_body_height = 5; }).check(), collo::Error,
-                       Contains("gait body-height bound is 5 m"));
+                       MessageContains("gait body-height bound is 5 m"));
   // solve_gait checks first: no solve starts (this would take minutes if it did).
   CHECK_THROWS_MATCHES(
       baleka::solve_gait(gait_with([](auto& o) { o.speed = 100; }), baleka::ipopt_options()),
-      collo::Error, Contains("--speed is 100"));
+      collo::Error, MessageContains("--speed is 100"));
 }
 
 TEST_CASE("Baleka transition options: refused before the transition is built",
           "[baleka][input][errors]") {
   CHECK_NOTHROW(baleka::TransitionOptions{}.check("accel"));
   CHECK_THROWS_MATCHES(transition_with([](auto& t) { t.problem.nodes = 3; }).check("accel"),
-                       collo::Error, Contains("--accel-nodes is 3 (expected N >= 4"));
+                       collo::Error, MessageContains("--accel-nodes is 3 (expected N >= 4"));
   CHECK_NOTHROW(transition_with([](auto& t) { t.problem.nodes = 3; }).check("decel"));
-  CHECK_THROWS_MATCHES(transition_with([](auto& t) { t.strides = 18; }).check("accel"),
-                       collo::Error,
-                       Contains("--accel-strides is 18 (expected 0 .. 17 for --accel-nodes 50"));
+  CHECK_THROWS_MATCHES(
+      transition_with([](auto& t) { t.strides = 18; }).check("accel"), collo::Error,
+      MessageContains("--accel-strides is 18 (expected 0 .. 17 for --accel-nodes 50"));
   CHECK_NOTHROW(transition_with([](auto& t) { t.strides = 17; }).check("accel"));
   CHECK(baleka::max_acceleration_strides(50) == 17);  // 35 nodes after the push: 2 s + 1 <= 35
   CHECK_THROWS_MATCHES(transition_with([](auto& t) { t.problem.duration = 0; }).check("decel"),
-                       collo::Error, Contains("--decel-duration is 0 s"));
+                       collo::Error, MessageContains("--decel-duration is 0 s"));
   CHECK_THROWS_MATCHES(
       transition_with([](auto& t) { t.feasibility_max_iterations = 0; }).check("decel"),
-      collo::Error, Contains("--feasibility-iter is 0"));
+      collo::Error, MessageContains("--feasibility-iter is 0"));
   CHECK_THROWS_MATCHES(transition_with([](auto& t) { t.relaxation = kNaN; }).check("accel"),
-                       collo::Error, Contains("accel relaxation nan"));
+                       collo::Error, MessageContains("accel relaxation nan"));
   CHECK_THROWS_MATCHES(transition_with([](auto& t) { t.knee_max_deg = 190; }).check("accel"),
-                       collo::Error, Contains("accel knee maximum is 190 deg"));
+                       collo::Error, MessageContains("accel knee maximum is 190 deg"));
   // accelerate() and decelerate() check first.
   const baleka::Model model;
   const Eigen::VectorXd standby = baleka::standby_state(model);
   CHECK_THROWS_MATCHES(
       baleka::accelerate(standby, true, true, transition_with([](auto& t) { t.strides = -1; }),
                          baleka::ipopt_options()),
-      collo::Error, Contains("--accel-strides is -1"));
+      collo::Error, MessageContains("--accel-strides is -1"));
   CHECK_THROWS_MATCHES(
       baleka::decelerate(standby, true, true, transition_with([](auto& t) { t.problem.nodes = 0; }),
                          baleka::ipopt_options()),
-      collo::Error, Contains("--decel-nodes is 0"));
+      collo::Error, MessageContains("--decel-nodes is 0"));
 }
 
 TEST_CASE("Baleka pipeline options: refused before the output directory or any solve",
@@ -138,38 +141,39 @@ TEST_CASE("Baleka pipeline options: refused before the output directory or any s
   namespace fs = std::filesystem;
   CHECK_NOTHROW(baleka::PipelineOptions{}.check());
   CHECK_THROWS_MATCHES(pipeline_with([](auto& o) { o.speed = 0; }).check(), collo::Error,
-                       Contains("--speed is 0 m/s (expected > 0"));
+                       MessageContains("--speed is 0 m/s (expected > 0"));
   CHECK_THROWS_MATCHES(pipeline_with([](auto& o) { o.search_nodes = 1; }).check(), collo::Error,
-                       Contains("--search-nodes is 1"));
+                       MessageContains("--search-nodes is 1"));
   CHECK_THROWS_MATCHES(pipeline_with([](auto& o) { o.threads = 0; }).check(), collo::Error,
-                       Contains("--threads is 0 (expected 1 .. 256)"));
+                       MessageContains("--threads is 0 (expected 1 .. 256)"));
   CHECK_THROWS_MATCHES(pipeline_with([](auto& o) { o.seed_fraction = -0.1; }).check(), collo::Error,
-                       Contains("--seed-fraction is -0.1"));
+                       MessageContains("--seed-fraction is -0.1"));
   CHECK_THROWS_MATCHES(pipeline_with([](auto& o) { o.rate_hz = kNaN; }).check(), collo::Error,
-                       Contains("--rate is nan Hz"));
+                       MessageContains("--rate is nan Hz"));
   CHECK_THROWS_MATCHES(pipeline_with([](auto& o) { o.max_iterations = 0; }).check(), collo::Error,
-                       Contains("--max-iter is 0 (expected >= 1)"));
+                       MessageContains("--max-iter is 0 (expected >= 1)"));
   CHECK_THROWS_MATCHES(pipeline_with([](auto& o) { o.print_level = 13; }).check(), collo::Error,
-                       Contains("--print-level is 13 (expected 0 .. 12"));
+                       MessageContains("--print-level is 13 (expected 0 .. 12"));
   CHECK_THROWS_MATCHES(pipeline_with([](auto& o) { o.search_max_seconds = 0; }).check(),
-                       collo::Error, Contains("--search-max-seconds is 0 s"));
+                       collo::Error, MessageContains("--search-max-seconds is 0 s"));
   CHECK_THROWS_MATCHES(pipeline_with([](auto& o) {
                          o.run_length = {baleka::RunLength::Kind::distance, 900};
                          o.speed = 0.5;
                        }).check(),
                        collo::Error,
-                       Contains("--distance 900 m at --speed 0.5 m/s is a 1800 s run"));
-  CHECK_THROWS_MATCHES(pipeline_with([](auto& o) {
-                         o.run_length = {baleka::RunLength::Kind::cycles, 2.5};
-                       }).check(),
-                       collo::Error,
-                       Contains("run length is 2.5 cycles") && Contains("a whole number"));
+                       MessageContains("--distance 900 m at --speed 0.5 m/s is a 1800 s run"));
+  CHECK_THROWS_MATCHES(
+      pipeline_with([](auto& o) {
+        o.run_length = {baleka::RunLength::Kind::cycles, 2.5};
+      }).check(),
+      collo::Error,
+      MessageContains("run length is 2.5 cycles") && MessageContains("a whole number"));
   CHECK_THROWS_MATCHES(pipeline_with([](auto& o) { o.acceleration.problem.nodes = 2; }).check(),
-                       collo::Error, Contains("--accel-nodes is 2"));
+                       collo::Error, MessageContains("--accel-nodes is 2"));
   CHECK_THROWS_MATCHES(pipeline_with([](auto& o) { o.touchdown.max_foot_speed = -1; }).check(),
-                       collo::Error, Contains("--touchdown-speed is -1 m/s"));
+                       collo::Error, MessageContains("--touchdown-speed is -1 m/s"));
   CHECK_THROWS_MATCHES(pipeline_with([](auto& o) { o.selection = "Z"; }).check(), collo::Error,
-                       Contains("unknown category 'Z'"));
+                       MessageContains("unknown category 'Z'"));
   // An output directory that is a file is refused, even with overwrite (it is never removed).
   const fs::path file = fs::temp_directory_path() / "baleka_input_test_file.txt";
   std::ofstream(file) << "a file\n";
@@ -177,15 +181,15 @@ TEST_CASE("Baleka pipeline options: refused before the output directory or any s
                          o.out_dir = file.string();
                          o.overwrite = true;
                        }).check(),
-                       collo::Error, Contains("is a file (expected a directory)"));
+                       collo::Error, MessageContains("is a file (expected a directory)"));
   CHECK(fs::is_regular_file(file));
   CHECK_THROWS_MATCHES(pipeline_with([&](auto& o) { o.out_dir = file.string() + "/out"; }).check(),
-                       collo::Error, Contains("cannot create output directory"));
+                       collo::Error, MessageContains("cannot create output directory"));
   fs::remove(file);
   // run_pipeline checks first.
   std::ostringstream log;
   CHECK_THROWS_MATCHES(baleka::run_pipeline(pipeline_with([](auto& o) { o.speed = 100; }), log),
-                       collo::Error, Contains("--speed is 100 m/s"));
+                       collo::Error, MessageContains("--speed is 100 m/s"));
   CHECK(log.str().empty());
 }
 
@@ -194,9 +198,9 @@ TEST_CASE("Baleka run lengths and top-speed options are bounded", "[baleka][inpu
   CHECK_NOTHROW(baleka::RunLength{Kind::distance, 1000}.check());
   CHECK_THROWS_MATCHES(
       (baleka::RunLength{Kind::distance, 1e6}.check()), collo::Error,
-      Contains("run length is 1e+06 m (expected a finite value >= 0 and <= 1000 m"));
+      MessageContains("run length is 1e+06 m (expected a finite value >= 0 and <= 1000 m"));
   CHECK_THROWS_MATCHES((baleka::RunLength{Kind::duration, kInf}.check()), collo::Error,
-                       Contains("run length is inf s"));
+                       MessageContains("run length is inf s"));
   // A run whose solved gait is too short a cycle for its length (after the solve: it depends on
   // the gait) is refused too, not stitched into millions of rows.
   const auto phase = [](double duration, double distance) {
@@ -208,7 +212,7 @@ TEST_CASE("Baleka run lengths and top-speed options are bounded", "[baleka][inpu
   };
   CHECK_THROWS_MATCHES(
       baleka::cycles_for({Kind::distance, 1000}, phase(1, 0.5), phase(0.3, 0.001), phase(1, 0.5)),
-      collo::Error, Contains("takes 499500 gait cycles"));
+      collo::Error, MessageContains("takes 499500 gait cycles"));
 
   const auto top = [](auto change) {
     baleka::TopSpeedOptions t;
@@ -217,17 +221,18 @@ TEST_CASE("Baleka run lengths and top-speed options are bounded", "[baleka][inpu
   };
   CHECK_NOTHROW(baleka::TopSpeedOptions{}.check());
   CHECK_THROWS_MATCHES(top([](auto& t) { t.start = 10; }).check(), collo::Error,
-                       Contains("--start is 10 m/s (expected > 0 and <= 6 m/s"));
+                       MessageContains("--start is 10 m/s (expected > 0 and <= 6 m/s"));
   CHECK_THROWS_MATCHES(top([](auto& t) { t.step = 0; }).check(), collo::Error,
-                       Contains("--step is 0 m/s"));
-  CHECK_THROWS_MATCHES(top([](auto& t) { t.resolution = 1; }).check(), collo::Error,
-                       Contains("--resolution is 1 m/s (expected > 0 and <= --step 0.5 m/s)"));
+                       MessageContains("--step is 0 m/s"));
+  CHECK_THROWS_MATCHES(
+      top([](auto& t) { t.resolution = 1; }).check(), collo::Error,
+      MessageContains("--resolution is 1 m/s (expected > 0 and <= --step 0.5 m/s)"));
   CHECK_THROWS_MATCHES(top([](auto& t) { t.nodes = 1; }).check(), collo::Error,
-                       Contains("--nodes is 1"));
+                       MessageContains("--nodes is 1"));
   CHECK_THROWS_MATCHES(top([](auto& t) { t.max_iterations = 0; }).check(), collo::Error,
-                       Contains("--max-iter is 0"));
+                       MessageContains("--max-iter is 0"));
   std::ostringstream log;
   CHECK_THROWS_MATCHES(baleka::find_top_speed(top([](auto& t) { t.start = kNaN; }), log),
-                       collo::Error, Contains("--start is nan"));
+                       collo::Error, MessageContains("--start is nan"));
   CHECK(log.str().empty());
 }

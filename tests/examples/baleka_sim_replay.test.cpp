@@ -7,6 +7,7 @@
 #include <filesystem>
 #include <fstream>
 #include <sstream>
+#include "../support/error_matchers.hpp"
 
 #include "../../examples/baleka/baleka_pose.hpp"
 #include "../../examples/baleka/simulation/baleka_sim_cli.hpp"
@@ -285,20 +286,20 @@ TEST_CASE("simulate checks every option before reading the commands", "[baleka][
   CHECK_NOTHROW(request([](auto&) {}).check());
   CHECK_THROWS_MATCHES(
       request([](auto& r) { r.commands = kData; }).check(), collo::Error,
-      Catch::Matchers::Contains("--commands '" + kData + "' is not a regular file"));
+      collo_test::MessageContains("--commands '" + kData + "' is not a regular file"));
   CHECK_THROWS_MATCHES(request([](auto& r) { r.out = kCommands; }).check(), collo::Error,
-                       Catch::Matchers::Contains("is a file (expected a directory)"));
+                       collo_test::MessageContains("is a file (expected a directory)"));
   CHECK_THROWS_MATCHES(request([](auto& r) { r.options.model.timestep = 1e-2; }).check(),
-                       collo::Error, Catch::Matchers::Contains("--timestep is 0.01 s"));
+                       collo::Error, collo_test::MessageContains("--timestep is 0.01 s"));
   CHECK_THROWS_MATCHES(request([](auto& r) { r.options.controller.kd = std::nan(""); }).check(),
-                       collo::Error, Catch::Matchers::Contains("--kd is nan"));
+                       collo::Error, collo_test::MessageContains("--kd is nan"));
   CHECK_THROWS_MATCHES(request([](auto& r) { r.options.hold_after = 1e5; }).check(), collo::Error,
-                       Catch::Matchers::Contains("--hold is 100000 s"));
+                       collo_test::MessageContains("--hold is 100000 s"));
   CHECK_THROWS_MATCHES(request([](auto& r) {
                          r.plan = kCommands;
                          r.no_plan = true;
                        }).check(),
-                       collo::Error, Catch::Matchers::Contains("exclude each other"));
+                       collo::Error, collo_test::MessageContains("exclude each other"));
   CHECK_THROWS_MATCHES(request([](auto& r) { r.write_model = kData; }).check(), collo::Error,
-                       Catch::Matchers::Contains("--write-model '" + kData + "' is a directory"));
+                       collo_test::MessageContains("--write-model '" + kData + "' is a directory"));
 }

@@ -10,6 +10,7 @@
 #include <filesystem>
 #include <fstream>
 #include <string>
+#include "../support/error_matchers.hpp"
 
 using Catch::Contains;
 
@@ -200,8 +201,8 @@ TEST_CASE("resample refuses bad input, naming it", "[trajectory][resample][error
                     Contains("rate_hz is nan"));
   // 1e12 Hz over 0.3 s would be 3e11 samples: refused before any is made.
   CHECK_THROWS_MATCHES(collo::resample(src, 1e12, spec), collo::Error,
-                       Catch::Matchers::Contains("rate_hz 1e+12 over 0.3 s is") &&
-                           Catch::Matchers::Contains("(expected at most 1e7)"));
+                       collo_test::MessageContains("rate_hz 1e+12 over 0.3 s is") &&
+                           collo_test::MessageContains("(expected at most 1e7)"));
   CHECK_THROWS_WITH(
       collo::resample(src, 100, collo::ResampleSpec{{collo::Interpolation::linear}, {}}),
       Contains("ResampleSpec::states has size 1") && Contains("expected 2"));

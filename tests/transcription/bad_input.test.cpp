@@ -2,6 +2,7 @@
 // Bad input gets a collo::Error that names what is wrong and what was expected.
 
 #include <catch2/catch.hpp>
+#include "../support/error_matchers.hpp"
 
 // ForgetfulPolicy leaves an output unwritten on purpose; collo must report it, and g++ warns.
 #pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
@@ -156,18 +157,18 @@ TEST_CASE("solver options outside their ranges are refused by name", "[solvers][
   CHECK_NOTHROW(collo::IpoptOptions{}.check());
   CHECK_THROWS_MATCHES(
       ipopt([](auto& o) { o.tol = 0; }).check(), collo::Error,
-      Catch::Matchers::Contains("IpoptOptions::tol is 0 (expected finite and > 0)"));
+      collo_test::MessageContains("IpoptOptions::tol is 0 (expected finite and > 0)"));
   CHECK_THROWS_MATCHES(ipopt([](auto& o) { o.tol = kNaN; }).check(), collo::Error,
-                       Catch::Matchers::Contains("IpoptOptions::tol is nan"));
+                       collo_test::MessageContains("IpoptOptions::tol is nan"));
   CHECK_THROWS_MATCHES(ipopt([](auto& o) { o.max_iter = -1; }).check(), collo::Error,
-                       Catch::Matchers::Contains("IpoptOptions::max_iter is -1 (expected >= 0)"));
+                       collo_test::MessageContains("IpoptOptions::max_iter is -1 (expected >= 0)"));
   CHECK_THROWS_MATCHES(ipopt([](auto& o) { o.max_cpu_time = 0; }).check(), collo::Error,
-                       Catch::Matchers::Contains("IpoptOptions::max_cpu_time is 0 s"));
+                       collo_test::MessageContains("IpoptOptions::max_cpu_time is 0 s"));
   CHECK_THROWS_MATCHES(
       ipopt([](auto& o) { o.print_level = 13; }).check(), collo::Error,
-      Catch::Matchers::Contains("IpoptOptions::print_level is 13 (expected 0 .. 12)"));
+      collo_test::MessageContains("IpoptOptions::print_level is 13 (expected 0 .. 12)"));
   CHECK_THROWS_MATCHES(ipopt([](auto& o) { o.linear_solver.clear(); }).check(), collo::Error,
-                       Catch::Matchers::Contains("IpoptOptions::linear_solver is empty"));
+                       collo_test::MessageContains("IpoptOptions::linear_solver is empty"));
 
   const auto nlopt = [](auto change) {
     collo::NloptOptions o;
@@ -176,25 +177,25 @@ TEST_CASE("solver options outside their ranges are refused by name", "[solvers][
   };
   CHECK_NOTHROW(collo::NloptOptions{}.check());
   CHECK_THROWS_MATCHES(nlopt([](auto& o) { o.constraint_tolerance = -1e-8; }).check(), collo::Error,
-                       Catch::Matchers::Contains("NloptOptions::constraint_tolerance is -1e-08"));
+                       collo_test::MessageContains("NloptOptions::constraint_tolerance is -1e-08"));
   CHECK_THROWS_MATCHES(nlopt([](auto& o) { o.xtol_rel = kInf; }).check(), collo::Error,
-                       Catch::Matchers::Contains("xtol_rel inf (expected finite and >= 0)"));
+                       collo_test::MessageContains("xtol_rel inf (expected finite and >= 0)"));
   CHECK_THROWS_MATCHES(
       nlopt([](auto& o) { o.max_evaluations = 0; }).check(), collo::Error,
-      Catch::Matchers::Contains("NloptOptions::max_evaluations is 0 (expected >= 1)"));
+      collo_test::MessageContains("NloptOptions::max_evaluations is 0 (expected >= 1)"));
   CHECK_THROWS_MATCHES(nlopt([](auto& o) { o.max_seconds = -1; }).check(), collo::Error,
-                       Catch::Matchers::Contains("NloptOptions::max_seconds is -1"));
+                       collo_test::MessageContains("NloptOptions::max_seconds is -1"));
 }
 
 TEST_CASE("final-time bounds that no horizon meets are refused", "[transcription][errors]") {
   collo::OptimalControlProblem<DoubleIntegrator> problem(DoubleIntegrator{}, collo::RadauIIA<2>{},
                                                          collo::Mesh::variable(5, 1.0, 0.5, 1.5));
   CHECK_THROWS_MATCHES(problem.bound_final_time(kInf, kInf), collo::Error,
-                       Catch::Matchers::Contains("no finite horizon t_N > 0 satisfies"));
+                       collo_test::MessageContains("no finite horizon t_N > 0 satisfies"));
   CHECK_THROWS_MATCHES(problem.bound_final_time(-2.0, -1.0), collo::Error,
-                       Catch::Matchers::Contains("final-time bounds are [-2, -1]"));
+                       collo_test::MessageContains("final-time bounds are [-2, -1]"));
   CHECK_THROWS_MATCHES(problem.bound_final_time(2.0, 1.0), collo::Error,
-                       Catch::Matchers::Contains("expected lower <= upper"));
+                       collo_test::MessageContains("expected lower <= upper"));
   CHECK_NOTHROW(problem.bound_final_time(0.5, 2.0));
 }
 
@@ -202,13 +203,13 @@ TEST_CASE("a link, an average rate and a node range outside the mesh are refused
           "[transcription][errors]") {
   auto problem = make_problem(5);
   CHECK_THROWS_MATCHES(problem.link(collo::var::u(0), 0, collo::var::u(0), 3), collo::Error,
-                       Catch::Matchers::Contains("link: node 0 is out of range (expected 1..5)"));
+                       collo_test::MessageContains("link: node 0 is out of range (expected 1..5)"));
   CHECK_THROWS_MATCHES(problem.link(collo::var::u(0), 2, collo::var::u(0), 6), collo::Error,
-                       Catch::Matchers::Contains("link: node 6 is out of range"));
+                       collo_test::MessageContains("link: node 6 is out of range"));
   CHECK_THROWS_MATCHES(problem.add_average_rate(collo::var::x(0), kNaN), collo::Error,
-                       Catch::Matchers::Contains("average rate is nan (expected finite)"));
+                       collo_test::MessageContains("average rate is nan (expected finite)"));
   CHECK_THROWS_MATCHES(problem.bound(collo::var::x(0), 0.0, 1.0, collo::NodeRange::only(9)),
-                       collo::Error, Catch::Matchers::Contains("node range [9, 9]"));
+                       collo::Error, collo_test::MessageContains("node range [9, 9]"));
   CHECK_THROWS_MATCHES(problem.bound(collo::var::x(0), 0.0, 1.0, collo::NodeRange{-1, 2}),
-                       collo::Error, Catch::Matchers::Contains("node range [-1, 2]"));
+                       collo::Error, collo_test::MessageContains("node range [-1, 2]"));
 }

@@ -22,6 +22,8 @@ void SimulateRequest::check() const {
     COLLO_CHECK(!out.empty(), "simulate needs --out DIR");
     examples::check_output_directory("--out", out);
   }
+  COLLO_CHECK(!(options.from_plan && no_plan),
+              "--from-plan needs the plan (stitched.csv); it excludes --no-plan");
   if (!plan.empty()) {
     COLLO_CHECK(!no_plan, "--plan '" << plan << "' and --no-plan exclude each other");
     examples::check_input_file("--plan", plan);
