@@ -46,7 +46,8 @@ struct TopSpeed {
   double failed = 0;  ///< the lowest speed above it that did not [m/s]; 0: all up to kMaxSpeed did
 };
 
-/// Raises the speed from `start` by `step` until a gait fails, then bisects between the last
+/// Raises the speed from `start` by `step` until a gait fails (at most to kMaxSpeed, the highest
+/// speed a gait is set up for: if that solves too, `failed` is 0), then bisects between the last
 /// solved speed (or start - step, if the first fails) and the failed one, to `resolution`. Only a
 /// speed that was solved is reported. A failure is any status but Solve_Succeeded: the result is
 /// the highest speed this solver reaches, a lower bound on what the model can do. One line per
