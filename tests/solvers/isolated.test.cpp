@@ -1,12 +1,15 @@
 // SPDX-License-Identifier: MIT
-// Solves in child processes: the same answer as in this process, several at once on threads
-// (which Ipopt's MUMPS does not survive in one process), and a crash reported, not inherited.
+// A solve in a child process: the same answer as in this process, a crash or a hang reported,
+// not inherited. (Several at once: process_pool.test.cpp.)
 
 #include <catch2/catch.hpp>
-#include <collo/multistart.hpp>
+#include <chrono>
 #include <collo/solvers/ipopt.hpp>
 #include <collo/solvers/isolated.hpp>
 #include <cstdlib>
+#include <thread>
+
+#include <sys/wait.h>
 
 #include "../support/test_policies.hpp"
 
@@ -33,6 +36,27 @@ struct AbortingIntegrator {
   }
 };
 
+/// x'' = u, but the solve hangs as soon as the solver tries a control above 0.1.
+struct HangingIntegrator {
+  static constexpr int nx = 2, nu = 1;
+  template <class T>
+  void dynamics(const collo::Vector<T, 2>& x, const collo::Vector<T, 1>& u,
+                collo::Vector<T, 2>& xdot) const {
+    if (collo::value(u[0]) > 0.1) std::this_thread::sleep_for(std::chrono::hours(1));
+    xdot[0] = x[1];
+    xdot[1] = u[0];
+  }
+};
+
+template <class Policy>
+collo::OptimalControlProblem<Policy> trap() {
+  collo::OptimalControlProblem problem(Policy{}, collo::radau_iia(2), collo::Mesh::fixed(5, 2.0));
+  problem.fix_initial_state(Eigen::Vector2d(0, 0));
+  problem.fix_final_state(Eigen::Vector2d(1, 0));
+  problem.add_cost(collo::ControlEffort(1.0));
+  return problem;
+}
+
 }  // namespace
 
 TEST_CASE("an isolated solve returns what an ordinary solve returns", "[solvers][isolated]") {
@@ -49,29 +73,23 @@ TEST_CASE("an isolated solve returns what an ordinary solve returns", "[solvers]
   CHECK(there.x.rows() == here.x.rows());
 }
 
-TEST_CASE("isolated solves run at once on several threads", "[solvers][isolated]") {
-  const auto results = collo::run_restarts(4, 7, 2, [](int i, std::uint64_t) {
-    return collo::solve_isolated(rest_to_rest(1.0 + i), collo::IpoptOptions{});
-  });
-  REQUIRE(results.size() == 4);
-  for (int i = 0; i < 4; ++i) {
-    REQUIRE(results[i].ok());
-    const collo::Solution& s = *results[i].value;
-    CHECK(s.success());
-    // Cost 12 d^2 / T^3 for distance d.
-    CHECK(s.objective == Approx(12.0 * (1.0 + i) * (1.0 + i) / 8.0).epsilon(1e-8));
-  }
-}
-
 TEST_CASE("a solve that crashes is reported with its signal", "[solvers][isolated]") {
-  collo::OptimalControlProblem problem(AbortingIntegrator{}, collo::radau_iia(2),
-                                       collo::Mesh::fixed(5, 2.0));
-  problem.fix_initial_state(Eigen::Vector2d(0, 0));
-  problem.fix_final_state(Eigen::Vector2d(1, 0));
-  problem.add_cost(collo::ControlEffort(1.0));
-  const collo::Solution s = collo::solve_isolated(problem, collo::IpoptOptions{});
+  const collo::Solution s =
+      collo::solve_isolated(trap<AbortingIntegrator>(), collo::IpoptOptions{});
   CHECK_FALSE(s.success());
   CHECK(s.status == collo::SolveStatus::error);
   CHECK(s.solver_status == "Solver_Process_Died");
-  CHECK_THAT(s.message, Catch::Contains("signal 6"));
+  CHECK_THAT(s.message, Catch::Contains("signal 6 (SIGABRT)"));
+}
+
+TEST_CASE("a solve that hangs is killed at its wall-clock limit", "[solvers][isolated]") {
+  const collo::Solution s = collo::solve_isolated(trap<HangingIntegrator>(), collo::IpoptOptions{},
+                                                  {.wall_seconds = 1.0});
+  CHECK_FALSE(s.success());
+  CHECK(s.status == collo::SolveStatus::time_limit);
+  CHECK(s.solver_status == "Wall_Clock_Limit_Exceeded");
+  CHECK_THAT(s.message,
+             Catch::Contains("wall-clock limit of 1 s") && Catch::Contains("killed (SIGKILL)"));
+  int status = 0;
+  CHECK((::waitpid(-1, &status, WNOHANG) == -1 && errno == ECHILD));  // reaped
 }
