@@ -50,7 +50,8 @@ if(TARGET collo::ipopt)
     examples/baleka_locomotion.test.cpp examples/baleka_nlp.test.cpp
     LIBRARIES baleka_problem collo::ipopt)
   collo_add_test(NAME solvers SOURCES solvers/double_integrator.test.cpp solvers/coupling.test.cpp
-    solvers/isolated.test.cpp solvers/process_pool.test.cpp transcription/variables.test.cpp
+    solvers/isolated.test.cpp solvers/process_pool.test.cpp solvers/numerical_faults.test.cpp
+    transcription/variables.test.cpp
     contact/penalty.test.cpp
     LIBRARIES collo::ipopt)
   collo_add_test(NAME examples SOURCES examples/cartpole.test.cpp examples/cartpendulum.test.cpp

@@ -129,17 +129,32 @@ class IpoptAdapter final : public Ipopt::TNLP {
     if (init_x) std::memcpy(x, nlp_.initial_guess().data(), sizeof(double) * n);
     return true;
   }
+  // Every evaluation is checked for NaN and Inf: one that has any returns false, which Ipopt
+  // takes as an evaluation error (at a trial point it cuts the step back; elsewhere it stops),
+  // and the first is recorded in words for the result's message.
   bool eval_f(Ipopt::Index, const Ipopt::Number* x, bool, Ipopt::Number& f) override {
     f = nlp_.objective(x);
-    return std::isfinite(f);
+    if (std::isfinite(f)) return true;
+    note_invalid([&] { return "the objective is " + number(f); });
+    return false;
   }
-  bool eval_grad_f(Ipopt::Index, const Ipopt::Number* x, bool, Ipopt::Number* grad) override {
+  bool eval_grad_f(Ipopt::Index n, const Ipopt::Number* x, bool, Ipopt::Number* grad) override {
     nlp_.gradient(x, grad);
-    return true;
+    const int i = first_not_finite(grad, n);
+    if (i < 0) return true;
+    note_invalid([&] {
+      return "the objective's gradient is " + number(grad[i]) + " for variable " +
+             std::to_string(i);
+    });
+    return false;
   }
-  bool eval_g(Ipopt::Index, const Ipopt::Number* x, bool, Ipopt::Index, Ipopt::Number* g) override {
+  bool eval_g(Ipopt::Index, const Ipopt::Number* x, bool, Ipopt::Index m,
+              Ipopt::Number* g) override {
     nlp_.constraint_values(x, g);
-    return true;
+    const int i = first_not_finite(g, m);
+    if (i < 0) return true;
+    note_invalid([&] { return nlp_.describe_row(i) + " is " + number(g[i]); });
+    return false;
   }
   bool eval_jac_g(Ipopt::Index, const Ipopt::Number* x, bool, Ipopt::Index, Ipopt::Index,
                   Ipopt::Index* rows, Ipopt::Index* cols, Ipopt::Number* values) override {
@@ -149,6 +164,15 @@ class IpoptAdapter final : public Ipopt::TNLP {
       std::copy(p.cols.begin(), p.cols.end(), cols);
     } else {
       nlp_.jacobian_values(x, values);
+      const auto& p = nlp_.jacobian_pattern();
+      const int e = first_not_finite(values, static_cast<int>(p.size()));
+      if (e >= 0) {
+        note_invalid([&] {
+          return "the Jacobian of " + nlp_.describe_row(p.rows[e]) + " is " + number(values[e]) +
+                 " for variable " + std::to_string(p.cols[e]);
+        });
+        return false;
+      }
     }
     return true;
   }
@@ -161,6 +185,15 @@ class IpoptAdapter final : public Ipopt::TNLP {
       std::copy(p.cols.begin(), p.cols.end(), cols);
     } else {
       nlp_.hessian_values(x, sigma, lambda, values);
+      const auto& p = nlp_.hessian_pattern();
+      const int e = first_not_finite(values, static_cast<int>(p.size()));
+      if (e >= 0) {
+        note_invalid([&] {
+          return "the Hessian of the Lagrangian is " + number(values[e]) + " for variables " +
+                 std::to_string(p.rows[e]) + " and " + std::to_string(p.cols[e]);
+        });
+        return false;
+      }
     }
     return true;
   }
@@ -175,10 +208,47 @@ class IpoptAdapter final : public Ipopt::TNLP {
 
   Eigen::VectorXd primal, multipliers;
   double objective = std::numeric_limits<double>::quiet_NaN();
+  long invalid_evaluations = 0;  ///< evaluations that gave NaN or Inf
+  std::string first_invalid;     ///< the first of them, in words
 
  private:
+  static int first_not_finite(const double* v, int n) {
+    for (int i = 0; i < n; ++i)
+      if (!std::isfinite(v[i])) return i;
+    return -1;
+  }
+  static std::string number(double v) { return std::isnan(v) ? "nan" : v > 0 ? "inf" : "-inf"; }
+  template <class Describe>
+  void note_invalid(Describe&& describe) {
+    if (invalid_evaluations++ == 0) first_invalid = describe();
+  }
+
   nlp::SparseNlp& nlp_;
 };
+
+/// The message of a failed solve: non-finite evaluations, infeasibility, and the largest
+/// violation at the last iterate (empty for a success).
+inline std::string failure_message(const nlp::SparseNlp& nlp, Ipopt::ApplicationReturnStatus status,
+                                   const IpoptAdapter& adapter) {
+  if (status == Ipopt::Solve_Succeeded || status == Ipopt::Solved_To_Acceptable_Level) return "";
+  std::string message;
+  const auto add = [&](const std::string& part) {
+    if (!message.empty()) message += "; ";
+    message += part;
+  };
+  if (adapter.invalid_evaluations > 0)
+    add("the model was not finite at " + std::to_string(adapter.invalid_evaluations) +
+        " evaluation(s) (the first: " + adapter.first_invalid +
+        "), each reported to Ipopt as an evaluation error");
+  if (status == Ipopt::Infeasible_Problem_Detected)
+    add("Ipopt converged to a point of local infeasibility: the dynamics, constraints and bounds "
+        "(boundary conditions included) cannot all be met from here");
+  if (adapter.primal.size() == nlp.variables()) {
+    const std::string worst = describe_worst_violation(nlp, adapter.primal, 1e-6);
+    if (!worst.empty()) add("largest violation at the last iterate: " + worst);
+  }
+  return message;
+}
 
 }  // namespace detail
 
@@ -237,6 +307,7 @@ inline NlpResult solve_nlp(nlp::SparseNlp& nlp, const IpoptOptions& options) {
   result.primal = adapter->primal;
   result.constraint_multipliers = adapter->multipliers;
   result.objective = adapter->objective;
+  result.message = detail::failure_message(nlp, status, *adapter);
   return result;
 }
 
