@@ -349,7 +349,15 @@ void add_locomotion(CLI::App& app, LocomotionCommand& l, Common& c) {
       ->check(CLI::PositiveNumber);
   sub->add_option("--seeds", pipe.seeds, "seeded restarts")->capture_default_str();
   sub->add_option("--seed", pipe.seed, "base seed of the restarts")->capture_default_str();
-  sub->add_option("--threads", pipe.threads, "restart threads")->capture_default_str();
+  sub->add_option("--parallel,--threads", pipe.parallel,
+                  "restarts and search setups solved at once, each in its own process")
+      ->capture_default_str()
+      ->check(CLI::PositiveNumber);
+  sub->add_option("--restart-timeout", pipe.restart_timeout,
+                  "wall-clock limit of each restart and search setup [s]; one past it is killed "
+                  "and reported, the others go on")
+      ->capture_default_str()
+      ->check(CLI::PositiveNumber);
   sub->add_option("--seed-fraction", pipe.seed_fraction,
                   "restart perturbation, a fraction of each state's range")
       ->capture_default_str();

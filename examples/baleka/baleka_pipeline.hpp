@@ -75,10 +75,16 @@ struct PipelineOptions {
   /// setups that converge take 60-118 iterations; those with TT >= 1 s ran into a 60 s limit
   /// after 91-114 without converging, so 40 s loses none that converges.
   double search_max_seconds = 40;
-  int nodes = 50;               ///< N of the Radau-2 gait
-  int seeds = 2;                ///< seeded restarts around the transferred gait
-  std::uint64_t seed = 1;       ///< base seed of the restarts
-  int threads = 2;              ///< restart threads
+  int nodes = 50;          ///< N of the Radau-2 gait
+  int seeds = 2;           ///< seeded restarts around the transferred gait
+  std::uint64_t seed = 1;  ///< base seed of the restarts
+  /// Restarts (and search setups) solved at once, each in its own process (collo::run_isolated).
+  int parallel = 2;
+  /// Wall-clock limit of each restart and each search setup [s]: one past it is killed, reported
+  /// and left out; the others go on. At 1.5 m/s a restart takes 2-20 s and a search setup up to
+  /// about 150 s, so 30 minutes only ends a hang (and a run stays reproducible while it does not
+  /// fire: docs/reliability-isolation.md).
+  double restart_timeout = 1800;
   double seed_fraction = 0.05;  ///< perturbation, a fraction of each state's range
   std::string selection = "weighted:A=1,B=1,D=1,G=1";
   bool acceleration_phase = true;  ///< solve the acceleration
@@ -171,6 +177,11 @@ inline PipelineResult run_pipeline(const PipelineOptions& options, std::ostream&
   COLLO_CHECK(o.nodes >= 2 && o.search_nodes >= 2,
               "N is " << std::min(o.nodes, o.search_nodes) << " (expected N >= 2)");
   COLLO_CHECK(o.seeds >= 0, "seeds is " << o.seeds << " (expected >= 0)");
+  COLLO_CHECK(o.parallel >= 1, "parallel is " << o.parallel << " (expected >= 1)");
+  COLLO_CHECK(o.restart_timeout > 0,
+              "restart timeout is " << o.restart_timeout << " s (expected > 0)");
+  const collo::IsolationOptions isolation{.parallel = o.parallel,
+                                          .wall_seconds = o.restart_timeout};
   COLLO_CHECK(o.acceleration.strides >= 0,
               "acceleration strides is " << o.acceleration.strides << " (expected >= 0)");
   COLLO_CHECK(o.rate_hz > 0, "export rate is " << o.rate_hz << " Hz (expected > 0)");
@@ -205,7 +216,8 @@ inline PipelineResult run_pipeline(const PipelineOptions& options, std::ostream&
       {"search_max_iterations", o.search_max_iterations},
       {"search_max_seconds", o.search_max_seconds},
       {"seeds", o.seeds},
-      {"threads", o.threads},
+      {"parallel", o.parallel},
+      {"restart_timeout", o.restart_timeout},
       {"seed_fraction", o.seed_fraction},
       {"max_iterations", o.max_iterations},
       {"feasibility_max_iterations",
@@ -231,7 +243,7 @@ inline PipelineResult run_pipeline(const PipelineOptions& options, std::ostream&
     search_ipopt.max_iter = std::min(o.search_max_iterations, o.max_iterations);
     search_ipopt.max_cpu_time = std::min(o.search_max_seconds, search_ipopt.max_cpu_time);
     std::vector<Candidate> found =
-        search_contact_order(o.speed, o.search_nodes, o.nodes, search_ipopt, ipopt, say, o.threads,
+        search_contact_order(o.speed, o.search_nodes, o.nodes, search_ipopt, ipopt, say, isolation,
                              o.parameters, o.touchdown);
     // Algorithms 1-3 are the dissertation's own tuned result of its search (5.3.1: "the setup
     // parameters were tuned ..., including the contact order"), so their gait is ranked with the
@@ -301,33 +313,40 @@ inline PipelineResult run_pipeline(const PipelineOptions& options, std::ostream&
   }
   std::vector<Candidate> candidates{transfer};
   if (o.seeds > 0) {
+    char limit[32];
+    std::snprintf(limit, sizeof limit, "%g s", o.restart_timeout);
     say("seeded restarts: " + std::to_string(o.seeds) + " from base seed " +
-        std::to_string(o.seed) + " on " + std::to_string(o.threads) + " threads");
-    auto restarts = collo::run_restarts(o.seeds, o.seed, o.threads, [&](int i, std::uint64_t s) {
-      const collo::Solution guess =
-          perturbed_guess(transfer.result.final, gait, o.seed_fraction, s);
-      GaitOptions isolated = gait;
-      isolated.isolated = true;  // one process per restart: MUMPS is not thread-safe
-      Candidate c = run_candidate("seed " + std::to_string(i + 1), isolated, ipopt, &guess);
-      say("restart " + std::to_string(i + 1) + " (seed " + std::to_string(s) +
-          "): " + stage_summary(c.result));
-      return c;
-    });
+        std::to_string(o.seed) + ", " + std::to_string(o.parallel) +
+        " at once, each in its own process (wall-clock limit " + limit + " each)");
+    // Each restart's two stages run in a child process (MUMPS is not thread-safe; a restart that
+    // crashes or hangs is reported and the others go on); the Candidates are built here.
+    std::vector<std::optional<Candidate>> restarts(o.seeds);
     nlohmann::json jr = nlohmann::json::array();
-    for (auto& r : restarts) {
-      nlohmann::json entry = {{"restart", r.index + 1}, {"seed", r.seed}};
-      if (!r.ok()) {
-        say("restart " + std::to_string(r.index + 1) + " failed: " + r.error);
-        entry["error"] = r.error;
-      } else {
-        entry["stages"] = stages_json(r.value->result);
-        if (r.value->ok()) {
-          entry["metrics"] = metrics_json(r.value->metrics);
-          candidates.push_back(std::move(*r.value));
-        }
-      }
-      jr.push_back(entry);
-    }
+    for (int i = 0; i < o.seeds; ++i) jr.push_back({{"restart", i + 1}});
+    collo::run_isolated(
+        o.seeds, o.seed, isolation,
+        [&](int, std::uint64_t s) {
+          const collo::Solution guess =
+              perturbed_guess(transfer.result.final, gait, o.seed_fraction, s);
+          return solve_gait(gait, ipopt, &guess);
+        },
+        [&](const collo::IsolatedResult<StagedResult>& r) {
+          const std::string name = "restart " + std::to_string(r.index + 1);
+          nlohmann::json& entry = jr[r.index];
+          entry["seed"] = r.seed;
+          if (!r.ok()) {
+            say(name + " (seed " + std::to_string(r.seed) + ") failed: " + r.error);
+            entry["error"] = r.error;
+            entry["cause"] = collo::to_string(r.status);
+            return;
+          }
+          restarts[r.index] = candidate_of("seed " + std::to_string(r.index + 1), gait, *r.value);
+          say(name + " (seed " + std::to_string(r.seed) + "): " + stage_summary(*r.value));
+          entry["stages"] = stages_json(*r.value);
+          if (restarts[r.index]->ok()) entry["metrics"] = metrics_json(restarts[r.index]->metrics);
+        });
+    for (std::optional<Candidate>& c : restarts)
+      if (c && c->ok()) candidates.push_back(std::move(*c));
     j["restarts"] = jr;
   }
   std::vector<Metrics> rows;

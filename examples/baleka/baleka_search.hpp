@@ -4,9 +4,9 @@
 // setups, each order transferred to the Radau-2 gait of algorithms 1-3 and judged by it, and the
 // seeded restarts around a solved gait.
 
+#include <collo/isolation/process_pool.hpp>
 #include <collo/multistart.hpp>
 #include <functional>
-#include <mutex>
 
 #include "baleka_gait.hpp"
 #include "baleka_metrics.hpp"
@@ -26,91 +26,130 @@ struct Candidate {
   bool ok() const { return result.final.success(); }
 };
 
-inline Candidate run_candidate(std::string label, const GaitOptions& o,
-                               const collo::IpoptOptions& ipopt,
-                               const collo::Solution* guess = nullptr) {
-  Candidate c{std::move(label), o, solve_gait(o, ipopt, guess), {}};
+/// The Candidate of a gait whose stages were solved (here or in a child process): its metrics
+/// come from result.final when it has a trajectory.
+inline Candidate candidate_of(std::string label, const GaitOptions& o, StagedResult result) {
+  Candidate c{std::move(label), o, std::move(result), {}};
   if (c.result.final.primal.size() > 0 && c.result.final.t.size() > 1)
     c.metrics = metrics_of(detail::gait_model(o), c.result.final);
   return c;
 }
 
-/// One search setup. Stage 1 (J_GP, Backward Euler with the setup's TT and knee limit) has no
-/// contact order: the complementarity of eqs. 23-26 finds one. Stage 2 (J_T) is the Radau-2 gait
-/// of algorithms 1-3's setup (`radau`) with that order transferred to its N, so the metrics that
-/// rank the setups are those of the gait that is used. Two second stages that keep the search's
-/// BWE mesh did not converge on the 1.5 m/s setups: with complementarity it crawled
-/// (Maximum_Iterations_Exceeded at 500 iterations), with the order as smooth constraints it ran
-/// 1000 iterations (150 s) without converging (docs/baleka.md).
-inline Candidate search_candidate(std::string label, const GaitOptions& o, GaitOptions radau,
-                                  const collo::IpoptOptions& search_ipopt,
-                                  const collo::IpoptOptions& ipopt) {
+inline Candidate run_candidate(std::string label, const GaitOptions& o,
+                               const collo::IpoptOptions& ipopt,
+                               const collo::Solution* guess = nullptr) {
+  return candidate_of(std::move(label), o, solve_gait(o, ipopt, guess));
+}
+
+/// The Radau-2 gait of a search setup with the contact order its BWE stage found.
+inline GaitOptions transferred(const GaitOptions& o, GaitOptions radau,
+                               const collo::Solution& search) {
   const Model model = detail::gait_model(o);
-  Candidate c{std::move(label), o, {}, {}};
-  const collo::Solution& search = c.result.penalty;
-  c.result.penalty = solve_stage(make_gait(model, o, Cost::penalty),
-                                 with_barrier(search_ipopt, Barrier::adaptive), o.isolated);
-  if (!search.success()) {
-    // No order to transfer: the Radau-2 gait is not run (reported as such, not as a copy of the
-    // BWE stage, whose time would then count twice).
-    c.result.final.status = search.status;
-    c.result.final.solver_status = "not_run";
-    c.result.final.message = "the BWE stage ended with " + search.solver_status;
-    return c;
-  }
   radau.problem.schedule_a = transfer_schedule(contact_of(model, search, 0), radau.problem.nodes);
   radau.problem.schedule_b = transfer_schedule(contact_of(model, search, 1), radau.problem.nodes);
   radau.isolated = o.isolated;
-  c.options = radau;
-  c.result.final = solve_gait(radau, ipopt).final;
-  if (c.result.final.success()) c.metrics = metrics_of(detail::gait_model(radau), c.result.final);
+  return radau;
+}
+
+/// One search setup's two stages. Stage 1 (J_GP, Backward Euler with the setup's TT and knee
+/// limit) has no contact order: the complementarity of eqs. 23-26 finds one. Stage 2 (J_T) is the
+/// Radau-2 gait of algorithms 1-3's setup (`radau`) with that order transferred to its N, so the
+/// metrics that rank the setups are those of the gait that is used. Two second stages that keep
+/// the search's BWE mesh did not converge on the 1.5 m/s setups: with complementarity it crawled
+/// (Maximum_Iterations_Exceeded at 500 iterations), with the order as smooth constraints it ran
+/// 1000 iterations (150 s) without converging (docs/baleka.md).
+inline StagedResult solve_search_setup(const GaitOptions& o, const GaitOptions& radau,
+                                       const collo::IpoptOptions& search_ipopt,
+                                       const collo::IpoptOptions& ipopt) {
+  StagedResult r;
+  r.penalty = solve_stage(make_gait(detail::gait_model(o), o, Cost::penalty),
+                          with_barrier(search_ipopt, Barrier::adaptive), o.isolated);
+  if (!r.penalty.success()) {
+    // No order to transfer: the Radau-2 gait is not run (reported as such, not as a copy of the
+    // BWE stage, whose time would then count twice).
+    r.final.status = r.penalty.status;
+    r.final.solver_status = "not_run";
+    r.final.message = "the BWE stage ended with " + r.penalty.solver_status;
+    return r;
+  }
+  r.final = solve_gait(transferred(o, radau, r.penalty), ipopt).final;
+  return r;
+}
+
+/// The Candidate of a search setup from its two stages: the Radau-2 gait's options (with the
+/// transferred order) when the BWE stage found one, and its metrics when it succeeded.
+inline Candidate search_candidate_of(std::string label, const GaitOptions& o,
+                                     const GaitOptions& radau, StagedResult r) {
+  Candidate c{std::move(label), o, std::move(r), {}};
+  if (!c.result.penalty.success()) return c;
+  c.options = transferred(o, radau, c.result.penalty);
+  if (c.result.final.success())
+    c.metrics = metrics_of(detail::gait_model(c.options), c.result.final);
+  return c;
+}
+
+inline Candidate search_candidate(std::string label, const GaitOptions& o, GaitOptions radau,
+                                  const collo::IpoptOptions& search_ipopt,
+                                  const collo::IpoptOptions& ipopt) {
+  return search_candidate_of(std::move(label), o, radau,
+                             solve_search_setup(o, radau, search_ipopt, ipopt));
+}
+
+/// A Candidate for an isolated solve that gave no result (its process crashed, exited or ran
+/// past its limit): `what` is printed and recorded.
+inline Candidate failed_candidate(std::string label, const GaitOptions& o,
+                                  const std::string& cause) {
+  Candidate c{std::move(label), o, {}, {}};
+  c.result.final.status = collo::SolveStatus::error;
+  c.result.final.solver_status = "error";
+  c.result.final.message = cause;
   return c;
 }
 
 /// Contact-order search (3.3, 5.3.1): Backward Euler, N nodes (100), h in [0.5, 1.0], no contact
-/// order, over table 4's setups, `threads` at a time (then each solve runs in its own process,
-/// as MUMPS is not thread-safe). The candidates come back in table 4's order.
+/// order, over table 4's setups, each setup's two stages in a child process, `isolation.parallel`
+/// at a time (MUMPS is not thread-safe, and a setup that crashes or hangs takes no other down). The
+/// candidates come back in table 4's order.
 inline std::vector<Candidate> search_contact_order(double speed, int nodes, int radau_nodes,
                                                    const collo::IpoptOptions& search_ipopt,
                                                    const collo::IpoptOptions& ipopt,
-                                                   const Progress& progress, int threads = 1,
+                                                   const Progress& progress,
+                                                   const collo::IsolationOptions& isolation = {},
                                                    const Parameters& parameters = {},
                                                    const TouchdownLimits& touchdown = {}) {
   const std::vector<SearchSetup> setups = table4_setups(speed);
   const int count = static_cast<int>(setups.size());
-  std::mutex progress_mutex;
-  auto results = collo::run_restarts(count, 0, threads, [&](int i, std::uint64_t) {
-    GaitOptions o = gait_setup(speed, nodes, setups[i]);
-    o.parameters = parameters;
-    o.isolated = threads > 1;
+  std::vector<GaitOptions> bwe(count), radau(count);
+  std::vector<std::string> labels(count);
+  for (int i = 0; i < count; ++i) {
+    bwe[i] = gait_setup(speed, nodes, setups[i]);
+    bwe[i].parameters = parameters;
+    radau[i] = gait_setup(speed, radau_nodes);
+    radau[i].parameters = parameters;
+    radau[i].problem.touchdown = touchdown;
     char label[128];
     std::snprintf(label, sizeof label,
                   "search %d/%d: bwe N = %d, TT %.2f s, knees <= %.0f deg, then radau2 N = %d",
-                  i + 1, count, nodes, o.problem.duration, o.knee_max_deg, radau_nodes);
-    GaitOptions radau = gait_setup(speed, radau_nodes);
-    radau.parameters = parameters;
-    radau.problem.touchdown = touchdown;
-    Candidate c = search_candidate(label, o, radau, search_ipopt, ipopt);
-    if (progress) {
-      const std::lock_guard<std::mutex> lock(progress_mutex);
-      progress(std::string(label) + ": " + stage_summary(c.result));
-    }
-    return c;
-  });
-  std::vector<Candidate> out;
-  for (auto& r : results) {
-    if (r.value) {
-      out.push_back(std::move(*r.value));
-      continue;
-    }
-    Candidate failed;
-    failed.label = "search " + std::to_string(r.index + 1) + ": " + r.error;
-    failed.result.final.status = collo::SolveStatus::error;
-    failed.result.final.solver_status = "error";
-    failed.result.final.message = r.error;
-    if (progress) progress(failed.label);
-    out.push_back(std::move(failed));
+                  i + 1, count, nodes, bwe[i].problem.duration, bwe[i].knee_max_deg, radau_nodes);
+    labels[i] = label;
   }
+  std::vector<Candidate> out(count);
+  collo::run_isolated(
+      count, 0, isolation,
+      [&](int i, std::uint64_t) {
+        return solve_search_setup(bwe[i], radau[i], search_ipopt, ipopt);
+      },
+      [&](const collo::IsolatedResult<StagedResult>& r) {
+        const int i = r.index;
+        if (r.ok()) {
+          out[i] = search_candidate_of(labels[i], bwe[i], radau[i], *r.value);
+          if (progress) progress(labels[i] + ": " + stage_summary(out[i].result));
+        } else {
+          out[i] =
+              failed_candidate("search " + std::to_string(i + 1) + ": " + r.error, bwe[i], r.error);
+          if (progress) progress(labels[i] + ": failed: " + r.error);
+        }
+      });
   return out;
 }
 

@@ -11,6 +11,7 @@
 #include <algorithm>
 #include <optional>
 
+#include <collo/isolation/wire.hpp>
 #include <collo/solvers/ipopt.hpp>
 #include <collo/solvers/isolated.hpp>
 
@@ -47,6 +48,23 @@ struct StagedResult {
   collo::Solution penalty;  ///< stage 1: J_GP only (a transition's feasibility stage: no cost)
   collo::Solution final;    ///< stage 2: J_GP + J_T, warm-started from stage 1
 };
+
+}  // namespace baleka
+
+/// A StagedResult through a child process's pipe (collo::run_isolated).
+template <>
+struct collo::wire::Codec<baleka::StagedResult> {
+  static void write(Writer& w, const baleka::StagedResult& r) {
+    w.put(r.penalty);
+    w.put(r.final);
+  }
+  static void read(Reader& in, baleka::StagedResult& r) {
+    in.get(r.penalty);
+    in.get(r.final);
+  }
+};
+
+namespace baleka {
 
 /// The Solution of a stage that was not run.
 inline collo::Solution skipped_stage() {
