@@ -96,6 +96,10 @@ if(TARGET baleka)
     COMMAND ${bk} pipeline --out ${CMAKE_CURRENT_SOURCE_DIR})
   collo_add_cli_test(NAME baleka-bad-selection EXIT 2 MATCH "unknown category 'Z'"
     COMMAND ${bk} pipeline --select Z)
+  collo_add_cli_test(NAME baleka-bad-restart-timeout EXIT 2 MATCH "--restart-timeout: Value 0"
+    COMMAND ${bk} pipeline --restart-timeout 0)
+  collo_add_cli_test(NAME baleka-bad-parallel EXIT 2 MATCH "--parallel: Value 0"
+    COMMAND ${bk} pipeline --threads 0)
   collo_add_cli_test(NAME baleka-topspeed-bad-step EXIT 2 MATCH "topspeed needs --start, --step and --resolution > 0"
     COMMAND ${bk} topspeed --step 0)
   collo_add_cli_test(NAME baleka-negative-accel-strides EXIT 2 MATCH "acceleration strides is -1 \\(expected >= 0\\)"

@@ -15,6 +15,7 @@
 #include <cstring>
 #include <fstream>
 #include <mutex>
+#include <optional>
 #include <thread>
 
 #include <poll.h>
@@ -349,4 +350,34 @@ TEST_CASE("a child's crash handlers are the default ones unless kept",
   CHECK(reset[0].signal == SIGABRT);
   CHECK(kept[0].status == collo::IsolatedStatus::exited);
   CHECK(kept[0].exit_code == 42);
+}
+
+TEST_CASE("a thread started between forks stops the pool, and its children are reaped",
+          "[solvers][isolated][pool]") {
+  // on_done starts a thread after the first child ends: the next fork is refused (collo::Error)
+  // and the child still running is killed and reaped before the error leaves run_isolated.
+  std::mutex m;
+  std::condition_variable cv;
+  bool release = false;
+  std::optional<std::thread> other;
+  const auto f = [](int i, std::uint64_t) {
+    if (i == 1) std::this_thread::sleep_for(std::chrono::seconds(120));
+    return i;
+  };
+  CHECK_THROWS_WITH(collo::run_isolated(3, 1, {.parallel = 2}, f,
+                                        [&](const collo::IsolatedResult<int>&) {
+                                          if (!other)
+                                            other.emplace([&] {
+                                              std::unique_lock lock(m);
+                                              cv.wait(lock, [&] { return release; });
+                                            });
+                                        }),
+                    Contains("threads (expected 1"));
+  {
+    std::lock_guard lock(m);
+    release = true;
+  }
+  cv.notify_all();
+  other->join();
+  CHECK(no_children_left());
 }

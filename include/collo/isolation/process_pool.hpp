@@ -404,7 +404,6 @@ requires(!std::is_same_v<std::remove_cvref_t<Done>, std::source_location>) auto 
   }
   return results;
 #else
-  require_single_thread("collo::run_isolated", where);
   int parallel = options.parallel > 0
                      ? options.parallel
                      : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
@@ -417,6 +416,9 @@ requires(!std::is_same_v<std::remove_cvref_t<Done>, std::source_location>) auto 
   live.reserve(parallel);
   int next = 0;
   const auto launch = [&](int index) {
+    // Before every fork, not only the first: an on_done that started a thread would make the
+    // next child unsafe.
+    require_single_thread("collo::run_isolated", where);
     int fds[2];
     if (::pipe(fds) != 0) {
       results[index].status = IsolatedStatus::not_started;
