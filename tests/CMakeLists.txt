@@ -52,7 +52,9 @@ if(TARGET collo::ipopt)
     examples/baleka_input.test.cpp
     LIBRARIES baleka_problem collo::ipopt)
   collo_add_test(NAME solvers SOURCES solvers/double_integrator.test.cpp solvers/coupling.test.cpp
-    solvers/isolated.test.cpp transcription/variables.test.cpp contact/penalty.test.cpp
+    solvers/isolated.test.cpp solvers/process_pool.test.cpp solvers/numerical_faults.test.cpp
+    transcription/variables.test.cpp
+    contact/penalty.test.cpp
     LIBRARIES collo::ipopt)
   collo_add_test(NAME examples SOURCES examples/cartpole.test.cpp examples/cartpendulum.test.cpp
     LIBRARIES collo::ipopt $<TARGET_NAME_IF_EXISTS:collo::nlopt>)
@@ -110,6 +112,10 @@ if(TARGET baleka)
     COMMAND ${bk} pipeline --out ${CMAKE_CURRENT_SOURCE_DIR})
   collo_add_cli_test(NAME baleka-bad-selection EXIT 2 MATCH "unknown category 'Z'"
     COMMAND ${bk} pipeline --select Z)
+  collo_add_cli_test(NAME baleka-bad-restart-timeout EXIT 2 MATCH "--restart-timeout: Value 0"
+    COMMAND ${bk} pipeline --restart-timeout 0)
+  collo_add_cli_test(NAME baleka-bad-parallel EXIT 2 MATCH "--parallel: Value 0"
+    COMMAND ${bk} pipeline --threads 0)
   collo_add_cli_test(NAME baleka-topspeed-bad-step EXIT 2 MATCH "--step is 0 m/s \\(expected > 0"
     COMMAND ${bk} topspeed --step 0)
   collo_add_cli_test(NAME baleka-negative-accel-strides EXIT 2 MATCH "--accel-strides is -1 \\(expected 0 .. 17 for --accel-nodes 50"
@@ -185,8 +191,8 @@ if(TARGET baleka)
     COMMAND ${bk} pipeline --speed 0)
   collo_add_cli_test(NAME baleka-pipeline-negative-seeds EXIT 2
     MATCH "--seeds is -1 \\(expected 0 .. 1000\\)" COMMAND ${bk} pipeline --seeds -1)
-  collo_add_cli_test(NAME baleka-pipeline-zero-threads EXIT 2
-    MATCH "--threads is 0 \\(expected 1 .. 256\\)" COMMAND ${bk} pipeline --threads 0)
+  collo_add_cli_test(NAME baleka-pipeline-too-parallel EXIT 2
+    MATCH "--parallel is 300 \\(expected 1 .. 256\\)" COMMAND ${bk} pipeline --threads 300)
   collo_add_cli_test(NAME baleka-pipeline-negative-seed EXIT 2 MATCH "--seed"
     COMMAND ${bk} pipeline --seed -1)
   collo_add_cli_test(NAME baleka-pipeline-seed-fraction EXIT 2

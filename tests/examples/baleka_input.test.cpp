@@ -144,8 +144,11 @@ TEST_CASE("Baleka pipeline options: refused before the output directory or any s
                        MessageContains("--speed is 0 m/s (expected > 0"));
   CHECK_THROWS_MATCHES(pipeline_with([](auto& o) { o.search_nodes = 1; }).check(), collo::Error,
                        MessageContains("--search-nodes is 1"));
-  CHECK_THROWS_MATCHES(pipeline_with([](auto& o) { o.threads = 0; }).check(), collo::Error,
-                       MessageContains("--threads is 0 (expected 1 .. 256)"));
+  CHECK_THROWS_MATCHES(pipeline_with([](auto& o) { o.parallel = 0; }).check(), collo::Error,
+                       MessageContains("--parallel is 0 (expected 1 .. 256)"));
+  CHECK_THROWS_MATCHES(pipeline_with([](auto& o) { o.restart_timeout = std::nan(""); }).check(),
+                       collo::Error,
+                       MessageContains("--restart-timeout is nan s (expected > 0, finite)"));
   CHECK_THROWS_MATCHES(pipeline_with([](auto& o) { o.seed_fraction = -0.1; }).check(), collo::Error,
                        MessageContains("--seed-fraction is -0.1"));
   CHECK_THROWS_MATCHES(pipeline_with([](auto& o) { o.rate_hz = kNaN; }).check(), collo::Error,

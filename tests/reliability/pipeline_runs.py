@@ -220,7 +220,7 @@ def test_determinism(work):
     for label, threads in (("first", 1), ("second", 1), ("parallel", 2)):
         out = os.path.join(work, label)
         seconds = run(SMALL + ["--no-simulate", "--no-animation"] + RESTARTS +
-                      ["--threads", str(threads)], out)
+                      ["--parallel", str(threads)], out)
         with open(os.path.join(out, "commands.csv"), "rb") as f:
             results.append((label, threads, f.read(), objectives(read_summary(out))))
         print(f"{label}: {threads} at once, {seconds:.1f} s, {len(results[-1][3])} objectives")
