@@ -45,6 +45,10 @@ collo_add_test(NAME transcription SOURCES transcription/derivatives.test.cpp
 collo_add_test(NAME contact SOURCES contact/complementarity.test.cpp)
 collo_add_test(NAME trajectory SOURCES trajectory/stitch.test.cpp trajectory/resample.test.cpp
   trajectory/multistart.test.cpp)
+# The programs' text parsers (examples/common, baleka's --select and CSV readers; fuzz/): pure
+# collo, no Ipopt or MuJoCo.
+collo_add_test(NAME parsers SOURCES parsers/parsers.test.cpp)
+target_include_directories(parsers PRIVATE ${PROJECT_SOURCE_DIR}/examples/baleka)
 if(TARGET collo::ipopt)
   collo_add_test(NAME baleka_tests SOURCES examples/baleka.test.cpp
     examples/baleka_locomotion.test.cpp examples/baleka_nlp.test.cpp

@@ -28,6 +28,7 @@
 #include <sstream>
 
 #include "../common/example_cli.hpp"
+#include "../common/ipopt_settings.hpp"
 #include "baleka_pipeline.hpp"
 #include "baleka_tasks.hpp"
 #include "baleka_topspeed.hpp"
@@ -215,25 +216,6 @@ void add_gait(CLI::App& app, GaitCommand& g, Common& c) {
                 "velocities (to compare with the dissertation)");
 }
 
-/// Ipopt options given as name=value: an integer, a number (with '.', 'e' or 'E') or a string.
-void apply_ipopt_settings(collo::IpoptOptions& ipopt, const std::vector<std::string>& settings) {
-  for (const std::string& setting : settings) {
-    const auto eq = setting.find('=');
-    COLLO_CHECK(eq != std::string::npos, "--ipopt '" << setting << "' (expected name=value)");
-    const std::string key = setting.substr(0, eq), val = setting.substr(eq + 1);
-    char* end = nullptr;
-    const double number = std::strtod(val.c_str(), &end);
-    if (end && *end == '\0' && !val.empty()) {
-      if (val.find_first_of(".eE") == std::string::npos)
-        ipopt.integer_options[key] = static_cast<int>(number);
-      else
-        ipopt.numeric_options[key] = number;
-    } else {
-      ipopt.string_options[key] = val;
-    }
-  }
-}
-
 int run_gait(GaitCommand& g, const Common& c) {
   baleka::GaitOptions& gait = g.gait;
   gait.parameters = c.parameters();
@@ -249,9 +231,9 @@ int run_gait(GaitCommand& g, const Common& c) {
   if (g.schedule == "dissertation")
     baleka::use_dissertation_order(gait, baleka::speed_class(gait.speed));
   collo::IpoptOptions ipopt = baleka::ipopt_options(g.max_iter, g.print_level);
-  apply_ipopt_settings(ipopt, g.ipopt);
+  examples::apply_ipopt_settings(ipopt, g.ipopt, "--ipopt");
   collo::IpoptOptions ipopt2 = ipopt;
-  apply_ipopt_settings(ipopt2, g.ipopt2);
+  examples::apply_ipopt_settings(ipopt2, g.ipopt2, "--ipopt2");
   const baleka::StagedResult r = baleka::solve_gait(gait, ipopt, nullptr, &ipopt2);
   std::printf("%s", baleka::stage_lines(r).c_str());
   std::printf("t[N] = %.4f s\n", r.final.final_time());

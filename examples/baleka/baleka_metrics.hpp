@@ -13,6 +13,7 @@
 #include <vector>
 
 #include "baleka_problem.hpp"
+#include "baleka_selection.hpp"
 
 namespace baleka {
 
@@ -288,50 +289,9 @@ inline double category_value(const Metrics& m, char category) {
     case 'H':
       return -m.nodes;
   }
-  COLLO_CHECK(false, "unknown category '" << category << "' (expected A-H)");
+  check_category(category);  // throws: not A-H
   return 0;
 }
-
-/// A selection rule: one category, or a weighted sum of the per-category ranks.
-struct Selection {
-  std::vector<std::pair<char, double>> weights;  ///< category, weight
-
-  /// "B" (one category) or "weighted:A=1,B=1,D=1,G=1".
-  static Selection parse(const std::string& text) {
-    Selection s;
-    if (text.size() == 1) {
-      (void)category_value(Metrics{}, text[0]);
-      s.weights.emplace_back(text[0], 1.0);
-      return s;
-    }
-    const std::string prefix = "weighted:";
-    COLLO_CHECK(text.rfind(prefix, 0) == 0,
-                "selection '" << text << "' (expected a category A-H or weighted:A=1,B=2,...)");
-    std::stringstream in(text.substr(prefix.size()));
-    std::string item;
-    while (std::getline(in, item, ',')) {
-      COLLO_CHECK(item.size() >= 3 && item[1] == '=',
-                  "selection item '" << item << "' (expected <category>=<weight>)");
-      (void)category_value(Metrics{}, item[0]);
-      char* end = nullptr;
-      const double w = std::strtod(item.c_str() + 2, &end);
-      COLLO_CHECK(end && *end == '\0' && std::isfinite(w) && w >= 0,
-                  "selection weight '" << item.substr(2) << "' (expected a number >= 0)");
-      s.weights.emplace_back(item[0], w);
-    }
-    COLLO_CHECK(!s.weights.empty(), "selection '" << text << "' names no category");
-    return s;
-  }
-  /// The default: the categories the dissertation weighs for its 1.5 and 4.0 m/s choices (5.3.1:
-  /// "best in Category A, B, D, and G"), equally.
-  static Selection standard() { return parse("weighted:A=1,B=1,D=1,G=1"); }
-  std::string describe() const {
-    std::ostringstream out;
-    for (std::size_t i = 0; i < weights.size(); ++i)
-      out << (i ? " + " : "") << weights[i].second << " x rank(" << weights[i].first << ")";
-    return out.str();
-  }
-};
 
 /// Index of the best row (lowest weighted rank sum; ties to the earlier row). Rank 1 is best in
 /// a category; equal values share a rank.

@@ -18,6 +18,7 @@
 #include <Eigen/LU>
 
 #include "baleka_csv.hpp"
+#include "baleka_sim_csv.hpp"
 #include "baleka_sim_mujoco.hpp"
 
 namespace baleka::sim {
@@ -25,92 +26,8 @@ namespace {
 
 constexpr double kControlPeriod = 1e-3;  ///< the robot's 1 kHz loop [s]
 
-const std::vector<std::string>& coordinate_names() {
-  static const std::vector<std::string> q = {"x_b",    "y_b",    "th_ULA", "th_LLA",
-                                             "th_URA", "th_LRA", "D_A",    "th_ULB",
-                                             "th_LLB", "th_URB", "th_LRB", "D_B"};
-  return q;
-}
-// The plan's 24 state columns (baleka_csv.hpp's state_names()).
-std::vector<std::string> state_columns() {
-  std::vector<std::string> names = coordinate_names();
-  for (const std::string& c : coordinate_names()) names.push_back("d" + c);
-  return names;
-}
 // The motors' coordinates in collo's q, in kMotorNames order.
 constexpr int kMotorCoordinate[4] = {2, 4, 7, 9};
-
-std::vector<std::string> split(const std::string& line) {
-  std::vector<std::string> fields;
-  std::string field;
-  std::istringstream s(line);
-  while (std::getline(s, field, ',')) fields.push_back(field);
-  if (!line.empty() && line.back() == ',') fields.emplace_back();
-  return fields;
-}
-
-/// A CSV table: the header, and per data line its fields and its line number.
-struct Table {
-  std::vector<std::string> header;
-  std::vector<std::vector<std::string>> rows;
-  std::vector<int> line;
-};
-
-Table read_table(const std::string& path, const char* what) {
-  std::ifstream in(path);
-  COLLO_CHECK(in.good(), what << " '" << path << "' cannot be opened");
-  Table table;
-  std::string text;
-  int number = 0;
-  while (std::getline(in, text)) {
-    ++number;
-    if (!text.empty() && text.back() == '\r') text.pop_back();
-    if (number == 1) {
-      table.header = split(text);
-      continue;
-    }
-    if (text.empty()) continue;
-    std::vector<std::string> fields = split(text);
-    COLLO_CHECK(fields.size() == table.header.size(),
-                what << " '" << path << "' line " << number << " has " << fields.size()
-                     << " fields (expected " << table.header.size()
-                     << " as in its header; truncated?)");
-    table.rows.push_back(std::move(fields));
-    table.line.push_back(number);
-  }
-  COLLO_CHECK(number > 0, what << " '" << path << "' is empty (expected a CSV header)");
-  COLLO_CHECK(table.rows.size() >= 2, what << " '" << path << "' has " << table.rows.size()
-                                           << " data rows (expected >= 2)");
-  return table;
-}
-
-int column(const Table& table, const std::string& name, const std::string& path, const char* what) {
-  const auto it = std::find(table.header.begin(), table.header.end(), name);
-  COLLO_CHECK(it != table.header.end(),
-              what << " '" << path << "' line 1 has no column '" << name << "'");
-  return static_cast<int>(it - table.header.begin());
-}
-
-double number(const Table& table, int row, int col, const std::string& path, const char* what) {
-  const std::string& field = table.rows[row][col];
-  char* end = nullptr;
-  const double v = std::strtod(field.c_str(), &end);
-  COLLO_CHECK(!field.empty() && end == field.c_str() + field.size() && std::isfinite(v),
-              what << " '" << path << "' line " << table.line[row] << " column '"
-                   << table.header[col] << "' is '" << field << "' (expected a finite number)");
-  return v;
-}
-
-Eigen::VectorXd read_time(const Table& table, int col, const std::string& path, const char* what) {
-  Eigen::VectorXd t(table.rows.size());
-  for (int r = 0; r < t.size(); ++r) {
-    t[r] = number(table, r, col, path, what);
-    COLLO_CHECK(r == 0 || t[r] > t[r - 1],
-                what << " '" << path << "' line " << table.line[r] << ": time " << t[r]
-                     << " does not increase (previous " << t[r - 1] << ")");
-  }
-  return t;
-}
 
 // ------------------------------------------------------------------------------- the leg
 /// The foot point relative to the body centre of a closed leg with upper links ul, ur and no
@@ -205,57 +122,15 @@ nlohmann::json number_or_null(double v) {
 
 // ------------------------------------------------------------------------------ input files
 Commands read_commands(const std::string& path) {
-  const char* what = "commands file";
-  const Table table = read_table(path, what);
-  std::vector<std::string> expected = {"t", "phase"};
-  for (const char* m : kMotorNames) {
-    expected.push_back(std::string("pos_") + m);
-    expected.push_back(std::string("vel_") + m);
-  }
-  for (const char* m : kMotorNames) expected.push_back(std::string("torque_") + m);
-  for (std::size_t i = 0; i < std::max(expected.size(), table.header.size()); ++i) {
-    const std::string got = i < table.header.size() ? table.header[i] : "(none)";
-    const std::string want = i < expected.size() ? expected[i] : "(none)";
-    COLLO_CHECK(got == want, what << " '" << path << "' line 1 column " << i + 1 << " is '" << got
-                                  << "' (expected '" << want << "')");
-  }
-  Commands c;
-  c.path = path;
-  c.t = read_time(table, 0, path, what);
-  const int n = static_cast<int>(table.rows.size());
-  c.position.resize(n, 4);
-  c.velocity.resize(n, 4);
-  c.torque.resize(n, 4);
-  for (int r = 0; r < n; ++r) {
-    c.phase.push_back(table.rows[r][1]);
-    COLLO_CHECK(!c.phase.back().empty(),
-                what << " '" << path << "' line " << table.line[r] << " has an empty phase");
-    for (int m = 0; m < 4; ++m) {
-      c.position(r, m) = number(table, r, 2 + 2 * m, path, what);
-      c.velocity(r, m) = number(table, r, 3 + 2 * m, path, what);
-      c.torque(r, m) = number(table, r, 10 + m, path, what);
-    }
-  }
-  return c;
+  std::ifstream in(path);
+  COLLO_CHECK(in.good(), "commands file '" << path << "' cannot be opened");
+  return parse_commands(in, path);
 }
 
 Plan read_plan(const std::string& path) {
-  const char* what = "plan file";
-  const Table table = read_table(path, what);
-  Plan plan;
-  plan.path = path;
-  plan.t = read_time(table, column(table, "t", path, what), path, what);
-  const int phase = column(table, "phase", path, what);
-  const std::vector<std::string> names = state_columns();
-  std::vector<int> cols;
-  for (const std::string& n : names) cols.push_back(column(table, n, path, what));
-  const int rows = static_cast<int>(table.rows.size());
-  plan.x.resize(rows, 24);
-  for (int r = 0; r < rows; ++r) {
-    plan.phase.push_back(table.rows[r][phase]);
-    for (int i = 0; i < 24; ++i) plan.x(r, i) = number(table, r, cols[i], path, what);
-  }
-  return plan;
+  std::ifstream in(path);
+  COLLO_CHECK(in.good(), "plan file '" << path << "' cannot be opened");
+  return parse_plan(in, path);
 }
 
 Eigen::VectorXd Plan::state_at(double s) const {
