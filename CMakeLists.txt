@@ -11,6 +11,10 @@ option(COLLO_WITH_NLOPT "Provide collo::nlopt when NLopt is found" ON)
 option(COLLO_BUILD_TESTS "Build the collo tests" ${PROJECT_IS_TOP_LEVEL})
 option(COLLO_BUILD_EXAMPLES "Build the collo examples" ${PROJECT_IS_TOP_LEVEL})
 option(COLLO_BUILD_BENCHMARKS "Build the collo benchmarks" ${PROJECT_IS_TOP_LEVEL})
+option(COLLO_BUILD_FUZZERS "Build the libFuzzer targets in fuzz/ (needs clang)" OFF)
+# Sanitizers for collo's own tests, examples, benchmarks and fuzzers (docs/reliability-sanitizers.md),
+# e.g. -DCOLLO_SANITIZE=address,undefined; never put on consumers.
+set(COLLO_SANITIZE "" CACHE STRING "Sanitizers for collo's own targets, e.g. address,undefined")
 
 if(PROJECT_IS_TOP_LEVEL AND NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
   set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
@@ -101,6 +105,15 @@ install(FILES
   DESTINATION ${COLLO_INSTALL_CMAKEDIR})
 
 # --- tests / examples / benchmarks ----------------------------------------------------------
+# Directory scope: only the targets defined below (collo's own) get the sanitizers; the exported
+# INTERFACE targets above never carry them.
+if(COLLO_SANITIZE)
+  set(COLLO_SANITIZE_FLAGS -fsanitize=${COLLO_SANITIZE} -fno-sanitize-recover=all
+                           -fno-omit-frame-pointer)
+  add_compile_options(${COLLO_SANITIZE_FLAGS})
+  add_link_options(${COLLO_SANITIZE_FLAGS})
+  message(STATUS "collo: sanitizers ${COLLO_SANITIZE} on collo's own targets")
+endif()
 # Examples first: the tests drive the example programs. The tests and benchmarks also link the
 # Baleka example's compiled problem (examples/baleka), so that directory comes with either.
 if(COLLO_BUILD_EXAMPLES)
@@ -114,4 +127,7 @@ if(COLLO_BUILD_TESTS)
 endif()
 if(COLLO_BUILD_BENCHMARKS)
   add_subdirectory(benchmarks)
+endif()
+if(COLLO_BUILD_FUZZERS)
+  add_subdirectory(fuzz)
 endif()
