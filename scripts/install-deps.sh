@@ -15,6 +15,10 @@ packages=(
   libopenblas0-serial
   catch2 libbenchmark-dev libcli11-dev nlohmann-json3-dev
   clang-format
+  # Reliability (docs/reliability-*.md): the fuzz targets' compiler and libFuzzer/sanitizer
+  # runtimes (clang 16: Debian 12's clang 14 cannot compile libstdc++ 12's std::source_location),
+  # and memcheck for scripts/valgrind.sh.
+  clang-16 libclang-rt-16-dev valgrind
   # MuJoCo 2.2.2: the physical simulation of the Baleka example (optional CMake dependency).
   libmujoco-dev
   # Plots of every run (scripts/baleka_plots.py) and the headless-browser test of the animation.
