@@ -1,0 +1,47 @@
+#!/usr/bin/env bash
+# Build the tests and examples under AddressSanitizer + UndefinedBehaviorSanitizer in a second
+# build folder and run the test suite there; any report fails (docs/reliability-sanitizers.md).
+#   COLLO_JOBS           parallel build jobs (default 2)
+#   COLLO_SANITIZE_DIR   build directory (default build-asan)
+set -euo pipefail
+cd "$(dirname "${BASH_SOURCE[0]}")/.."
+
+jobs="${COLLO_JOBS:-2}"
+build_dir="${COLLO_SANITIZE_DIR:-build-asan}"
+
+bash scripts/install-deps.sh
+
+# -O1: ASan's own advice, and a shorter build than -O2; -g1 (line tables) for the reports' stack
+# traces. No NDEBUG: Eigen's index asserts stay on. No benchmarks: their smoke run is in the
+# Release pass.
+echo "+ cmake -S . -B ${build_dir} -DCOLLO_SANITIZE=address,undefined (-O1 -g1, no benchmarks)"
+cmake -S . -B "${build_dir}" -DCMAKE_BUILD_TYPE=RelWithDebInfo \
+  "-DCMAKE_CXX_FLAGS_RELWITHDEBINFO=-O1 -g1" -DCOLLO_SANITIZE=address,undefined \
+  -DCOLLO_BUILD_TESTS=ON -DCOLLO_BUILD_EXAMPLES=ON -DCOLLO_BUILD_BENCHMARKS=OFF >/dev/null
+echo "+ cmake --build ${build_dir} -j${jobs}"
+cmake --build "${build_dir}" -j"${jobs}"
+
+# Every report ends the process with exit code 86: never 1 or 2, which the command-line tests
+# expect from a solver failure or bad input, so a report cannot pass as one.
+supp="$(pwd)/tests/sanitizers/lsan.supp"
+export ASAN_OPTIONS="halt_on_error=1:exitcode=86:detect_leaks=1:detect_stack_use_after_return=1:strict_string_checks=1:check_initialization_order=1"
+export UBSAN_OPTIONS="halt_on_error=1:exitcode=86:print_stacktrace=1"
+export LSAN_OPTIONS="exitcode=86:suppressions=${supp}:print_suppressions=0"
+
+# Run once only, in the Release pass (scripts/test.sh); why each: docs/reliability-sanitizers.md.
+excluded=(
+  # Deadlocks under ASan: it forks from a multi-threaded process (issue 17; the mechanism is
+  # being replaced in include/collo/solvers/isolated.hpp). Drop this line when it is.
+  '^solvers:isolated solves run at once on several threads$'
+  # Python and Chromium only: no collo code runs in them.
+  '^visuals:(plots|bad_input|browser)$'
+  # Five high drops and a stitch of the program, then the plots in Python: 463 s under ASan
+  # (12 s in Release). The same solves run under ASan in baleka_tests and the cli: tests.
+  '^visuals:program$'
+  # Consumers build collo without sanitizers (never put on them): packaging, not memory.
+  '^downstream:'
+)
+exclude="$(IFS='|'; echo "${excluded[*]}")"
+echo "+ ctest --test-dir ${build_dir} --output-on-failure -j2 --timeout 900 -E '${exclude}'"
+ctest --test-dir "${build_dir}" --output-on-failure --no-tests=error -j2 --timeout 900 \
+  -E "${exclude}"
