@@ -51,11 +51,13 @@ for t in "${targets[@]}"; do
   if [[ ${rc} -ne 0 ]]; then
     status=1
     echo "fuzz: ${t} FAILED (exit ${rc}); its log:" >&2
-    grep -v -E '^#[0-9]+' "${work}/${t}.log" | tail -n 60 >&2
+    grep -v -E '^#[0-9]+' "${work}/${t}.log" | tail -n 60 >&2 || true
+    mkdir -p "${build_dir}/findings/${t}"
     for a in "${work}/${t}-artifacts/"*; do
       [[ -f "$a" ]] || continue
-      echo "fuzz: ${t} input $(basename "$a") (make it a test in tests/parsers/parsers.test.cpp):" >&2
-      od -A d -c "$a" | head -n 20 >&2
+      cp "$a" "${build_dir}/findings/${t}/"
+      echo "fuzz: ${t} input ${build_dir}/findings/${t}/$(basename "$a") (replay: ${build_dir}/fuzz/fuzz_${t} FILE; make it a test in tests/parsers/parsers.test.cpp):" >&2
+      od -A d -c "$a" | head -n 20 >&2 || true
     done
   else
     echo "fuzz: ${t} ok: ${runs:-?} executions in ${seconds} s, corpus $(find "fuzz/corpus/${t}" -type f | wc -l) -> ${grown} inputs"
