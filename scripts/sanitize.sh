@@ -38,6 +38,10 @@ excluded=(
   # Five high drops and a stitch of the program, then the plots in Python: 463 s under ASan
   # (12 s in Release). The same solves run under ASan in baleka_tests and the cli: tests.
   '^visuals:program$'
+  # The slowest solve under ASan (405 s on 2 shared cores; 8.6 s in Release). Its transition
+  # and stitch code runs under ASan in "acceleration and deceleration stitch with the gait"
+  # (1.5 m/s, 158 s), and its 4.0 m/s gait in "4.0 m/s half gait runs".
+  '^baleka_tests:Baleka 4\.0 m/s: acceleration with two strides'
   # Consumers build collo without sanitizers (never put on them): packaging, not memory.
   '^downstream:'
 )

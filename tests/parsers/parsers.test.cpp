@@ -37,7 +37,7 @@ TEST_CASE("strict numbers: the whole text or nothing", "[parsers]") {
     CHECK_FALSE(examples::parse_double(bad));
 }
 
-TEST_CASE("--ipopt name=value: integer, number or string, else an error", "[parsers]") {
+TEST_CASE("Ipopt settings name=value: integer, number or string, else an error", "[parsers]") {
   IpoptSetting s = parse_ipopt_setting("max_iter=300");
   CHECK(s.name == "max_iter");
   CHECK(s.kind == IpoptSetting::Kind::integer);
@@ -63,7 +63,8 @@ TEST_CASE("--ipopt name=value: integer, number or string, else an error", "[pars
   CHECK_THROWS_WITH(parse_ipopt_setting("max_iter=3000000000"), Contains("int's range"));
 }
 
-TEST_CASE("fuzz: --ipopt '=33333333333\\0...' was a float-to-int overflow", "[parsers][fuzz]") {
+TEST_CASE("fuzz: the Ipopt setting '=33333333333\\0...' was a float-to-int overflow",
+          "[parsers][fuzz]") {
   // libFuzzer's first finding on the old parser (baleka.cpp's apply_ipopt_settings, strtod then
   // static_cast<int>): UBSan "3.33333e+10 is outside the range of representable values of type
   // 'int'", after 6838 executions. The input also had no name, and a NUL byte that strtod
@@ -79,7 +80,7 @@ TEST_CASE("fuzz: --ipopt '=33333333333\\0...' was a float-to-int overflow", "[pa
                     Contains("unknown category '\\x00'"));
 }
 
-TEST_CASE("--ipopt settings apply in order; a later one of a name replaces any kind", "[parsers]") {
+TEST_CASE("Ipopt settings apply in order, a later one of a name replaces any kind", "[parsers]") {
   collo::IpoptOptions o;
   examples::apply_ipopt_settings(o, {"mu_init=1", "mu_init=0.1", "mu_strategy=adaptive"});
   CHECK(o.integer_options.count("mu_init") == 0);
@@ -89,7 +90,7 @@ TEST_CASE("--ipopt settings apply in order; a later one of a name replaces any k
                     Contains("--ipopt2 'oops'"));
 }
 
-TEST_CASE("--select: a category, or weighted ranks; garbage is refused", "[parsers]") {
+TEST_CASE("selection rules: a category or weighted ranks, garbage refused", "[parsers]") {
   using baleka::Selection;
   CHECK(Selection::parse("B").weights == std::vector<std::pair<char, double>>{{'B', 1.0}});
   const Selection w = Selection::parse("weighted:A=1,B=0.5,G=2e1");
@@ -110,7 +111,7 @@ TEST_CASE("--select: a category, or weighted ranks; garbage is refused", "[parse
   CHECK_THROWS_WITH(Selection::parse("weighted:A=1,A=2"), Contains("category A twice"));
 }
 
-TEST_CASE("--integrator names: bwe, radau1.. only", "[parsers]") {
+TEST_CASE("integrator names: bwe and radau1.. only", "[parsers]") {
   CHECK(collo::integrator_from_name("bwe").stages == 1);
   CHECK(collo::integrator_from_name("radau3").stages == 3);
   for (const char* bad :
