@@ -30,9 +30,6 @@ export LSAN_OPTIONS="exitcode=86:suppressions=${supp}:print_suppressions=0"
 
 # Run once only, in the Release pass (scripts/test.sh); why each: docs/reliability-sanitizers.md.
 excluded=(
-  # Deadlocks under ASan: it forks from a multi-threaded process (issue 17; the mechanism is
-  # being replaced in include/collo/solvers/isolated.hpp). Drop this line when it is.
-  '^solvers:isolated solves run at once on several threads$'
   # Python and Chromium only: no collo code runs in them.
   '^visuals:(plots|bad_input|browser)$'
   # Five high drops and a stitch of the program, then the plots in Python: 463 s under ASan
@@ -42,6 +39,9 @@ excluded=(
   # and stitch code runs under ASan in "acceleration and deceleration stitch with the gait"
   # (1.5 m/s, 158 s), and its 4.0 m/s gait in "4.0 m/s half gait runs".
   '^baleka_tests:Baleka 4\.0 m/s: acceleration with two strides'
+  # Whole pipelines run 15 and 3 times (the kill and determinism tests): their solves run under
+  # ASan in baleka_tests and the cli: tests; what these add is process and file handling.
+  '^reliability:'
   # Consumers build collo without sanitizers (never put on them): packaging, not memory.
   '^downstream:'
 )

@@ -36,9 +36,9 @@ inline void check_problem_options(const ProblemOptions& o, const std::string& no
               nodes << " is " << o.nodes << " (expected N >= " << min_nodes << ", at most "
                     << kMaxNodes << ")");
   // Table 4's longest TT is 1.5 s, the transitions' 1.0 s: ten seconds is far beyond any.
-  COLLO_CHECK(std::isfinite(o.duration) && o.duration > 0 && o.duration <= kMaxDuration,
-              duration << " is " << o.duration << " s (expected TT > 0, at most " << kMaxDuration
-                       << " s)");
+  COLLO_CHECK(
+      std::isfinite(o.duration) && o.duration > 0 && o.duration <= kMaxDuration,
+      duration << " is " << o.duration << " s (expected TT > 0, at most " << kMaxDuration << " s)");
   if (!o.fixed_steps) {
     COLLO_CHECK(
         std::isfinite(o.h_min) && o.h_min > 0 && std::isfinite(o.h_max) && o.h_min <= o.h_max,
