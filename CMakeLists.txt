@@ -12,7 +12,7 @@ option(COLLO_BUILD_TESTS "Build the collo tests" ${PROJECT_IS_TOP_LEVEL})
 option(COLLO_BUILD_EXAMPLES "Build the collo examples" ${PROJECT_IS_TOP_LEVEL})
 option(COLLO_BUILD_BENCHMARKS "Build the collo benchmarks" ${PROJECT_IS_TOP_LEVEL})
 option(COLLO_BUILD_FUZZERS "Build the libFuzzer targets in fuzz/ (needs clang)" OFF)
-# Sanitizers for collo's own tests, examples, benchmarks and fuzzers (docs/reliability-sanitizers.md),
+# Sanitizers for collo's own tests, examples, benchmarks and fuzzers (docs/reliability.md, "Sanitizers and valgrind"),
 # e.g. -DCOLLO_SANITIZE=address,undefined; never put on consumers.
 set(COLLO_SANITIZE "" CACHE STRING "Sanitizers for collo's own targets, e.g. address,undefined")
 

@@ -1,4 +1,4 @@
-# libFuzzer targets for every text the programs parse (docs/reliability-fuzzing.md). Clang only:
+# libFuzzer targets for every text the programs parse (docs/reliability.md, "Fuzzed parsers"). Clang only:
 #   cmake -S . -B build-fuzz -DCMAKE_CXX_COMPILER=clang++ -DCOLLO_BUILD_FUZZERS=ON \
 #         -DCOLLO_BUILD_TESTS=OFF -DCOLLO_BUILD_EXAMPLES=OFF -DCOLLO_BUILD_BENCHMARKS=OFF
 # scripts/fuzz.sh builds and runs them from a copy of fuzz/corpus/<target>.

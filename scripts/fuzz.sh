@@ -6,7 +6,7 @@
 #   COLLO_FUZZ_DIR      build directory (default build-fuzz)
 #   COLLO_FUZZ_SECONDS  seconds per target (default 20)
 #   COLLO_FUZZ_TARGETS  targets to run (default: all of fuzz/*.fuzz.cpp)
-# docs/reliability-fuzzing.md.
+# docs/reliability.md, "Fuzzed parsers".
 set -euo pipefail
 cd "$(dirname "${BASH_SOURCE[0]}")/.."
 

@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # Build the tests and examples under AddressSanitizer + UndefinedBehaviorSanitizer in a second
-# build folder and run the test suite there; any report fails (docs/reliability-sanitizers.md).
+# build folder and run the test suite there; any report fails (docs/reliability.md, "Sanitizers and valgrind").
 #   COLLO_JOBS           parallel build jobs (default 2)
 #   COLLO_SANITIZE_DIR   build directory (default build-asan)
 set -euo pipefail
@@ -28,7 +28,7 @@ export ASAN_OPTIONS="halt_on_error=1:exitcode=86:detect_leaks=1:detect_stack_use
 export UBSAN_OPTIONS="halt_on_error=1:exitcode=86:print_stacktrace=1"
 export LSAN_OPTIONS="exitcode=86:suppressions=${supp}:print_suppressions=0"
 
-# Run once only, in the Release pass (scripts/test.sh); why each: docs/reliability-sanitizers.md.
+# Run once only, in the Release pass (scripts/test.sh); why each: docs/reliability.md, "Sanitizers and valgrind".
 excluded=(
   # Python and Chromium only: no collo code runs in them.
   '^visuals:(plots|bad_input|browser)$'

@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # One small Ipopt solve (the cart-pole, Radau-2, 10 nodes) under valgrind's memcheck: any
 # invalid read or write, use of uninitialised memory or leak (definite or indirect) fails it.
-# About 30 s; CI runs it after the tests (docs/reliability-sanitizers.md).
+# About 30 s; CI runs it after the tests (docs/reliability.md, "Sanitizers and valgrind").
 #   COLLO_BUILD_DIR  the Release build with the cart-pole (default build; built here if missing)
 set -euo pipefail
 cd "$(dirname "${BASH_SOURCE[0]}")/.."

@@ -96,7 +96,7 @@ struct PipelineOptions {
   /// Wall-clock limit of each restart and each search setup [s]: one past it is killed, reported
   /// and left out; the others go on. At 1.5 m/s a restart takes 2-20 s and a search setup up to
   /// about 150 s, so 30 minutes only ends a hang (and a run stays reproducible while it does not
-  /// fire: docs/reliability-isolation.md).
+  /// fire: docs/reliability.md, "Isolated solves").
   double restart_timeout = 1800;
   double seed_fraction = 0.05;  ///< perturbation, a fraction of each state's range
   std::string selection = "weighted:A=1,B=1,D=1,G=1";
