@@ -48,6 +48,8 @@ def main(argv=None):
     ap.add_argument("--format", default="png,svg", help="plot formats (default png,svg)")
     ap.add_argument("--dpi", type=int, default=100, help="PNG resolution (default 100)")
     ap.add_argument("--only", help="comma-separated figure names (default: all)")
+    ap.add_argument("--report-as", help="print paths as if RUN were this directory (RUN is a "
+                    "staging directory that is moved there afterwards)")
     a = ap.parse_args(argv)
     start = time.monotonic()
     staging = None
@@ -79,6 +81,8 @@ def main(argv=None):
             animation.write(run, anim_path)
             written.append(f"animation in {anim_path}")
         for line in written:
+            if a.report_as:
+                line = line.replace(os.path.abspath(a.run), os.path.abspath(a.report_as))
             print(f"baleka_plots: {line}")
         print(f"baleka_plots: {time.monotonic() - start:.1f} s", flush=True)
         return 0

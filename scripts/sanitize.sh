@@ -11,13 +11,20 @@ build_dir="${COLLO_SANITIZE_DIR:-build-asan}"
 
 bash scripts/install-deps.sh
 
+# Two test executables are not built here, to keep CI within 30 minutes (their compile is 420 s
+# of the pass's CPU): `mechanics`, whose derivative code every Baleka test runs (the Baleka model
+# is written with collo/mechanics), and `examples`, whose cart-pole and cart-pendulum solves the
+# programs' cli: tests run under the sanitizers too. docs/reliability.md, "Which tests run twice".
+skipped_executables="mechanics;examples"
+
 # -O1: ASan's own advice, and a shorter build than -O2; -g1 (line tables) for the reports' stack
 # traces. No NDEBUG: Eigen's index asserts stay on. No benchmarks: their smoke run is in the
 # Release pass.
 echo "+ cmake -S . -B ${build_dir} -DCOLLO_SANITIZE=address,undefined (-O1 -g1, no benchmarks)"
 cmake -S . -B "${build_dir}" -DCMAKE_BUILD_TYPE=RelWithDebInfo \
   "-DCMAKE_CXX_FLAGS_RELWITHDEBINFO=-O1 -g1" -DCOLLO_SANITIZE=address,undefined \
-  -DCOLLO_BUILD_TESTS=ON -DCOLLO_BUILD_EXAMPLES=ON -DCOLLO_BUILD_BENCHMARKS=OFF >/dev/null
+  -DCOLLO_BUILD_TESTS=ON -DCOLLO_BUILD_EXAMPLES=ON -DCOLLO_BUILD_BENCHMARKS=OFF \
+  "-DCOLLO_SKIP_TEST_EXECUTABLES=${skipped_executables}" >/dev/null
 echo "+ cmake --build ${build_dir} -j${jobs}"
 cmake --build "${build_dir}" -j"${jobs}"
 

@@ -13,10 +13,17 @@ target_compile_features(collo_catch_main PUBLIC cxx_std_20)
 #
 # A listed source that does not exist is a configure error naming it: a test is never skipped
 # silently.
+# Test executables named in COLLO_SKIP_TEST_EXECUTABLES are not built (the sanitizer pass skips
+# two whose code other sanitized tests run: scripts/sanitize.sh, docs/reliability.md).
+set(COLLO_SKIP_TEST_EXECUTABLES "" CACHE STRING "Catch2 test executables not to build")
 function(collo_add_test)
   cmake_parse_arguments(PARSE_ARGV 0 arg "" "NAME" "SOURCES;LIBRARIES")
   if(NOT arg_NAME OR NOT arg_SOURCES)
     message(FATAL_ERROR "collo_add_test: NAME and SOURCES are required")
+  endif()
+  if(arg_NAME IN_LIST COLLO_SKIP_TEST_EXECUTABLES)
+    message(STATUS "collo: test executable '${arg_NAME}' not built (COLLO_SKIP_TEST_EXECUTABLES)")
+    return()
   endif()
   set(sources "")
   foreach(src IN LISTS arg_SOURCES)

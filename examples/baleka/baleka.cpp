@@ -406,7 +406,9 @@ int run_locomotion(LocomotionCommand& l, const Common& c) {
       }
     }
 #endif
-    baleka::write_visuals(dir, pipe.parameters, c.visuals, std::cout);
+    baleka::VisualsOptions visuals = c.visuals;
+    visuals.report_as = pipe.out_dir;  // the lines name where the run will be, not its staging
+    baleka::write_visuals(dir, pipe.parameters, visuals, std::cout);
   };
   const baleka::PipelineResult r = baleka::run_pipeline(pipe, std::cout, {}, finish);
   if (c.json) std::cout << r.summary.dump() << std::endl;

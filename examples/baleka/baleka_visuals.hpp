@@ -39,6 +39,9 @@ struct VisualsOptions {
   std::string sim;        ///< a simulation directory (sim.csv) to overlay on the plan, or empty
   /// The script's lines (where the plots are) on stderr, e.g. when stdout carries --json.
   bool messages_to_stderr = false;
+  /// The directory the run will be moved to, when it is written in a staging directory: the
+  /// script's lines name this path.
+  std::string report_as;
 };
 
 struct VisualsResult {
@@ -135,6 +138,10 @@ inline VisualsResult write_visuals(const std::string& run, const Parameters& par
   if (!options.sim.empty()) {
     args.push_back("--sim");
     args.push_back(options.sim);
+  }
+  if (!options.report_as.empty()) {
+    args.push_back("--report-as");
+    args.push_back(options.report_as);
   }
   std::vector<char*> argv;
   for (std::string& a : args) argv.push_back(a.data());
