@@ -54,12 +54,7 @@ int main(int argc, char** argv) {
                  "number of rods n in the chain (1, 2 or 3); without --nodes, N is 30, 80 or 60 "
                  "(faithful with radau3; see cartpendulum_model.hpp)")
       ->capture_default_str();
-  app.add_option("--duration", task.duration, "swing-up time T [s]")
-      ->capture_default_str()
-      ->check(examples::positive_finite());
-  app.add_option("--distance", task.distance, "final cart position d [m]")
-      ->capture_default_str()
-      ->check(examples::finite_number());
+  examples::add_swing_up_options(app, task);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

@@ -11,12 +11,7 @@ int main(int argc, char** argv) {
   examples::CommonOptions options;
   examples::add_common_options(app, options);
   cartpole::SwingUpTask task;
-  app.add_option("--duration", task.duration, "swing-up time T [s]")
-      ->capture_default_str()
-      ->check(examples::positive_finite());
-  app.add_option("--distance", task.distance, "final cart position d [m]")
-      ->capture_default_str()
-      ->check(examples::finite_number());
+  examples::add_swing_up_options(app, task);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

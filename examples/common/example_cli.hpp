@@ -100,6 +100,18 @@ inline CLI::Option* add_print_level_option(
       ->check(CLI::Range(0, 12));  // Ipopt's levels
 }
 
+/// --duration and --distance of a swing-up task (the cart-pole's, the cart-pendulum's): the
+/// swing-up time T > 0 and the final cart position d, finite.
+template <class SwingUpTask>
+void add_swing_up_options(CLI::App& app, SwingUpTask& task) {
+  app.add_option("--duration", task.duration, "swing-up time T [s]")
+      ->capture_default_str()
+      ->check(positive_finite());
+  app.add_option("--distance", task.distance, "final cart position d [m]")
+      ->capture_default_str()
+      ->check(finite_number());
+}
+
 inline void add_common_options(CLI::App& app, CommonOptions& o) {
   add_integrator_option(app, o.integrator);
   add_nodes_option(app, o.nodes)->capture_default_str();

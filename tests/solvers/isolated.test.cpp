@@ -11,18 +11,12 @@
 
 #include <sys/wait.h>
 
+#include "../support/rest_to_rest.hpp"
 #include "../support/test_policies.hpp"
 
 namespace {
 
-collo::OptimalControlProblem<collo_test::DoubleIntegrator> rest_to_rest(double distance) {
-  collo::OptimalControlProblem problem(collo_test::DoubleIntegrator{}, collo::radau_iia(3),
-                                       collo::Mesh::fixed(10, 2.0));
-  problem.fix_initial_state(Eigen::Vector2d(0, 0));
-  problem.fix_final_state(Eigen::Vector2d(distance, 0));
-  problem.add_cost(collo::ControlEffort(1.0));
-  return problem;
-}
+using collo_test::rest_to_rest;
 
 /// x'' = u, but the process aborts as soon as the solver tries a control above 0.1.
 struct AbortingIntegrator {

@@ -22,20 +22,14 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include "../support/rest_to_rest.hpp"
 #include "../support/test_policies.hpp"
 
 using Catch::Matchers::Contains;
 
 namespace {
 
-collo::OptimalControlProblem<collo_test::DoubleIntegrator> rest_to_rest(double distance) {
-  collo::OptimalControlProblem problem(collo_test::DoubleIntegrator{}, collo::radau_iia(3),
-                                       collo::Mesh::fixed(10, 2.0));
-  problem.fix_initial_state(Eigen::Vector2d(0, 0));
-  problem.fix_final_state(Eigen::Vector2d(distance, 0));
-  problem.add_cost(collo::ControlEffort(1.0));
-  return problem;
-}
+using collo_test::rest_to_rest;
 
 /// rest_to_rest(1) from the linear guess with every entry perturbed by up to 0.5 (seeded): the
 /// solver takes a different path from each seed.
