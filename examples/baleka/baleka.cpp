@@ -30,6 +30,7 @@
 #include "../common/example_cli.hpp"
 #include "../common/ipopt_settings.hpp"
 #include "baleka_pipeline.hpp"
+#include "baleka_study.hpp"
 #include "baleka_tasks.hpp"
 #include "baleka_topspeed.hpp"
 #include "baleka_visuals.hpp"
@@ -82,6 +83,24 @@ void add_rotor_option(CLI::App* sub, std::string& rotor_inertia) {
                   "reflected (N_GR^2 I, the physical rotor) or printed (eq. 8's N_GR I, to "
                   "compare with the dissertation)")
       ->check(CLI::IsMember({"reflected", "printed"}))
+      ->capture_default_str();
+}
+
+/// How the complementarity is solved without a contact order (baleka_solve.hpp, Mpcc).
+void add_mpcc_options(CLI::App* sub, baleka::Mpcc& mpcc, baleka::Homotopy& homotopy) {
+  const std::map<std::string, baleka::Mpcc> names{{"homotopy", baleka::Mpcc::homotopy},
+                                                  {"penalty", baleka::Mpcc::penalty}};
+  sub->add_option("--mpcc", mpcc,
+                  "without a contact order: homotopy (the products' bound eps driven down to "
+                  "1e-6 over warm-started solves) or penalty (one solve at 1e-6)")
+      ->transform(CLI::CheckedTransformer(names, CLI::ignore_case))
+      ->default_str("homotopy");
+  sub->add_option("--homotopy", homotopy.bounds,
+                  "the homotopy's bounds eps, decreasing, comma-separated (the last is GP_max)")
+      ->delimiter(',')
+      ->default_str("1e-2,1e-3,1e-4,1e-5,1e-6");
+  sub->add_option("--homotopy-step-iter", homotopy.step_max_iterations,
+                  "Ipopt iterations of each homotopy step but the last")
       ->capture_default_str();
 }
 
@@ -216,6 +235,7 @@ void add_gait(CLI::App& app, GaitCommand& g, Common& c) {
                   "nodes i = 1..n of the torque transition (eq. 36)")
       ->capture_default_str();
   add_touchdown_options(sub, o.problem.touchdown);
+  add_mpcc_options(sub, o.mpcc, o.homotopy);
   sub->add_flag("--legs-only-periodicity", g.legs_only_periodicity,
                 "eq. 35 as written: only the legs' states periodic, not y_b and the body's "
                 "velocities (to compare with the dissertation)");

@@ -44,6 +44,10 @@ struct GaitOptions {
   /// Solve in a child process (collo/solvers/isolated.hpp), so that several gaits can be solved
   /// at once: Debian's MUMPS is not thread-safe.
   bool isolated = false;
+  /// Without a contact order: stage 1 (J_GP) as the relaxation homotopy, or as one solve at
+  /// GP_max = 1e-6 (the dissertation's penalty form).
+  Mpcc mpcc = Mpcc::homotopy;
+  Homotopy homotopy{};
   /// The robot (its knee_max is replaced by knee_max_deg).
   Parameters parameters{};
   /// Conditions at n = 1 as one of algorithms 1-3 states them (use_dissertation_order()).
@@ -91,6 +95,7 @@ inline void GaitOptions::check() const {
                                      << ") N at " << c.height
                                      << " m (expected foot 0 or 1, 0 <= first <= last <= 1, a "
                                         "finite height)");
+  homotopy.check();
   parameters.validate();
 }
 
@@ -206,11 +211,14 @@ inline collo::Solution kinematic_guess(const Model& model, const GaitOptions& o)
   return g;
 }
 
-/// The half-gait problem with the given cost.
-inline Problem make_gait(const Model& model, const GaitOptions& o, Cost cost) {
+/// The half-gait problem with the given cost; without a contact order, its products bounded by
+/// `complementarity_bound` (eq. 26's GP_max) instead of the options' own.
+inline Problem make_gait(const Model& model, const GaitOptions& o, Cost cost,
+                         std::optional<double> complementarity_bound = std::nullopt) {
   o.check();
   ProblemOptions po = o.problem;
   po.cost = cost;
+  if (complementarity_bound) po.complementarity_bound = *complementarity_bound;
   po.closure_at_start = false;
   Problem problem = make_problem(model, po);
   const Kinematics k = model.kinematics();
@@ -289,7 +297,12 @@ inline StagedResult solve_gait(const GaitOptions& o, const collo::IpoptOptions& 
                   .isolated = o.isolated,
                   .guess = guess};
   if (second_stage) stages.second_stage = *second_stage;
-  return solve_two_stage([&](Cost cost) { return make_gait(model, o, cost); }, stages);
+  if (!order_given && o.mpcc == Mpcc::homotopy) stages.homotopy = o.homotopy;
+  return solve_two_stage(
+      [&](Cost cost, std::optional<double> bound = std::nullopt) {
+        return make_gait(model, o, cost, bound);
+      },
+      stages);
 }
 
 }  // namespace baleka

@@ -58,6 +58,9 @@ struct ProblemOptions {
   /// A contact order per foot (entries 1..N): the smooth scheduled contact of
   /// collo::contact::add_scheduled_contact instead of the complementarity of eqs. 23-26.
   std::optional<collo::contact::Schedule> schedule_a{}, schedule_b{};
+  /// GP_max of eq. 26, the bound on each complementarity product: the dissertation's 1e-6, or a
+  /// larger one in the relaxation homotopy's early steps (baleka_solve.hpp, Homotopy).
+  double complementarity_bound = 1e-6;
   TouchdownLimits touchdown{};
 };
 

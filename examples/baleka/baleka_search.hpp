@@ -51,6 +51,20 @@ inline GaitOptions transferred(const GaitOptions& o, GaitOptions radau,
   return radau;
 }
 
+/// The stage that finds a contact order: J_GP without one (eqs. 23-26), by the options' MPCC
+/// strategy (the relaxation homotopy, or one penalty solve), from `guess` or the kinematic guess.
+inline collo::Solution solve_order_stage(const GaitOptions& o, const collo::IpoptOptions& ipopt,
+                                         const collo::Solution* guess = nullptr) {
+  const Model model = detail::gait_model(o);
+  const collo::IpoptOptions adaptive = with_barrier(ipopt, Barrier::adaptive);
+  if (o.mpcc == Mpcc::homotopy)
+    return solve_homotopy([&](double eps) { return make_gait(model, o, Cost::penalty, eps); },
+                          adaptive, o.homotopy, guess, o.isolated);
+  Problem p = make_gait(model, o, Cost::penalty);
+  if (guess) p.set_guess(*guess);
+  return solve_stage(p, adaptive, o.isolated);
+}
+
 /// One search setup's two stages. Stage 1 (J_GP, Backward Euler with the setup's TT and knee
 /// limit) has no contact order: the complementarity of eqs. 23-26 finds one. Stage 2 (J_T) is the
 /// Radau-2 gait of algorithms 1-3's setup (`radau`) with that order transferred to its N, so the
@@ -60,10 +74,10 @@ inline GaitOptions transferred(const GaitOptions& o, GaitOptions radau,
 /// 1000 iterations (150 s) without converging (docs/baleka.md).
 inline StagedResult solve_search_setup(const GaitOptions& o, const GaitOptions& radau,
                                        const collo::IpoptOptions& search_ipopt,
-                                       const collo::IpoptOptions& ipopt) {
+                                       const collo::IpoptOptions& ipopt,
+                                       const collo::Solution* guess = nullptr) {
   StagedResult r;
-  r.penalty = solve_stage(make_gait(detail::gait_model(o), o, Cost::penalty),
-                          with_barrier(search_ipopt, Barrier::adaptive), o.isolated);
+  r.penalty = solve_order_stage(o, search_ipopt, guess);
   if (!r.penalty.success()) {
     // No order to transfer: the Radau-2 gait is not run (reported as such, not as a copy of the
     // BWE stage, whose time would then count twice).

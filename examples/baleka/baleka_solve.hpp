@@ -93,6 +93,37 @@ inline collo::IpoptOptions with_barrier(collo::IpoptOptions o, Barrier barrier) 
   return o;
 }
 
+/// How the complementarity of eqs. 23-26 is solved when no contact order is given.
+enum class Mpcc {
+  /// One solve at the dissertation's GP_max = 1e-6 with the penalty rho sum GP (eq. 29).
+  penalty,
+  /// A relaxation homotopy (Scholtes' scheme, with eq. 29's penalty kept): the products are
+  /// bounded by eps (GP <= eps, cost rho * eps * sum gp), eps driven down to 1e-6 over
+  /// warm-started solves, each with its own iteration budget.
+  homotopy,
+};
+
+inline const char* to_string(Mpcc m) { return m == Mpcc::penalty ? "penalty" : "homotopy"; }
+
+/// The relaxation homotopy's schedule: the bounds eps of its steps, the last one the problem's
+/// own GP_max, and each intermediate step's iteration budget (the last step has the caller's).
+/// Budgets are iterations, not seconds, so that a result never depends on how busy the machine
+/// is (docs/baleka.md, "The contact-order search").
+struct Homotopy {
+  std::vector<double> bounds = {1e-2, 1e-3, 1e-4, 1e-5, 1e-6};
+  int step_max_iterations = 150;
+
+  void check() const {
+    COLLO_CHECK(!bounds.empty(), "homotopy has no steps (expected bounds eps_1 > ... > eps_m > 0)");
+    for (std::size_t i = 0; i < bounds.size(); ++i)
+      COLLO_CHECK(std::isfinite(bounds[i]) && bounds[i] > 0 && (i == 0 || bounds[i] < bounds[i - 1]),
+                  "homotopy bound " << i + 1 << " is " << bounds[i]
+                                    << " (expected finite, > 0 and below the one before)");
+    COLLO_CHECK(step_max_iterations >= 1,
+                "homotopy step budget is " << step_max_iterations << " iterations (expected >= 1)");
+  }
+};
+
 /// The two stages of a solve (5.1.5). For a stage that was not run, `penalty` is skipped_stage().
 struct StagedResult {
   collo::Solution penalty;  ///< stage 1: J_GP only (a transition's feasibility stage: no cost)
@@ -145,7 +176,52 @@ struct TwoStage {
   bool isolated = false;  ///< each solve in a child process (MUMPS is not thread-safe)
   /// The start of the first stage that is run, instead of the problem's own guess.
   const collo::Solution* guess = nullptr;
+  /// Stage 1 as a relaxation homotopy (make(Cost::penalty, eps) for each of its bounds) instead
+  /// of one solve; stage 2 is then started from its last step.
+  std::optional<Homotopy> homotopy{};
 };
+
+/// The relaxation homotopy (Homotopy): make(eps) for each bound in turn, each solve started
+/// from the one before (the first from `guess`, else the problem's own). A step that stops at
+/// its budget still hands on its last point; the result is the last step's, with the iterations
+/// and times of all of them and each step's outcome in `message`.
+template <class MakeAtBound>
+collo::Solution solve_homotopy(MakeAtBound make, const collo::IpoptOptions& ipopt,
+                               const Homotopy& h, const collo::Solution* guess, bool isolated) {
+  h.check();
+  collo::Solution last;
+  int iterations = 0;
+  double seconds = 0, eval_seconds = 0;
+  std::string steps;
+  for (std::size_t i = 0; i < h.bounds.size(); ++i) {
+    Problem p = make(h.bounds[i]);
+    if (last.primal.size() > 0)
+      p.set_guess(last);
+    else if (guess)
+      p.set_guess(*guess);
+    collo::IpoptOptions step = ipopt;
+    if (i + 1 < h.bounds.size()) step.max_iter = std::min(step.max_iter, h.step_max_iterations);
+    collo::Solution s = solve_stage(p, step, isolated);
+    iterations += s.iterations;
+    seconds += s.solve_seconds;
+    eval_seconds += s.eval_seconds;
+    char line[160];
+    std::snprintf(line, sizeof line, "%seps %.0e: %s, %d iterations", steps.empty() ? "" : "; ",
+                  h.bounds[i], s.solver_status.c_str(), s.iterations);
+    steps += line;
+    // A step without a point (an evaluation error at its start) ends the homotopy.
+    if (s.primal.size() == 0) {
+      last = std::move(s);
+      break;
+    }
+    last = std::move(s);
+  }
+  last.iterations = iterations;
+  last.solve_seconds = seconds;
+  last.eval_seconds = eval_seconds;
+  last.message = "homotopy " + steps + (last.message.empty() ? "" : " (" + last.message + ")");
+  return last;
+}
 
 /// The two-stage solve: `make(Cost::penalty)` from the guess, then `make(Cost::penalty_and_torque)`
 /// from stage 1's last point (whether or not it converged; from the guess if it has none).
@@ -161,12 +237,24 @@ StagedResult solve_two_stage(MakeProblem make, const TwoStage& s) {
     r.final = solve_stage(torque, second, s.isolated);
     return r;
   }
-  Problem penalty = make(Cost::penalty);
-  if (s.guess) penalty.set_guess(*s.guess);
   collo::IpoptOptions limited = first;
   if (s.first_stage_max_iterations)
     limited.max_iter = std::min(limited.max_iter, *s.first_stage_max_iterations);
-  r.penalty = solve_stage(penalty, limited, s.isolated);
+  if constexpr (std::is_invocable_r_v<Problem, MakeProblem, Cost, std::optional<double>>) {
+    if (s.homotopy) {
+      r.penalty = solve_homotopy([&](double eps) { return make(Cost::penalty, std::optional<double>(eps)); }, limited,
+                                 *s.homotopy, s.guess, s.isolated);
+    } else {
+      Problem penalty = make(Cost::penalty);
+      if (s.guess) penalty.set_guess(*s.guess);
+      r.penalty = solve_stage(penalty, limited, s.isolated);
+    }
+  } else {
+    COLLO_CHECK(!s.homotopy, "a homotopy needs a problem maker that takes the bound eps");
+    Problem penalty = make(Cost::penalty);
+    if (s.guess) penalty.set_guess(*s.guess);
+    r.penalty = solve_stage(penalty, limited, s.isolated);
+  }
   if (r.penalty.primal.size() > 0)
     torque.set_guess(r.penalty);
   else if (s.guess)
