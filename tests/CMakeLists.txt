@@ -180,7 +180,7 @@ if(TARGET baleka)
   collo_add_cli_test(NAME baleka-gait-nodes-out-of-range EXIT 2 MATCH "--nodes.*20000.*not in range"
     COMMAND ${bk} gait --nodes 20000)
   collo_add_cli_test(NAME baleka-gait-bad-schedule EXIT 2
-    MATCH "--schedule 'weird' \\(expected none or dissertation\\)" COMMAND ${bk} gait --schedule weird)
+    MATCH "--schedule 'weird' \\(expected search, dissertation or none\\)" COMMAND ${bk} gait --schedule weird)
   collo_add_cli_test(NAME baleka-gait-out-is-directory EXIT 2
     MATCH "--out '.*' is a directory \\(expected a file path\\)" COMMAND ${bk} gait --out ${cli_a_dir})
   collo_add_cli_test(NAME baleka-gait-out-missing-directory EXIT 2
@@ -216,6 +216,21 @@ if(TARGET baleka)
     MATCH "--search-nodes is 1 \\(expected N >= 2" COMMAND ${bk} pipeline --search-nodes 1)
   collo_add_cli_test(NAME baleka-pipeline-search-seconds-nan EXIT 2 MATCH "--search-max-seconds"
     COMMAND ${bk} pipeline --search-max-seconds nan)
+  collo_add_cli_test(NAME baleka-pipeline-search-setups EXIT 2
+    MATCH "--search-setups has 7 \\(expected 1 .. 5, table 4's setups\\)"
+    COMMAND ${bk} pipeline --search-setups 1,7)
+  collo_add_cli_test(NAME baleka-pipeline-search-seeds EXIT 2 MATCH "--search-seeds"
+    COMMAND ${bk} pipeline --search-seeds 0)
+  collo_add_cli_test(NAME baleka-pipeline-homotopy-order EXIT 2
+    MATCH "homotopy bound 2 is 0.01 \\(expected finite, > 0 and below the one before\\)"
+    COMMAND ${bk} pipeline --homotopy 1e-4,1e-2)
+  collo_add_cli_test(NAME baleka-gait-bad-mpcc EXIT 2 MATCH "--mpcc"
+    COMMAND ${bk} gait --mpcc smooth)
+  collo_add_cli_test(NAME baleka-gait-homotopy-step-iter EXIT 2
+    MATCH "homotopy step budget is 0 iterations \\(expected >= 1\\)"
+    COMMAND ${bk} gait --homotopy-step-iter 0)
+  collo_add_cli_test(NAME baleka-gait-search-setup EXIT 2 MATCH "--search-setup"
+    COMMAND ${bk} gait --search-setup 9)
   collo_add_cli_test(NAME baleka-pipeline-out-is-file EXIT 2
     MATCH "--out '.*cli-a-file.txt' is a file \\(expected a directory\\)"
     COMMAND ${bk} pipeline --out ${cli_a_file} --overwrite)

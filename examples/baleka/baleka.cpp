@@ -202,7 +202,8 @@ int run_task(const TaskCommand& t, const Common& c) {
 // ------------------------------------------------------------------ steady half gait (5.3.1)
 struct GaitCommand {
   baleka::GaitOptions gait;
-  std::string integrator = "radau2", schedule = "none", out;
+  std::string integrator = "radau2", schedule = "search", out;
+  int search_setup = 2;  ///< table 4's setup of the order stage (schedule "search")
   int max_iter = 1000, print_level = 0;
   std::vector<std::string> ipopt, ipopt2;  ///< name=value
   bool legs_only_periodicity = false;
@@ -219,8 +220,15 @@ void add_gait(CLI::App& app, GaitCommand& g, Common& c) {
   sub->add_option("--knee-max", o.knee_max_deg, "maximum knee angle [deg]")->capture_default_str();
   examples::add_integrator_option(*sub, g.integrator, "bwe, or radauK");
   examples::add_nodes_option(*sub, o.problem.nodes, "N")->capture_default_str();
-  sub->add_option("--schedule", g.schedule, "none, or dissertation (algorithms 1-3)")
+  sub->add_option("--schedule", g.schedule,
+                  "the contact order: search (found first by table 4's BWE stage, --search-setup, "
+                  "then fixed in the gait; algorithms 1-3's if that fails), dissertation "
+                  "(algorithms 1-3's), or none (complementarity in the gait itself)")
       ->capture_default_str();
+  sub->add_option("--search-setup", g.search_setup,
+                  "table 4's setup whose BWE stage finds the order (--schedule search)")
+      ->capture_default_str()
+      ->check(CLI::Range(1, 5));
   examples::add_out_option(*sub, g.out);
   examples::add_json_flag(*sub, c.json);
   add_max_iter(sub, g.max_iter);
@@ -245,8 +253,8 @@ int run_gait(GaitCommand& g, const Common& c) {
   baleka::GaitOptions& gait = g.gait;
   // Every option before any work (docs/input-checks.md); gait.check() below has the rest.
   baleka::check_speed(gait.speed, "--speed");
-  COLLO_CHECK(g.schedule == "none" || g.schedule == "dissertation",
-              "--schedule '" << g.schedule << "' (expected none or dissertation)");
+  COLLO_CHECK(g.schedule == "search" || g.schedule == "none" || g.schedule == "dissertation",
+              "--schedule '" << g.schedule << "' (expected search, dissertation or none)");
   baleka::check_ipopt_limits(g.max_iter, g.print_level);
   if (!g.out.empty()) examples::check_output_file("--out", g.out);
   gait.parameters = c.parameters();
@@ -269,7 +277,47 @@ int run_gait(GaitCommand& g, const Common& c) {
   examples::apply_ipopt_settings(ipopt, g.ipopt, "--ipopt");
   collo::IpoptOptions ipopt2 = ipopt;
   examples::apply_ipopt_settings(ipopt2, g.ipopt2, "--ipopt2");
-  const baleka::StagedResult r = baleka::solve_gait(gait, ipopt, nullptr, &ipopt2);
+  baleka::StagedResult r;
+  if (g.schedule == "search") {
+    // The order first (5.3.1's search for one setup), then the gait with it fixed.
+    const baleka::SearchOptions search{.speed = gait.speed,
+                                       .radau_nodes = gait.problem.nodes,
+                                       .setups = {g.search_setup},
+                                       .mpcc = gait.mpcc,
+                                       .homotopy = gait.homotopy,
+                                       .parameters = gait.parameters};
+    (void)search.chosen_setups();  // checks the setup against the speed's table 4
+    baleka::GaitOptions bwe = baleka::gait_setup(
+        gait.speed, search.nodes, baleka::table4_setups(gait.speed)[g.search_setup - 1]);
+    bwe.parameters = gait.parameters;
+    bwe.mpcc = gait.mpcc;
+    bwe.homotopy = gait.homotopy;
+    collo::IpoptOptions search_ipopt = ipopt;
+    search_ipopt.max_iter = std::min(ipopt.max_iter, baleka::kSearchMaxIterations);
+    const baleka::Candidate c =
+        baleka::search_candidate("search", bwe, gait, search_ipopt, ipopt);
+    std::printf("contact order stage: table 4's setup %d (TT %.2f s, knees <= %.0f deg), Backward "
+                "Euler N = %d, %s: %s, %d iterations, %.1f s\n",
+                g.search_setup, bwe.problem.duration, bwe.knee_max_deg, search.nodes,
+                baleka::to_string(bwe.mpcc), c.result.penalty.solver_status.c_str(),
+                c.result.penalty.iterations, c.result.penalty.solve_seconds);
+    if (c.ok()) {
+      gait = c.options;
+      r = c.result;
+      std::printf("contact order from the search:\n  foot A %s\n  foot B %s\n",
+                  baleka::schedule_string(*gait.problem.schedule_a).c_str(),
+                  baleka::schedule_string(*gait.problem.schedule_b).c_str());
+    } else {
+      std::printf("%s; using algorithms 1-3's contact order\n",
+                  c.result.penalty.success()
+                      ? ("the gait with the found order ended with " + c.result.final.solver_status).c_str()
+                      : ("the order stage ended with " + c.result.penalty.solver_status).c_str());
+      baleka::use_dissertation_order(gait, baleka::speed_class(gait.speed));
+      r = baleka::solve_gait(gait, ipopt, nullptr, &ipopt2);
+    }
+  } else {
+    r = baleka::solve_gait(gait, ipopt, nullptr, &ipopt2);
+  }
   std::printf("%s", baleka::stage_lines(r).c_str());
   std::printf("t[N] = %.4f s\n", r.final.final_time());
   std::printf("%s%s", baleka::worst_violations(r).c_str(), baleka::evaluation_lines(r).c_str());
@@ -291,7 +339,8 @@ int run_gait(GaitCommand& g, const Common& c) {
 struct LocomotionCommand {
   std::string name;
   baleka::PipelineOptions pipe;
-  double run_distance = baleka::PipelineOptions{}.run_length.value, run_duration = 0;
+  double run_distance = baleka::RunLength::full_rotation(baleka::Parameters{}).value,
+         run_duration = 0;
   int run_cycles = 0;
   int feasibility_iter = baleka::TransitionOptions{}.feasibility_max_iterations;
   bool no_search = false, no_simulate = false;
@@ -361,9 +410,19 @@ void add_locomotion(CLI::App& app, LocomotionCommand& l, Common& c) {
       ->capture_default_str()
       ->check(CLI::PositiveNumber);
   sub->add_option("--search-max-seconds", pipe.search_max_seconds,
-                  "Ipopt CPU-time limit of each setup's BWE stage [s]")
-      ->capture_default_str()
+                  "Ipopt CPU-time limit of each BWE solve [s], a safety net reported when it "
+                  "fires (default: none; results then depend on the machine's load)")
+      ->default_str("none")
       ->check(CLI::PositiveNumber);
+  sub->add_option("--search-setups", pipe.search_setups,
+                  "table 4's setups the search runs, comma-separated (all: 1,2,3,4,5)")
+      ->delimiter(',')
+      ->default_str("1,2");
+  sub->add_option("--search-seeds", pipe.search_seeds,
+                  "guesses per setup: seed 0 (the kinematic guess), then perturbed ones")
+      ->capture_default_str()
+      ->check(CLI::Range(1, 1000));
+  add_mpcc_options(sub, pipe.mpcc, pipe.homotopy);
   sub->add_option("--seeds", pipe.seeds, "seeded restarts")->capture_default_str();
   // NonNegativeNumber: CLI11 would wrap "-1" round to 2^64 - 1 and start the pipeline.
   sub->add_option("--seed", pipe.seed, "base seed of the restarts")

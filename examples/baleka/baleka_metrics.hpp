@@ -169,6 +169,19 @@ inline collo::contact::Schedule transfer_schedule(const collo::contact::Schedule
   return to;
 }
 
+/// `s` without one-node flickers: a run of one node strictly inside 2..N-1 (a flight node
+/// between two stance nodes, or a stance node between two flight nodes) takes its neighbours'
+/// value. A complementarity solution read node by node (contact_of) flickers where the foot
+/// skims the ground, and as constraints a one-node flight inside a stance (or the reverse) makes
+/// the gait needlessly hard: at 1.5 m/s table 4's setup 4 gave "#.####...", whose Radau-2 gait
+/// ended Infeasible_Problem_Detected (docs/baleka.md, "The contact-order search").
+inline collo::contact::Schedule without_flicker(collo::contact::Schedule s) {
+  const int N = static_cast<int>(s.size()) - 1;
+  for (int n = 2; n < N; ++n)
+    if (s[n - 1] == s[n + 1] && s[n] != s[n - 1]) s[n] = s[n - 1];
+  return s;
+}
+
 /// "AAAA....BB" style: one character per node, '#' in contact, '.' in flight.
 inline std::string schedule_string(const collo::contact::Schedule& s) {
   std::string out;

@@ -80,14 +80,22 @@ struct PipelineOptions {
   double speed = 1.5;      ///< X_bDes [m/s]
   bool search = true;      ///< BWE contact-order search (else algorithms 1-3's order)
   int search_nodes = 100;  ///< N of the search
-  /// Ipopt's iteration limit for each setup's BWE stage (its Radau-2 gait has max_iterations): a
-  /// setup that does not converge is skipped, so the limit bounds the search's time.
-  int search_max_iterations = 300;
-  /// Ipopt's CPU-time limit for each setup's BWE stage [s]: the iteration limit alone did not bound
-  /// it (two 1.5 m/s setups ran over 7 minutes each, in restoration phases). At 1.5 m/s the
-  /// setups that converge take 60-118 iterations; those with TT >= 1 s ran into a 60 s limit
-  /// after 91-114 without converging, so 40 s loses none that converges.
-  double search_max_seconds = 40;
+  /// Ipopt's iteration limit for the last (or only) solve of each search run's BWE stage; the
+  /// homotopy's earlier steps have theirs (Homotopy::step_max_iterations). A run that does not
+  /// converge within it is skipped, so the limits bound the search's work.
+  int search_max_iterations = kSearchMaxIterations;
+  /// Ipopt's CPU-time limit for each BWE solve [s]: off (infinite) by default, as a time limit
+  /// makes the result depend on how busy the machine is (at 1.5 m/s the former 40 s ranked
+  /// algorithms 1-3's order first under load and setup 3's on an idle machine). Set, it is a
+  /// safety net whose firing is reported as Maximum_CpuTime_Exceeded.
+  double search_max_seconds = std::numeric_limits<double>::infinity();
+  /// Table 4's setups that the search runs (empty: all five) and guesses per setup: the default,
+  /// setups 1 and 2 from the kinematic guess, keeps the main job within its 3 minutes on 2 cores
+  /// (docs/baleka.md, "The contact-order search"); `baleka sweep` runs the whole study.
+  std::vector<int> search_setups{1, 2};
+  int search_seeds = 1;
+  Mpcc mpcc = Mpcc::homotopy;  ///< how the BWE stage solves the complementarity
+  Homotopy homotopy{};
   int nodes = 50;          ///< N of the Radau-2 gait
   int seeds = 2;           ///< seeded restarts around the transferred gait
   std::uint64_t seed = 1;  ///< base seed of the restarts
@@ -135,8 +143,15 @@ inline void PipelineOptions::check() const {
   check_nodes(search_nodes, "--search-nodes");
   COLLO_CHECK(search_max_iterations >= 1,
               "--search-max-iter is " << search_max_iterations << " (expected >= 1)");
-  COLLO_CHECK(std::isfinite(search_max_seconds) && search_max_seconds > 0,
-              "--search-max-seconds is " << search_max_seconds << " s (expected > 0, finite)");
+  COLLO_CHECK(search_max_seconds > 0,
+              "--search-max-seconds is " << search_max_seconds << " s (expected > 0)");
+  COLLO_CHECK(search_seeds >= 1 && search_seeds <= 1000,
+              "--search-seeds is " << search_seeds << " (expected 1 .. 1000)");
+  homotopy.check();
+  const int setups = static_cast<int>(table4_setups(speed).size());
+  for (int i : search_setups)
+    COLLO_CHECK(i >= 1 && i <= setups, "--search-setups has " << i << " (expected 1 .. " << setups
+                                                              << ", table 4's setups)");
   check_ipopt_limits(max_iterations, print_level);
   COLLO_CHECK(seeds >= 0 && seeds <= 1000, "--seeds is " << seeds << " (expected 0 .. 1000)");
   COLLO_CHECK(parallel >= 1 && parallel <= 256,
@@ -228,7 +243,13 @@ inline PipelineResult run_pipeline(const PipelineOptions& options, std::ostream&
       {"search", o.search},
       {"search_nodes", o.search_nodes},
       {"search_max_iterations", o.search_max_iterations},
-      {"search_max_seconds", o.search_max_seconds},
+      {"search_max_seconds",
+       std::isfinite(o.search_max_seconds) ? nlohmann::json(o.search_max_seconds) : nullptr},
+      {"search_setups", o.search_setups},
+      {"search_seeds", o.search_seeds},
+      {"mpcc", to_string(o.mpcc)},
+      {"homotopy",
+       {{"bounds", o.homotopy.bounds}, {"step_max_iterations", o.homotopy.step_max_iterations}}},
       {"seeds", o.seeds},
       {"parallel", o.parallel},
       {"restart_timeout", o.restart_timeout},
@@ -250,15 +271,25 @@ inline PipelineResult run_pipeline(const PipelineOptions& options, std::ostream&
   std::optional<Candidate> searched;
   bool order_from_search = false;  // a table-4 setup's order, not algorithms 1-3's
   if (o.search) {
-    say("contact-order search: Backward Euler, N = " + std::to_string(o.search_nodes) +
-        ", table 4's setups for " + std::to_string(o.speed) +
-        " m/s; each order then solved with Radau-2");
+    const SearchOptions search{.speed = o.speed,
+                               .nodes = o.search_nodes,
+                               .radau_nodes = o.nodes,
+                               .setups = o.search_setups,
+                               .seeds = o.search_seeds,
+                               .mpcc = o.mpcc,
+                               .homotopy = o.homotopy,
+                               .parameters = o.parameters,
+                               .touchdown = o.touchdown};
+    std::string setups;
+    for (int i : search.chosen_setups()) setups += (setups.empty() ? "" : ", ") + std::to_string(i);
+    say("contact-order search: Backward Euler, N = " + std::to_string(o.search_nodes) + " (" +
+        to_string(o.mpcc) + "), table 4's setups " + setups + " for " + std::to_string(o.speed) +
+        " m/s, " + std::to_string(o.search_seeds) + " seed(s) each; each order then solved with "
+        "Radau-2");
     collo::IpoptOptions search_ipopt = ipopt;
     search_ipopt.max_iter = std::min(o.search_max_iterations, o.max_iterations);
     search_ipopt.max_cpu_time = std::min(o.search_max_seconds, search_ipopt.max_cpu_time);
-    std::vector<Candidate> found =
-        search_contact_order(o.speed, o.search_nodes, o.nodes, search_ipopt, ipopt, say, isolation,
-                             o.parameters, o.touchdown);
+    std::vector<Candidate> found = search_contact_order(search, search_ipopt, ipopt, say, isolation);
     // Algorithms 1-3 are the dissertation's own tuned result of its search (5.3.1: "the setup
     // parameters were tuned ..., including the contact order"), so their gait is ranked with the
     // search's: at 1.5 m/s it beat every searched order, whose accelerations failed twice.
@@ -289,14 +320,13 @@ inline PipelineResult run_pipeline(const PipelineOptions& options, std::ostream&
           table_header());
       for (std::size_t r = 0; r < rows.size(); ++r)
         say(table_row(static_cast<int>(r) + 1, rows[r]) + "   " +
-            (which[r] + 1 == found.size() ? std::string("algorithms 1-3")
-                                          : "setup " + std::to_string(which[r] + 1)));
+            found[which[r]].label.substr(0, found[which[r]].label.find(" (TT")));
       std::string reason;
       const std::size_t best = which[select(rows, rule, &reason)];
       const bool dissertation_best = best + 1 == found.size();
       order_from_search = !dissertation_best;
       order_source = (dissertation_best ? std::string("the dissertation's order (algorithms 1-3)")
-                                        : "search " + std::to_string(best + 1)) +
+                                        : found[best].label.substr(0, found[best].label.find(" (TT"))) +
                      ", ranked first of the search's (" + reason + ")";
       if (out && !dissertation_best)
         write_solution_csv(out->file("search.csv"), detail::gait_model(found[best].options),

@@ -14,7 +14,7 @@
 
 namespace baleka {
 
-/// Progress lines ("search 2/5: bwe N = 100, TT 0.6 s: Solve_Succeeded in 12.3 s").
+/// Progress lines ("search 2/2: setup 2 seed 0 (TT 0.60 s, ...): Solve_Succeeded/..., 245+88 iterations").
 using Progress = std::function<void(const std::string&)>;
 
 struct Candidate {
@@ -45,22 +45,26 @@ inline Candidate run_candidate(std::string label, const GaitOptions& o,
 inline GaitOptions transferred(const GaitOptions& o, GaitOptions radau,
                                const collo::Solution& search) {
   const Model model = detail::gait_model(o);
-  radau.problem.schedule_a = transfer_schedule(contact_of(model, search, 0), radau.problem.nodes);
-  radau.problem.schedule_b = transfer_schedule(contact_of(model, search, 1), radau.problem.nodes);
+  radau.problem.schedule_a =
+      without_flicker(transfer_schedule(contact_of(model, search, 0), radau.problem.nodes));
+  radau.problem.schedule_b =
+      without_flicker(transfer_schedule(contact_of(model, search, 1), radau.problem.nodes));
   radau.isolated = o.isolated;
   return radau;
 }
 
-/// The stage that finds a contact order: J_GP without one (eqs. 23-26), by the options' MPCC
-/// strategy (the relaxation homotopy, or one penalty solve), from `guess` or the kinematic guess.
+/// The stage that finds a contact order: J_GP (or J_GP + J_T) without one (eqs. 23-26), by the
+/// options' MPCC strategy (the relaxation homotopy, or one penalty solve), from `guess` or the
+/// kinematic guess.
 inline collo::Solution solve_order_stage(const GaitOptions& o, const collo::IpoptOptions& ipopt,
-                                         const collo::Solution* guess = nullptr) {
+                                         const collo::Solution* guess = nullptr,
+                                         Cost cost = Cost::penalty) {
   const Model model = detail::gait_model(o);
   const collo::IpoptOptions adaptive = with_barrier(ipopt, Barrier::adaptive);
   if (o.mpcc == Mpcc::homotopy)
-    return solve_homotopy([&](double eps) { return make_gait(model, o, Cost::penalty, eps); },
-                          adaptive, o.homotopy, guess, o.isolated);
-  Problem p = make_gait(model, o, Cost::penalty);
+    return solve_homotopy([&](double eps) { return make_gait(model, o, cost, eps); }, adaptive,
+                          o.homotopy, guess, o.isolated);
+  Problem p = make_gait(model, o, cost);
   if (guess) p.set_guess(*guess);
   return solve_stage(p, adaptive, o.isolated);
 }
@@ -120,53 +124,6 @@ inline Candidate failed_candidate(std::string label, const GaitOptions& o,
   return c;
 }
 
-/// Contact-order search (3.3, 5.3.1): Backward Euler, N nodes (100), h in [0.5, 1.0], no contact
-/// order, over table 4's setups, each setup's two stages in a child process, `isolation.parallel`
-/// at a time (MUMPS is not thread-safe, and a setup that crashes or hangs takes no other down). The
-/// candidates come back in table 4's order.
-inline std::vector<Candidate> search_contact_order(double speed, int nodes, int radau_nodes,
-                                                   const collo::IpoptOptions& search_ipopt,
-                                                   const collo::IpoptOptions& ipopt,
-                                                   const Progress& progress,
-                                                   const collo::IsolationOptions& isolation = {},
-                                                   const Parameters& parameters = {},
-                                                   const TouchdownLimits& touchdown = {}) {
-  const std::vector<SearchSetup> setups = table4_setups(speed);
-  const int count = static_cast<int>(setups.size());
-  std::vector<GaitOptions> bwe(count), radau(count);
-  std::vector<std::string> labels(count);
-  for (int i = 0; i < count; ++i) {
-    bwe[i] = gait_setup(speed, nodes, setups[i]);
-    bwe[i].parameters = parameters;
-    radau[i] = gait_setup(speed, radau_nodes);
-    radau[i].parameters = parameters;
-    radau[i].problem.touchdown = touchdown;
-    char label[128];
-    std::snprintf(label, sizeof label,
-                  "search %d/%d: bwe N = %d, TT %.2f s, knees <= %.0f deg, then radau2 N = %d",
-                  i + 1, count, nodes, bwe[i].problem.duration, bwe[i].knee_max_deg, radau_nodes);
-    labels[i] = label;
-  }
-  std::vector<Candidate> out(count);
-  collo::run_isolated(
-      count, 0, isolation,
-      [&](int i, std::uint64_t) {
-        return solve_search_setup(bwe[i], radau[i], search_ipopt, ipopt);
-      },
-      [&](const collo::IsolatedResult<StagedResult>& r) {
-        const int i = r.index;
-        if (r.ok()) {
-          out[i] = search_candidate_of(labels[i], bwe[i], radau[i], *r.value);
-          if (progress) progress(labels[i] + ": " + stage_summary(out[i].result));
-        } else {
-          out[i] =
-              failed_candidate("search " + std::to_string(i + 1) + ": " + r.error, bwe[i], r.error);
-          if (progress) progress(labels[i] + ": failed: " + r.error);
-        }
-      });
-  return out;
-}
-
 /// Seeded restarts around a solution (5.3.1): each listed state at every point is drawn
 /// uniformly within `fraction` of its dissertation range around the solution's value, clipped
 /// into that range (x_b in [0, TT v], y_b in [0.25, 0.4], motor angles in [-1.5 pi, 1.5 pi],
@@ -197,6 +154,99 @@ inline collo::Solution perturbed_guess(const collo::Solution& around, const Gait
       if (hi > lo) g.x(k, r.index) = random.uniform(lo, hi);
     }
   return g;
+}
+
+/// The start of a search run: the kinematic guess of `o`, perturbed (perturbed_guess) for a
+/// seed above 0.
+inline collo::Solution seeded_guess(const GaitOptions& o, std::uint64_t seed, double fraction) {
+  const collo::Solution g = kinematic_guess(detail::gait_model(o), o);
+  return seed == 0 ? g : perturbed_guess(g, o, fraction, seed);
+}
+
+/// Ipopt's iteration limit of a search run's BWE stage (its last solve): at 1.5 m/s the runs that
+/// converge take 178-276 iterations with the homotopy, all steps counted.
+inline constexpr int kSearchMaxIterations = 300;
+
+/// What the contact-order search runs: which of table 4's setups, how many seeds each, and
+/// their solves' settings. Every limit is an iteration count (docs/baleka.md).
+struct SearchOptions {
+  double speed = 1.5;
+  int nodes = 100;        ///< N of the order stage (Backward Euler)
+  int radau_nodes = 50;   ///< N of the Radau-2 gait each order is judged by
+  std::vector<int> setups{};  ///< table 4's setups 1..5 to run; empty: all of them
+  int seeds = 1;          ///< guesses per setup: seed 0 (the kinematic guess), then 1, 2, ...
+  double seed_fraction = 0.2;  ///< perturbation of a seeded guess (perturbed_guess)
+  Mpcc mpcc = Mpcc::homotopy;
+  Homotopy homotopy{};
+  Parameters parameters{};
+  TouchdownLimits touchdown{};
+
+  /// The setups to run, checked against the speed's table 4.
+  std::vector<int> chosen_setups() const {
+    const int count = static_cast<int>(table4_setups(speed).size());
+    std::vector<int> out = setups;
+    if (out.empty())
+      for (int i = 1; i <= count; ++i) out.push_back(i);
+    for (int i : out)
+      COLLO_CHECK(i >= 1 && i <= count, "--search-setups has " << i << " (expected 1 .. " << count
+                                                               << ", table 4's setups)");
+    return out;
+  }
+};
+
+/// Contact-order search (3.3, 5.3.1): Backward Euler, N nodes (100), h in [0.5, 1.0], no contact
+/// order, over the chosen table 4 setups and seeds, each run's two stages in a child process,
+/// `isolation.parallel` at a time (MUMPS is not thread-safe, and a run that crashes or hangs
+/// takes no other down). The candidates come back in setup order, seeds within a setup.
+inline std::vector<Candidate> search_contact_order(const SearchOptions& s,
+                                                   const collo::IpoptOptions& search_ipopt,
+                                                   const collo::IpoptOptions& ipopt,
+                                                   const Progress& progress,
+                                                   const collo::IsolationOptions& isolation = {}) {
+  const std::vector<SearchSetup> table = table4_setups(s.speed);
+  const std::vector<int> setups = s.chosen_setups();
+  COLLO_CHECK(s.seeds >= 1 && s.seeds <= 1000,
+              "--search-seeds is " << s.seeds << " (expected 1 .. 1000)");
+  const int count = static_cast<int>(setups.size()) * s.seeds;
+  std::vector<GaitOptions> bwe(count), radau(count);
+  std::vector<std::uint64_t> seeds(count);
+  std::vector<std::string> labels(count);
+  for (int i = 0; i < count; ++i) {
+    const int setup = setups[i / s.seeds];
+    seeds[i] = static_cast<std::uint64_t>(i % s.seeds);
+    bwe[i] = gait_setup(s.speed, s.nodes, table[setup - 1]);
+    bwe[i].parameters = s.parameters;
+    bwe[i].mpcc = s.mpcc;
+    bwe[i].homotopy = s.homotopy;
+    radau[i] = gait_setup(s.speed, s.radau_nodes);
+    radau[i].parameters = s.parameters;
+    radau[i].problem.touchdown = s.touchdown;
+    char label[160];
+    std::snprintf(label, sizeof label,
+                  "search %d/%d: setup %d seed %d (TT %.2f s, knees <= %.0f deg), bwe N = %d (%s), "
+                  "then radau2 N = %d",
+                  i + 1, count, setup, static_cast<int>(seeds[i]), bwe[i].problem.duration,
+                  bwe[i].knee_max_deg, s.nodes, to_string(s.mpcc), s.radau_nodes);
+    labels[i] = label;
+  }
+  std::vector<Candidate> out(count);
+  collo::run_isolated(
+      count, 0, isolation,
+      [&](int i, std::uint64_t) {
+        const collo::Solution guess = seeded_guess(bwe[i], seeds[i], s.seed_fraction);
+        return solve_search_setup(bwe[i], radau[i], search_ipopt, ipopt, &guess);
+      },
+      [&](const collo::IsolatedResult<StagedResult>& r) {
+        const int i = r.index;
+        if (r.ok()) {
+          out[i] = search_candidate_of(labels[i], bwe[i], radau[i], *r.value);
+          if (progress) progress(labels[i] + ": " + stage_summary(out[i].result));
+        } else {
+          out[i] = failed_candidate(labels[i] + ": " + r.error, bwe[i], r.error);
+          if (progress) progress(labels[i] + ": failed: " + r.error);
+        }
+      });
+  return out;
 }
 
 }  // namespace baleka

@@ -37,12 +37,14 @@ struct StudyTask {
 
 /// The deterministic work limits of a task: iterations, never seconds (docs/baleka.md).
 struct StudyBudgets {
-  int order_max_iterations = 300;  ///< the order stage's last (or only) solve
+  int order_max_iterations = kSearchMaxIterations;  ///< the order stage's last (or only) solve
   Homotopy homotopy{};             ///< the order stage's homotopy steps and their budget
   int max_iterations = 1000;       ///< the gait and each acceleration stage
   int gait_nodes = 50;             ///< N of the Radau-2 gait
   double seed_fraction = 0.2;      ///< perturbation of a seeded guess (perturbed_guess)
   bool acceleration = true;        ///< solve step 3
+  /// The order stage's cost: J_GP (the dissertation's search) or J_GP + J_T.
+  Cost order_cost = Cost::penalty;
 };
 
 /// One step's outcome: "not_run" when an earlier step failed.
@@ -69,7 +71,7 @@ inline void StudyTask::check() const {
   COLLO_CHECK(setup >= 0 && setup <= setups, "setup is " << setup << " (expected 0 .. " << setups
                                                          << ": 0 is algorithms 1-3's order, 1.."
                                                          << setups << " table 4's)");
-  collo::integrator_from_name(integrator);  // throws on a bad name
+  (void)collo::integrator_from_name(integrator);  // throws on a bad name
   COLLO_CHECK(nodes >= 2 && nodes <= kMaxNodes,
               "nodes is " << nodes << " (expected 2 .. " << kMaxNodes << ")");
 }
@@ -89,13 +91,6 @@ inline GaitOptions order_stage_options(const StudyTask& t, const StudyBudgets& b
   return o;
 }
 
-/// The order stage's start: the kinematic guess, perturbed for a seed > 0.
-inline collo::Solution order_stage_guess(const GaitOptions& o, std::uint64_t seed,
-                                         double fraction) {
-  const collo::Solution g = kinematic_guess(detail::gait_model(o), o);
-  return seed == 0 ? g : perturbed_guess(g, o, fraction, seed);
-}
-
 /// Runs one task's steps (in this process: run it on collo::run_isolated to keep a crash or a
 /// hang from taking others down).
 inline StudyOutcome run_study_task(const StudyTask& t, const StudyBudgets& b,
@@ -113,8 +108,8 @@ inline StudyOutcome run_study_task(const StudyTask& t, const StudyBudgets& b,
     const GaitOptions o = order_stage_options(t, b, parameters);
     collo::IpoptOptions search = ipopt;
     search.max_iter = b.order_max_iterations;
-    const collo::Solution guess = order_stage_guess(o, t.seed, b.seed_fraction);
-    const collo::Solution found = solve_order_stage(o, search, &guess);
+    const collo::Solution guess = seeded_guess(o, t.seed, b.seed_fraction);
+    const collo::Solution found = solve_order_stage(o, search, &guess, b.order_cost);
     out.order = step_of(found);
     if (!found.success()) {
       out.message = "order stage: " + found.message;

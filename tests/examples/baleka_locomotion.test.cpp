@@ -254,9 +254,11 @@ TEST_CASE("Baleka contact-order search: complementarity finds an order, Radau-2 
   const Model model = baleka::detail::gait_model(bwe);
   REQUIRE(c.options.problem.schedule_a.has_value());
   CHECK(*c.options.problem.schedule_a ==
-        baleka::transfer_schedule(baleka::contact_of(model, c.result.penalty, 0), 20));
+        baleka::without_flicker(
+            baleka::transfer_schedule(baleka::contact_of(model, c.result.penalty, 0), 20)));
   CHECK(*c.options.problem.schedule_b ==
-        baleka::transfer_schedule(baleka::contact_of(model, c.result.penalty, 1), 20));
+        baleka::without_flicker(
+            baleka::transfer_schedule(baleka::contact_of(model, c.result.penalty, 1), 20)));
   CHECK(c.options.problem.nodes == 20);
   CHECK(c.options.problem.tableau.name == "radau2");
   // The Radau-2 gait ran with that order. On this small mesh it ends Infeasible_Problem_Detected
@@ -274,6 +276,66 @@ TEST_CASE("Baleka contact-order search: complementarity finds an order, Radau-2 
   CHECK(capped.result.penalty.solver_status == "Maximum_Iterations_Exceeded");
   CHECK(capped.result.final.solver_status == "not_run");
   CHECK(capped.result.final.iterations == 0);
+}
+
+TEST_CASE("Baleka relaxation homotopy: eps driven down to GP_max, every step counted",
+          "[baleka][locomotion][search][homotopy]") {
+  // Table 4's second 1.5 m/s setup on BWE N = 20, three steps eps = 1e-2, 1e-4, 1e-6.
+  baleka::GaitOptions bwe = baleka::gait_setup(1.5, 20, baleka::table4_setups(1.5)[1]);
+  bwe.mpcc = baleka::Mpcc::homotopy;
+  bwe.homotopy = {.bounds = {1e-2, 1e-4, 1e-6}, .step_max_iterations = 100};
+  const collo::Solution s = baleka::solve_order_stage(bwe, baleka::ipopt_options(300));
+  INFO(s.message);
+  REQUIRE(s.success());
+  // The message has one entry per step, in order, and the iterations are all of them.
+  const auto first = s.message.find("eps 1e-02"), second = s.message.find("eps 1e-04"),
+             last = s.message.find("eps 1e-06");
+  REQUIRE(first != std::string::npos);
+  REQUIRE(second != std::string::npos);
+  REQUIRE(last != std::string::npos);
+  CHECK((first < second && second < last));
+  int step_iterations = 0;
+  for (std::size_t at = s.message.find(", "); at != std::string::npos;
+       at = s.message.find(", ", at + 1))
+    step_iterations += std::atoi(s.message.c_str() + at + 2);
+  CHECK(step_iterations == s.iterations);
+  // The last step is the dissertation's problem: every contact product PF_y GRF_y within
+  // GP_max = 1e-6 (eq. 26), recomputed from the trajectory, not read from the slacks.
+  const Model model = baleka::detail::gait_model(bwe);
+  const Eigen::MatrixXd feet = baleka::foot_positions(model, s), f = s.forces();
+  for (long k = 1; k < s.t.size(); ++k) {
+    CHECK(feet(k, 1) * f(k, baleka::GRF_A) <= 1e-6 * (1 + 1e-6) + 1e-9);
+    CHECK(feet(k, 3) * f(k, baleka::GRF_B) <= 1e-6 * (1 + 1e-6) + 1e-9);
+  }
+
+  // A step stopped by its budget still hands its point on; the next steps run from it.
+  bwe.homotopy.step_max_iterations = 1;
+  const collo::Solution capped = baleka::solve_order_stage(bwe, baleka::ipopt_options(300));
+  INFO(capped.message);
+  CHECK(capped.message.find("eps 1e-02: Maximum_Iterations_Exceeded, 1 iterations") !=
+        std::string::npos);
+  CHECK(capped.message.find("eps 1e-06") != std::string::npos);
+
+  // Bad schedules are refused before any solve.
+  bwe.homotopy = {.bounds = {1e-4, 1e-2}};
+  CHECK_THROWS_WITH(bwe.check(), Catch::Contains("homotopy bound 2 is 0.01"));
+  bwe.homotopy = {.bounds = {}};
+  CHECK_THROWS_WITH(bwe.check(), Catch::Contains("homotopy has no steps"));
+}
+
+TEST_CASE("Baleka contact orders lose one-node flickers, not stances",
+          "[baleka][locomotion][search]") {
+  const auto parse = [](const std::string& text) {
+    collo::contact::Schedule s(text.size() + 1, false);
+    for (std::size_t n = 0; n < text.size(); ++n) s[n + 1] = text[n] == '#';
+    return s;
+  };
+  // A flight node inside a stance and a stance node inside a flight take their neighbours'.
+  CHECK(baleka::schedule_string(baleka::without_flicker(parse("#.####...#..##"))) ==
+        "######......##");
+  // Runs of two nodes stay, and so do the first and last nodes (the half gait's ends).
+  CHECK(baleka::schedule_string(baleka::without_flicker(parse(".##..##..#"))) == ".##..##..#");
+  CHECK(baleka::schedule_string(baleka::without_flicker(parse("#......#"))) == "#......#");
 }
 
 TEST_CASE("Baleka best-solution categories rank and select", "[baleka][locomotion][select]") {
