@@ -116,13 +116,16 @@ if(COLLO_SANITIZE)
 endif()
 # Examples first: the tests drive the example programs. The tests and benchmarks also link the
 # Baleka example's compiled problem (examples/baleka), so that directory comes with either.
+# Testing is enabled first: the tutorial's programs (examples/tutorial) register their own tests.
+if(COLLO_BUILD_TESTS)
+  enable_testing()
+endif()
 if(COLLO_BUILD_EXAMPLES)
   add_subdirectory(examples)
 elseif(COLLO_BUILD_TESTS OR COLLO_BUILD_BENCHMARKS)
   add_subdirectory(examples/baleka)
 endif()
 if(COLLO_BUILD_TESTS)
-  enable_testing()
   add_subdirectory(tests)
 endif()
 if(COLLO_BUILD_BENCHMARKS)

@@ -23,6 +23,8 @@ packages=(
   libmujoco-dev
   # Plots of every run (scripts/baleka_plots.py) and the headless-browser test of the animation.
   python3-matplotlib chromium
+  # The API reference (cmake --build build --target docs; docs/Doxyfile.in).
+  doxygen
 )
 
 missing=()
