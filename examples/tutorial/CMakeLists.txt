@@ -6,7 +6,7 @@ if(NOT TARGET collo::ipopt)
   return()
 endif()
 
-set(COLLO_TUTORIAL_STEPS step1_swing_up step2_minimum_time step3_accuracy step4_acrobot step5_constraints step8_solvers)
+set(COLLO_TUTORIAL_STEPS step1_swing_up step2_minimum_time step3_accuracy step4_acrobot step5_constraints step6_hopper step7_restarts step8_solvers)
 set(targets "")
 foreach(step IN LISTS COLLO_TUTORIAL_STEPS)
   list(APPEND targets tutorial_${step})
