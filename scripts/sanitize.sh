@@ -16,6 +16,10 @@ bash scripts/install-deps.sh
 # is written with collo/mechanics), and `examples`, whose cart-pole and cart-pendulum solves the
 # programs' cli: tests run under the sanitizers too. docs/reliability.md, "Which tests run twice".
 skipped_executables="mechanics;examples"
+# The tutorial's eight programs (examples/tutorial, COLLO_BUILD_TUTORIAL) are not built here
+# either: 150 s of compile for small solves whose library code (the Ipopt adapter, mechanics,
+# contact, restarts, stitch) the Baleka and cli: tests run sanitized; they run in the Release
+# pass. Their NLopt solve (step 8) is sanitized nowhere, as the skipped `examples` one was not.
 
 # -O1: ASan's own advice, and a shorter build than -O2; -g1 (line tables) for the reports' stack
 # traces. No NDEBUG: Eigen's index asserts stay on. No benchmarks: their smoke run is in the
@@ -24,7 +28,7 @@ echo "+ cmake -S . -B ${build_dir} -DCOLLO_SANITIZE=address,undefined (-O1 -g1, 
 cmake -S . -B "${build_dir}" -DCMAKE_BUILD_TYPE=RelWithDebInfo \
   "-DCMAKE_CXX_FLAGS_RELWITHDEBINFO=-O1 -g1" -DCOLLO_SANITIZE=address,undefined \
   -DCOLLO_BUILD_TESTS=ON -DCOLLO_BUILD_EXAMPLES=ON -DCOLLO_BUILD_BENCHMARKS=OFF \
-  "-DCOLLO_SKIP_TEST_EXECUTABLES=${skipped_executables}" >/dev/null
+  "-DCOLLO_SKIP_TEST_EXECUTABLES=${skipped_executables}" -DCOLLO_BUILD_TUTORIAL=OFF >/dev/null
 echo "+ cmake --build ${build_dir} -j${jobs}"
 cmake --build "${build_dir}" -j"${jobs}"
 

@@ -32,11 +32,11 @@ int main() {
                                        collo::Mesh::fixed(30, 2.0));
   problem.bound(x(0), -2.0, 2.0);  // variables by handle: var::x(i), var::u(i), ...
   problem.bound(u(0), -20.0, 20.0);
-  problem.fix_initial_state(Eigen::Vector4d::Zero());  // after the bounds: each call sets
-  problem.fix_final_state(Eigen::Vector4d(1.0, std::numbers::pi, 0, 0));  // what it names
+  problem.fix_initial_state(Eigen::Vector4d::Zero());  // after the bounds: a later call wins
+  problem.fix_final_state(Eigen::Vector4d(1.0, std::numbers::pi, 0, 0));
   problem.add_cost(collo::ControlEffort(1.0));
-  collo::Solution s =
-      collo::solve(problem, collo::IpoptOptions{});  // s.solver_status, s.x, s.u, ...
+  // s.status, s.solver_status, s.objective, s.t, s.x, s.u, s.values(handle), ...
+  const collo::Solution s = collo::solve(problem, collo::IpoptOptions{});
 
   std::printf("status        %s (%s)\n", collo::to_string(s.status), s.solver_status.c_str());
   std::printf("objective     %.2f N^2 s\n", s.objective);

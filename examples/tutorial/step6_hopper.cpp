@@ -15,7 +15,9 @@
 #include <collo/solvers/ipopt.hpp>
 #include <cstdio>
 #include <limits>
+#include <string>
 #include <tuple>
+#include <utility>
 
 constexpr int X = 0, YB = 1, YF = 2;                    // coordinates
 constexpr int GRF_Y = 0, GRF_X_POS = 1, GRF_X_NEG = 2;  // forces f

@@ -11,6 +11,7 @@
 #include <cstdio>
 #include <limits>
 #include <numbers>
+#include <string>
 #include <vector>
 
 struct PointMass {
@@ -85,8 +86,10 @@ int main() {
   Problem moved = make_detour(-2, 2, /*centre_x=*/0.05);
   moved.set_guess(detour_guess(moved, -2, 2, -1.0));
   const collo::Solution cold = collo::solve(moved, collo::IpoptOptions{});
-  moved.set_guess(*best);    // the earlier solution's NLP vector (interpolated if the mesh differs)
-  collo::IpoptOptions near;  // start Ipopt's barrier small: the guess is already near-optimal
+  // The earlier solution's NLP vector (its trajectories interpolated if the mesh differs), and
+  // Ipopt's barrier started small, since the guess is already near the optimum:
+  moved.set_guess(*best);
+  collo::IpoptOptions near;
   near.numeric_options["mu_init"] = 1e-6;
   const collo::Solution warm = collo::solve(moved, near);
   std::printf("moved disc: cold start %d iterations, warm start %d, J = %.4f\n", cold.iterations,
