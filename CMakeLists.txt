@@ -134,3 +134,19 @@ endif()
 if(COLLO_BUILD_FUZZERS)
   add_subdirectory(fuzz)
 endif()
+# The API reference (docs/Doxyfile.in): cmake --build build --target docs, HTML in build/docs/html.
+# Fails on any undocumented public symbol of include/collo/.
+if(PROJECT_IS_TOP_LEVEL)
+  find_package(Doxygen)
+  if(DOXYGEN_FOUND)
+    set(COLLO_DOCS_DIR "${PROJECT_BINARY_DIR}/docs")
+    configure_file(docs/Doxyfile.in "${COLLO_DOCS_DIR}/Doxyfile" @ONLY)
+    add_custom_target(docs
+      COMMAND Doxygen::doxygen "${COLLO_DOCS_DIR}/Doxyfile"
+      WORKING_DIRECTORY "${PROJECT_SOURCE_DIR}"
+      COMMENT "collo: API reference in ${COLLO_DOCS_DIR}/html (warnings are errors)"
+      VERBATIM)
+  else()
+    message(STATUS "collo: doxygen not found, no docs target")
+  endif()
+endif()

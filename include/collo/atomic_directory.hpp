@@ -34,6 +34,8 @@
 
 namespace collo {
 
+/// An output directory staged under a temporary name and moved into place in one rename,
+/// so that a run's outputs are complete or absent after a kill (see the opening comment).
 class AtomicDirectory {
  public:
   /// Refuses an existing `path` unless `overwrite`; creates the parent directories and a fresh
@@ -75,6 +77,7 @@ class AtomicDirectory {
   const std::string& staging() const { return staging_; }
   /// The final path.
   const std::string& path() const { return path_; }
+  /// True once commit() has moved the staged directory into place.
   bool committed() const { return committed_; }
 
   /// Moves the staging directory to the final path: a new path in one rename, an existing

@@ -63,6 +63,7 @@ inline std::uint64_t restart_seed(std::uint64_t base_seed, int index,
 /// libraries.
 class UniformRandom {
  public:
+  /// The engine seeded with `seed`.
   explicit UniformRandom(std::uint64_t seed) : engine_(seed) {}
 
   /// The engine's next 64-bit output.
@@ -90,10 +91,10 @@ class UniformRandom {
 /// intersected with the absolute bounds [lo, hi] (uniform on the intersection, so bounds are
 /// respected without piling draws on them).
 struct PerturbRange {
-  int index = 0;
-  double half_width = 0;
-  double lo = -std::numeric_limits<double>::infinity();
-  double hi = std::numeric_limits<double>::infinity();
+  int index = 0;          ///< the coordinate of the vector
+  double half_width = 0;  ///< the draw lies within center +- half_width
+  double lo = -std::numeric_limits<double>::infinity();  ///< and within [lo, hi]
+  double hi = std::numeric_limits<double>::infinity();   ///< (see lo)
 };
 
 /// `center` with the listed coordinates drawn at random (in the order of `ranges`, one draw each
@@ -131,12 +132,13 @@ inline Eigen::VectorXd perturb(const Eigen::VectorXd& center,
 /// What one restart gave.
 template <class R>
 struct RestartResult {
-  int index = 0;
+  int index = 0;            ///< the restart's index
   std::uint64_t seed = 0;   ///< restart_seed(base_seed, index)
   std::optional<R> value;   ///< empty when the restart threw
   std::string error;        ///< the exception's message when it threw, empty otherwise
   double wall_seconds = 0;  ///< wall time of the call
 
+  /// True when the call returned a value.
   bool ok() const { return value.has_value(); }
 };
 

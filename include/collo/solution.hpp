@@ -66,15 +66,15 @@ inline const char* to_string(SolveStatus s) {
 
 /// What a solver adapter returns about the NLP itself.
 struct NlpResult {
-  SolveStatus status = SolveStatus::error;
-  std::string solver;         ///< "ipopt", "nlopt-slsqp", ...
-  std::string solver_status;  ///< the solver's own name, e.g. "Solve_Succeeded"
-  std::string message;        ///< extra detail on a failure (empty otherwise)
-  int iterations = 0;
-  double objective = std::numeric_limits<double>::quiet_NaN();
-  double solve_seconds = 0;
-  Eigen::VectorXd primal;
-  Eigen::VectorXd constraint_multipliers;
+  SolveStatus status = SolveStatus::error;  ///< collo's classification of how the solve ended
+  std::string solver;                       ///< "ipopt", "nlopt-slsqp", ...
+  std::string solver_status;                ///< the solver's own name, e.g. "Solve_Succeeded"
+  std::string message;                      ///< extra detail on a failure (empty otherwise)
+  int iterations = 0;                       ///< solver iterations
+  double objective = std::numeric_limits<double>::quiet_NaN();  ///< the objective at `primal`
+  double solve_seconds = 0;                ///< wall time of the solver call [s]
+  Eigen::VectorXd primal;                  ///< the solver's final point, the whole NLP vector
+  Eigen::VectorXd constraint_multipliers;  ///< the constraint rows' multipliers at `primal`
 };
 
 /// Largest violation of the constraint rows and variable bounds at x (0 if feasible).
@@ -120,25 +120,33 @@ inline std::string describe_worst_violation(const nlp::SparseNlp& nlp, const Eig
   return out.str();
 }
 
+/// The result of collo::solve: the status, counts and timings, and every trajectory on the
+/// collocation grid (see the opening comment).
 struct Solution {
-  SolveStatus status = SolveStatus::error;
-  std::string solver;
-  std::string solver_status;  ///< the solver's own status name
-  std::string message;        ///< extra detail on a failure (empty otherwise)
-  int iterations = 0;
-  double objective = std::numeric_limits<double>::quiet_NaN();
+  SolveStatus status = SolveStatus::error;  ///< collo's classification of how the solve ended;
+                                            ///< success() is `success` only
+  std::string solver;                       ///< the back-end, "ipopt", "nlopt-slsqp", ...
+  std::string solver_status;                ///< the solver's own status name
+  std::string message;                      ///< extra detail on a failure (empty otherwise)
+  int iterations = 0;                       ///< solver iterations
+  double objective = std::numeric_limits<double>::quiet_NaN();  ///< the objective at the solution
+  /// the largest violation of a row or bound at the
   double constraint_violation = std::numeric_limits<double>::quiet_NaN();
-  std::string worst_violation;  ///< where the largest violation is (empty when within 1e-6)
-  double solve_seconds = 0;     ///< wall time of the whole solver call
-  double eval_seconds = 0;      ///< part of it spent in collo's callbacks
-  nlp::EvaluationStats evaluations;
-  int variables = 0;
-  int constraints = 0;
+  ///< solution (0 if feasible)
+  std::string worst_violation;       ///< where the largest violation is (empty when within 1e-6)
+  double solve_seconds = 0;          ///< wall time of the whole solver call
+  double eval_seconds = 0;           ///< part of it spent in collo's callbacks
+  nlp::EvaluationStats evaluations;  ///< time and calls of each evaluation callback
+  int variables = 0;                 ///< the NLP's number of variables
+  int constraints = 0;               ///< the NLP's number of constraint rows
 
   int intervals = 0;  ///< N
   int stages = 0;     ///< K
   int nq = 0;         ///< second-order policies: coordinates (0 for first order)
+  ///@{
+  /// The policy's numbers of controls, forces and auxiliary variables.
   int nu = 0, nf = 0, na = 0;
+  ///@}
   Eigen::VectorXd t;       ///< time of every point [s] (dim N*K+1)
   Eigen::MatrixXd x;       ///< states, one row per point (dim N*K+1 x nx)
   Eigen::MatrixXd stage;   ///< stage variables w (see PointLayout), row 0 repeats row 1
@@ -148,7 +156,9 @@ struct Solution {
   /// The position of a handle in [x, w] (set by the transcription that decoded this solution).
   std::function<int(const Variable&)> position_of;
 
+  /// True only for a solve that converged to the requested tolerance.
   bool success() const { return status == SolveStatus::success; }
+  /// The time of the last point [s] (T).
   double final_time() const { return t.size() ? t[t.size() - 1] : 0.0; }
 
   /// One variable at every point, by handle (var::u(0), var::f(GRF_A), var::in<Block>(i)).
@@ -162,11 +172,15 @@ struct Solution {
 
   /// Second-order parts (empty for a first-order policy).
   Eigen::MatrixXd q() const { return x.leftCols(nq); }
+  /// The rates qd, one row per point (second-order policies).
   Eigen::MatrixXd qd() const { return x.middleCols(nq, nq); }
+  /// The accelerations qdd, one row per point; row 0 repeats row 1.
   Eigen::MatrixXd qdd() const {
     return nq ? Eigen::MatrixXd(stage.leftCols(nq)) : Eigen::MatrixXd();
   }
+  /// The forces f, one row per point; row 0 repeats row 1.
   Eigen::MatrixXd forces() const { return stage.middleCols(nq + nu, nf); }
+  /// The auxiliary variables a, one row per point; row 0 repeats row 1.
   Eigen::MatrixXd auxiliary() const { return stage.middleCols(nq + nu + nf, na); }
 
   /// Writes t, node, x, u (and qdd, f for second-order policies) with a header row. Column names

@@ -41,22 +41,23 @@ namespace collo {
 /// Result of collo::gradient: f(x) and its gradient.
 template <int N>
 struct GradientResult {
-  double value = 0.0;
-  Eigen::Matrix<double, N, 1> gradient = Eigen::Matrix<double, N, 1>::Zero();
+  double value = 0.0;                                                          ///< f(x)
+  Eigen::Matrix<double, N, 1> gradient = Eigen::Matrix<double, N, 1>::Zero();  ///< d f / d x_j
 };
 
 /// Result of collo::jacobian: f(x) (M values) and its M x N Jacobian d f_i / d x_j.
 template <int M, int N>
 struct JacobianResult {
-  Eigen::Matrix<double, M, 1> value;
-  Eigen::Matrix<double, M, N> jacobian;
+  Eigen::Matrix<double, M, 1> value;     ///< f(x), M values
+  Eigen::Matrix<double, M, N> jacobian;  ///< d f_i / d x_j (M x N)
 };
 
 /// Result of collo::hessian: f(x), its gradient and its (symmetric) N x N Hessian.
 template <int N>
 struct HessianResult {
-  double value = 0.0;
-  Eigen::Matrix<double, N, 1> gradient = Eigen::Matrix<double, N, 1>::Zero();
+  double value = 0.0;                                                          ///< f(x)
+  Eigen::Matrix<double, N, 1> gradient = Eigen::Matrix<double, N, 1>::Zero();  ///< d f / d x_j
+  /// d^2 f / d x_i d x_j (symmetric)
   Eigen::Matrix<double, N, N> hessian = Eigen::Matrix<double, N, N>::Zero();
 };
 

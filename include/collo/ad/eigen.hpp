@@ -30,12 +30,16 @@
 
 namespace Eigen {
 
+/// Eigen's numeric traits of a Jet (Eigen needs them for matrices of Jets): those of T.
 template <class T, int N>
 struct NumTraits<collo::Jet<T, N>> {
+  ///@{
+  /// The real, non-integer, nested and literal types: the Jet itself.
   using Real = collo::Jet<T, N>;
   using NonInteger = collo::Jet<T, N>;
   using Nested = collo::Jet<T, N>;
   using Literal = collo::Jet<T, N>;
+  ///@}
 
   enum {
     IsComplex = 0,
@@ -47,6 +51,8 @@ struct NumTraits<collo::Jet<T, N>> {
     MulCost = (2 * N + 1) * NumTraits<T>::MulCost + N * NumTraits<T>::AddCost
   };
 
+  ///@{
+  /// Eigen's constants and precisions, those of T (as Jets with derivative 0).
   static Real epsilon() { return Real(NumTraits<T>::epsilon()); }
   static Real dummy_precision() { return Real(NumTraits<T>::dummy_precision()); }
   static Real highest() { return Real(NumTraits<T>::highest()); }
@@ -57,20 +63,21 @@ struct NumTraits<collo::Jet<T, N>> {
   static int digits() { return NumTraits<T>::digits(); }
   static int min_exponent() { return NumTraits<T>::min_exponent(); }
   static int max_exponent() { return NumTraits<T>::max_exponent(); }
+  ///@}
 };
 
-// Jet op S -> Jet, for every constant operand type S of the Jet (see collo::detail).
+/// Jet op S -> Jet, for every constant operand type S of the Jet (see collo::detail).
 template <class T, int N, class S, class BinaryOp>
 requires collo::detail::is_lower_scalar_v<S, collo::Jet<T, N>>
 struct ScalarBinaryOpTraits<collo::Jet<T, N>, S, BinaryOp> {
-  using ReturnType = collo::Jet<T, N>;
+  using ReturnType = collo::Jet<T, N>;  ///< Jet
 };
 
-// S op Jet -> Jet.
+/// S op Jet -> Jet.
 template <class T, int N, class S, class BinaryOp>
 requires collo::detail::is_lower_scalar_v<S, collo::Jet<T, N>>
 struct ScalarBinaryOpTraits<S, collo::Jet<T, N>, BinaryOp> {
-  using ReturnType = collo::Jet<T, N>;
+  using ReturnType = collo::Jet<T, N>;  ///< Jet
 };
 
 }  // namespace Eigen

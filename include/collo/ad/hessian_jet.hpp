@@ -37,10 +37,13 @@
 
 namespace collo {
 
+/// A second-order dual number in N variables: the value `a`, the gradient `g` and the
+/// lower triangle `h` of the Hessian, carried through every operation (collo's exact Hessians).
 template <int N>
 struct HessianJet {
   static_assert(N >= 1, "collo::HessianJet<N>: the number of variables N must be at least 1");
-  static constexpr int kWidth = N;
+  static constexpr int kWidth = N;  ///< number of variables N
+  /// entries of the Hessian's lower triangle, N (N + 1) / 2
   static constexpr int kPairs = N * (N + 1) / 2;
 
   /// Position of H(i, j), j <= i, in h.
@@ -53,8 +56,11 @@ struct HessianJet {
   /// The k-th variable (0 <= k < N).
   HessianJet(double value, int k) : a(value), g{}, h{} { g[k] = 1.0; }
 
+  /// H(i, j) for any i, j (the Hessian is symmetric).
   double hessian(int i, int j) const { return i >= j ? h[index(i, j)] : h[index(j, i)]; }
 
+  ///@{
+  /// Compound assignment, with the value, gradient and Hessian of the result (by the chain rule).
   HessianJet& operator+=(const HessianJet& o) {
     a += o.a;
     for (int i = 0; i < N; ++i) g[i] += o.g[i];
@@ -91,6 +97,7 @@ struct HessianJet {
   HessianJet& operator/=(S s) {
     return *this *= 1.0 / static_cast<double>(s);
   }
+  ///@}
 
   double a;                      ///< value
   std::array<double, N> g;       ///< gradient
@@ -102,9 +109,10 @@ inline constexpr bool is_hessian_jet_v = false;
 template <int N>
 inline constexpr bool is_hessian_jet_v<HessianJet<N>> = true;
 
+/// The innermost scalar of a HessianJet: double.
 template <int N>
 struct inner_scalar<HessianJet<N>> {
-  using type = double;
+  using type = double;  ///< double
 };
 
 template <int N>
@@ -430,8 +438,11 @@ inline std::ostream& operator<<(std::ostream& os, const HessianJet<N>& x) {
 }  // namespace collo
 
 namespace std {
+/// std::numeric_limits of a HessianJet: those of double, as constants (not IEC 559).
 template <int N>
 struct numeric_limits<collo::HessianJet<N>> : numeric_limits<double> {
+  ///@{
+  /// As in std::numeric_limits of double, as HessianJet constants, except as noted.
   static constexpr bool is_iec559 = false;
   static collo::HessianJet<N> min() { return {numeric_limits<double>::min()}; }
   static collo::HessianJet<N> max() { return {numeric_limits<double>::max()}; }
@@ -439,17 +450,22 @@ struct numeric_limits<collo::HessianJet<N>> : numeric_limits<double> {
   static collo::HessianJet<N> epsilon() { return {numeric_limits<double>::epsilon()}; }
   static collo::HessianJet<N> infinity() { return {numeric_limits<double>::infinity()}; }
   static collo::HessianJet<N> quiet_NaN() { return {numeric_limits<double>::quiet_NaN()}; }
+  ///@}
 };
 }  // namespace std
 
 namespace Eigen {
 
+/// Eigen's numeric traits of a HessianJet (Eigen needs them for matrices of HessianJet).
 template <int N>
 struct NumTraits<collo::HessianJet<N>> : NumTraits<double> {
+  ///@{
+  /// The real, non-integer, nested and literal types: HessianJet itself.
   using Real = collo::HessianJet<N>;
   using NonInteger = collo::HessianJet<N>;
   using Nested = collo::HessianJet<N>;
   using Literal = collo::HessianJet<N>;
+  ///@}
   enum {
     IsComplex = 0,
     IsInteger = 0,
@@ -459,23 +475,28 @@ struct NumTraits<collo::HessianJet<N>> : NumTraits<double> {
     AddCost = 1 + N + N * (N + 1) / 2,
     MulCost = 3 + 2 * N + 2 * N * (N + 1)
   };
+  ///@{
+  /// Eigen's constants, those of double as HessianJet constants.
   static Real epsilon() { return Real(NumTraits<double>::epsilon()); }
   static Real dummy_precision() { return Real(NumTraits<double>::dummy_precision()); }
   static Real highest() { return Real(NumTraits<double>::highest()); }
   static Real lowest() { return Real(NumTraits<double>::lowest()); }
   static Real infinity() { return Real(NumTraits<double>::infinity()); }
   static Real quiet_NaN() { return Real(NumTraits<double>::quiet_NaN()); }
+  ///@}
 };
 
+/// HessianJet op S -> HessianJet, for every arithmetic operand type S.
 template <int N, class S, class BinaryOp>
 requires std::is_arithmetic_v<S>
 struct ScalarBinaryOpTraits<collo::HessianJet<N>, S, BinaryOp> {
-  using ReturnType = collo::HessianJet<N>;
+  using ReturnType = collo::HessianJet<N>;  ///< HessianJet
 };
+/// S op HessianJet -> HessianJet.
 template <int N, class S, class BinaryOp>
 requires std::is_arithmetic_v<S>
 struct ScalarBinaryOpTraits<S, collo::HessianJet<N>, BinaryOp> {
-  using ReturnType = collo::HessianJet<N>;
+  using ReturnType = collo::HessianJet<N>;  ///< HessianJet
 };
 
 }  // namespace Eigen

@@ -150,14 +150,15 @@ inline constexpr int scalar_depth_v = 0;
 template <class T, int N>
 inline constexpr int scalar_depth_v<Jet<T, N>> = 1 + scalar_depth_v<T>;
 
-/// The innermost (arithmetic) scalar type: double for double and any Jet<...<double>...>.
+/// The innermost (arithmetic) scalar type: double for double and for any Jet of (Jets of) double.
 template <class T>
 struct inner_scalar {
-  using type = T;
+  using type = T;  ///< T itself, when T is arithmetic
 };
+/// The innermost scalar of a Jet: that of its value type T.
 template <class T, int N>
 struct inner_scalar<Jet<T, N>> {
-  using type = typename inner_scalar<T>::type;
+  using type = typename inner_scalar<T>::type;  ///< inner_scalar of T
 };
 template <class T>
 using inner_scalar_t = typename inner_scalar<T>::type;
@@ -196,13 +197,16 @@ constexpr decltype(auto) as_operand(const S& s) {
 // The Jet
 // ---------------------------------------------------------------------------------------
 
+/// A forward-mode dual number: the value `a` and the derivatives `v` along N directions.
+/// T is double or another Jet (nesting gives higher derivatives). Its arithmetic and the
+/// functions of cmath it overloads apply the chain rule.
 template <class T, int N>
 struct Jet {
   static_assert(N >= 1, "collo::Jet<T, N>: the derivative width N must be at least 1");
 
-  using Scalar = T;
-  using DerivativeVector = Eigen::Matrix<T, N, 1>;
-  static constexpr int kWidth = N;
+  using Scalar = T;  ///< the type of the value and of each derivative
+  using DerivativeVector = Eigen::Matrix<T, N, 1>;  ///< the derivative part, N entries of T
+  static constexpr int kWidth = N;                  ///< the derivative width N
 
   /// Value 0, derivative 0.
   Jet() : a(T(0)) { v.setZero(); }
@@ -227,6 +231,8 @@ struct Jet {
   template <class Derived>
   Jet(const T& value, const Eigen::MatrixBase<Derived>& derivative) : a(value), v(derivative) {}
 
+  ///@{
+  /// Compound assignment, with the derivatives of the result (by the chain rule).
   Jet& operator+=(const Jet& g) {
     a += g.a;
     v += g.v;
@@ -258,6 +264,7 @@ struct Jet {
   Jet& operator/=(const S& s) {
     return *this = *this / s;
   }
+  ///@}
 
   T a;                 ///< value
   DerivativeVector v;  ///< derivative part (gradient with respect to the N seeded variables)
@@ -699,6 +706,8 @@ inline std::ostream& operator<<(std::ostream& os, const Jet<T, N>& f) {
 // Without it the primary template would silently return Jet() == 0 for quiet_NaN(),
 // infinity(), epsilon(), ...  The functions are not constexpr because Jet is not a literal type.
 namespace std {
+/// std::numeric_limits of a Jet: those of its value type T, as Jets with derivative 0 (a
+/// Jet is not an integer, not exact and not an IEC 559 number).
 template <class T, int N>
 struct numeric_limits<collo::Jet<T, N>> {
  private:
@@ -706,6 +715,8 @@ struct numeric_limits<collo::Jet<T, N>> {
   using Limits = numeric_limits<T>;
 
  public:
+  ///@{
+  /// As in std::numeric_limits of T, except as noted.
   static constexpr bool is_specialized = Limits::is_specialized;
   static constexpr bool is_signed = Limits::is_signed;
   static constexpr bool is_integer = false;
@@ -713,7 +724,7 @@ struct numeric_limits<collo::Jet<T, N>> {
   static constexpr bool has_infinity = Limits::has_infinity;
   static constexpr bool has_quiet_NaN = Limits::has_quiet_NaN;
   static constexpr bool has_signaling_NaN = Limits::has_signaling_NaN;
-  static constexpr bool is_iec559 = false;  // a Jet is not an IEC 559 number
+  static constexpr bool is_iec559 = false;  ///< a Jet is not an IEC 559 number
   static constexpr bool is_bounded = Limits::is_bounded;
   static constexpr bool is_modulo = false;
   static constexpr int digits = Limits::digits;
@@ -737,6 +748,7 @@ struct numeric_limits<collo::Jet<T, N>> {
   static Jet quiet_NaN() { return Jet(Limits::quiet_NaN()); }
   static Jet signaling_NaN() { return Jet(Limits::signaling_NaN()); }
   static Jet denorm_min() { return Jet(Limits::denorm_min()); }
+  ///@}
 };
 }  // namespace std
 

@@ -57,22 +57,39 @@ namespace collo::contact {
 
 /// Where a contact point's ground reaction force is in the policy's forces f.
 struct Forces {
+  ///@{
+  /// Indices into the policy's forces f.
   int grf_y, grf_x_pos, grf_x_neg;
+  ///@}
 };
 
 /// The contact model's own variables at contact point S, a block the problem declares:
 /// V+, V- (eq. 24) and GP_contact, GP_friction, GP_slip+, GP_slip- (eq. 26) as GP / GP_max.
 template <int S>
 struct Slacks {
-  static constexpr int width = 6;
+  static constexpr int width = 6;  ///< six variables per point
+  /// its name, "slacks<S>", in the NLP's row and variable descriptions
   static constexpr auto label = detail::point_label<S>("slacks");
-  static constexpr const char* name = label.text;
-  static constexpr Variable v_pos() { return var::in<Slacks>(0); }
-  static constexpr Variable v_neg() { return var::in<Slacks>(1); }
-  static constexpr Variable gp_contact() { return var::in<Slacks>(2); }
-  static constexpr Variable gp_friction() { return var::in<Slacks>(3); }
-  static constexpr Variable gp_slip_pos() { return var::in<Slacks>(4); }
-  static constexpr Variable gp_slip_neg() { return var::in<Slacks>(5); }
+  static constexpr const char* name = label.text;  ///< the name as a C string
+  static constexpr Variable v_pos() {
+    return var::in<Slacks>(0);
+  }  ///< V+, the positive part of the point's horizontal speed (eq. 24)
+  static constexpr Variable v_neg() {
+    return var::in<Slacks>(1);
+  }  ///< V-, the negative part of the point's horizontal speed (eq. 24)
+  static constexpr Variable gp_contact() {
+    return var::in<Slacks>(2);
+  }  ///< GP_contact / GP_max, bound of PF_y GRF_y (eq. 26)
+  static constexpr Variable gp_friction() {
+    return var::in<Slacks>(3);
+  }  ///< GP_friction / GP_max, bound of the friction product (eq. 26)
+  static constexpr Variable gp_slip_pos() {
+    return var::in<Slacks>(4);
+  }  ///< GP_slip+ / GP_max, bound of V+ GRF_x+ (eq. 26)
+  static constexpr Variable gp_slip_neg() {
+    return var::in<Slacks>(5);
+  }  ///< GP_slip- / GP_max, bound of V- GRF_x- (eq. 26)
+  /// All six, in layout order.
   static constexpr std::array<Variable, 6> all() {
     return {v_pos(), v_neg(), gp_contact(), gp_friction(), gp_slip_pos(), gp_slip_neg()};
   }
@@ -81,11 +98,12 @@ struct Slacks {
 /// Contact point S whose world position [m] (y up, ground at y = 0) depends on coordinates I...
 template <int S, class PositionFn, int... I>
 struct Point {
-  static constexpr int m = sizeof...(I);
-  using Block = Slacks<S>;
-  PositionFn position;  ///< position(c, p): c = Vector<S, m> of q_I..., p = Vector<S, 2>
-  Forces force;
-  static constexpr std::array<int, m> coordinates() { return {I...}; }
+  static constexpr int m = sizeof...(I);  ///< number of coordinates the point depends on
+  using Block = Slacks<S>;  ///< the slack variables of this point, which the problem declares
+  PositionFn position;      ///< position(c, p): c = Vector<S, m> of q_I..., p = Vector<S, 2>
+  Forces force;             ///< where its ground reaction force is in f
+  static constexpr std::array<int, m> coordinates() { return {I...}; }  ///< the coordinates I...
+  /// The handles of GRF_y, GRF_x+ and GRF_x-.
   std::array<Variable, 3> force_variables() const {
     return {var::f(force.grf_y), var::f(force.grf_x_pos), var::f(force.grf_x_neg)};
   }
@@ -96,6 +114,7 @@ Point<S, PositionFn, I...> point(PositionFn position, Forces force) {
   return {std::move(position), force};
 }
 
+/// The contact model's parameters (the dissertation's values by default).
 struct Options {
   double friction = 0.8;        ///< mu (dissertation: 0.8)
   double max_penalty = 1e-6;    ///< GP upper bound (dissertation: 1e-6)

@@ -38,12 +38,16 @@ namespace collo::contact {
 /// Contact point S's penetration d [m], a block the problem declares.
 template <int S>
 struct Penetration {
-  static constexpr int width = 1;
+  static constexpr int width = 1;  ///< one variable per point
+  /// its name, "penetration<S>", in the NLP's descriptions
   static constexpr auto label = detail::point_label<S>("penetration");
-  static constexpr const char* name = label.text;
-  static constexpr Variable depth() { return var::in<Penetration>(0); }
+  static constexpr const char* name = label.text;  ///< the name as a C string
+  static constexpr Variable depth() {
+    return var::in<Penetration>(0);
+  }  ///< the penetration depth variable
 };
 
+/// The compliant ground's parameters.
 struct PenaltyOptions {
   double stiffness = 2e4;    ///< k [N/m]
   double damping = 200.0;    ///< c [N s/m]
@@ -54,17 +58,21 @@ struct PenaltyOptions {
 
 /// Where a penalty contact point's force is in the policy's f.
 struct PenaltyForces {
+  ///@{
+  /// Indices into the policy's forces f.
   int grf_y, grf_x;
+  ///@}
 };
 
 /// Contact point S at position(q_I...) [m] (y up, ground at y = 0).
 template <int S, class PositionFn, int... I>
 struct PenaltyPoint {
-  static constexpr int m = sizeof...(I);
+  static constexpr int m = sizeof...(I);  ///< number of coordinates the point depends on
+  /// the penetration variable of this point, which the problem declares
   using Block = Penetration<S>;
   PositionFn position;  ///< position(c, p): c = Vector<T, m> of q_I..., p = Vector<T, 2>
-  PenaltyForces force;
-  static constexpr std::array<int, m> coordinates() { return {I...}; }
+  PenaltyForces force;  ///< where its ground reaction force is in f
+  static constexpr std::array<int, m> coordinates() { return {I...}; }  ///< the coordinates I...
 };
 
 template <int S, int... I, class PositionFn>

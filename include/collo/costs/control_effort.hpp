@@ -18,14 +18,18 @@
 
 namespace collo {
 
+/// The cost weight times the integral of u^T u (or of sum_i w_i u_i^2), by the integrator's
+/// quadrature.
 class ControlEffort {
  public:
+  /// Every control with the same weight.
   explicit ControlEffort(double weight = 1.0,
                          std::source_location where = std::source_location::current())
       : uniform_(weight), where_(where) {
     COLLO_CHECK_AT(where, std::isfinite(weight) && weight >= 0,
                    "control effort weight is " << weight << " (expected finite and >= 0)");
   }
+  /// Control i with weight weights[i] (one per control).
   explicit ControlEffort(Eigen::VectorXd weights,
                          std::source_location where = std::source_location::current())
       : weights_(std::move(weights)), where_(where) {
@@ -35,6 +39,7 @@ class ControlEffort {
           "control effort weight " << i << " is " << weights_[i] << " (expected finite and >= 0)");
   }
 
+  /// Adds the cost to `problem` (called by OptimalControlProblem::add_cost).
   template <class Problem>
   void attach(Problem& problem) const {
     constexpr int nu = Problem::nu;

@@ -13,13 +13,16 @@
 
 namespace collo {
 
+/// The cost weight * t_N (see the opening comment).
 class FinalTime {
  public:
+  /// weight: finite.
   explicit FinalTime(double weight = 1.0) : weight_(weight) {
     COLLO_CHECK(std::isfinite(weight),
                 "final-time cost weight is " << weight << " (expected finite)");
   }
 
+  /// Adds the cost to `problem` (called by OptimalControlProblem::add_cost).
   template <class Problem>
   void attach(Problem& problem) const {
     const Mesh& mesh = problem.mesh();

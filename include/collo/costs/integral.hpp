@@ -26,14 +26,17 @@ enum class Quadrature {
   node_points,  ///< sum_n h_n L(n, K): interval ends only (the dissertation's eqs. 29-30)
 };
 
+/// The integral of L(reads...) over the horizon (see the opening comment).
 template <std::size_t N, class L>
 requires detail::CallableWithReads<L, N>
 class IntegralCost {
  public:
+  /// L is called with the reads' values in order and returns one scalar.
   IntegralCost(Reads<N> reads, L integrand, Quadrature quadrature = Quadrature::integrator,
                std::source_location where = std::source_location::current())
       : reads_(reads), integrand_(std::move(integrand)), quadrature_(quadrature), where_(where) {}
 
+  /// Adds the cost to `problem` (called by OptimalControlProblem::add_cost).
   template <class Problem>
   void attach(Problem& problem) const {
     constexpr int W = static_cast<int>(N) + 1;  // the reads and the step variable

@@ -21,10 +21,12 @@
 
 namespace collo {
 
+/// weight * the sum over points of term(reads...) (see the opening comment).
 template <std::size_t N, class L>
 requires detail::CallableWithReads<L, N>
 class SumCost {
  public:
+  /// interval_ends_only: sum over the interval ends only, not every collocation point.
   SumCost(Reads<N> reads, L term, double weight, bool interval_ends_only = false,
           std::source_location where = std::source_location::current())
       : reads_(reads),
@@ -36,6 +38,7 @@ class SumCost {
                    "sum cost weight is " << weight << " (expected finite)");
   }
 
+  /// Adds the cost to `problem` (called by OptimalControlProblem::add_cost).
   template <class Problem>
   void attach(Problem& problem) const {
     auto local = [L_ = term_](const auto& z, double w, auto& out) {

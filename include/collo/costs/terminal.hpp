@@ -10,11 +10,14 @@
 
 namespace collo {
 
+/// phi(x_N), a cost on the final state (see the opening comment).
 template <class Phi>
 class TerminalCost {
  public:
+  /// phi(const Vector<T, nx>&) returns T.
   explicit TerminalCost(Phi phi) : phi_(std::move(phi)) {}
 
+  /// Adds the cost to `problem` (called by OptimalControlProblem::add_cost).
   template <class Problem>
   void attach(Problem& problem) const {
     constexpr int nx = Problem::nx;

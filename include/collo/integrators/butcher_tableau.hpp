@@ -18,6 +18,7 @@
 
 namespace collo {
 
+/// A Runge-Kutta scheme: the stage count, its order and the coefficients A, b, c.
 struct ButcherTableau {
   /// Number of stages K (>= 1); c, b have size K and A is K x K.
   int stages = 0;

@@ -244,8 +244,8 @@ struct RadauIIA {
                 "RadauIIA<K> supports at most collo::radau_max_stages (20) stages: use more "
                 "intervals instead of more stages");
 
-  static constexpr int stages = K;
-  static constexpr int order = 2 * K - 1;
+  static constexpr int stages = K;         ///< K
+  static constexpr int order = 2 * K - 1;  ///< 2K - 1 at the interval ends
 
   /// The tableau, computed once per process; the reference stays valid for the whole program.
   static const ButcherTableau& tableau() { return detail::radau_iia_cached(K); }

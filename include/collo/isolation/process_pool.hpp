@@ -116,16 +116,17 @@ inline const char* to_string(IsolatedStatus s) {
 /// What one child gave.
 template <class R>
 struct IsolatedResult {
-  int index = 0;
+  int index = 0;           ///< the call's index
   std::uint64_t seed = 0;  ///< restart_seed(base_seed, index)
   int pid = -1;            ///< the child's process id (-1 if it was not started)
   std::optional<R> value;  ///< f's result; empty when the child failed
-  IsolatedStatus status = IsolatedStatus::ok;
-  std::string error;        ///< the cause in words (empty when ok)
+  IsolatedStatus status = IsolatedStatus::ok;  ///< how the child ended
+  std::string error;                           ///< the cause in words (empty when ok)
   int signal = 0;           ///< the signal that ended the child (signaled; timed_out: SIGKILL)
   int exit_code = 0;        ///< its exit code (exited)
   double wall_seconds = 0;  ///< from the fork to the child's end
 
+  /// True when the child returned a value.
   bool ok() const { return value.has_value(); }
 };
 

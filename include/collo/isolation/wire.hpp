@@ -58,12 +58,16 @@ concept Encodable = requires(Writer& w, Reader& r, const T& in, T& out) {
 /// Appends values to a byte buffer.
 class Writer {
  public:
+  /// Appends n raw bytes.
   void raw(const void* data, std::size_t n) { bytes_.append(static_cast<const char*>(data), n); }
+  /// Appends `value` through its Codec.
   template <Encodable T>
   void put(const T& value) {
     Codec<T>::write(*this, value);
   }
+  /// The bytes so far.
   const std::string& bytes() const { return bytes_; }
+  /// The bytes, moved out.
   std::string take() { return std::move(bytes_); }
 
  private:
@@ -73,8 +77,10 @@ class Writer {
 /// Reads values back from bytes, in the order they were written.
 class Reader {
  public:
+  /// Reads from `bytes`, which must outlive the reader.
   explicit Reader(std::string_view bytes) : bytes_(bytes) {}
 
+  /// The next n raw bytes; throws collo::Error if fewer remain.
   void raw(void* data, std::size_t n) {
     COLLO_CHECK(n <= remaining(), "isolated result is truncated: "
                                       << n << " bytes wanted at byte " << at_ << " of "
@@ -82,10 +88,12 @@ class Reader {
     std::memcpy(data, bytes_.data() + at_, n);
     at_ += n;
   }
+  /// The next value, through its Codec.
   template <Encodable T>
   void get(T& value) {
     Codec<T>::read(*this, value);
   }
+  /// The next value, through its Codec, returned.
   template <Encodable T>
   T get() {
     T value{};
@@ -103,7 +111,9 @@ class Reader {
                                                           << " bytes left");
     return static_cast<std::size_t>(n);
   }
+  /// Bytes not yet read.
   std::size_t remaining() const { return bytes_.size() - at_; }
+  /// True when every byte has been read.
   bool done() const { return at_ == bytes_.size(); }
 
  private:
@@ -116,14 +126,21 @@ inline void put_count(Writer& w, std::size_t n) {
   w.raw(&n64, sizeof n64);
 }
 
+/// Numbers and enums: their bytes.
 template <class T>
 struct Codec<T, std::enable_if_t<std::is_arithmetic_v<T> || std::is_enum_v<T>>> {
+  ///@{
+  /// Writes (reads) the value.
   static void write(Writer& w, const T& v) { w.raw(&v, sizeof v); }
   static void read(Reader& r, T& v) { r.raw(&v, sizeof v); }
+  ///@}
 };
 
+/// Strings: the length, then the characters.
 template <>
 struct Codec<std::string> {
+  ///@{
+  /// Writes (reads) the value.
   static void write(Writer& w, const std::string& s) {
     put_count(w, s.size());
     w.raw(s.data(), s.size());
@@ -132,10 +149,14 @@ struct Codec<std::string> {
     s.resize(r.count(1));
     r.raw(s.data(), s.size());
   }
+  ///@}
 };
 
+/// Vectors (not of bool): the size, then each element.
 template <class T>
 struct Codec<std::vector<T>, std::enable_if_t<!std::is_same_v<T, bool>>> {
+  ///@{
+  /// Writes (reads) the value.
   static void write(Writer& w, const std::vector<T>& v) {
     put_count(w, v.size());
     for (const T& e : v) w.put(e);
@@ -145,10 +166,14 @@ struct Codec<std::vector<T>, std::enable_if_t<!std::is_same_v<T, bool>>> {
     v.assign(r.count(std::is_arithmetic_v<T> ? sizeof(T) : 1), T{});
     for (T& e : v) r.get(e);
   }
+  ///@}
 };
 
+/// Optionals: a flag, then the value if present.
 template <class T>
 struct Codec<std::optional<T>> {
+  ///@{
+  /// Writes (reads) the value.
   static void write(Writer& w, const std::optional<T>& v) {
     w.put(v.has_value());
     if (v) w.put(*v);
@@ -159,12 +184,16 @@ struct Codec<std::optional<T>> {
     else
       v.reset();
   }
+  ///@}
 };
 
+/// Eigen matrices of numbers: the dimensions, then the entries.
 template <class Scalar, int Rows, int Cols, int Options, int MaxRows, int MaxCols>
 struct Codec<Eigen::Matrix<Scalar, Rows, Cols, Options, MaxRows, MaxCols>,
              std::enable_if_t<std::is_arithmetic_v<Scalar>>> {
-  using M = Eigen::Matrix<Scalar, Rows, Cols, Options, MaxRows, MaxCols>;
+  using M = Eigen::Matrix<Scalar, Rows, Cols, Options, MaxRows, MaxCols>;  ///< the matrix type
+  ///@{
+  /// Writes (reads) the value.
   static void write(Writer& w, const M& m) {
     const std::int64_t rows = m.rows(), cols = m.cols();
     w.raw(&rows, sizeof rows);
@@ -185,17 +214,25 @@ struct Codec<Eigen::Matrix<Scalar, Rows, Cols, Options, MaxRows, MaxCols>,
     m.resize(rows, cols);
     r.raw(m.data(), sizeof(Scalar) * static_cast<std::size_t>(m.size()));
   }
+  ///@}
 };
 
+/// Evaluation statistics: their bytes (trivially copyable).
 template <>
 struct Codec<nlp::EvaluationStats> {
   static_assert(std::is_trivially_copyable_v<nlp::EvaluationStats>);
+  ///@{
+  /// Writes (reads) the value.
   static void write(Writer& w, const nlp::EvaluationStats& s) { w.raw(&s, sizeof s); }
   static void read(Reader& r, nlp::EvaluationStats& s) { r.raw(&s, sizeof s); }
+  ///@}
 };
 
+/// An NLP result: field by field.
 template <>
 struct Codec<NlpResult> {
+  ///@{
+  /// Writes (reads) the value.
   static void write(Writer& w, const NlpResult& s) {
     w.put(s.status);
     w.put(s.solver);
@@ -218,11 +255,13 @@ struct Codec<NlpResult> {
     r.get(s.primal);
     r.get(s.constraint_multipliers);
   }
+  ///@}
 };
 
 /// Every field but position_of (see WARNING 1).
 template <>
 struct Codec<Solution> {
+  /// Applies io to every field of s, in one order for writing and reading.
   template <class S, class IO>
   static void fields(S& s, IO&& io) {
     io(s.status);
@@ -251,6 +290,8 @@ struct Codec<Solution> {
     io(s.node);
     io(s.primal);
   }
+  ///@{
+  /// Writes (reads) the value.
   static void write(Writer& w, const Solution& s) {
     fields(s, [&](const auto& v) { w.put(v); });
   }
@@ -258,6 +299,7 @@ struct Codec<Solution> {
     fields(s, [&](auto& v) { r.get(v); });
     s.position_of = nullptr;
   }
+  ///@}
 };
 
 }  // namespace wire

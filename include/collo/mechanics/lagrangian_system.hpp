@@ -44,12 +44,14 @@ concept LagrangianModel = requires(const Model& m) {
   m.terms();
 };
 
+/// A second-order dynamics policy from a planar Lagrangian model: the residual is the sum of
+/// the model's terms (see the opening comment; docs/tutorial.md, step 4).
 template <LagrangianModel Model>
 class LagrangianSystem {
  public:
-  static constexpr int nq = Model::nq;
-  static constexpr int nu = Model::nu;
-  static constexpr int nf = Model::nf;
+  static constexpr int nq = Model::nq;         ///< the model's coordinates
+  static constexpr int nu = Model::nu;         ///< the model's controls
+  static constexpr int nf = Model::nf;         ///< the model's forces
   static constexpr int nz = 3 * nq + nu + nf;  ///< size of [q, qd, qdd, u, f]
   /// Auxiliary variables the model declares for its constraints (Model::na, or 0).
   static constexpr int na = [] {
@@ -60,12 +62,15 @@ class LagrangianSystem {
   }();
 
   LagrangianSystem() : terms_(model_.terms()) {}
+  /// The system of `model` (its terms() are taken now).
   explicit LagrangianSystem(Model model) : model_(std::move(model)), terms_(model_.terms()) {}
+  /// The model.
   const Model& model() const { return model_; }
 
   /// The terms, for collo's structured derivatives (mechanics/structured_dynamics.hpp).
   const auto& terms() const { return terms_; }
 
+  /// r = M(q) qdd + C(q, qd) qd + G(q) - Q(u, f), the sum of the terms.
   template <class T>
   void residual(const Vector<T, nq>& q, const Vector<T, nq>& qd, const Vector<T, nq>& qdd,
                 const Vector<T, nu>& u, const Vector<T, nf>& f, Vector<T, nq>& r) const {

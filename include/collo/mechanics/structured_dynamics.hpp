@@ -54,6 +54,8 @@ struct TermCaches<std::tuple<Term...>> {
 };
 }  // namespace detail
 
+/// The dynamics rows of a term-wise policy, differentiated term by term over each term's own
+/// inputs (see the opening comment).
 template <TermwisePolicy Policy>
 class StructuredDynamics final : public nlp::Component {
   static constexpr int nq = Policy::nq;
@@ -61,6 +63,7 @@ class StructuredDynamics final : public nlp::Component {
   static constexpr int nz = Policy::nz;
 
  public:
+  /// The rows of `policy` at every collocation point of `layout`.
   StructuredDynamics(Policy policy, const VariableLayout& layout)
       : policy_(std::move(policy)), terms_(policy_.terms()), layout_(layout) {}
 

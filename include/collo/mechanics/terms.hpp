@@ -48,8 +48,8 @@ namespace collo::mechanics {
 /// Planar pose of a body's centre of mass: position [m] in the world frame (y up) and angle [rad].
 template <class S>
 struct Pose {
-  Vector<S, 2> position = Vector<S, 2>::Zero();
-  S angle = S(0.0);
+  Vector<S, 2> position = Vector<S, 2>::Zero();  ///< of the centre of mass, world frame, y up [m]
+  S angle = S(0.0);                              ///< [rad]
 };
 
 /// Which point-vector entries a term reads, in the order z = [q, qd, qdd, u, f].
@@ -98,17 +98,17 @@ template <class PoseFn, int... I>
 struct Body {
   static_assert(sizeof...(I) >= 1, "collo: a body must depend on at least one coordinate");
   static_assert(detail::distinct<I...>(), "collo: a body's coordinate list repeats an index");
-  static constexpr int m = sizeof...(I);
-  static constexpr int inputs = 3 * m;
-  static constexpr int rows = m;
-  static constexpr bool nonlinear = true;
+  static constexpr int m = sizeof...(I);   ///< number of coordinates the body depends on
+  static constexpr int inputs = 3 * m;     ///< its inputs: q, qd, qdd of those coordinates
+  static constexpr int rows = m;           ///< its residual rows: one per coordinate
+  static constexpr bool nonlinear = true;  ///< its rows are nonlinear in the inputs
 
   double mass;     ///< [kg]
   double inertia;  ///< about the CoM [kg m^2]
   double gravity;  ///< [m/s^2], acting along -y
-  PoseFn pose;
+  PoseFn pose;     ///< pose(c, pose): the centre of mass and angle from the coordinates c
 
-  static constexpr std::array<int, rows> coordinates() { return {I...}; }
+  static constexpr std::array<int, rows> coordinates() { return {I...}; }  ///< the coordinates I...
   /// Inputs as (part, index) pairs: q_I..., qd_I..., qdd_I...
   static constexpr std::array<std::pair<Part, int>, inputs> input_map() {
     std::array<std::pair<Part, int>, inputs> a{};
@@ -124,13 +124,18 @@ struct Body {
   /// What the Jacobian and the Hessian both need: for x, y and the angle, the pose, its rate
   /// J qd and its acceleration J qdd + qd^T H qd, each with its q-derivatives.
   struct Motion {
+    ///@{
+    /// The pose, its rate and its acceleration (x, y, angle), each with its q-derivatives.
     std::array<HessianJet<m>, 3> pose, rate, acceleration;
+    ///@}
   };
+  /// The motion at inputs z = [q, qd, qdd].
   Motion motion(const std::array<double, inputs>& z) const;
   /// The motion at the inputs it was computed at, shared by jacobian() and weighted_hessian()
   /// at one point (nlp/local_function.hpp: the caller keeps one per instance).
   using Cache = nlp::InputMemo<inputs, Motion>;
 
+  /// entries of the packed Hessian over the inputs
   static constexpr int kHessianPairs = inputs * (inputs + 1) / 2;
   /// d out_r / d z_c at rows * inputs entries (row-major), from derivatives in q alone.
   void jacobian(const std::array<double, inputs>& z, double,
@@ -166,6 +171,7 @@ struct Body {
     return pt;
   }
 
+  /// The body's rows of the residual, M(q) qdd + C(q, qd) qd + G(q), at inputs z.
   template <class Z, class S>
   void operator()(const Z& z, double, Vector<S, rows>& out) const {
     const Vector<S, m> q = detail::segment<S, m>(z, 0);
@@ -289,19 +295,21 @@ Body<PoseFn, I...> body(double mass, double inertia, PoseFn pose, double gravity
 template <class EnergyFn, int... I>
 struct Potential {
   static_assert(detail::distinct<I...>(), "collo: a potential's coordinate list repeats an index");
-  static constexpr int m = sizeof...(I);
-  static constexpr int inputs = m;
-  static constexpr int rows = m;
-  static constexpr bool nonlinear = true;
-  EnergyFn energy;
+  static constexpr int m = sizeof...(I);   ///< number of coordinates V depends on
+  static constexpr int inputs = m;         ///< its inputs: q of those coordinates
+  static constexpr int rows = m;           ///< its residual rows: one per coordinate
+  static constexpr bool nonlinear = true;  ///< its rows are nonlinear in the inputs
+  EnergyFn energy;                         ///< energy(c) returns V at the coordinates c
 
-  static constexpr std::array<int, rows> coordinates() { return {I...}; }
+  static constexpr std::array<int, rows> coordinates() { return {I...}; }  ///< the coordinates I...
+  /// Inputs as (part, index) pairs: q_I...
   static constexpr std::array<std::pair<Part, int>, inputs> input_map() {
     std::array<std::pair<Part, int>, inputs> a{};
     constexpr std::array<int, m> c{I...};
     for (int i = 0; i < m; ++i) a[i] = {Part::q, c[i]};
     return a;
   }
+  /// dV/dq at inputs z.
   template <class Z, class S>
   void operator()(const Z& z, double, Vector<S, rows>& out) const {
     using JQ = Jet<S, m>;
@@ -320,12 +328,15 @@ Potential<EnergyFn, I...> potential(EnergyFn energy) {
 /// Viscous damping on coordinate I: Q_I = -d qd_I.
 template <int I>
 struct Damping {
-  static constexpr int inputs = 1;
-  static constexpr int rows = 1;
-  static constexpr bool nonlinear = false;
-  double coefficient;  ///< d [N s/m or N m s/rad]
-  static constexpr std::array<int, 1> coordinates() { return {I}; }
-  static constexpr std::array<std::pair<Part, int>, 1> input_map() { return {{{Part::qd, I}}}; }
+  static constexpr int inputs = 1;          ///< its input: qd_I
+  static constexpr int rows = 1;            ///< its residual row: coordinate I's
+  static constexpr bool nonlinear = false;  ///< linear in its input
+  double coefficient;                       ///< d [N s/m or N m s/rad]
+  static constexpr std::array<int, 1> coordinates() { return {I}; }  ///< the coordinate I
+  static constexpr std::array<std::pair<Part, int>, 1> input_map() {
+    return {{{Part::qd, I}}};
+  }  ///< its input: qd_I
+  /// d qd_I at inputs z (the residual's sign: -Q_I).
   template <class Z, class S>
   void operator()(const Z& z, double, Vector<S, 1>& out) const {
     out[0] = coefficient * z[0];
@@ -341,13 +352,16 @@ Damping<I> damping(double coefficient) {
 template <int J, int... I>
 struct Actuation {
   static_assert(detail::distinct<I...>(), "collo: an actuation's coordinate list repeats an index");
-  static constexpr int m = sizeof...(I);
-  static constexpr int inputs = 1;
-  static constexpr int rows = m;
-  static constexpr bool nonlinear = false;
-  std::array<double, m> gains;
-  static constexpr std::array<int, rows> coordinates() { return {I...}; }
-  static constexpr std::array<std::pair<Part, int>, 1> input_map() { return {{{Part::u, J}}}; }
+  static constexpr int m = sizeof...(I);    ///< number of coordinates u_J acts on
+  static constexpr int inputs = 1;          ///< its input: u_J
+  static constexpr int rows = m;            ///< its residual rows: one per coordinate
+  static constexpr bool nonlinear = false;  ///< linear in its input
+  std::array<double, m> gains;              ///< b: the gain of u_J on each coordinate
+  static constexpr std::array<int, rows> coordinates() { return {I...}; }  ///< the coordinates I...
+  static constexpr std::array<std::pair<Part, int>, 1> input_map() {
+    return {{{Part::u, J}}};
+  }  ///< its input: u_J
+  /// -b u_J at inputs z (the residual's sign: -Q).
   template <class Z, class S>
   void operator()(const Z& z, double, Vector<S, rows>& out) const {
     for (int i = 0; i < m; ++i) out[i] = -gains[i] * z[0];
@@ -365,17 +379,19 @@ template <class PointFn, int FX, int FY, int... I>
 struct PointForce {
   static_assert(detail::distinct<I...>(),
                 "collo: a point force's coordinate list repeats an index");
-  static constexpr int m = sizeof...(I);
-  static constexpr int nforce = (FX >= 0) + (FY >= 0);
+  static constexpr int m = sizeof...(I);  ///< number of coordinates the point depends on
+  static constexpr int nforce = (FX >= 0) + (FY >= 0);  ///< number of force components (1 or 2)
   /// The input slot of f_FX and of f_FY (after the m coordinates), -1 for an absent component.
-  static constexpr std::array<int, 2> force_slot{FX >= 0 ? m : -1, FY >= 0 ? m + (FX >= 0) : -1};
+  static constexpr std::array<int, 2> force_slot = {FX >= 0 ? m : -1, FY >= 0 ? m + (FX >= 0) : -1};
+  /// its inputs: q of the coordinates, then the force components
   static constexpr int inputs = m + nforce;
-  static constexpr int rows = m;
-  static constexpr bool nonlinear = true;
-  PointFn point;
+  static constexpr int rows = m;           ///< its residual rows: one per coordinate
+  static constexpr bool nonlinear = true;  ///< its rows are nonlinear in the inputs
+  PointFn point;       ///< point(c, p): the application point p from the coordinates c
   double scale = 1.0;  ///< Q += scale * J_p^T F (e.g. -1 for the reaction of a connection force)
 
-  static constexpr std::array<int, rows> coordinates() { return {I...}; }
+  static constexpr std::array<int, rows> coordinates() { return {I...}; }  ///< the coordinates I...
+  /// Inputs as (part, index) pairs: q_I..., then f_FX and f_FY as present.
   static constexpr std::array<std::pair<Part, int>, inputs> input_map() {
     std::array<std::pair<Part, int>, inputs> a{};
     constexpr std::array<int, m> c{I...};
@@ -388,6 +404,7 @@ struct PointForce {
   void jacobian(const std::array<double, inputs>& z, double,
                 std::array<double, rows * inputs>& jacobian) const;
 
+  /// entries of the packed Hessian over the inputs
   static constexpr int kHessianPairs = inputs * (inputs + 1) / 2;
   /// The Hessian of sum_i w_i out_i over the inputs, packed as HessianJet<inputs> packs it, with
   /// derivatives in q alone (width m): the forces enter linearly, so their rows are first
@@ -396,6 +413,7 @@ struct PointForce {
                         const std::array<double, rows>& w,
                         std::array<double, kHessianPairs>& hessian) const;
 
+  /// -J_p^T F (times scale) at inputs z (the residual's sign: -Q).
   template <class Z, class S>
   void operator()(const Z& z, double, Vector<S, rows>& out) const {
     using JQ = Jet<S, m>;

@@ -28,11 +28,14 @@ namespace collo::nlp {
 /// Where one instance takes its inputs: a variable index per slot, or -1 and a constant.
 template <int W>
 struct BlockInputs {
-  std::array<int, W> variable{};
-  std::array<double, W> constant{};
-  double parameter = 0.0;
+  std::array<int, W> variable{};     ///< the NLP variable of each input slot, or -1 for a constant
+  std::array<double, W> constant{};  ///< the value of each constant slot
+  double parameter = 0.0;  ///< the instance's parameter p, passed to f(z, p, out) (e.g. the step)
 };
 
+/// A family of instances of one local function F (W inputs, M outputs), constraint rows or
+/// cost terms, differentiated with Jets unless F brings its own derivatives
+/// (nlp/local_function.hpp).
 template <int W, int M, class F>
 class AdBlockSet final : public Component {
  public:
@@ -53,7 +56,9 @@ class AdBlockSet final : public Component {
     return set;
   }
 
+  /// Adds one instance, with its inputs.
   void add(const BlockInputs<W>& inputs) { instances_.push_back({inputs, {}, 0, 0, 0}); }
+  /// The number of instances added.
   int instances() const { return static_cast<int>(instances_.size()); }
 
   std::unique_ptr<Component> clone() const override { return std::make_unique<AdBlockSet>(*this); }
@@ -131,6 +136,7 @@ class AdBlockSet final : public Component {
       add_ad_hessian(x, sigma, lambda, hessian_values);
   }
 
+  /// The local function.
   const F& function() const { return function_; }
 
  private:

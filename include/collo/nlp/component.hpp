@@ -24,20 +24,28 @@ namespace collo::nlp {
 
 /// Coordinate (triplet) structure of the constraint Jacobian.
 struct JacobianPattern {
+  ///@{
+  /// The row and column of each entry, in order.
   std::vector<int> rows, cols;
+  ///@}
   /// Appends entry (row, col) and returns its position in the value array.
   int add(int row, int col) {
     rows.push_back(row);
     cols.push_back(col);
     return static_cast<int>(rows.size()) - 1;
   }
+  /// The number of entries.
   int size() const { return static_cast<int>(rows.size()); }
 };
 
 /// Lower-triangle coordinate structure of the Hessian of the Lagrangian; entries are unique and
 /// every component adds its contribution into the shared position of a pair.
 struct HessianPattern {
+  ///@{
+  /// The row and column (row >= column) of each entry, in order.
   std::vector<int> rows, cols;
+  ///@}
+  /// The position of pair (i, j) (either order), added on its first use.
   int position(int i, int j) {
     if (i < j) std::swap(i, j);
     const std::int64_t key = (static_cast<std::int64_t>(i) << 32) | static_cast<std::uint32_t>(j);
@@ -48,12 +56,15 @@ struct HessianPattern {
     }
     return it->second;
   }
+  /// The number of entries.
   int size() const { return static_cast<int>(rows.size()); }
 
  private:
   std::unordered_map<std::int64_t, int> index_;
 };
 
+/// One family of constraint rows or cost terms of an NLP, with its derivatives and their
+/// sparsity (the interface every piece of a transcribed problem implements).
 class Component {
  public:
   virtual ~Component() = default;
@@ -62,6 +73,7 @@ class Component {
 
   /// Constraint rows this component owns (0 for a cost).
   virtual int rows() const = 0;
+  /// True if this component adds to the objective instead of owning rows.
   virtual bool is_cost() const { return rows() == 0; }
   /// Bounds of its rows: lower[0..rows), upper[0..rows).
   virtual void row_bounds(double* lower, double* upper) const = 0;

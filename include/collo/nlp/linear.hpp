@@ -14,6 +14,7 @@ namespace collo::nlp {
 /// A constant cost (final time on a fixed mesh) or a linear one (final time otherwise).
 class LinearCost final : public nlp::Component {
  public:
+  /// constant + sum_i coefficients[i] * x[variables[i]].
   LinearCost(std::vector<int> variables, std::vector<double> coefficients, double constant)
       : variables_(std::move(variables)),
         coefficients_(std::move(coefficients)),
@@ -44,6 +45,7 @@ class LinearCost final : public nlp::Component {
 /// One linear row lower <= sum_i c_i x_i <= upper.
 class LinearConstraint final : public nlp::Component {
  public:
+  /// lower <= sum_i coefficients[i] * x[variables[i]] <= upper.
   LinearConstraint(std::vector<int> variables, std::vector<double> coefficients, double lower,
                    double upper)
       : variables_(std::move(variables)),

@@ -116,6 +116,7 @@ void analytic_weighted_hessian(const F& f, const std::array<double, W>& z, doubl
 template <int W, class Value>
 class InputMemo {
  public:
+  /// The kept value if z is bitwise the kept inputs, else compute(), then kept.
   template <class Compute>
   const Value& at(const std::array<double, W>& z, Compute&& compute) {
     if (!valid_ || std::memcmp(inputs_.data(), z.data(), sizeof z) != 0) {
@@ -125,6 +126,7 @@ class InputMemo {
     }
     return value_;
   }
+  /// True once a value is kept.
   bool valid() const { return valid_; }
 
  private:

@@ -25,36 +25,59 @@ namespace collo::nlp {
 
 /// Time spent in, and number of calls of, each evaluation callback.
 struct EvaluationStats {
+  ///@{
+  /// Seconds spent in each callback.
   double objective_seconds = 0, gradient_seconds = 0, constraints_seconds = 0, jacobian_seconds = 0,
          hessian_seconds = 0;
+  ///@}
+  ///@{
+  /// Calls of each callback.
   long objective_calls = 0, gradient_calls = 0, constraints_calls = 0, jacobian_calls = 0,
        hessian_calls = 0;
+  ///@}
+  /// The seconds of all callbacks.
   double total_seconds() const {
     return objective_seconds + gradient_seconds + constraints_seconds + jacobian_seconds +
            hessian_seconds;
   }
 };
 
+/// The assembled NLP: variable bounds and guess, components (rows and cost terms) with their
+/// bounds, the sparsity of the Jacobian and of the Hessian of the Lagrangian, and callbacks that
+/// evaluate them (what a solver adapter calls), timed.
 class SparseNlp {
  public:
+  /// An NLP of `variables` unbounded variables, guess 0, no components.
   explicit SparseNlp(int variables)
       : lower_(Eigen::VectorXd::Constant(variables, -kInfinity)),
         upper_(Eigen::VectorXd::Constant(variables, kInfinity)),
         guess_(Eigen::VectorXd::Zero(variables)) {}
 
-  static constexpr double kInfinity = 1e20;  // Ipopt's default "no bound" threshold
+  static constexpr double kInfinity = 1e20;  ///< Ipopt's default "no bound" threshold
 
+  /// The number of variables.
   int variables() const { return static_cast<int>(lower_.size()); }
+  /// The number of constraint rows.
   int constraints() const { return static_cast<int>(g_lower_.size()); }
+  ///@{
+  /// The variable bounds and the initial guess, to set.
   Eigen::VectorXd& variable_lower() { return lower_; }
   Eigen::VectorXd& variable_upper() { return upper_; }
   Eigen::VectorXd& initial_guess() { return guess_; }
+  ///@}
+  ///@{
+  /// The variable bounds and the initial guess.
   const Eigen::VectorXd& variable_lower() const { return lower_; }
   const Eigen::VectorXd& variable_upper() const { return upper_; }
   const Eigen::VectorXd& initial_guess() const { return guess_; }
+  ///@}
+  ///@{
+  /// The constraint rows' bounds (after finalize()).
   const Eigen::VectorXd& constraint_lower() const { return g_lower_; }
   const Eigen::VectorXd& constraint_upper() const { return g_upper_; }
+  ///@}
 
+  /// Adds a component; `label` names its rows in describe_row().
   void add(std::unique_ptr<Component> component, std::string label = "constraint") {
     COLLO_CHECK(!finalized_, "internal: component added after finalize()");
     components_.push_back(std::move(component));
@@ -86,11 +109,15 @@ class SparseNlp {
                                  g_upper_.data() + first_rows_[i]);
     finalized_ = true;
   }
+  /// True once finalize() has run.
   bool finalized() const { return finalized_; }
 
+  /// The Jacobian's entries (after finalize()).
   const JacobianPattern& jacobian_pattern() const { return jacobian_; }
+  /// The Hessian's lower-triangle entries (after finalize()).
   const HessianPattern& hessian_pattern() const { return hessian_; }
 
+  /// The objective at x (the sum of the cost components).
   double objective(const double* x) const {
     Timer t(stats_.objective_seconds, stats_.objective_calls);
     double f = 0;
@@ -99,6 +126,7 @@ class SparseNlp {
     return f;
   }
 
+  /// The objective's gradient at x, grad[0..variables).
   void gradient(const double* x, double* grad) {
     Timer t(stats_.gradient_seconds, stats_.gradient_calls);
     std::fill(grad, grad + variables(), 0.0);
@@ -106,25 +134,30 @@ class SparseNlp {
       if (c->is_cost()) c->first_derivatives(x, grad);
   }
 
+  /// The constraint rows at x, g[0..constraints).
   void constraint_values(const double* x, double* g) const {
     Timer t(stats_.constraints_seconds, stats_.constraints_calls);
     for (const auto& c : components_)
       if (!c->is_cost()) c->values(x, g);
   }
 
+  /// The Jacobian's values at x, in the order of jacobian_pattern().
   void jacobian_values(const double* x, double* values) {
     Timer t(stats_.jacobian_seconds, stats_.jacobian_calls);
     for (auto& c : components_)
       if (!c->is_cost()) c->first_derivatives(x, values);
   }
 
+  /// The values of the Hessian of sigma f + lambda^T g at x, in the order of hessian_pattern().
   void hessian_values(const double* x, double sigma, const double* lambda, double* values) {
     Timer t(stats_.hessian_seconds, stats_.hessian_calls);
     std::fill(values, values + hessian_.size(), 0.0);
     for (auto& c : components_) c->add_hessian(x, sigma, lambda, values);
   }
 
+  /// Time and calls of each callback so far.
   const EvaluationStats& stats() const { return stats_; }
+  /// Sets the time and call counts to zero.
   void reset_stats() const { stats_ = {}; }
 
  private:

@@ -12,6 +12,7 @@
 
 namespace collo {
 
+/// Options of collo's Ipopt back-end (collo::solve(problem, IpoptOptions{...})).
 struct IpoptOptions {
   double tol = 1e-8;          ///< Ipopt's own default
   int max_iter = 3000;        ///< Ipopt's own default
@@ -25,9 +26,10 @@ struct IpoptOptions {
   /// deflection bound left dynamics residuals of 1e-4 that Ipopt never saw. collo returns
   /// Ipopt's own last iterate instead, within 1e-8 of the bounds.
   bool honor_original_bounds = false;
-  std::map<std::string, std::string> string_options;
-  std::map<std::string, int> integer_options;
-  std::map<std::string, double> numeric_options;
+  std::map<std::string, std::string> string_options;  ///< any other string option of Ipopt, by name
+  std::map<std::string, int> integer_options;  ///< any other integer option of Ipopt, by name
+  std::map<std::string, double>
+      numeric_options;  ///< any other numeric option of Ipopt, by name (e.g. mu_init)
 
   /// The named fields in Ipopt's ranges, checked before any work (collo::solve and solve_nlp
   /// call it first): Ipopt itself would only end with Invalid_Option, a failed solve.

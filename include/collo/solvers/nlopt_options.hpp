@@ -11,12 +11,14 @@
 
 namespace collo {
 
+/// Options of collo's NLopt back-end (collo::solve(problem, NloptOptions{...})).
 struct NloptOptions {
+  /// The NLopt algorithm.
   enum class Algorithm {
     slsqp,   ///< NLOPT_LD_SLSQP: sequential quadratic programming, equality + inequality
     auglag,  ///< NLOPT_AUGLAG with an LD_LBFGS subsolver: augmented Lagrangian
   };
-  Algorithm algorithm = Algorithm::slsqp;
+  Algorithm algorithm = Algorithm::slsqp;  ///< SLSQP unless set
   double constraint_tolerance = 1e-8;  ///< per-row tolerance, and the feasibility test afterwards
   double ftol_rel = 1e-10;             ///< relative objective change that stops the search
   double xtol_rel = 1e-10;             ///< relative step that stops the search

@@ -131,6 +131,8 @@ inline Eigen::VectorXd solve_tridiagonal(const Eigen::VectorXd& lower, const Eig
 /// Outside [t[0], t[n-1]] the end pieces are extended.
 class CubicSpline {
  public:
+  /// The spline through (t[i], y[i]); throws collo::Error unless t is strictly increasing and
+  /// y has its size.
   CubicSpline(Eigen::VectorXd t, Eigen::VectorXd y,
               std::source_location where = std::source_location::current())
       : t_(std::move(t)), y_(std::move(y)) {
@@ -169,6 +171,7 @@ class CubicSpline {
     }
   }
 
+  /// The spline's value at `time`.
   double operator()(double time) const {
     if (t_.size() == 1) return y_[0];
     const int k = detail::interval_of(t_, time);

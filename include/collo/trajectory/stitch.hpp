@@ -94,6 +94,7 @@ inline Trajectory apply_transform(const Trajectory& source, const PhaseTransform
   return out;
 }
 
+/// How strictly stitch() checks the junctions.
 struct StitchOptions {
   /// States at a junction match when |a - b| <= tolerance + relative_tolerance * max(|a|, |b|).
   double tolerance = 1e-6;

@@ -27,6 +27,7 @@
 
 namespace collo {
 
+/// A trajectory of one or more phases: times, states, controls, and the phase of each row.
 struct Trajectory {
   Eigen::VectorXd t;                       ///< time of every row [s]
   Eigen::MatrixXd x;                       ///< states, one row per time
@@ -36,17 +37,24 @@ struct Trajectory {
   std::vector<std::string> state_names;    ///< optional: empty, or one per state column
   std::vector<std::string> control_names;  ///< optional: empty, or one per control column
 
+  /// The number of rows (times).
   int rows() const { return static_cast<int>(t.size()); }
+  /// The number of state columns.
   int states() const { return static_cast<int>(x.cols()); }
+  /// The number of control columns.
   int controls() const { return static_cast<int>(u.cols()); }
+  /// The first time (0 when empty).
   double start_time() const { return t.size() ? t[0] : 0.0; }
+  /// The last time (0 when empty).
   double final_time() const { return t.size() ? t[t.size() - 1] : 0.0; }
+  /// The states of the last row.
   Eigen::VectorXd final_state() const { return x.row(x.rows() - 1).transpose(); }
 
   /// Name of a state column: state_names[i] if given, otherwise "x<i>".
   std::string state_name(int i) const {
     return state_names.empty() ? default_name('x', i) : state_names[i];
   }
+  /// Name of a control column: control_names[i] if given, otherwise "u" followed by i.
   std::string control_name(int i) const {
     return control_names.empty() ? default_name('u', i) : control_names[i];
   }

@@ -16,6 +16,8 @@
 
 namespace collo {
 
+/// Where each decision variable lives in the NLP vector: the states of point 0, then per
+/// collocation point its states and stage variables, then the time variables.
 struct VariableLayout {
   int nx = 0;          ///< states per point
   int nw = 0;          ///< stage variables per collocation point
@@ -23,11 +25,17 @@ struct VariableLayout {
   int intervals = 1;   ///< N
   int time_count = 0;  ///< time decision variables (0, N or 1)
 
+  /// N K + 1 points.
   int points() const { return intervals * stages + 1; }
+  /// Point p (1..K) of interval `interval`.
   int point(int interval, int p) const { return interval * stages + p; }
+  /// The NLP index of state i at `point`.
   int state(int point, int i) const { return point == 0 ? i : nx + (point - 1) * (nx + nw) + i; }
+  /// The NLP index of stage variable i at `point` (point >= 1).
   int stage(int point, int i) const { return nx + (point - 1) * (nx + nw) + nx + i; }
+  /// The NLP index of time variable `index`.
   int time(int index) const { return nx + (points() - 1) * (nx + nw) + index; }
+  /// The NLP vector's size.
   int variables() const { return nx + (points() - 1) * (nx + nw) + time_count; }
   /// The node (dissertation numbering) a point belongs to.
   int node_of(int point) const { return point == 0 ? 0 : (point - 1) / stages + 1; }

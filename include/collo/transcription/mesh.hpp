@@ -24,10 +24,13 @@
 
 namespace collo {
 
+/// The time mesh: N intervals and how long each is (see the opening comment).
 class Mesh {
  public:
+  /// fixed steps, a variable step per interval, or equal steps of a free final time
   enum class Kind { fixed, variable, free_final_time };
 
+  /// N equal steps of duration / N.
   static Mesh fixed(int intervals, double duration,
                     std::source_location where = std::source_location::current()) {
     check_intervals(intervals, where);
@@ -36,6 +39,7 @@ class Mesh {
     return Mesh(Kind::fixed, std::vector<double>(intervals, duration / intervals), 1.0, 1.0, 1.0);
   }
 
+  /// The given steps, each finite and > 0.
   static Mesh fixed_steps(std::vector<double> steps,
                           std::source_location where = std::source_location::current()) {
     check_intervals(static_cast<int>(steps.size()), where);
@@ -80,7 +84,9 @@ class Mesh {
                 min_duration, max_duration, guess);
   }
 
+  /// Which of the three kinds this mesh is.
   Kind kind() const { return kind_; }
+  /// N.
   int intervals() const { return static_cast<int>(scale_.size()); }
   /// Interval n lasts scale(n) * v, v the time variable (1 for a fixed mesh).
   double scale(int n) const { return scale_[n]; }
@@ -92,8 +98,11 @@ class Mesh {
   int time_variable_of(int n) const {
     return kind_ == Kind::fixed ? -1 : kind_ == Kind::variable ? n : 0;
   }
+  /// Lower bound of the time variables (h_min, or the final time's minimum).
   double time_lower() const { return lower_; }
+  /// Upper bound of the time variables (h_max, or the final time's maximum).
   double time_upper() const { return upper_; }
+  /// Initial guess of the time variables.
   double time_guess() const { return guess_; }
 
  private:

@@ -7,12 +7,16 @@
 
 namespace collo {
 
+/// Nodes first..last (inclusive) in the dissertation's numbering (see the opening comment).
 struct NodeRange {
-  int first = 0;
+  int first = 0;                               ///< the first node
   int last = std::numeric_limits<int>::max();  ///< inclusive; clamped to N
 
+  /// Every node.
   static NodeRange all() { return {}; }
+  /// Node `node` alone.
   static NodeRange only(int node) { return {node, node}; }
+  /// Node `node` and every later one.
   static NodeRange from(int node) { return {node, std::numeric_limits<int>::max()}; }
 };
 

@@ -40,13 +40,17 @@ template <class T>
 class PointPart {
  public:
   PointPart() = default;
+  /// A view of `size` entries: entry i is values[slots[i]] (slots[i] < 0: not declared).
   PointPart(const T* values, const int* slots, int size)
       : values_(values), slots_(slots), size_(size) {}
+  /// Entry i (NaN if the reads did not declare it).
   const T& operator[](int i) const {
     const int s = slots_[i];
     return s >= 0 ? values_[s] : undeclared();
   }
+  /// The number of entries.
   int size() const { return size_; }
+  /// The first N entries as an Eigen vector.
   template <int N>
   Vector<T, N> vector() const {
     Vector<T, N> v;
@@ -84,20 +88,21 @@ constexpr int auxiliary_count() {
 }
 }  // namespace detail
 
+/// The layout of a first-order policy's point: x, then w = [xdot, u, blocks].
 template <FirstOrderPolicy P, int BlockWidth>
 struct PointLayout<P, BlockWidth> {
-  static constexpr bool second_order = false;
-  static constexpr int nx = P::nx;
-  static constexpr int nu = P::nu;
-  static constexpr int nf = 0;
+  static constexpr bool second_order = false;  ///< a first-order policy
+  static constexpr int nx = P::nx;             ///< states
+  static constexpr int nu = P::nu;             ///< controls
+  static constexpr int nf = 0;                 ///< forces (none)
   static constexpr int na = 0;
-  static constexpr int nb = BlockWidth;
-  static constexpr int nw = P::nx + P::nu + nb;
-  static constexpr int nr = P::nx;
-  static constexpr int u_offset = P::nx;          // in w
-  static constexpr int f_offset = P::nx + P::nu;  // in w (empty)
-  static constexpr int a_offset = P::nx + P::nu;  // in w (empty)
-  static constexpr int block_offset = a_offset;   // in w
+  static constexpr int nb = BlockWidth;           ///< width of the problem's blocks
+  static constexpr int nw = P::nx + P::nu + nb;   ///< stage variables per collocation point
+  static constexpr int nr = P::nx;                ///< dynamics residual rows per collocation point
+  static constexpr int u_offset = P::nx;          ///< in w
+  static constexpr int f_offset = P::nx + P::nu;  ///< in w (empty)
+  static constexpr int a_offset = P::nx + P::nu;  ///< in w (empty)
+  static constexpr int block_offset = a_offset;   ///< in w
   /// The entries of [x, w] the dynamics read: all but the blocks.
   static constexpr int dynamics_width = nx + nw - nb;
 
@@ -120,18 +125,22 @@ struct PointLayout<P, BlockWidth> {
     }
   }
 
+  /// Where a variable is: the state block or the stage block of a point, at an offset.
   struct Source {
-    PointBlock block;
-    int offset;
+    PointBlock block;  ///< state or stage
+    int offset;        ///< the offset in that block
   };
+  /// Where the derivative of state i is: xdot_i, in w.
   static constexpr Source derivative_of_state(int i) { return {PointBlock::stage, i}; }
 
+  /// A point's values, unpacked by part.
   template <class T>
   struct Point {
-    Vector<T, nx> x;
-    Vector<T, nu> u;
+    Vector<T, nx> x;  ///< states
+    Vector<T, nu> u;  ///< controls
   };
 
+  /// The parts of a point vector z = [x, w].
   template <class T, class Z>
   static Point<T> unpack(const Z& z) {
     Point<T> p;
@@ -140,9 +149,11 @@ struct PointLayout<P, BlockWidth> {
     return p;
   }
 
+  /// A point's values by part, as views (entries not declared read as NaN).
   template <class T>
   struct View {
-    PointPart<T> x, u;
+    PointPart<T> x;  ///< the states
+    PointPart<T> u;  ///< the controls
   };
   /// values[slots[e]] is point entry e of [x, w] (slots[e] < 0: not declared).
   template <class T>
@@ -163,13 +174,15 @@ struct PointLayout<P, BlockWidth> {
   }
 };
 
+/// The layout of a second-order policy's point: x = [q, qd], then w = [qdd, u, f, a, blocks].
 template <SecondOrderPolicy P, int BlockWidth>
 requires(!FirstOrderPolicy<P>) struct PointLayout<P, BlockWidth> {
   static constexpr bool second_order = true;
-  static constexpr int nq = P::nq;
+  static constexpr int nq = P::nq;  ///< coordinates
   static constexpr int nx = 2 * P::nq;
   static constexpr int nu = P::nu;
   static constexpr int nf = P::nf;
+  /// the policy's own auxiliary variables
   static constexpr int policy_na = detail::auxiliary_count<P>();
   static_assert(policy_na >= 0, "collo: a policy's na (auxiliary variables) must be >= 0");
   static constexpr int nb = BlockWidth;
@@ -184,6 +197,7 @@ requires(!FirstOrderPolicy<P>) struct PointLayout<P, BlockWidth> {
   /// The entries of [x, w] the residual reads: all but the auxiliary variables.
   static constexpr int dynamics_width = nx + nw - na;
 
+  /// The position in [x, w] of a handle of a part the policy has (blocks: the problem's).
   static int position(const Variable& v) {
     switch (v.part) {
       case Part::x:
@@ -215,27 +229,41 @@ requires(!FirstOrderPolicy<P>) struct PointLayout<P, BlockWidth> {
     }
   }
 
+  /// Where a variable is: the state block or the stage block of a point, at an offset.
   struct Source {
     PointBlock block;
     int offset;
   };
+  /// Where the derivative of state i is: qd_i (in x) for q_i, qdd_i (in w) for qd_i.
   static constexpr Source derivative_of_state(int i) {
     return i < nq ? Source{PointBlock::state, nq + i} : Source{PointBlock::stage, i - nq};
   }
 
+  /// A point's values, unpacked by part.
   template <class T>
   struct Point {
     Vector<T, nx> x;
+    ///@{
+    /// Coordinates, their rates and accelerations.
     Vector<T, nq> q, qd, qdd;
+    ///@}
     Vector<T, nu> u;
-    Vector<T, nf> f;
-    Vector<T, na> a;
+    Vector<T, nf> f;  ///< forces
+    Vector<T, na> a;  ///< auxiliary variables
   };
 
+  /// A point's values by part, as views (entries not declared read as NaN).
   template <class T>
   struct View {
-    PointPart<T> x, q, qd, qdd, u, f, a;
+    PointPart<T> x;    ///< the states [q, qd]
+    PointPart<T> q;    ///< the coordinates
+    PointPart<T> qd;   ///< their rates
+    PointPart<T> qdd;  ///< their accelerations
+    PointPart<T> u;    ///< the controls
+    PointPart<T> f;    ///< the forces
+    PointPart<T> a;    ///< the auxiliary variables
   };
+  /// The views of a point whose entry e of [x, w] is values[slots[e]] (slots[e] < 0: not declared).
   template <class T>
   static View<T> view(const T* values, const int* slots) {
     return {{values, slots, nx},
@@ -247,6 +275,7 @@ requires(!FirstOrderPolicy<P>) struct PointLayout<P, BlockWidth> {
             {values, slots + nx + a_offset, na}};
   }
 
+  /// The parts of a point vector z = [x, w].
   template <class T, class Z>
   static Point<T> unpack(const Z& z) {
     Point<T> p;
@@ -260,6 +289,8 @@ requires(!FirstOrderPolicy<P>) struct PointLayout<P, BlockWidth> {
     return p;
   }
 
+  /// The dynamics residual r(q, qd, qdd, u, f) of the point vector z (poison: NaN for what the
+  /// policy does not write, to catch unset entries).
   template <class T, class Z, class R>
   static void residual(const P& policy, const Z& z, R& r, bool poison = false) {
     Vector<T, nq> q = z.template head<nq>();

@@ -76,16 +76,21 @@ constexpr int block_offset_of() {
 }
 }  // namespace detail
 
+/// An optimal control problem: the policy, the integrator's tableau, the mesh, and every
+/// bound, constraint, cost and guess, by handle (see the opening comment; docs/tutorial.md).
+/// Blocks... are variable blocks components own (e.g. contact::Slacks<S>).
 template <class Policy, VariableBlock... Blocks>
 class OptimalControlProblem {
   static_assert(DynamicsPolicy<Policy>, COLLO_POLICY_REQUIREMENTS);
 
  public:
-  using Layout = PointLayout<Policy, (0 + ... + Blocks::width)>;
-  static constexpr int nx = Layout::nx;
-  static constexpr int nu = Layout::nu;
+  using Layout = PointLayout<Policy, (0 + ... + Blocks::width)>;  ///< the layout of one point
+  static constexpr int nx = Layout::nx;                           ///< states per point
+  static constexpr int nu = Layout::nu;                           ///< controls
+  /// stage variables per collocation point (with the blocks)
   static constexpr int nw = Layout::nw;
-  static constexpr int nf = Layout::nf;
+  static constexpr int nf = Layout::nf;  ///< forces (second-order policies)
+  /// A point's values by part.
   template <class T>
   using Point = typename Layout::template Point<T>;
 
@@ -93,6 +98,7 @@ class OptimalControlProblem {
   template <class B>
   static constexpr bool has_block = (std::is_same_v<B, Blocks> || ...);
 
+  /// The problem on `mesh` with the given tableau; every variable unbounded.
   OptimalControlProblem(Policy policy, ButcherTableau tableau, Mesh mesh)
       : policy_(std::move(policy)), tableau_(std::move(tableau)), mesh_(std::move(mesh)) {
     layout_.nx = nx;
@@ -109,15 +115,22 @@ class OptimalControlProblem {
     }
   }
 
+  /// The problem on `mesh` with integrator I's tableau (RadauIIA<K>{}, BackwardEuler{}).
   template <Integrator I>
   OptimalControlProblem(Policy policy, I, Mesh mesh)
       : OptimalControlProblem(std::move(policy), I::tableau(), std::move(mesh)) {}
 
+  /// The dynamics policy.
   const Policy& policy() const { return policy_; }
+  /// The integrator's tableau.
   const ButcherTableau& tableau() const { return tableau_; }
+  /// The mesh.
   const Mesh& mesh() const { return mesh_; }
+  /// Where each variable is in the NLP vector.
   const VariableLayout& layout() const { return layout_; }
+  /// N.
   int intervals() const { return layout_.intervals; }
+  /// K.
   int stages() const { return layout_.stages; }
 
   // ---------------------------------------------------------------- bounds
@@ -194,12 +207,14 @@ class OptimalControlProblem {
     for_points(where, nodes, true,
                [&](int k) { set_block(layout_.stage(k, Layout::a_offset), lower, upper); });
   }
+  /// Bounds on the states at the initial point.
   template <class L, class U>
   requires detail::SizedFor<L, nx> && detail::SizedFor<U, nx>
   void bound_initial_state(const Eigen::MatrixBase<L>& lower, const Eigen::MatrixBase<U>& upper,
                            std::source_location where = std::source_location::current()) {
     bound_states(lower, upper, NodeRange::only(0), where);
   }
+  /// Bounds on the states at the final point.
   template <class L, class U>
   requires detail::SizedFor<L, nx> && detail::SizedFor<U, nx>
   void bound_final_state(const Eigen::MatrixBase<L>& lower, const Eigen::MatrixBase<U>& upper,
@@ -207,12 +222,14 @@ class OptimalControlProblem {
     check_bounds(lower, upper, nx, "final state bounds", where);
     set_block(layout_.state(layout_.points() - 1, 0), lower, upper);
   }
+  /// Fixes every state at the initial point.
   template <class X>
   requires detail::SizedFor<X, nx>
   void fix_initial_state(const Eigen::MatrixBase<X>& x0,
                          std::source_location where = std::source_location::current()) {
     bound_initial_state(x0, x0, where);
   }
+  /// Fixes every state at the final point.
   template <class X>
   requires detail::SizedFor<X, nx>
   void fix_final_state(const Eigen::MatrixBase<X>& xN,
@@ -224,6 +241,7 @@ class OptimalControlProblem {
                    std::source_location where = std::source_location::current()) {
     fix_at_point(0, state, value, where);
   }
+  /// Fixes one state at the final point.
   void fix_final(Variable state, double value,
                  std::source_location where = std::source_location::current()) {
     fix_at_point(layout_.points() - 1, state, value, where);
@@ -549,6 +567,7 @@ class OptimalControlProblem {
     }
     guess_ = z;
   }
+  /// True once a guess has been set.
   bool has_guess() const { return guess_.size() > 0; }
 
   // ------------------------------------------------------------- extension
@@ -575,7 +594,9 @@ class OptimalControlProblem {
     return point_times(layout_, mesh_, tableau_, z);
   }
 
+  /// Lower bounds of every NLP variable.
   const Eigen::VectorXd& variable_lower() const { return lower_; }
+  /// Upper bounds of every NLP variable.
   const Eigen::VectorXd& variable_upper() const { return upper_; }
 
  private:

@@ -23,20 +23,28 @@
 
 namespace collo {
 
+/// One NLP's working data for a problem: its layout, the transcribed NLP and its guess, and
+/// decode() from a solver's answer to a Solution.
 template <class Problem>
 class Transcription {
  public:
-  using Layout = typename Problem::Layout;
+  using Layout = typename Problem::Layout;  ///< the problem's point layout
 
+  /// Transcribes `problem` (its guess, bounds, constraints and costs) into an NLP.
   explicit Transcription(const Problem& problem)
       : layout_(problem.layout()),
         mesh_(problem.mesh()),
         tableau_(problem.tableau()),
         nlp_(problem.transcribe()) {}
 
+  ///@{
+  /// The NLP.
   nlp::SparseNlp& nlp() { return nlp_; }
   const nlp::SparseNlp& nlp() const { return nlp_; }
+  ///@}
+  /// Where each variable is in the NLP vector.
   const VariableLayout& layout() const { return layout_; }
+  /// The NLP's initial guess.
   const Eigen::VectorXd& guess() const { return nlp_.initial_guess(); }
 
   /// Turns a solver's answer into trajectories on the collocation grid.

@@ -61,11 +61,12 @@ inline constexpr char block_identity = 0;
 /// A handle to one variable of a collocation point. Handles are plain values: they can be built
 /// in loops and passed to functions (for example one leg's coordinates).
 struct Variable {
-  Part part = Part::x;
-  int index = 0;
+  Part part = Part::x;               ///< which part of the point
+  int index = 0;                     ///< the index within the part
   const void* block = nullptr;       ///< the block's identity, for Part::block
   const char* block_name = nullptr;  ///< the block's name, for messages
 
+  /// Same part, index and block.
   friend constexpr bool operator==(const Variable& a, const Variable& b) {
     return a.part == b.part && a.index == b.index && a.block == b.block;
   }
@@ -81,14 +82,18 @@ struct Variable {
 
 /// The handles, by part. `using namespace collo::var;` brings them in scope.
 namespace var {
-constexpr Variable x(int i) { return {Part::x, i}; }
-constexpr Variable rate(int i) { return {Part::rate, i}; }
-constexpr Variable q(int i) { return {Part::q, i}; }
-constexpr Variable qd(int i) { return {Part::qd, i}; }
-constexpr Variable qdd(int i) { return {Part::qdd, i}; }
-constexpr Variable u(int i) { return {Part::u, i}; }
-constexpr Variable f(int i) { return {Part::f, i}; }
-constexpr Variable a(int i) { return {Part::a, i}; }
+constexpr Variable x(int i) {
+  return {Part::x, i};
+}  ///< state x_i (first-order policies; or entry i of [q, qd])
+constexpr Variable rate(int i) {
+  return {Part::rate, i};
+}  ///< xdot_i, the rate of state i (first-order policies)
+constexpr Variable q(int i) { return {Part::q, i}; }      ///< coordinate q_i
+constexpr Variable qd(int i) { return {Part::qd, i}; }    ///< rate qd_i
+constexpr Variable qdd(int i) { return {Part::qdd, i}; }  ///< acceleration qdd_i
+constexpr Variable u(int i) { return {Part::u, i}; }      ///< control u_i
+constexpr Variable f(int i) { return {Part::f, i}; }      ///< force f_i
+constexpr Variable a(int i) { return {Part::a, i}; }      ///< auxiliary variable a_i
 /// Entry i of block B (a VariableBlock the problem declares).
 template <VariableBlock B>
 constexpr Variable in(int i) {
@@ -99,7 +104,8 @@ constexpr Variable in(int i) {
 /// The variables a constraint or cost reads, in the order its function takes them.
 template <std::size_t N>
 struct Reads {
-  std::array<Variable, N> variables;
+  std::array<Variable, N> variables;  ///< the handles, in order
+  /// N.
   static constexpr std::size_t size() { return N; }
 };
 
