@@ -7,6 +7,7 @@
 // are opt-in: include collo/solvers/ipopt.hpp (target collo::ipopt) or collo/solvers/nlopt.hpp
 // (target collo::nlopt) yourself; each brings its options header, and collo/solvers/isolated.hpp
 // runs either in a child process.
+// Tutorial: docs/tutorial.md, step 1.
 
 #include "collo/ad/derivatives.hpp"
 #include "collo/ad/jet.hpp"

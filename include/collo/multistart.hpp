@@ -15,6 +15,7 @@
 //     if (!r.ok()) std::cerr << "restart " << r.index << " failed: " << r.error << '\n';
 //
 // Requires Threads::Threads (linked by collo::collo).
+// Tutorial: docs/tutorial.md, step 7.
 
 #include <Eigen/Core>
 #include <algorithm>

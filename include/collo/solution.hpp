@@ -12,6 +12,7 @@
 // 1. Radau IIA has no collocation point at an interval's start, so the stage variables (controls,
 //    accelerations, forces) do not exist at t = 0; row 0 of `u` and `stage` repeats row 1 (the
 //    first collocation point) so that a controller has a command at t = 0.
+// Tutorial: docs/tutorial.md, steps 1 and 8.
 
 #include <Eigen/Core>
 #include <cstdio>

@@ -2,6 +2,7 @@
 #pragma once
 // collo::Vector<T, N>: the fixed-size column vector every policy function, local function and
 // AD helper works with (a double, a Jet or a nested Jet as T).
+// Tutorial: docs/tutorial.md, step 1.
 
 #include <Eigen/Core>
 

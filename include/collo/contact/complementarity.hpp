@@ -36,6 +36,7 @@
 // WARNINGS
 // 1. The complementarity products are nonconvex: give the solver a guess with the feet above
 //    ground and zero forces, and expect local solutions.
+// Tutorial: docs/tutorial.md, step 6.
 
 #include <Eigen/Core>
 #include <array>

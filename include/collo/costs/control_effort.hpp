@@ -5,6 +5,7 @@
 //
 //   problem.add_cost(collo::ControlEffort(1.0));            // the same weight on every control
 //   problem.add_cost(collo::ControlEffort(Eigen::Vector2d(1.0, 0.1)));
+// Tutorial: docs/tutorial.md, step 1.
 
 #include <Eigen/Core>
 #include <array>

@@ -2,6 +2,7 @@
 #pragma once
 // FinalTime: weight * t_N, the horizon (on a fixed mesh a constant, on a variable mesh the
 // weighted sum of the steps, with a free final time weight * T).
+// Tutorial: docs/tutorial.md, step 2.
 
 #include <cmath>
 #include <memory>

@@ -8,6 +8,7 @@
 //
 // L takes the declared reads' values in order (as a path constraint does) and returns one scalar;
 // it is differentiated with the width of its reads plus the interval's step.
+// Tutorial: docs/tutorial.md, steps 3 and 5.
 
 #include <array>
 #include <cstddef>

@@ -33,6 +33,7 @@
 //    I::stages. Types written by hand must keep the two in step.
 // 2. integrator_from_name() accepts lower-case names only, without spaces or leading zeros
 //    ("radau3", not "Radau3", "radau 3" or "radau03"); "radau1" and "bwe" are the same tableau.
+// Tutorial: docs/tutorial.md, step 3.
 
 #include "collo/error.hpp"
 #include "collo/integrators/butcher_tableau.hpp"

@@ -58,6 +58,7 @@
 //    than one interval with many stages.
 // 5. radau_iia(1) and "radau1" give the tableau named "bwe": Backward Euler is Radau IIA with one
 //    stage, and collo prints it by its usual name.
+// Tutorial: docs/tutorial.md, steps 1 and 3.
 
 #include "collo/error.hpp"
 #include "collo/integrators/butcher_tableau.hpp"

@@ -24,6 +24,7 @@
 // WARNINGS
 // 1. terms() is called once, when the system is constructed: a model whose parameters change
 //    afterwards needs a new LagrangianSystem.
+// Tutorial: docs/tutorial.md, steps 4 and 6.
 
 #include <Eigen/Core>
 #include <memory>

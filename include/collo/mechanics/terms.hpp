@@ -32,6 +32,7 @@
 // 2. The list of coordinates must not repeat an index.
 // 3. A term type states `nonlinear`: false only if its contribution is linear in its inputs
 //    (its Hessian is then skipped).
+// Tutorial: docs/tutorial.md, steps 4 and 6.
 
 #include <Eigen/Core>
 #include <array>

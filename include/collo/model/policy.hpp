@@ -34,6 +34,7 @@
 //    the components left unwritten.
 // 2. Use unqualified math (`sin(x)`, not `std::sin(x)`) so it resolves to collo's Jet overloads by
 //    argument-dependent lookup; add `using std::sin;` for the double case if needed.
+// Tutorial: docs/tutorial.md, steps 1 and 4.
 
 #include <Eigen/Core>
 #include <concepts>

@@ -12,6 +12,7 @@
 //
 // WARNINGS
 // 1. This header needs Ipopt: it is not included by collo/collo.hpp.
+// Tutorial: docs/tutorial.md, steps 1 and 8.
 
 #include <IpIpoptApplication.hpp>
 #include <IpSolveStatistics.hpp>

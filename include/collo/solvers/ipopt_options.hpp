@@ -2,6 +2,7 @@
 #pragma once
 // Options for the Ipopt backend. Every default is written here, next to its reason; nothing is
 // set behind the user's back. Anything else Ipopt accepts goes through the three maps.
+// Tutorial: docs/tutorial.md, steps 7 and 8.
 
 #include <cmath>
 #include <map>

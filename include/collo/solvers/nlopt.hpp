@@ -13,6 +13,7 @@
 // 1. NLopt's constraint callbacks take a dense m x n Jacobian: memory and time grow with m * n.
 //    Use it for small problems (a few hundred variables); use Ipopt for the rest.
 // 2. This header needs NLopt: it is not included by collo/collo.hpp.
+// Tutorial: docs/tutorial.md, step 8.
 
 #include <chrono>
 #include <cmath>

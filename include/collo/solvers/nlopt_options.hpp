@@ -2,6 +2,7 @@
 #pragma once
 // Options for the NLopt backend (small problems; see docs/architecture.md for where it stops
 // being practical: it works on a dense m x n constraint Jacobian).
+// Tutorial: docs/tutorial.md, step 8.
 
 #include <cmath>
 #include <source_location>

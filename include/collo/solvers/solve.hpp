@@ -3,6 +3,7 @@
 // collo::solve: transcribe, solve the NLP with the back-end the options name, decode. Written
 // once for every back-end: a back-end is a solve_nlp(nlp::SparseNlp&, const Options&) overload
 // returning an NlpResult (solvers/ipopt.hpp, solvers/nlopt.hpp).
+// Tutorial: docs/tutorial.md, step 1.
 
 #include <concepts>
 #include <source_location>

@@ -10,6 +10,7 @@
 //   collo::Trajectory b = collo::apply_transform(a, swap_legs, a.final_state());
 //   b.phase_names = {"stride 2"};
 //   collo::Trajectory walk = collo::stitch({a, b}, collo::StitchOptions{});
+// Tutorial: docs/tutorial.md, step 7.
 
 #include <Eigen/Core>
 #include <algorithm>

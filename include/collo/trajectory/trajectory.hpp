@@ -9,6 +9,7 @@
 // Rows are points in time, as in collo::Solution. The stage variables of a Solution (qdd, forces,
 // auxiliary) are not carried over. For a Radau solution, row 0 of `u` repeats row 1 (see
 // solution.hpp).
+// Tutorial: docs/tutorial.md, step 7.
 
 #include <Eigen/Core>
 #include <filesystem>

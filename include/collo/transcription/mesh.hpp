@@ -10,6 +10,7 @@
 //
 // In every kind the length of interval n is `scale[n] * v`, where v is a decision variable
 // (variable, free final time) or the constant 1 (fixed). The transcription relies on only that.
+// Tutorial: docs/tutorial.md, steps 1 and 2.
 
 #include <Eigen/Core>
 #include <algorithm>

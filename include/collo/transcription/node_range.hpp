@@ -2,6 +2,7 @@
 #pragma once
 // A range of mesh nodes in the dissertation's numbering: node 0 is the initial point, node m
 // (m = 1..N) holds the K collocation points of interval m-1.
+// Tutorial: docs/tutorial.md, step 6.
 
 #include <limits>
 

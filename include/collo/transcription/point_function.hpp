@@ -8,6 +8,7 @@
 // anything indexable with M entries (Vector<T, M>, std::array<T, M>) for M rows. A g that knows
 // its structure may also provide g.weighted_hessian(z, w, h) (see nlp/ad_block_set.hpp); it is
 // forwarded, and must equal the AD Hessian.
+// Tutorial: docs/tutorial.md, step 5.
 
 #include <array>
 #include <cstddef>

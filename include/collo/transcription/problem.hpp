@@ -26,6 +26,7 @@
 //    parameters or a member template): it is called with double, Jet and nested Jet. Given
 //    reads(h...), it takes the declared values as arguments, in order; without reads, it takes
 //    the whole point's view (parts x, u and, for second-order policies, q, qd, qdd, f, a).
+// Tutorial: docs/tutorial.md, steps 1, 2 and 5.
 
 #include <Eigen/Core>
 #include <algorithm>

@@ -23,6 +23,7 @@
 //
 // A function given reads(h0, h1, ...) is called with exactly those values, in that order, so a
 // read that was not declared cannot be written: it does not compile.
+// Tutorial: docs/tutorial.md, steps 1 and 5.
 
 #include <array>
 #include <concepts>
