@@ -44,7 +44,7 @@ def main():
         print(f"{args.step}: {len(outputs)} blocks marked <!-- output: {args.step} --> in "
               f"{', '.join(args.page)} (expected exactly one)")
         return 1
-    page, expected = outputs[0]
+    output_page, expected = outputs[0]
     printed = [line.rstrip() for line in run.stdout.rstrip("\n").split("\n")]
     shown = [line.rstrip() for line in expected.split("\n")]
     if printed != shown:
@@ -52,7 +52,7 @@ def main():
             got = printed[i] if i < len(printed) else "<no line>"
             want = shown[i] if i < len(shown) else "<no line>"
             if got != want:
-                print(f"{args.step}: output line {i + 1} differs from {page}:\n"
+                print(f"{args.step}: output line {i + 1} differs from {output_page}:\n"
                       f"  printed: {got}\n  page:    {want}")
                 break
         return 1
@@ -73,7 +73,7 @@ def main():
                     print(f"{args.step}: {page} shows the line\n  {wanted}\nwhich is not a line "
                           f"of {args.source} (after the block's earlier lines)")
                     return 1
-    print(f"{args.step}: exit 0, output as in {page}, {code_blocks} code block(s) from the source")
+    print(f"{args.step}: exit 0, output as in {output_page}, {code_blocks} code block(s) from the source")
     return 0
 
 
