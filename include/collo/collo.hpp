@@ -9,6 +9,16 @@
 // runs either in a child process.
 // Tutorial: docs/tutorial.md, step 1.
 
+/// @mainpage collo
+/// A header-only C++20 library for trajectory optimisation by direct collocation. This is the
+/// reference of every public symbol of include/collo/; to learn the library, start with
+/// docs/tutorial.md (eight steps, each a program under examples/tutorial/), then docs/howto.md
+/// and docs/architecture.md. The entry points: collo::OptimalControlProblem (a problem, by
+/// handle: collo::var), collo::Mesh, collo::RadauIIA, the costs (collo::ControlEffort,
+/// collo::FinalTime, collo::IntegralCost), collo::solve with collo::IpoptOptions or
+/// collo::NloptOptions, and collo::Solution; collo::mechanics::LagrangianSystem for models from
+/// bodies and joints, collo::contact for contact.
+
 #include "collo/ad/derivatives.hpp"
 #include "collo/ad/jet.hpp"
 #include "collo/atomic_directory.hpp"
