@@ -116,13 +116,16 @@ if(COLLO_SANITIZE)
 endif()
 # Examples first: the tests drive the example programs. The tests and benchmarks also link the
 # Baleka example's compiled problem (examples/baleka), so that directory comes with either.
+# Testing is enabled first: the tutorial's programs (examples/tutorial) register their own tests.
+if(COLLO_BUILD_TESTS)
+  enable_testing()
+endif()
 if(COLLO_BUILD_EXAMPLES)
   add_subdirectory(examples)
 elseif(COLLO_BUILD_TESTS OR COLLO_BUILD_BENCHMARKS)
   add_subdirectory(examples/baleka)
 endif()
 if(COLLO_BUILD_TESTS)
-  enable_testing()
   add_subdirectory(tests)
 endif()
 if(COLLO_BUILD_BENCHMARKS)
@@ -130,4 +133,20 @@ if(COLLO_BUILD_BENCHMARKS)
 endif()
 if(COLLO_BUILD_FUZZERS)
   add_subdirectory(fuzz)
+endif()
+# The API reference (docs/Doxyfile.in): cmake --build build --target docs, HTML in build/docs/html.
+# Fails on any undocumented public symbol of include/collo/.
+if(PROJECT_IS_TOP_LEVEL)
+  find_package(Doxygen)
+  if(DOXYGEN_FOUND)
+    set(COLLO_DOCS_DIR "${PROJECT_BINARY_DIR}/docs")
+    configure_file(docs/Doxyfile.in "${COLLO_DOCS_DIR}/Doxyfile" @ONLY)
+    add_custom_target(docs
+      COMMAND Doxygen::doxygen "${COLLO_DOCS_DIR}/Doxyfile"
+      WORKING_DIRECTORY "${PROJECT_SOURCE_DIR}"
+      COMMENT "collo: API reference in ${COLLO_DOCS_DIR}/html (warnings are errors)"
+      VERBATIM)
+  else()
+    message(STATUS "collo: doxygen not found, no docs target")
+  endif()
 endif()

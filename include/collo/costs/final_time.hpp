@@ -2,6 +2,7 @@
 #pragma once
 // FinalTime: weight * t_N, the horizon (on a fixed mesh a constant, on a variable mesh the
 // weighted sum of the steps, with a free final time weight * T).
+// Tutorial: docs/tutorial.md, step 2.
 
 #include <cmath>
 #include <memory>
@@ -13,13 +14,16 @@
 
 namespace collo {
 
+/// The cost weight * t_N (see the opening comment).
 class FinalTime {
  public:
+  /// weight: finite.
   explicit FinalTime(double weight = 1.0) : weight_(weight) {
     COLLO_CHECK(std::isfinite(weight),
                 "final-time cost weight is " << weight << " (expected finite)");
   }
 
+  /// Adds the cost to `problem` (called by OptimalControlProblem::add_cost).
   template <class Problem>
   void attach(Problem& problem) const {
     const Mesh& mesh = problem.mesh();

@@ -10,6 +10,7 @@
 //   collo::Trajectory b = collo::apply_transform(a, swap_legs, a.final_state());
 //   b.phase_names = {"stride 2"};
 //   collo::Trajectory walk = collo::stitch({a, b}, collo::StitchOptions{});
+// Tutorial: docs/tutorial.md, step 7.
 
 #include <Eigen/Core>
 #include <algorithm>
@@ -94,6 +95,7 @@ inline Trajectory apply_transform(const Trajectory& source, const PhaseTransform
   return out;
 }
 
+/// How strictly stitch() checks the junctions.
 struct StitchOptions {
   /// States at a junction match when |a - b| <= tolerance + relative_tolerance * max(|a|, |b|).
   double tolerance = 1e-6;
