@@ -139,7 +139,8 @@ TEST_CASE("Baleka transition options: refused before the transition is built",
 TEST_CASE("Baleka pipeline options: refused before the output directory or any solve",
           "[baleka][input][errors]") {
   namespace fs = std::filesystem;
-  CHECK_NOTHROW(baleka::PipelineOptions{}.check());
+  const baleka::PipelineOptions defaults;
+  CHECK_NOTHROW(defaults.check());
   CHECK_THROWS_MATCHES(pipeline_with([](auto& o) { o.speed = 0; }).check(), collo::Error,
                        MessageContains("--speed is 0 m/s (expected > 0"));
   CHECK_THROWS_MATCHES(pipeline_with([](auto& o) { o.search_nodes = 1; }).check(), collo::Error,
