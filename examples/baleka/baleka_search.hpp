@@ -156,11 +156,45 @@ inline collo::Solution perturbed_guess(const collo::Solution& around, const Gait
   return g;
 }
 
-/// The start of a search run: the kinematic guess of `o`, perturbed (perturbed_guess) for a
-/// seed above 0.
-inline collo::Solution seeded_guess(const GaitOptions& o, std::uint64_t seed, double fraction) {
-  const collo::Solution g = kinematic_guess(detail::gait_model(o), o);
-  return seed == 0 ? g : perturbed_guess(g, o, fraction, seed);
+/// The stances of a contact order, as fractions [first, last) of the half gait.
+inline std::vector<std::pair<double, double>> stance_fractions(const collo::contact::Schedule& s) {
+  std::vector<std::pair<double, double>> out;
+  const int N = static_cast<int>(s.size()) - 1;
+  for (int n = 1; n <= N; ++n)
+    if (s[n] && (n == 1 || !s[n - 1])) {
+      int last = n;
+      while (last + 1 <= N && s[last + 1]) ++last;
+      out.emplace_back(static_cast<double>(n) / N, static_cast<double>(last + 1) / N);
+    }
+  return out;
+}
+
+/// The start of a search run: the kinematic guess of `o` (with the speed class's stances), or
+/// for a seed above 0, the kinematic guess of stances whose ends are each moved by a uniform draw
+/// in [-jitter, jitter] of the half gait (kept in [0, 1], each at least 0.1 long). Each seeded
+/// guess is as consistent as the default one (legs by inverse kinematics, eq. 35 met), only
+/// its stance timing differs; perturbing every point's states independently instead (by 20 % of
+/// their ranges) left setup 1 at 1.5 m/s at its iteration limit for three seeds of three.
+inline collo::Solution seeded_guess(const GaitOptions& o, std::uint64_t seed, double jitter) {
+  const Model model = detail::gait_model(o);
+  if (seed == 0) return kinematic_guess(model, o);
+  collo::UniformRandom random(seed);
+  const int N = o.problem.nodes;
+  const ContactOrder pattern = contact_order(speed_class(o.speed), N);
+  GaitOptions seeded = o;
+  const auto draw = [&](const collo::contact::Schedule& s) {
+    collo::contact::Schedule out(N + 1, false);
+    for (auto [first, last] : stance_fractions(s)) {
+      first = std::clamp(first + random.uniform(-jitter, jitter), 0.0, 0.9);
+      last = std::clamp(last + random.uniform(-jitter, jitter), first + 0.1, 1.0);
+      const collo::contact::Schedule stance = schedule_between(N, first, last);
+      for (int n = 1; n <= N; ++n) out[n] = out[n] || stance[n];
+    }
+    return out;
+  };
+  seeded.problem.schedule_a = draw(pattern.a);
+  seeded.problem.schedule_b = draw(pattern.b);
+  return kinematic_guess(model, seeded);
 }
 
 /// Ipopt's iteration limit of a search run's BWE stage (its last solve): at 1.5 m/s the runs that
@@ -175,7 +209,7 @@ struct SearchOptions {
   int radau_nodes = 50;   ///< N of the Radau-2 gait each order is judged by
   std::vector<int> setups{};  ///< table 4's setups 1..5 to run; empty: all of them
   int seeds = 1;          ///< guesses per setup: seed 0 (the kinematic guess), then 1, 2, ...
-  double seed_fraction = 0.2;  ///< perturbation of a seeded guess (perturbed_guess)
+  double seed_jitter = 0.1;  ///< stance timing of a seeded guess (seeded_guess)
   Mpcc mpcc = Mpcc::homotopy;
   Homotopy homotopy{};
   Parameters parameters{};
@@ -233,7 +267,7 @@ inline std::vector<Candidate> search_contact_order(const SearchOptions& s,
   collo::run_isolated(
       count, 0, isolation,
       [&](int i, std::uint64_t) {
-        const collo::Solution guess = seeded_guess(bwe[i], seeds[i], s.seed_fraction);
+        const collo::Solution guess = seeded_guess(bwe[i], seeds[i], s.seed_jitter);
         return solve_search_setup(bwe[i], radau[i], search_ipopt, ipopt, &guess);
       },
       [&](const collo::IsolatedResult<StagedResult>& r) {

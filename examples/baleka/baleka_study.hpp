@@ -27,7 +27,7 @@ namespace baleka {
 struct StudyTask {
   double speed = 1.5;       ///< X_bDes [m/s]
   int setup = 1;            ///< table 4's setup 1..5 of the speed class; 0: algorithms 1-3's order
-  std::uint64_t seed = 0;   ///< 0: the kinematic guess; else that guess perturbed (seed_fraction)
+  std::uint64_t seed = 0;   ///< 0: the kinematic guess; else seeded stances (seeded_guess)
   std::string integrator = "bwe";  ///< of the order stage ("bwe" or "radauK")
   int nodes = 100;                 ///< N of the order stage
   Mpcc mpcc = Mpcc::homotopy;      ///< how the order stage solves the complementarity
@@ -41,7 +41,7 @@ struct StudyBudgets {
   Homotopy homotopy{};             ///< the order stage's homotopy steps and their budget
   int max_iterations = 1000;       ///< the gait and each acceleration stage
   int gait_nodes = 50;             ///< N of the Radau-2 gait
-  double seed_fraction = 0.2;      ///< perturbation of a seeded guess (perturbed_guess)
+  double seed_jitter = 0.1;        ///< stance timing of a seeded guess (seeded_guess)
   bool acceleration = true;        ///< solve step 3
   /// The order stage's cost: J_GP (the dissertation's search) or J_GP + J_T.
   Cost order_cost = Cost::penalty;
@@ -108,7 +108,7 @@ inline StudyOutcome run_study_task(const StudyTask& t, const StudyBudgets& b,
     const GaitOptions o = order_stage_options(t, b, parameters);
     collo::IpoptOptions search = ipopt;
     search.max_iter = b.order_max_iterations;
-    const collo::Solution guess = seeded_guess(o, t.seed, b.seed_fraction);
+    const collo::Solution guess = seeded_guess(o, t.seed, b.seed_jitter);
     const collo::Solution found = solve_order_stage(o, search, &guess, b.order_cost);
     out.order = step_of(found);
     if (!found.success()) {
