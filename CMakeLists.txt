@@ -8,6 +8,7 @@ include(CMakePackageConfigHelpers)
 # never when it is pulled in through add_subdirectory() / FetchContent.
 option(COLLO_WITH_IPOPT "Provide collo::ipopt when Ipopt (pkg-config 'ipopt') is found" ON)
 option(COLLO_WITH_NLOPT "Provide collo::nlopt when NLopt is found" ON)
+option(COLLO_WITH_MPI "Build baleka sweep's MPI mode when MPI is found (only the baleka program links it)" ON)
 option(COLLO_BUILD_TESTS "Build the collo tests" ${PROJECT_IS_TOP_LEVEL})
 option(COLLO_BUILD_EXAMPLES "Build the collo examples" ${PROJECT_IS_TOP_LEVEL})
 option(COLLO_BUILD_BENCHMARKS "Build the collo benchmarks" ${PROJECT_IS_TOP_LEVEL})

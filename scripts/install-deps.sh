@@ -21,6 +21,8 @@ packages=(
   clang-16 libclang-rt-16-dev valgrind
   # MuJoCo 2.2.2: the physical simulation of the Baleka example (optional CMake dependency).
   libmujoco-dev
+  # Open MPI: `baleka sweep` under mpirun (optional CMake dependency, docs/sweep.md).
+  openmpi-bin libopenmpi-dev
   # Plots of every run (scripts/baleka_plots.py) and the headless-browser test of the animation.
   python3-matplotlib chromium
 )

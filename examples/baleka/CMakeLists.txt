@@ -25,7 +25,33 @@ if(COLLO_BUILD_EXAMPLES AND TARGET collo::ipopt)
   target_compile_options(baleka_cli PRIVATE ${COLLO_WARNING_FLAGS})
   # Where the program finds scripts/baleka_plots.py (plots and animation of every run).
   target_compile_definitions(baleka_cli PRIVATE BALEKA_SCRIPTS_DIR="${PROJECT_SOURCE_DIR}/scripts")
+  # `baleka sweep` on MPI (docs/sweep.md): optional, only this program links it. The C bindings
+  # only (FindMPI's C component needs the C language; the CXX component would link Open MPI's
+  # deprecated C++ bindings).
+  if(COLLO_WITH_MPI)
+    include(CheckLanguage)
+    check_language(C)
+    if(CMAKE_C_COMPILER)
+      enable_language(C)
+      find_package(MPI COMPONENTS C QUIET)
+    endif()
+  endif()
   add_executable(baleka $<TARGET_OBJECTS:baleka_cli>)
+  if(MPI_C_FOUND)
+    message(STATUS "MPI ${MPI_C_VERSION} found: baleka sweep runs on mpirun")
+    target_link_libraries(baleka_cli PRIVATE MPI::MPI_C)
+    target_compile_definitions(baleka_cli PRIVATE BALEKA_HAS_MPI=1)
+    # libmpi first, before Ipopt's MUMPS: Debian's sequential MUMPS (libdmumps_seq) exports
+    # dummy MPI_Init, MPI_Comm_rank, MPI_Finalize and MPI_Wtime, and the dynamic linker binds
+    # each symbol to the first library that defines it. With MUMPS first, MPI_Init would be the
+    # dummy and Open MPI would abort at MPI_Comm_size ("called before MPI_INIT"). Nothing but
+    # libmpi calls these four (MUMPS binds its own internally), so the order is safe for Ipopt.
+    target_link_libraries(baleka PRIVATE MPI::MPI_C)
+    set(BALEKA_MPIEXEC "${MPIEXEC_EXECUTABLE}" CACHE INTERNAL "mpirun for the sweep tests")
+  else()
+    message(STATUS "MPI not found (or COLLO_WITH_MPI=OFF): baleka sweep runs on one machine only")
+    set(BALEKA_MPIEXEC "" CACHE INTERNAL "mpirun for the sweep tests")
+  endif()
   target_link_libraries(baleka PRIVATE baleka_problem collo::ipopt)
 endif()
 

@@ -10,6 +10,8 @@
 //   baleka accelerate | decelerate | stitch --speed 1.5 --out out/
 //   baleka topspeed
 //   baleka simulate     --commands out/commands.csv --out out/  (MuJoCo, docs/simulation.md)
+//   baleka sweep        --speeds 1.5,2 --setups 1,2 --seeds 0,1 --out sweep/  (docs/sweep.md;
+//                       also as `mpirun -np 64 baleka sweep ...`, one rank per task)
 //
 // The program is a thin layer over the Baleka library (docs/baleka.md, "The code"): each
 // subcommand's options map onto the library's options, and its run_* function calls the
@@ -31,11 +33,15 @@
 #include "../common/ipopt_settings.hpp"
 #include "baleka_pipeline.hpp"
 #include "baleka_study.hpp"
+#include "baleka_sweep.hpp"
 #include "baleka_tasks.hpp"
 #include "baleka_topspeed.hpp"
 #include "baleka_visuals.hpp"
 #ifdef BALEKA_HAS_MUJOCO
 #include "baleka_sim_cli.hpp"
+#endif
+#ifdef BALEKA_HAS_MPI
+#include "baleka_sweep_mpi.hpp"
 #endif
 
 namespace {
@@ -477,9 +483,248 @@ int run_topspeed(baleka::TopSpeedOptions& t, const Common& c) {
   return kExitSolved;
 }
 
-const std::vector<std::string> kCommands = {"high-drop",  "low-drop", "leg-rotation",
-                                            "gait",       "pipeline", "accelerate",
-                                            "decelerate", "stitch",   "topspeed"};
+// ------------------------------------------------------------------ sweep (docs/sweep.md)
+struct SweepCommand {
+  baleka::sweep::SweepGrid grid;  ///< the options' values (applied over --tasks' when given)
+  std::string tasks_file, out;
+  bool overwrite = false;
+  int parallel = std::max(1, static_cast<int>(std::thread::hardware_concurrency()));
+  double timeout = std::numeric_limits<double>::infinity();
+  CLI::App* sub = nullptr;
+};
+
+void add_sweep(CLI::App& app, SweepCommand& s, Common& c) {
+  CLI::App* sub = s.sub = app.add_subcommand(
+      "sweep",
+      "a grid of study tasks (speeds x setups x seeds x integrators x N) as independent solves, "
+      "on this machine's cores or on MPI (mpirun -np R baleka sweep ...); one table of results");
+  baleka::sweep::SweepGrid& g = s.grid;
+  sub->add_option("--tasks", s.tasks_file,
+                  "a JSON task file with the grid's axes and budgets (docs/sweep.md); options "
+                  "given beside it replace its keys")
+      ->check(CLI::ExistingFile);
+  sub->add_option("--speeds", g.speeds, "speeds [m/s], comma-separated")
+      ->delimiter(',')
+      ->default_str("1.5");
+  sub->add_option("--setups", g.setups,
+                  "setups, comma-separated: 0 is algorithms 1-3's order (no order stage), 1.. "
+                  "table 4's (default: all of table 4's)")
+      ->delimiter(',');
+  sub->add_option("--seeds", g.seeds,
+                  "guess seeds, comma-separated (0: the unperturbed kinematic guess)")
+      ->delimiter(',')
+      ->default_str("0");
+  sub->add_option("--integrators", g.integrators,
+                  "integrators of the order stage, comma-separated: bwe or radauK")
+      ->delimiter(',')
+      ->default_str("bwe");
+  sub->add_option("--nodes", g.nodes, "N of the order stage, comma-separated")
+      ->delimiter(',')
+      ->default_str("100");
+  sub->add_option("--mpcc", g.mpcc,
+                  "how the order stage solves the complementarity, comma-separated: homotopy, "
+                  "penalty")
+      ->delimiter(',')
+      ->default_str("homotopy");
+  baleka::StudyBudgets& b = g.budgets;
+  sub->add_option("--order-max-iter", b.order_max_iterations,
+                  "Ipopt iterations of the order stage's last (or only) solve")
+      ->capture_default_str();
+  sub->add_option("--homotopy", b.homotopy.bounds,
+                  "the homotopy's bounds eps, decreasing, comma-separated (the last is GP_max)")
+      ->delimiter(',')
+      ->default_str("1e-2,1e-3,1e-4,1e-5,1e-6");
+  sub->add_option("--homotopy-step-iter", b.homotopy.step_max_iterations,
+                  "Ipopt iterations of each homotopy step but the last")
+      ->capture_default_str();
+  sub->add_option("--max-iter", b.max_iterations,
+                  "Ipopt iterations of the gait and each acceleration stage")
+      ->capture_default_str();
+  sub->add_option("--gait-nodes", b.gait_nodes, "N of the Radau-2 gait")->capture_default_str();
+  sub->add_option("--seed-fraction", b.seed_fraction,
+                  "perturbation of a seeded guess, a fraction of each state's range")
+      ->capture_default_str();
+  sub->add_flag(
+      "--no-acceleration", [&b](std::int64_t) { b.acceleration = false; },
+      "skip each task's acceleration step");
+  sub->add_option("--out", s.out,
+                  "output directory: results.jsonl (appended as tasks end; a sweep killed "
+                  "halfway resumes from it), then sweep.csv and sweep.json")
+      ->required();
+  sub->add_flag("--overwrite", s.overwrite,
+                "discard the results already in --out instead of resuming them");
+  sub->add_option("--parallel", s.parallel,
+                  "without MPI: tasks solved at once, each in its own process (default: the "
+                  "machine's cores); under mpirun each rank solves one task at a time")
+      ->capture_default_str()
+      ->check(CLI::Range(1, 256));
+  sub->add_option("--task-timeout", s.timeout,
+                  "wall-clock limit of each task [s]; a task past it is killed and recorded as "
+                  "timed_out, the sweep goes on (default: none)")
+      ->check(examples::positive_finite());
+  examples::add_json_flag(*sub, c.json, "print a JSON summary as one line at the end");
+}
+
+/// The grid: the task file's values, then the options given on the command line.
+baleka::sweep::SweepGrid sweep_grid(const SweepCommand& s, const Common& c) {
+  baleka::sweep::SweepGrid g;
+  if (!s.tasks_file.empty()) baleka::sweep::read_task_file(s.tasks_file, g);
+  const auto given = [&](const char* name) { return s.sub->count(name) > 0; };
+  const baleka::sweep::SweepGrid& o = s.grid;
+  if (given("--speeds")) g.speeds = o.speeds;
+  if (given("--setups")) g.setups = o.setups;
+  if (given("--seeds")) g.seeds = o.seeds;
+  if (given("--integrators")) g.integrators = o.integrators;
+  if (given("--nodes")) g.nodes = o.nodes;
+  if (given("--mpcc")) g.mpcc = o.mpcc;
+  if (given("--order-max-iter")) g.budgets.order_max_iterations = o.budgets.order_max_iterations;
+  if (given("--homotopy")) g.budgets.homotopy.bounds = o.budgets.homotopy.bounds;
+  if (given("--homotopy-step-iter"))
+    g.budgets.homotopy.step_max_iterations = o.budgets.homotopy.step_max_iterations;
+  if (given("--max-iter")) g.budgets.max_iterations = o.budgets.max_iterations;
+  if (given("--gait-nodes")) g.budgets.gait_nodes = o.budgets.gait_nodes;
+  if (given("--seed-fraction")) g.budgets.seed_fraction = o.budgets.seed_fraction;
+  if (given("--no-acceleration")) g.budgets.acceleration = false;
+  if (given("--rotor-inertia") || s.tasks_file.empty()) g.rotor_inertia = c.rotor_inertia;
+  g.check();
+  return g;
+}
+
+/// The table once every task has a row, and the summary.
+int finish_sweep(const std::string& out, const nlohmann::json& identity,
+                 const baleka::sweep::ResultsLog& log, std::size_t total, const Common& c) {
+  std::vector<baleka::sweep::SweepRow> rows;
+  int ok = 0, not_run = 0;
+  for (const auto& [index, row] : log.rows()) {
+    rows.push_back(row);
+    ok += row.ok();
+    not_run += row.run_status != "ok";
+  }
+  if (rows.size() != total) {
+    std::cerr << "error: " << rows.size() << " of " << total
+              << " tasks have a row; no table written (run the same command again to resume)\n";
+    return kExitSolverFailed;
+  }
+  baleka::sweep::write_table(out, identity, rows);
+  std::printf(
+      "sweep: %zu tasks, %d ok (the gait and the acceleration solved), %d whose process "
+      "failed (crash, timeout, exception)\ntable: %s/sweep.csv, %s/sweep.json\n",
+      total, ok, not_run, out.c_str(), out.c_str());
+  if (c.json)
+    std::cout << nlohmann::json{{"tasks", total},
+                                {"ok", ok},
+                                {"process_failures", not_run},
+                                {"csv", out + "/sweep.csv"},
+                                {"json", out + "/sweep.json"}}
+                     .dump()
+              << std::endl;
+  return kExitSolved;
+}
+
+int run_sweep(const SweepCommand& s, const Common& c, const char* argv0) {
+  // Every option before any work (docs/input-checks.md).
+  const baleka::sweep::SweepGrid grid = sweep_grid(s, c);
+  const std::vector<baleka::StudyTask> tasks = grid.tasks();
+  const nlohmann::json identity = baleka::sweep::grid_identity(grid);
+  const auto record = [&](baleka::sweep::ResultsLog& log) {
+    return [&log, total = tasks.size()](const baleka::sweep::SweepRow& row) {
+      log.append(row);
+      std::printf("%s\n", baleka::sweep::progress_line(row, log.rows().size(), total).c_str());
+      std::fflush(stdout);
+    };
+  };
+  const auto pending_of = [&](const baleka::sweep::ResultsLog& log) {
+    std::vector<int> pending;
+    for (int i = 0; i < static_cast<int>(tasks.size()); ++i)
+      if (!log.has(i)) pending.push_back(i);
+    if (log.resumed() > 0)
+      std::printf("sweep: resuming %s: %zu of %zu tasks already have a row\n", log.path().c_str(),
+                  log.resumed(), tasks.size());
+    return pending;
+  };
+#ifdef BALEKA_HAS_MPI
+  if (baleka::sweep::launched_by_mpi()) {
+    MPI_Init(nullptr, nullptr);
+    int initialized = 0;
+    MPI_Initialized(&initialized);
+    if (!initialized) {  // examples/baleka/CMakeLists.txt: libmpi must come before MUMPS
+      std::cerr << "error: MPI_Init did not initialise Open MPI (another library's MPI_Init, "
+                   "e.g. sequential MUMPS's dummy, was bound first; expected libmpi linked "
+                   "before Ipopt)\n";
+      return kExitSolverFailed;
+    }
+    int rank = 0, ranks = 1;
+    MPI_Comm_rank(MPI_COMM_WORLD, &rank);
+    MPI_Comm_size(MPI_COMM_WORLD, &ranks);
+    const std::string exe = baleka::sweep::self_executable(argv0);
+    int code = kExitSolved;
+    std::unique_ptr<baleka::sweep::ResultsLog> log;
+    if (rank == 0) {
+      try {
+        log = std::make_unique<baleka::sweep::ResultsLog>(s.out, identity, s.overwrite);
+      } catch (const collo::Error& e) {
+        std::cerr << "error: " << e.what() << '\n';
+        code = kExitBadInput;
+      }
+    }
+    MPI_Bcast(&code, 1, MPI_INT, 0, MPI_COMM_WORLD);
+    if (code == kExitSolved) {
+      try {
+        if (rank == 0) {
+          std::printf("sweep: %zu tasks on %d MPI ranks (one task per rank at a time)\n",
+                      tasks.size(), ranks);
+          baleka::sweep::coordinate(ranks, exe, pending_of(*log), tasks, grid, s.timeout,
+                                    record(*log));
+          code = finish_sweep(s.out, identity, *log, tasks.size(), c);
+        } else {
+          baleka::sweep::work(rank, exe, s.timeout);
+        }
+      } catch (const std::exception& e) {
+        std::cerr << "error: rank " << rank << ": " << e.what() << '\n';
+        MPI_Abort(MPI_COMM_WORLD, kExitSolverFailed);
+      }
+    }
+    MPI_Finalize();
+    return code;
+  }
+#endif
+  (void)argv0;
+  baleka::sweep::ResultsLog log(s.out, identity, s.overwrite);
+  const std::vector<int> pending = pending_of(log);
+  std::printf("sweep: %zu tasks on this machine, %d at a time\n", tasks.size(), s.parallel);
+  std::fflush(stdout);
+  baleka::sweep::run_local(pending, tasks, grid, s.parallel, s.timeout, record(log));
+  return finish_sweep(s.out, identity, log, tasks.size(), c);
+}
+
+/// The hidden per-task child of an MPI rank: one task's spec in, its outcome out on a pipe.
+struct SweepTaskCommand {
+  std::string spec;
+  int result_fd = 3;
+};
+
+void add_sweep_task(CLI::App& app, SweepTaskCommand& t) {
+  CLI::App* sub = app.add_subcommand("sweep-task", "one task of a sweep (internal)");
+  sub->group("");  // hidden: `baleka sweep` starts it
+  sub->add_option("--spec", t.spec, "the task as JSON")->required();
+  sub->add_option("--result-fd", t.result_fd, "where the outcome goes")->capture_default_str();
+}
+
+int run_sweep_task(const SweepTaskCommand& t) {
+  const std::string reply = baleka::sweep::child_reply(nlohmann::json::parse(t.spec)).dump() + "\n";
+  std::size_t done = 0;
+  while (done < reply.size()) {
+    const ssize_t n = ::write(t.result_fd, reply.data() + done, reply.size() - done);
+    if (n < 0 && errno == EINTR) continue;
+    if (n <= 0) return kExitSolverFailed;
+    done += static_cast<std::size_t>(n);
+  }
+  return kExitSolved;
+}
+
+const std::vector<std::string> kCommands = {"high-drop", "low-drop",   "leg-rotation", "gait",
+                                            "pipeline",  "accelerate", "decelerate",   "stitch",
+                                            "topspeed",  "sweep",      "sweep-task"};
 
 }  // namespace
 
@@ -503,6 +748,10 @@ int main(int argc, char** argv) {
   }
   baleka::TopSpeedOptions topspeed;
   add_topspeed(app, topspeed, common);
+  SweepCommand sweep;
+  add_sweep(app, sweep, common);
+  SweepTaskCommand sweep_task;
+  add_sweep_task(app, sweep_task);
 #ifdef BALEKA_HAS_MUJOCO
   baleka::sim::SimulateRequest simulate;
   add_visuals_flags(baleka::sim::add_simulate_subcommand(app, simulate), common.visuals);
@@ -515,7 +764,7 @@ int main(int argc, char** argv) {
       std::find(kCommands.begin(), kCommands.end(), first) == kCommands.end()) {
     std::cerr << "error: unknown subcommand '" << argv[1]
               << "' (expected high-drop, low-drop, leg-rotation, gait, pipeline, accelerate, "
-                 "decelerate, stitch, topspeed or simulate; see --help)\n";
+                 "decelerate, stitch, topspeed, sweep or simulate; see --help)\n";
     return kExitBadInput;
   }
   try {
@@ -530,6 +779,8 @@ int main(int argc, char** argv) {
     if (name == "gait") return run_gait(gait, common);
     if (locomotion.count(name)) return run_locomotion(locomotion[name], common);
     if (name == "topspeed") return run_topspeed(topspeed, common);
+    if (name == "sweep") return run_sweep(sweep, common, argv[0]);
+    if (name == "sweep-task") return run_sweep_task(sweep_task);
 #ifdef BALEKA_HAS_MUJOCO
     if (name == "simulate") {
       const baleka::Parameters parameters = common.parameters();

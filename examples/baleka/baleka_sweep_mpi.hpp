@@ -1,0 +1,112 @@
+// SPDX-License-Identifier: MIT
+#pragma once
+// `baleka sweep` on MPI (docs/sweep.md, "MPI"): one task at a time per rank, assigned
+// dynamically. Rank 0 holds the grid and the results file; it runs tasks too, and between polls
+// of its own task it answers the workers: a worker sends a request (with the row of the task it
+// has just finished, if any) and gets the next task's spec, or the stop. So a slow task holds up
+// only its own rank. Every task runs as its own program (SpawnedTask: fork + exec of
+// `baleka sweep-task`), because Open MPI's threads rule out run_isolated's fork.
+//
+// Compiled only when CMake found MPI (BALEKA_HAS_MPI); the library stays header-only and
+// MPI-free.
+
+#define OMPI_SKIP_MPICXX 1
+#include <mpi.h>
+
+#include <cstdlib>
+#include <deque>
+#include <memory>
+
+#include "baleka_sweep.hpp"
+
+namespace baleka::sweep {
+
+/// True when a launcher (mpirun/mpiexec, srun with PMI/PMIx) started this process: only then
+/// does `baleka sweep` call MPI_Init. A plain `baleka sweep` never touches MPI.
+inline bool launched_by_mpi() {
+  for (const char* v : {"OMPI_COMM_WORLD_SIZE", "PMIX_RANK", "PMI_RANK", "PMI_SIZE"})
+    if (std::getenv(v)) return true;
+  return false;
+}
+
+namespace mpi_detail {
+constexpr int kTagRequest = 1;  ///< worker -> 0: "" (first request) or a finished row's JSON
+constexpr int kTagTask = 2;     ///< 0 -> worker: a task's index and spec as JSON
+constexpr int kTagStop = 3;     ///< 0 -> worker: no more tasks
+
+inline void send_text(const std::string& s, int to, int tag) {
+  MPI_Send(s.data(), static_cast<int>(s.size()), MPI_CHAR, to, tag, MPI_COMM_WORLD);
+}
+inline std::string receive_text(const MPI_Status& probed) {
+  int n = 0;
+  MPI_Get_count(&probed, MPI_CHAR, &n);
+  std::string s(static_cast<std::size_t>(n), '\0');
+  MPI_Recv(s.data(), n, MPI_CHAR, probed.MPI_SOURCE, probed.MPI_TAG, MPI_COMM_WORLD,
+           MPI_STATUS_IGNORE);
+  return s;
+}
+}  // namespace mpi_detail
+
+/// Rank 0: runs `pending` over every rank (itself included), `done(row)` as each row arrives.
+inline void coordinate(int ranks, const std::string& exe, const std::vector<int>& pending,
+                       const std::vector<StudyTask>& tasks, const SweepGrid& grid, double timeout,
+                       const std::function<void(const SweepRow&)>& done) {
+  using namespace mpi_detail;
+  std::deque<int> queue(pending.begin(), pending.end());
+  std::unique_ptr<SpawnedTask> mine;
+  int stopped = 0;
+  while (stopped < ranks - 1 || mine || !queue.empty()) {
+    if (!mine && !queue.empty()) {
+      const int index = queue.front();
+      queue.pop_front();
+      mine = std::make_unique<SpawnedTask>(exe, index, tasks[index], grid, timeout, "rank 0");
+    }
+    if (mine && mine->step(ranks > 1 ? 20 : 1000)) {
+      done(mine->row());
+      mine.reset();
+    }
+    int flag = 1;
+    while (flag) {
+      MPI_Status st;
+      MPI_Iprobe(MPI_ANY_SOURCE, kTagRequest, MPI_COMM_WORLD, &flag, &st);
+      if (!flag) break;
+      const std::string text = receive_text(st);
+      if (!text.empty()) done(row_of(json::parse(text)));
+      if (queue.empty()) {
+        send_text("", st.MPI_SOURCE, kTagStop);
+        ++stopped;
+      } else {
+        const int index = queue.front();
+        queue.pop_front();
+        send_text(task_spec(index, tasks[index], grid).dump(), st.MPI_SOURCE, kTagTask);
+      }
+    }
+    if (!mine && queue.empty() && stopped < ranks - 1)
+      std::this_thread::sleep_for(std::chrono::milliseconds(20));  // only the workers' rows left
+  }
+}
+
+/// Ranks 1..: ask, run, answer, until stopped.
+inline void work(int rank, const std::string& exe, double timeout) {
+  using namespace mpi_detail;
+  std::string reply;  // the row of the task just finished ("" the first time)
+  const std::string worker = "rank " + std::to_string(rank);
+  for (;;) {
+    send_text(reply, 0, kTagRequest);
+    MPI_Status st;
+    MPI_Probe(0, MPI_ANY_TAG, MPI_COMM_WORLD, &st);
+    const std::string text = receive_text(st);
+    if (st.MPI_TAG == kTagStop) return;
+    const json spec = json::parse(text);
+    const int index = spec.at("index").get<int>();
+    SweepGrid grid;  // what the spec carries: the budgets and the rotor inertia
+    grid.budgets = budgets_of(spec.at("budgets"));
+    grid.rotor_inertia = spec.at("rotor_inertia").get<std::string>();
+    SpawnedTask task(exe, index, task_of(spec.at("task")), grid, timeout, worker);
+    while (!task.step(1000)) {
+    }
+    reply = row_json(task.row()).dump();
+  }
+}
+
+}  // namespace baleka::sweep
