@@ -125,6 +125,40 @@ if(TARGET baleka)
     COMMAND ${bk} pipeline --select Z)
   collo_add_cli_test(NAME baleka-bad-restart-timeout EXIT 2 MATCH "--restart-timeout: Value 0"
     COMMAND ${bk} pipeline --restart-timeout 0)
+  # baleka sweep (docs/sweep.md): every axis and budget checked before any task runs.
+  set(sweep_out ${CMAKE_CURRENT_BINARY_DIR}/sweep-never-written)
+  collo_add_cli_test(NAME baleka-sweep-bad-speed EXIT 2 NO_FILE ${sweep_out}
+    MATCH "--speeds is 9 m/s \\(expected .*<= 6 m/s"
+    COMMAND ${bk} sweep --speeds 1.5,9 --out ${sweep_out})
+  collo_add_cli_test(NAME baleka-sweep-bad-setup EXIT 2 NO_FILE ${sweep_out}
+    MATCH "--setups has 9 at 1.5 m/s \\(expected 0 \\.\\. [0-9]+: 0 is algorithms 1-3's order"
+    COMMAND ${bk} sweep --setups 1,9 --out ${sweep_out})
+  collo_add_cli_test(NAME baleka-sweep-bad-integrator EXIT 2 NO_FILE ${sweep_out}
+    MATCH "--integrators: unknown integrator 'rk9'"
+    COMMAND ${bk} sweep --integrators bwe,rk9 --out ${sweep_out})
+  collo_add_cli_test(NAME baleka-sweep-bad-nodes EXIT 2 NO_FILE ${sweep_out}
+    MATCH "--nodes has 1 \\(expected 2 \\.\\."
+    COMMAND ${bk} sweep --nodes 50,1 --out ${sweep_out})
+  collo_add_cli_test(NAME baleka-sweep-bad-mpcc EXIT 2 NO_FILE ${sweep_out}
+    MATCH "--mpcc: 'lcp' \\(expected homotopy or penalty\\)"
+    COMMAND ${bk} sweep --mpcc lcp --out ${sweep_out})
+  collo_add_cli_test(NAME baleka-sweep-no-out EXIT 2 MATCH "--out is required"
+    COMMAND ${bk} sweep --speeds 1.5)
+  collo_add_cli_test(NAME baleka-sweep-bad-timeout EXIT 2 MATCH "--task-timeout"
+    COMMAND ${bk} sweep --task-timeout 0 --out ${sweep_out})
+  collo_add_cli_test(NAME baleka-sweep-foreign-out EXIT 2
+    MATCH "exists and holds no results.jsonl \\(expected a new or empty directory, or a sweep's"
+    COMMAND ${bk} sweep --out ${CMAKE_CURRENT_SOURCE_DIR})
+  set(sweep_bad_tasks "${CMAKE_CURRENT_BINARY_DIR}/sweep-bad-tasks.json")
+  file(WRITE "${sweep_bad_tasks}" "{\"speeds\": [1.5], \"sedes\": [0, 1]}\n")
+  collo_add_cli_test(NAME baleka-sweep-task-file-key EXIT 2 NO_FILE ${sweep_out}
+    MATCH "has the key 'sedes' \\(expected budgets, integrators, mpcc, nodes"
+    COMMAND ${bk} sweep --tasks ${sweep_bad_tasks} --out ${sweep_out})
+  set(sweep_bad_budget "${CMAKE_CURRENT_BINARY_DIR}/sweep-bad-budget.json")
+  file(WRITE "${sweep_bad_budget}" "{\"budgets\": {\"max_iter\": \"many\"}}\n")
+  collo_add_cli_test(NAME baleka-sweep-task-file-type EXIT 2 NO_FILE ${sweep_out}
+    MATCH "'max_iter' is \"many\" \\(expected a number\\)"
+    COMMAND ${bk} sweep --tasks ${sweep_bad_budget} --out ${sweep_out})
   collo_add_cli_test(NAME baleka-bad-parallel EXIT 2 MATCH "--parallel: Value 0"
     COMMAND ${bk} pipeline --threads 0)
   collo_add_cli_test(NAME baleka-topspeed-bad-step EXIT 2 MATCH "--step is 0 m/s \\(expected > 0"
@@ -281,6 +315,28 @@ if(TARGET baleka AND EXISTS "${COLLO_VISUALS_PYTHON}")
     set_tests_properties(reliability:${group} PROPERTIES TIMEOUT 1200 LABELS reliability
       ENVIRONMENT "BALEKA=$<TARGET_FILE:baleka>")
   endforeach()
+endif()
+
+# --- baleka sweep (tests/sweep/sweep_runs.py, docs/sweep.md): a 7-task grid of about 1 s tasks;
+# `local` makes the table that `mpi` (mpirun --oversubscribe -np 3) must reproduce.
+if(TARGET baleka AND EXISTS "${COLLO_VISUALS_PYTHON}")
+  set(sweep_work "${CMAKE_CURRENT_BINARY_DIR}/sweep")
+  set(sweep_groups local resume)
+  if(BALEKA_MPIEXEC)
+    list(APPEND sweep_groups mpi)
+  else()
+    message(STATUS "collo: sweep:mpi not registered (no MPI)")
+  endif()
+  foreach(group IN LISTS sweep_groups)
+    add_test(NAME sweep:${group}
+      COMMAND ${COLLO_VISUALS_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/sweep/sweep_runs.py ${group})
+    set_tests_properties(sweep:${group} PROPERTIES TIMEOUT 300 LABELS sweep
+      ENVIRONMENT "BALEKA=$<TARGET_FILE:baleka>;MPIEXEC=${BALEKA_MPIEXEC};SWEEP_WORK=${sweep_work}")
+  endforeach()
+  set_tests_properties(sweep:local PROPERTIES FIXTURES_SETUP sweep_table)
+  if(BALEKA_MPIEXEC)
+    set_tests_properties(sweep:mpi PROPERTIES FIXTURES_REQUIRED sweep_table)
+  endif()
 endif()
 
 if(TARGET cartpole)
