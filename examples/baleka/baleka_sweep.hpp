@@ -47,6 +47,7 @@
 #include <fcntl.h>
 #include <poll.h>
 #include <signal.h>
+#include <sys/resource.h>
 #include <sys/wait.h>
 #include <unistd.h>
 #endif
@@ -114,7 +115,11 @@ struct SweepGrid {
                 "--seed-fraction is " << budgets.seed_fraction << " (expected a number > 0)");
     COLLO_CHECK(rotor_inertia == "reflected" || rotor_inertia == "printed",
                 "--rotor-inertia is '" << rotor_inertia << "' (expected reflected or printed)");
-    budgets.homotopy.check();
+    try {
+      budgets.homotopy.check();
+    } catch (const collo::Error& e) {
+      COLLO_CHECK(false, "--homotopy / --homotopy-step-iter: " << e.what());
+    }
   }
 
   /// The tasks in the table's order: speeds, then setups, seeds, integrators, N, MPCC. Setup 0
@@ -270,7 +275,8 @@ struct SweepRow {
   std::string error;  ///< why, when run_status is not ok
   std::optional<StudyOutcome> outcome;  ///< when run_status is ok
   double wall_seconds = 0;              ///< the task's process, start to end
-  std::string worker;                   ///< "local", or "rank R" (MPI)
+  double cpu_seconds = std::numeric_limits<double>::quiet_NaN();  ///< its CPU time (user + sys)
+  std::string worker;                                             ///< "local", or "rank R" (MPI)
 
   bool ok() const { return outcome && outcome->ok(); }
 };
@@ -323,6 +329,7 @@ inline json row_json(const SweepRow& r) {
           {"outcome", r.outcome ? outcome_json(*r.outcome) : json(nullptr)},
           {"ok", r.ok()},
           {"wall_seconds", r.wall_seconds},
+          {"cpu_seconds", number(r.cpu_seconds)},
           {"worker", r.worker}};
 }
 inline SweepRow row_of(const json& j) {
@@ -333,6 +340,7 @@ inline SweepRow row_of(const json& j) {
   r.error = j.at("error").get<std::string>();
   if (!j.at("outcome").is_null()) r.outcome = outcome_of(j.at("outcome"));
   r.wall_seconds = j.at("wall_seconds").get<double>();
+  r.cpu_seconds = number_of(j.at("cpu_seconds"));
   r.worker = j.at("worker").get<std::string>();
   return r;
 }
@@ -344,8 +352,8 @@ inline std::vector<std::string> table_columns() {
   for (const char* step : {"order", "gait", "acceleration"})
     for (const char* f : {"status", "iterations", "objective", "seconds"})
       c.push_back(std::string(step) + "_" + f);
-  for (const char* f : {"torque_cost", "final_time", "order_a", "order_b", "wall_seconds", "worker",
-                        "error", "message"})
+  for (const char* f : {"torque_cost", "final_time", "order_a", "order_b", "wall_seconds",
+                        "cpu_seconds", "worker", "error", "message"})
     c.push_back(f);
   return c;
 }
@@ -377,6 +385,7 @@ inline std::vector<std::string> table_fields(const SweepRow& r) {
   f.push_back(csv_text(o.order_a));
   f.push_back(csv_text(o.order_b));
   f.push_back(csv_number(r.wall_seconds));
+  f.push_back(csv_number(r.cpu_seconds));
   f.push_back(csv_text(r.worker));
   f.push_back(csv_text(r.error));
   f.push_back(csv_text(o.message));
@@ -566,12 +575,48 @@ inline void test_fault(int index) {
   }
 }
 
+/// What a task's process sends back: the outcome and the process's CPU time.
+struct TaskReply {
+  StudyOutcome outcome;
+  double cpu_seconds = 0;  ///< user + system time of the task's process (a fork starts at 0)
+};
+
+}  // namespace baleka::sweep
+
+/// A task's reply through run_isolated's pipe.
+template <>
+struct collo::wire::Codec<baleka::sweep::TaskReply> {
+  static void write(Writer& w, const baleka::sweep::TaskReply& r) {
+    w.put(r.outcome);
+    w.put(r.cpu_seconds);
+  }
+  static void read(Reader& in, baleka::sweep::TaskReply& r) {
+    in.get(r.outcome);
+    in.get(r.cpu_seconds);
+  }
+};
+
+namespace baleka::sweep {
+
+inline double process_cpu_seconds() {
+#if defined(__unix__)
+  rusage u{};
+  ::getrusage(RUSAGE_SELF, &u);
+  return static_cast<double>(u.ru_utime.tv_sec + u.ru_stime.tv_sec) +
+         1e-6 * static_cast<double>(u.ru_utime.tv_usec + u.ru_stime.tv_usec);
+#else
+  return std::numeric_limits<double>::quiet_NaN();
+#endif
+}
+
 /// One task's work, in the task's own process (forked by run_local, or `baleka sweep-task`).
-inline StudyOutcome execute_task(const json& spec) {
+inline TaskReply execute_task(const json& spec) {
   test_fault(spec.at("index").get<int>());
   Parameters p;
   p.reflected_rotor_inertia = spec.at("rotor_inertia").get<std::string>() == "reflected";
-  return run_study_task(task_of(spec.at("task")), budgets_of(spec.at("budgets")), p);
+  TaskReply r{run_study_task(task_of(spec.at("task")), budgets_of(spec.at("budgets")), p), 0};
+  r.cpu_seconds = process_cpu_seconds();
+  return r;
 }
 
 /// The row's status and error from how the task's process ended: the same words in every mode.
@@ -610,7 +655,8 @@ inline void set_failure(SweepRow& row, collo::IsolatedStatus status, const std::
 inline json child_reply(const json& spec) {
   // The same words as run_isolated's child (process_pool.hpp, run_child).
   try {
-    return {{"outcome", outcome_json(execute_task(spec))}};
+    const TaskReply r = execute_task(spec);
+    return {{"outcome", outcome_json(r.outcome)}, {"cpu_seconds", r.cpu_seconds}};
   } catch (const std::exception& e) {
     const std::string what = e.what();
     return {{"exception", what.empty() ? "exception with an empty message" : what}};
@@ -634,14 +680,17 @@ inline void run_local(const std::vector<int>& pending, const std::vector<StudyTa
         const int index = pending[k];
         return execute_task(task_spec(index, tasks[index], grid));
       },
-      [&](const collo::IsolatedResult<StudyOutcome>& r) {
+      [&](const collo::IsolatedResult<TaskReply>& r) {
         SweepRow row;
         row.index = pending[r.index];
         row.task = tasks[row.index];
         row.worker = "local";
         row.wall_seconds = r.wall_seconds;
         set_failure(row, r.status, r.error, r.signal, r.exit_code, timeout);
-        if (r.ok()) row.outcome = *r.value;
+        if (r.ok()) {
+          row.outcome = r.value->outcome;
+          row.cpu_seconds = r.value->cpu_seconds;
+        }
         done(row);
       });
 }
@@ -764,6 +813,7 @@ class SpawnedTask {
           set_failure(row_, S::exception, reply["exception"].get<std::string>(), 0, 0, timeout_);
         } else {
           row_.outcome = outcome_of(reply.at("outcome"));
+          row_.cpu_seconds = reply.at("cpu_seconds").get<double>();
           set_failure(row_, S::ok, "", 0, 0, timeout_);
         }
       } catch (const json::exception&) {

@@ -41,7 +41,7 @@ GRID = ["sweep", "--speeds", "1.5", "--setups", "0,1,2,3", "--seeds", "0,1", "--
 FAULTS = {"BALEKA_SWEEP_TEST_FAULT": "2:crash,4:throw,6:hang"}
 TIMEOUT = ["--task-timeout", "15"]  # the hanging task's end; the real ones take about 1 s
 # Columns that differ between runs by design.
-VARYING = {"worker", "wall_seconds", "order_seconds", "gait_seconds", "acceleration_seconds"}
+VARYING = {"worker", "wall_seconds", "cpu_seconds", "order_seconds", "gait_seconds", "acceleration_seconds"}
 
 
 def fail(message):
