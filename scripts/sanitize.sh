@@ -51,6 +51,10 @@ excluded=(
   '^reliability:'
   # Consumers build collo without sanitizers (never put on them): packaging, not memory.
   '^downstream:'
+  # baleka sweep's runs (docs/sweep.md): about 30 small study tasks and mpirun; their solves run under
+  # ASan in baleka_tests, their input checks in the cli:baleka-sweep-* tests; what they add is
+  # process, MPI and file handling, and their 15 s task timeout is sized for Release.
+  '^sweep:'
 )
 exclude="$(IFS='|'; echo "${excluded[*]}")"
 echo "+ ctest --test-dir ${build_dir} --output-on-failure -j2 --timeout 900 -E '${exclude}'"
