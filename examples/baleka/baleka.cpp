@@ -687,6 +687,11 @@ int run_sweep(const SweepCommand& s, const Common& c, const char* argv0) {
     MPI_Finalize();
     return code;
   }
+#else
+  COLLO_CHECK(!baleka::sweep::launched_by_mpi(),
+              "this baleka was built without MPI, so under mpirun or srun every rank would run "
+              "the whole sweep into the same --out (expected: run it without a launcher, or "
+              "build with libopenmpi-dev installed and COLLO_WITH_MPI=ON; docs/sweep.md)");
 #endif
   (void)argv0;
   baleka::sweep::ResultsLog log(s.out, identity, s.overwrite);

@@ -67,6 +67,15 @@ inline Mpcc mpcc_of(const std::string& name, const std::string& where) {
   return Mpcc::homotopy;
 }
 
+/// True when a launcher (mpirun/mpiexec, srun with PMI/PMIx) started this process: only then
+/// does `baleka sweep` call MPI_Init (a plain `baleka sweep` never touches MPI), and a
+/// program built without MPI refuses to run as many independent sweeps on one --out.
+inline bool launched_by_mpi() {
+  for (const char* v : {"OMPI_COMM_WORLD_SIZE", "PMIX_RANK", "PMI_RANK", "PMI_SIZE"})
+    if (std::getenv(v)) return true;
+  return false;
+}
+
 // ------------------------------------------------------------------ the grid
 /// The sweep's axes and the budgets every task shares.
 struct SweepGrid {

@@ -21,14 +21,6 @@
 
 namespace baleka::sweep {
 
-/// True when a launcher (mpirun/mpiexec, srun with PMI/PMIx) started this process: only then
-/// does `baleka sweep` call MPI_Init. A plain `baleka sweep` never touches MPI.
-inline bool launched_by_mpi() {
-  for (const char* v : {"OMPI_COMM_WORLD_SIZE", "PMIX_RANK", "PMI_RANK", "PMI_SIZE"})
-    if (std::getenv(v)) return true;
-  return false;
-}
-
 namespace mpi_detail {
 constexpr int kTagRequest = 1;  ///< worker -> 0: "" (first request) or a finished row's JSON
 constexpr int kTagTask = 2;     ///< 0 -> worker: a task's index and spec as JSON
