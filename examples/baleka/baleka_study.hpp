@@ -25,9 +25,9 @@
 namespace baleka {
 
 struct StudyTask {
-  double speed = 1.5;      ///< X_bDes [m/s]
-  int setup = 1;           ///< table 4's setup 1..5 of the speed class; 0: algorithms 1-3's order
-  std::uint64_t seed = 0;  ///< 0: the kinematic guess; else that guess perturbed (seed_fraction)
+  double speed = 1.5;       ///< X_bDes [m/s]
+  int setup = 1;            ///< table 4's setup 1..5 of the speed class; 0: algorithms 1-3's order
+  std::uint64_t seed = 0;   ///< 0: the kinematic guess; else that guess perturbed (seed_fraction)
   std::string integrator = "bwe";  ///< of the order stage ("bwe" or "radauK")
   int nodes = 100;                 ///< N of the order stage
   Mpcc mpcc = Mpcc::homotopy;      ///< how the order stage solves the complementarity
@@ -51,9 +51,7 @@ struct StepOutcome {
   int iterations = 0;
   double seconds = 0;  ///< wall time of the solver calls
   double objective = std::numeric_limits<double>::quiet_NaN();
-  bool solved() const {
-    return status == "Solve_Succeeded" || status == "Solved_To_Acceptable_Level";
-  }
+  bool solved() const { return status == "Solve_Succeeded" || status == "Solved_To_Acceptable_Level"; }
 };
 
 struct StudyOutcome {
@@ -62,9 +60,7 @@ struct StudyOutcome {
   double final_time = std::numeric_limits<double>::quiet_NaN();   ///< t[N] of the gait [s]
   std::string order_a, order_b;  ///< the contact order used by the gait (fig. 28's strings)
   std::string message;           ///< the first failure's detail, if any
-  bool ok() const {
-    return gait.solved() && (acceleration.solved() || acceleration.status == "skipped");
-  }
+  bool ok() const { return gait.solved() && (acceleration.solved() || acceleration.status == "skipped"); }
 };
 
 inline void StudyTask::check() const {
