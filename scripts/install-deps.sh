@@ -25,6 +25,8 @@ packages=(
   openmpi-bin libopenmpi-dev
   # Plots of every run (scripts/baleka_plots.py) and the headless-browser test of the animation.
   python3-matplotlib chromium
+  # The API reference (cmake --build build --target docs; docs/Doxyfile.in).
+  doxygen
 )
 
 missing=()

@@ -157,8 +157,19 @@ struct SweepGrid {
   }
 };
 
+inline const char* cost_name(Cost c) {
+  return c == Cost::penalty ? "penalty" : "penalty_and_torque";
+}
+inline Cost cost_of(const std::string& name, const std::string& where) {
+  if (name == "penalty") return Cost::penalty;
+  if (name == "penalty_and_torque") return Cost::penalty_and_torque;
+  COLLO_CHECK(false, where << ": '" << name << "' (expected penalty or penalty_and_torque)");
+  return Cost::penalty;
+}
+
 inline json budgets_json(const StudyBudgets& b) {
-  return {{"order_max_iter", b.order_max_iterations},
+  return {{"order_cost", cost_name(b.order_cost)},
+          {"order_max_iter", b.order_max_iterations},
           {"homotopy", b.homotopy.bounds},
           {"homotopy_step_iter", b.homotopy.step_max_iterations},
           {"max_iter", b.max_iterations},
@@ -176,6 +187,7 @@ inline StudyBudgets budgets_of(const json& j) {
   b.gait_nodes = j.at("gait_nodes").get<int>();
   b.seed_fraction = j.at("seed_fraction").get<double>();
   b.acceleration = j.at("acceleration").get<bool>();
+  b.order_cost = cost_of(j.at("order_cost").get<std::string>(), "order_cost");
   return b;
 }
 
@@ -221,7 +233,7 @@ inline void read_task_file(const std::string& path, SweepGrid& g) {
                                           "nodes",  "mpcc",   "budgets", "rotor_inertia"};
   static const std::set<std::string> budget_keys{
       "order_max_iter", "homotopy",      "homotopy_step_iter", "max_iter",
-      "gait_nodes",     "seed_fraction", "acceleration"};
+      "gait_nodes",     "seed_fraction", "acceleration",       "order_cost"};
   const auto list = [](const std::set<std::string>& s) {
     std::string out;
     for (const std::string& k : s) out += (out.empty() ? "" : ", ") + k;
@@ -271,6 +283,13 @@ inline void read_task_file(const std::string& path, SweepGrid& g) {
     get(b, "gait_nodes", g.budgets.gait_nodes);
     get(b, "seed_fraction", g.budgets.seed_fraction);
     get(b, "acceleration", g.budgets.acceleration);
+    if (b.contains("order_cost")) {
+      COLLO_CHECK(b["order_cost"].is_string(), "--tasks: '" << path << "': 'order_cost' is "
+                                                            << b["order_cost"].dump()
+                                                            << " (expected \"penalty\" or "
+                                                               "\"penalty_and_torque\")");
+      g.budgets.order_cost = cost_of(b["order_cost"].get<std::string>(), "--tasks: order_cost");
+    }
   }
 }
 
