@@ -601,8 +601,9 @@ void add_sweep(CLI::App& app, SweepCommand& s, Common& c) {
                   "Ipopt iterations of the gait and each acceleration stage")
       ->capture_default_str();
   sub->add_option("--gait-nodes", b.gait_nodes, "N of the Radau-2 gait")->capture_default_str();
-  sub->add_option("--seed-fraction", b.seed_fraction,
-                  "perturbation of a seeded guess, a fraction of each state's range")
+  sub->add_option(
+         "--seed-jitter", b.seed_jitter,
+         "a seeded guess's stances: each end moved by up to this fraction of the half gait")
       ->capture_default_str();
   sub->add_flag(
       "--no-acceleration", [&b](std::int64_t) { b.acceleration = false; },
@@ -650,7 +651,7 @@ baleka::sweep::SweepGrid sweep_grid(const SweepCommand& s, const Common& c) {
     g.budgets.homotopy.step_max_iterations = o.budgets.homotopy.step_max_iterations;
   if (given("--max-iter")) g.budgets.max_iterations = o.budgets.max_iterations;
   if (given("--gait-nodes")) g.budgets.gait_nodes = o.budgets.gait_nodes;
-  if (given("--seed-fraction")) g.budgets.seed_fraction = o.budgets.seed_fraction;
+  if (given("--seed-jitter")) g.budgets.seed_jitter = o.budgets.seed_jitter;
   if (given("--no-acceleration")) g.budgets.acceleration = false;
   if (given("--order-cost")) g.budgets.order_cost = o.budgets.order_cost;
   if (given("--rotor-inertia") || s.tasks_file.empty()) g.rotor_inertia = c.rotor_inertia;

@@ -284,12 +284,14 @@ inline PipelineResult run_pipeline(const PipelineOptions& options, std::ostream&
     for (int i : search.chosen_setups()) setups += (setups.empty() ? "" : ", ") + std::to_string(i);
     say("contact-order search: Backward Euler, N = " + std::to_string(o.search_nodes) + " (" +
         to_string(o.mpcc) + "), table 4's setups " + setups + " for " + std::to_string(o.speed) +
-        " m/s, " + std::to_string(o.search_seeds) + " seed(s) each; each order then solved with "
+        " m/s, " + std::to_string(o.search_seeds) +
+        " seed(s) each; each order then solved with "
         "Radau-2");
     collo::IpoptOptions search_ipopt = ipopt;
     search_ipopt.max_iter = std::min(o.search_max_iterations, o.max_iterations);
     search_ipopt.max_cpu_time = std::min(o.search_max_seconds, search_ipopt.max_cpu_time);
-    std::vector<Candidate> found = search_contact_order(search, search_ipopt, ipopt, say, isolation);
+    std::vector<Candidate> found =
+        search_contact_order(search, search_ipopt, ipopt, say, isolation);
     // Algorithms 1-3 are the dissertation's own tuned result of its search (5.3.1: "the setup
     // parameters were tuned ..., including the contact order"), so their gait is ranked with the
     // search's: at 1.5 m/s it beat every searched order, whose accelerations failed twice.
@@ -325,9 +327,10 @@ inline PipelineResult run_pipeline(const PipelineOptions& options, std::ostream&
       const std::size_t best = which[select(rows, rule, &reason)];
       const bool dissertation_best = best + 1 == found.size();
       order_from_search = !dissertation_best;
-      order_source = (dissertation_best ? std::string("the dissertation's order (algorithms 1-3)")
-                                        : found[best].label.substr(0, found[best].label.find(" (TT"))) +
-                     ", ranked first of the search's (" + reason + ")";
+      order_source =
+          (dissertation_best ? std::string("the dissertation's order (algorithms 1-3)")
+                             : found[best].label.substr(0, found[best].label.find(" (TT"))) +
+          ", ranked first of the search's (" + reason + ")";
       if (out && !dissertation_best)
         write_solution_csv(out->file("search.csv"), detail::gait_model(found[best].options),
                            found[best].result.penalty);

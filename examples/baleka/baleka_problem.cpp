@@ -90,9 +90,9 @@ Problem make_problem(const Model& model, const ProblemOptions& o) {
   collo::contact::Options contact;
   contact.friction = p.friction;
   contact.max_force = p.max_force();
-  COLLO_CHECK(std::isfinite(o.complementarity_bound) && o.complementarity_bound > 0,
-              "complementarity bound GP_max is " << o.complementarity_bound
-                                                 << " (expected > 0, finite)");
+  COLLO_CHECK(
+      std::isfinite(o.complementarity_bound) && o.complementarity_bound > 0,
+      "complementarity bound GP_max is " << o.complementarity_bound << " (expected > 0, finite)");
   contact.max_penalty = o.complementarity_bound;
   if (o.schedule_a)
     collo::contact::add_scheduled_contact(problem, contact, foot_a(model), *o.schedule_a);

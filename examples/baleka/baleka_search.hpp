@@ -14,7 +14,8 @@
 
 namespace baleka {
 
-/// Progress lines ("search 2/2: setup 2 seed 0 (TT 0.60 s, ...): Solve_Succeeded/..., 245+88 iterations").
+/// Progress lines ("search 2/2: setup 2 seed 0 (TT 0.60 s, ...): Solve_Succeeded/..., 245+88
+/// iterations").
 using Progress = std::function<void(const std::string&)>;
 
 struct Candidate {
@@ -205,11 +206,11 @@ inline constexpr int kSearchMaxIterations = 300;
 /// their solves' settings. Every limit is an iteration count (docs/baleka.md).
 struct SearchOptions {
   double speed = 1.5;
-  int nodes = 100;        ///< N of the order stage (Backward Euler)
-  int radau_nodes = 50;   ///< N of the Radau-2 gait each order is judged by
+  int nodes = 100;            ///< N of the order stage (Backward Euler)
+  int radau_nodes = 50;       ///< N of the Radau-2 gait each order is judged by
   std::vector<int> setups{};  ///< table 4's setups 1..5 to run; empty: all of them
-  int seeds = 1;          ///< guesses per setup: seed 0 (the kinematic guess), then 1, 2, ...
-  double seed_jitter = 0.1;  ///< stance timing of a seeded guess (seeded_guess)
+  int seeds = 1;              ///< guesses per setup: seed 0 (the kinematic guess), then 1, 2, ...
+  double seed_jitter = 0.1;   ///< stance timing of a seeded guess (seeded_guess)
   Mpcc mpcc = Mpcc::homotopy;
   Homotopy homotopy{};
   Parameters parameters{};

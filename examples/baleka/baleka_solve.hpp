@@ -116,9 +116,10 @@ struct Homotopy {
   void check() const {
     COLLO_CHECK(!bounds.empty(), "homotopy has no steps (expected bounds eps_1 > ... > eps_m > 0)");
     for (std::size_t i = 0; i < bounds.size(); ++i)
-      COLLO_CHECK(std::isfinite(bounds[i]) && bounds[i] > 0 && (i == 0 || bounds[i] < bounds[i - 1]),
-                  "homotopy bound " << i + 1 << " is " << bounds[i]
-                                    << " (expected finite, > 0 and below the one before)");
+      COLLO_CHECK(
+          std::isfinite(bounds[i]) && bounds[i] > 0 && (i == 0 || bounds[i] < bounds[i - 1]),
+          "homotopy bound " << i + 1 << " is " << bounds[i]
+                            << " (expected finite, > 0 and below the one before)");
     COLLO_CHECK(step_max_iterations >= 1,
                 "homotopy step budget is " << step_max_iterations << " iterations (expected >= 1)");
   }
@@ -242,8 +243,9 @@ StagedResult solve_two_stage(MakeProblem make, const TwoStage& s) {
     limited.max_iter = std::min(limited.max_iter, *s.first_stage_max_iterations);
   if constexpr (std::is_invocable_r_v<Problem, MakeProblem, Cost, std::optional<double>>) {
     if (s.homotopy) {
-      r.penalty = solve_homotopy([&](double eps) { return make(Cost::penalty, std::optional<double>(eps)); }, limited,
-                                 *s.homotopy, s.guess, s.isolated);
+      r.penalty = solve_homotopy(
+          [&](double eps) { return make(Cost::penalty, std::optional<double>(eps)); }, limited,
+          *s.homotopy, s.guess, s.isolated);
     } else {
       Problem penalty = make(Cost::penalty);
       if (s.guess) penalty.set_guess(*s.guess);

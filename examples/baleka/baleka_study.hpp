@@ -25,9 +25,9 @@
 namespace baleka {
 
 struct StudyTask {
-  double speed = 1.5;       ///< X_bDes [m/s]
-  int setup = 1;            ///< table 4's setup 1..5 of the speed class; 0: algorithms 1-3's order
-  std::uint64_t seed = 0;   ///< 0: the kinematic guess; else seeded stances (seeded_guess)
+  double speed = 1.5;      ///< X_bDes [m/s]
+  int setup = 1;           ///< table 4's setup 1..5 of the speed class; 0: algorithms 1-3's order
+  std::uint64_t seed = 0;  ///< 0: the kinematic guess; else seeded stances (seeded_guess)
   std::string integrator = "bwe";  ///< of the order stage ("bwe" or "radauK")
   int nodes = 100;                 ///< N of the order stage
   Mpcc mpcc = Mpcc::homotopy;      ///< how the order stage solves the complementarity
@@ -38,11 +38,11 @@ struct StudyTask {
 /// The deterministic work limits of a task: iterations, never seconds (docs/baleka.md).
 struct StudyBudgets {
   int order_max_iterations = kSearchMaxIterations;  ///< the order stage's last (or only) solve
-  Homotopy homotopy{};             ///< the order stage's homotopy steps and their budget
-  int max_iterations = 1000;       ///< the gait and each acceleration stage
-  int gait_nodes = 50;             ///< N of the Radau-2 gait
-  double seed_jitter = 0.1;        ///< stance timing of a seeded guess (seeded_guess)
-  bool acceleration = true;        ///< solve step 3
+  Homotopy homotopy{};        ///< the order stage's homotopy steps and their budget
+  int max_iterations = 1000;  ///< the gait and each acceleration stage
+  int gait_nodes = 50;        ///< N of the Radau-2 gait
+  double seed_jitter = 0.1;   ///< stance timing of a seeded guess (seeded_guess)
+  bool acceleration = true;   ///< solve step 3
   /// The order stage's cost: J_GP (the dissertation's search) or J_GP + J_T.
   Cost order_cost = Cost::penalty;
 };
@@ -53,7 +53,9 @@ struct StepOutcome {
   int iterations = 0;
   double seconds = 0;  ///< wall time of the solver calls
   double objective = std::numeric_limits<double>::quiet_NaN();
-  bool solved() const { return status == "Solve_Succeeded" || status == "Solved_To_Acceptable_Level"; }
+  bool solved() const {
+    return status == "Solve_Succeeded" || status == "Solved_To_Acceptable_Level";
+  }
 };
 
 struct StudyOutcome {
@@ -62,7 +64,9 @@ struct StudyOutcome {
   double final_time = std::numeric_limits<double>::quiet_NaN();   ///< t[N] of the gait [s]
   std::string order_a, order_b;  ///< the contact order used by the gait (fig. 28's strings)
   std::string message;           ///< the first failure's detail, if any
-  bool ok() const { return gait.solved() && (acceleration.solved() || acceleration.status == "skipped"); }
+  bool ok() const {
+    return gait.solved() && (acceleration.solved() || acceleration.status == "skipped");
+  }
 };
 
 inline void StudyTask::check() const {

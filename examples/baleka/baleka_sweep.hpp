@@ -120,8 +120,8 @@ struct SweepGrid {
                 "--max-iter is " << budgets.max_iterations << " (expected >= 1)");
     COLLO_CHECK(budgets.gait_nodes >= 2 && budgets.gait_nodes <= kMaxNodes,
                 "--gait-nodes is " << budgets.gait_nodes << " (expected 2 .. " << kMaxNodes << ")");
-    COLLO_CHECK(std::isfinite(budgets.seed_fraction) && budgets.seed_fraction > 0,
-                "--seed-fraction is " << budgets.seed_fraction << " (expected a number > 0)");
+    COLLO_CHECK(std::isfinite(budgets.seed_jitter) && budgets.seed_jitter > 0,
+                "--seed-jitter is " << budgets.seed_jitter << " (expected a number > 0)");
     COLLO_CHECK(rotor_inertia == "reflected" || rotor_inertia == "printed",
                 "--rotor-inertia is '" << rotor_inertia << "' (expected reflected or printed)");
     try {
@@ -174,7 +174,7 @@ inline json budgets_json(const StudyBudgets& b) {
           {"homotopy_step_iter", b.homotopy.step_max_iterations},
           {"max_iter", b.max_iterations},
           {"gait_nodes", b.gait_nodes},
-          {"seed_fraction", b.seed_fraction},
+          {"seed_jitter", b.seed_jitter},
           {"acceleration", b.acceleration}};
 }
 
@@ -185,7 +185,7 @@ inline StudyBudgets budgets_of(const json& j) {
   b.homotopy.step_max_iterations = j.at("homotopy_step_iter").get<int>();
   b.max_iterations = j.at("max_iter").get<int>();
   b.gait_nodes = j.at("gait_nodes").get<int>();
-  b.seed_fraction = j.at("seed_fraction").get<double>();
+  b.seed_jitter = j.at("seed_jitter").get<double>();
   b.acceleration = j.at("acceleration").get<bool>();
   b.order_cost = cost_of(j.at("order_cost").get<std::string>(), "order_cost");
   return b;
@@ -232,8 +232,8 @@ inline void read_task_file(const std::string& path, SweepGrid& g) {
   static const std::set<std::string> axes{"speeds", "setups", "seeds",   "integrators",
                                           "nodes",  "mpcc",   "budgets", "rotor_inertia"};
   static const std::set<std::string> budget_keys{
-      "order_max_iter", "homotopy",      "homotopy_step_iter", "max_iter",
-      "gait_nodes",     "seed_fraction", "acceleration",       "order_cost"};
+      "order_max_iter", "homotopy",    "homotopy_step_iter", "max_iter",
+      "gait_nodes",     "seed_jitter", "acceleration",       "order_cost"};
   const auto list = [](const std::set<std::string>& s) {
     std::string out;
     for (const std::string& k : s) out += (out.empty() ? "" : ", ") + k;
@@ -281,7 +281,7 @@ inline void read_task_file(const std::string& path, SweepGrid& g) {
     get(b, "homotopy_step_iter", g.budgets.homotopy.step_max_iterations);
     get(b, "max_iter", g.budgets.max_iterations);
     get(b, "gait_nodes", g.budgets.gait_nodes);
-    get(b, "seed_fraction", g.budgets.seed_fraction);
+    get(b, "seed_jitter", g.budgets.seed_jitter);
     get(b, "acceleration", g.budgets.acceleration);
     if (b.contains("order_cost")) {
       COLLO_CHECK(b["order_cost"].is_string(), "--tasks: '" << path << "': 'order_cost' is "

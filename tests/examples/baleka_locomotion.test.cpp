@@ -253,12 +253,10 @@ TEST_CASE("Baleka contact-order search: complementarity finds an order, Radau-2 
   // The Radau-2 gait used the order read off the BWE solution's contact forces.
   const Model model = baleka::detail::gait_model(bwe);
   REQUIRE(c.options.problem.schedule_a.has_value());
-  CHECK(*c.options.problem.schedule_a ==
-        baleka::without_flicker(
-            baleka::transfer_schedule(baleka::contact_of(model, c.result.penalty, 0), 20)));
-  CHECK(*c.options.problem.schedule_b ==
-        baleka::without_flicker(
-            baleka::transfer_schedule(baleka::contact_of(model, c.result.penalty, 1), 20)));
+  CHECK(*c.options.problem.schedule_a == baleka::without_flicker(baleka::transfer_schedule(
+                                             baleka::contact_of(model, c.result.penalty, 0), 20)));
+  CHECK(*c.options.problem.schedule_b == baleka::without_flicker(baleka::transfer_schedule(
+                                             baleka::contact_of(model, c.result.penalty, 1), 20)));
   CHECK(c.options.problem.nodes == 20);
   CHECK(c.options.problem.tableau.name == "radau2");
   // The Radau-2 gait ran with that order. On this small mesh it ends Infeasible_Problem_Detected
