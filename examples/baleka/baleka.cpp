@@ -293,11 +293,7 @@ int run_gait(GaitCommand& g, const Common& c) {
                                        .homotopy = gait.homotopy,
                                        .parameters = gait.parameters};
     (void)search.chosen_setups();  // checks the setup against the speed's table 4
-    baleka::GaitOptions bwe = baleka::gait_setup(
-        gait.speed, search.nodes, baleka::table4_setups(gait.speed)[g.search_setup - 1]);
-    bwe.parameters = gait.parameters;
-    bwe.mpcc = gait.mpcc;
-    bwe.homotopy = gait.homotopy;
+    const baleka::GaitOptions bwe = baleka::order_stage_setup(search, g.search_setup);
     collo::IpoptOptions search_ipopt = ipopt;
     search_ipopt.max_iter = std::min(ipopt.max_iter, baleka::kSearchMaxIterations);
     const baleka::Candidate c = baleka::search_candidate("search", bwe, gait, search_ipopt, ipopt);

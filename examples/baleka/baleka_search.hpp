@@ -229,6 +229,16 @@ struct SearchOptions {
   }
 };
 
+/// The BWE order stage of table 4's setup `setup` (1-based) with the search's N, robot and MPCC
+/// strategy (gait_setup() has the rest: h in [0.5, 1.0], the setup's TT and knee limit).
+inline GaitOptions order_stage_setup(const SearchOptions& s, int setup) {
+  GaitOptions o = gait_setup(s.speed, s.nodes, table4_setups(s.speed).at(setup - 1));
+  o.parameters = s.parameters;
+  o.mpcc = s.mpcc;
+  o.homotopy = s.homotopy;
+  return o;
+}
+
 /// Contact-order search (3.3, 5.3.1): Backward Euler, N nodes (100), h in [0.5, 1.0], no contact
 /// order, over the chosen table 4 setups and seeds, each run's two stages in a child process,
 /// `isolation.parallel` at a time (MUMPS is not thread-safe, and a run that crashes or hangs
@@ -238,7 +248,6 @@ inline std::vector<Candidate> search_contact_order(const SearchOptions& s,
                                                    const collo::IpoptOptions& ipopt,
                                                    const Progress& progress,
                                                    const collo::IsolationOptions& isolation = {}) {
-  const std::vector<SearchSetup> table = table4_setups(s.speed);
   const std::vector<int> setups = s.chosen_setups();
   COLLO_CHECK(s.seeds >= 1 && s.seeds <= 1000,
               "--search-seeds is " << s.seeds << " (expected 1 .. 1000)");
@@ -249,10 +258,7 @@ inline std::vector<Candidate> search_contact_order(const SearchOptions& s,
   for (int i = 0; i < count; ++i) {
     const int setup = setups[i / s.seeds];
     seeds[i] = static_cast<std::uint64_t>(i % s.seeds);
-    bwe[i] = gait_setup(s.speed, s.nodes, table[setup - 1]);
-    bwe[i].parameters = s.parameters;
-    bwe[i].mpcc = s.mpcc;
-    bwe[i].homotopy = s.homotopy;
+    bwe[i] = order_stage_setup(s, setup);
     radau[i] = gait_setup(s.speed, s.radau_nodes);
     radau[i].parameters = s.parameters;
     radau[i].problem.touchdown = s.touchdown;

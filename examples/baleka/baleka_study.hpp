@@ -87,11 +87,13 @@ inline StepOutcome step_of(const collo::Solution& s) {
 /// The order stage's options for a task: table 4's setup with the task's integrator and N.
 inline GaitOptions order_stage_options(const StudyTask& t, const StudyBudgets& b,
                                        const Parameters& parameters = {}) {
-  GaitOptions o = gait_setup(t.speed, t.nodes, table4_setups(t.speed)[t.setup - 1]);
+  GaitOptions o = order_stage_setup({.speed = t.speed,
+                                     .nodes = t.nodes,
+                                     .mpcc = t.mpcc,
+                                     .homotopy = b.homotopy,
+                                     .parameters = parameters},
+                                    t.setup);
   o.problem.tableau = collo::integrator_from_name(t.integrator);
-  o.parameters = parameters;
-  o.mpcc = t.mpcc;
-  o.homotopy = b.homotopy;
   return o;
 }
 
