@@ -321,6 +321,38 @@ TEST_CASE("Baleka relaxation homotopy: eps driven down to GP_max, every step cou
   CHECK_THROWS_WITH(bwe.check(), Catch::Contains("homotopy has no steps"));
 }
 
+TEST_CASE("Baleka seeded search guesses: the stances move, the guess stays consistent",
+          "[baleka][locomotion][search]") {
+  const baleka::GaitOptions bwe = baleka::gait_setup(1.5, 40, baleka::table4_setups(1.5)[1]);
+  const Model model = baleka::detail::gait_model(bwe);
+  // The stances of the class's order read back as the fractions schedule_between() was given.
+  const auto order = baleka::contact_order(baleka::speed_class(1.5), 40);
+  const auto stances = baleka::stance_fractions(order.a);
+  REQUIRE(stances.size() == 1);
+  CHECK(baleka::schedule_between(40, stances[0].first, stances[0].second) == order.a);
+
+  const collo::Solution base = baleka::kinematic_guess(model, bwe);
+  const collo::Solution zero = baleka::seeded_guess(bwe, 0, 0.1);
+  const collo::Solution one = baleka::seeded_guess(bwe, 1, 0.1);
+  const collo::Solution again = baleka::seeded_guess(bwe, 1, 0.1);
+  const collo::Solution two = baleka::seeded_guess(bwe, 2, 0.1);
+  CHECK(zero.x == base.x);             // seed 0 is the kinematic guess itself
+  CHECK(one.x == again.x);             // a seed always gives the same guess
+  CHECK((one.x - base.x).norm() > 0);  // and seeds differ from it and from each other
+  CHECK((one.x - two.x).norm() > 0);
+  // Every seeded guess keeps both legs' chains closed (eq. 27), as the kinematic guess does.
+  const baleka::Kinematics& k = model.kinematics();
+  for (const collo::Solution* g : {&one, &two})
+    for (long p = 0; p < g->x.rows(); ++p)
+      for (const baleka::LegIndex& leg : {baleka::kLegA, baleka::kLegB}) {
+        const auto gap = k.ankle_right(g->x(p, baleka::XB), g->x(p, baleka::YB), g->x(p, leg.ur),
+                                       g->x(p, leg.lr)) -
+                         k.ankle_left(g->x(p, baleka::XB), g->x(p, baleka::YB), g->x(p, leg.ul),
+                                      g->x(p, leg.ll));
+        CHECK(gap.norm() < 1e-6);
+      }
+}
+
 TEST_CASE("Baleka contact orders lose one-node flickers, not stances",
           "[baleka][locomotion][search]") {
   const auto parse = [](const std::string& text) {
