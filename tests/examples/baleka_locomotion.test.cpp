@@ -345,10 +345,10 @@ TEST_CASE("Baleka seeded search guesses: the stances move, the guess stays consi
   for (const collo::Solution* g : {&one, &two})
     for (long p = 0; p < g->x.rows(); ++p)
       for (const baleka::LegIndex& leg : {baleka::kLegA, baleka::kLegB}) {
-        const auto gap = k.ankle_right(g->x(p, baleka::XB), g->x(p, baleka::YB), g->x(p, leg.ur),
-                                       g->x(p, leg.lr)) -
-                         k.ankle_left(g->x(p, baleka::XB), g->x(p, baleka::YB), g->x(p, leg.ul),
-                                      g->x(p, leg.ll));
+        const Eigen::Vector2d gap = k.ankle_right(g->x(p, baleka::XB), g->x(p, baleka::YB),
+                                                  g->x(p, leg.ur), g->x(p, leg.lr)) -
+                                    k.ankle_left(g->x(p, baleka::XB), g->x(p, baleka::YB),
+                                                 g->x(p, leg.ul), g->x(p, leg.ll));
         CHECK(gap.norm() < 1e-6);
       }
 }
