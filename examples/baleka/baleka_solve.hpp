@@ -241,18 +241,14 @@ StagedResult solve_two_stage(MakeProblem make, const TwoStage& s) {
   collo::IpoptOptions limited = first;
   if (s.first_stage_max_iterations)
     limited.max_iter = std::min(limited.max_iter, *s.first_stage_max_iterations);
-  if constexpr (std::is_invocable_r_v<Problem, MakeProblem, Cost, std::optional<double>>) {
-    if (s.homotopy) {
+  if (s.homotopy) {
+    if constexpr (std::is_invocable_r_v<Problem, MakeProblem, Cost, std::optional<double>>)
       r.penalty = solve_homotopy(
           [&](double eps) { return make(Cost::penalty, std::optional<double>(eps)); }, limited,
           *s.homotopy, s.guess, s.isolated);
-    } else {
-      Problem penalty = make(Cost::penalty);
-      if (s.guess) penalty.set_guess(*s.guess);
-      r.penalty = solve_stage(penalty, limited, s.isolated);
-    }
+    else
+      COLLO_CHECK(false, "a homotopy needs a problem maker that takes the bound eps");
   } else {
-    COLLO_CHECK(!s.homotopy, "a homotopy needs a problem maker that takes the bound eps");
     Problem penalty = make(Cost::penalty);
     if (s.guess) penalty.set_guess(*s.guess);
     r.penalty = solve_stage(penalty, limited, s.isolated);
