@@ -138,6 +138,31 @@ TEST_CASE("an unknown Ipopt option is reported, not ignored", "[solvers][ipopt][
   CHECK_THAT(s.message, Catch::Contains("no_such_option"));
 }
 
+TEST_CASE("MUMPS's working space changes the cost of a factorisation, not the solve",
+          "[solvers][ipopt]") {
+  collo::OptimalControlProblem<collo_test::DoubleIntegrator> problem(
+      collo_test::DoubleIntegrator{}, collo::RadauIIA<3>{}, collo::Mesh::fixed(20, kT));
+  problem.fix_initial_state(Eigen::Vector2d(0, 0));
+  problem.fix_final_state(Eigen::Vector2d(1, 0));
+  problem.bound_controls(Eigen::VectorXd::Constant(1, -2), Eigen::VectorXd::Constant(1, 2));
+  problem.add_cost(collo::ControlEffort(1.0));
+  // 1 % can leave MUMPS short of space (Ipopt then doubles it and
+  // factorises again); 1000 % is Ipopt's own default; collo's default is between.
+  collo::IpoptOptions scarce, ipopt_default;
+  scarce.mumps_mem_percent = 1;
+  ipopt_default.mumps_mem_percent = 1000;
+  const collo::Solution a = collo::solve(problem, scarce);
+  const collo::Solution b = collo::solve(problem, ipopt_default);
+  const collo::Solution c = collo::solve(problem, collo::IpoptOptions{});
+  REQUIRE(a.success());
+  REQUIRE(b.success());
+  REQUIRE(c.success());
+  CHECK(a.iterations == b.iterations);
+  CHECK(c.iterations == b.iterations);
+  CHECK(a.objective == Approx(b.objective).epsilon(1e-12));
+  CHECK(c.objective == Approx(b.objective).epsilon(1e-12));
+}
+
 TEST_CASE("warm start from a solution converges at once", "[solvers][ipopt][warmstart]") {
   collo::OptimalControlProblem<collo_test::DoubleIntegrator> problem(
       collo_test::DoubleIntegrator{}, collo::RadauIIA<3>{}, collo::Mesh::fixed(10, kT));

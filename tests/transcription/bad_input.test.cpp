@@ -167,6 +167,9 @@ TEST_CASE("solver options outside their ranges are refused by name", "[solvers][
   CHECK_THROWS_MATCHES(
       ipopt([](auto& o) { o.print_level = 13; }).check(), collo::Error,
       collo_test::MessageContains("IpoptOptions::print_level is 13 (expected 0 .. 12)"));
+  CHECK_THROWS_MATCHES(
+      ipopt([](auto& o) { o.mumps_mem_percent = -1; }).check(), collo::Error,
+      collo_test::MessageContains("IpoptOptions::mumps_mem_percent is -1 (expected >= 0)"));
   CHECK_THROWS_MATCHES(ipopt([](auto& o) { o.linear_solver.clear(); }).check(), collo::Error,
                        collo_test::MessageContains("IpoptOptions::linear_solver is empty"));
 

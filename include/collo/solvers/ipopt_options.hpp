@@ -27,6 +27,12 @@ struct IpoptOptions {
   /// deflection bound left dynamics residuals of 1e-4 that Ipopt never saw. collo returns
   /// Ipopt's own last iterate instead, within 1e-8 of the bounds.
   bool honor_original_bounds = false;
+  /// MUMPS's working space, in percent above its own estimate (Ipopt's default: 1000). At 1000
+  /// the factor's array of a Baleka gait outgrows glibc's mmap threshold (at most 32 MiB), so
+  /// every factorisation maps fresh pages and faults them in: 143,000 page faults and 5.4 s for
+  /// the 1.5 m/s gait, against 9,400 and 2.7 s at 200 (same iterations, same optimum; see
+  /// docs/benchmarks.md). Ipopt raises it itself if MUMPS reports that it ran short (-9).
+  int mumps_mem_percent = 200;
   std::map<std::string, std::string> string_options;  ///< any other string option of Ipopt, by name
   std::map<std::string, int> integer_options;  ///< any other integer option of Ipopt, by name
   std::map<std::string, double>
@@ -43,6 +49,8 @@ struct IpoptOptions {
                    "IpoptOptions::max_cpu_time is " << max_cpu_time << " s (expected > 0)");
     COLLO_CHECK_AT(where, print_level >= 0 && print_level <= 12,
                    "IpoptOptions::print_level is " << print_level << " (expected 0 .. 12)");
+    COLLO_CHECK_AT(where, mumps_mem_percent >= 0,
+                   "IpoptOptions::mumps_mem_percent is " << mumps_mem_percent << " (expected >= 0)");
     COLLO_CHECK_AT(where, !linear_solver.empty(),
                    "IpoptOptions::linear_solver is empty (expected a solver name, e.g. mumps)");
   }
