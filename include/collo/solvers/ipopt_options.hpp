@@ -49,8 +49,9 @@ struct IpoptOptions {
                    "IpoptOptions::max_cpu_time is " << max_cpu_time << " s (expected > 0)");
     COLLO_CHECK_AT(where, print_level >= 0 && print_level <= 12,
                    "IpoptOptions::print_level is " << print_level << " (expected 0 .. 12)");
-    COLLO_CHECK_AT(where, mumps_mem_percent >= 0,
-                   "IpoptOptions::mumps_mem_percent is " << mumps_mem_percent << " (expected >= 0)");
+    COLLO_CHECK_AT(
+        where, mumps_mem_percent >= 0,
+        "IpoptOptions::mumps_mem_percent is " << mumps_mem_percent << " (expected >= 0)");
     COLLO_CHECK_AT(where, !linear_solver.empty(),
                    "IpoptOptions::linear_solver is empty (expected a solver name, e.g. mumps)");
   }
