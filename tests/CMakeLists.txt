@@ -40,7 +40,8 @@ function(collo_add_test)
   catch_discover_tests(${arg_NAME} TEST_PREFIX "${arg_NAME}:")
 endfunction()
 
-collo_add_test(NAME ad SOURCES ad/jet.test.cpp ad/derivatives.test.cpp ad/hessian_jet.test.cpp)
+collo_add_test(NAME ad SOURCES ad/jet.test.cpp ad/derivatives.test.cpp ad/hessian_jet.test.cpp
+  ad/sparsity_jet.test.cpp)
 collo_add_test(NAME core SOURCES error.test.cpp collo_header.test.cpp solution.test.cpp
   atomic_outputs.test.cpp)
 collo_add_test(NAME costs SOURCES costs/control_effort.test.cpp costs/final_time.test.cpp

@@ -105,9 +105,9 @@ TEST_CASE("termwise dynamics derivatives equal whole-point AD and finite differe
     worst = std::max(worst, ((gp - gm) / (2 * h) - Js.col(j)).cwiseAbs().maxCoeff());
   }
   CHECK(worst < 1e-6);
-  // The termwise pattern is sparser than the whole-point one.
-  CHECK(structured.jacobian_pattern().size() < opaque.jacobian_pattern().size());
-  CHECK(structured.hessian_pattern().size() <= opaque.hessian_pattern().size());
+  // Both patterns are the exact ones (each local function run on structures): the same entries.
+  CHECK(structured.jacobian_pattern().size() == opaque.jacobian_pattern().size());
+  CHECK(structured.hessian_pattern().size() == opaque.hessian_pattern().size());
 }
 
 TEST_CASE("the bodies' motion shared by the Jacobian and the Hessian never goes stale",

@@ -78,8 +78,9 @@ TEST_CASE("a sparse NLP lays its components' rows out in order, with their bound
 TEST_CASE("a sparse NLP's components share one Hessian pattern", "[nlp]") {
   auto nlp = make();
   const auto& h = nlp.hessian_pattern();
-  // Pairs: (0,0) (1,0) (1,1) from "first" and the cost (shared), (2,2) (2,1) from "second".
-  REQUIRE(h.size() == 5);
+  // Pairs: (1,0) from "first" and the cost (shared), (2,1) from "second"; the products' diagonals
+  // are structurally zero (nlp/local_pattern.hpp) and not registered.
+  REQUIRE(h.size() == 2);
   for (int e = 0; e < h.size(); ++e) CHECK(h.rows[e] >= h.cols[e]);
   const double x[] = {2.0, -3.0, 0.5}, lambda[] = {0.5, -2.0};
   std::vector<double> values(h.size(), 99.0);  // overwritten, not added to

@@ -15,6 +15,10 @@
 // iterate. The caches, one per term and point, are this component's data (each NLP owns its
 // copy), and a cached motion is used only when its inputs are bitwise the same, so the derivatives
 // never depend on the order of the calls.
+//
+// Only the entries a term can make nonzero are registered (nlp/local_pattern.hpp: each term is
+// run once on structures): a body's rows do not depend on the base's x and y, and are linear in
+// qdd, which leaves most of the pairs its 3m inputs declare out of the Hessian.
 
 #include <algorithm>
 #include <array>
@@ -31,6 +35,7 @@
 #include "collo/mechanics/terms.hpp"
 #include "collo/nlp/component.hpp"
 #include "collo/nlp/local_function.hpp"
+#include "collo/nlp/local_pattern.hpp"
 #include "collo/transcription/layout.hpp"
 
 namespace collo::mechanics {
@@ -83,29 +88,46 @@ class StructuredDynamics final : public nlp::Component {
     jacobian_begin_ = jacobian.size();
     jacobian_positions_.clear();
     hessian_positions_.clear();
+    jacobian_entries_.clear();
+    hessian_pairs_.clear();
     for_each_term_and_cache([&](const auto& term, auto& cache) {
       using Term = std::decay_t<decltype(term)>;
+      constexpr int W = Term::inputs, M = Term::rows;
       if constexpr (nlp::HasCache<Term>) cache.assign(layout_.points(), nlp::CacheOf<Term>{});
+      // The same at every point: a term's structure does not depend on where it is.
+      const auto pattern = nlp::local_pattern<W, M>(term, 0.0);
+      std::vector<int>& entries = jacobian_entries_.emplace_back();
+      for (int r = 0; r < M; ++r)
+        for (int c = 0; c < W; ++c)
+          if (pattern.jacobian[r][c]) entries.push_back(r * W + c);
+      std::vector<int>& pairs = hessian_pairs_.emplace_back();
+      if (Term::nonlinear)
+        for (int i = 0; i < nlp::LocalPattern<W, M>::kPairs; ++i)
+          if (pattern.hessian[i]) pairs.push_back(i);
     });
     for (int k = 1; k < layout_.points(); ++k) {
       std::map<std::pair<int, int>, int> local;
+      int t = 0;
       for_each_term_and_cache([&](const auto& term, auto&) {
         using Term = std::decay_t<decltype(term)>;
+        constexpr int W = Term::inputs;
         constexpr auto inputs = Term::input_map();
         constexpr auto coords = Term::coordinates();
-        for (int r = 0; r < Term::rows; ++r)
-          for (int c = 0; c < Term::inputs; ++c) {
-            const int row = row_of(k, coords[r]);
-            const int col = variable(k, point_index<nq, nu>(inputs[c]));
-            auto [it, inserted] = local.try_emplace({row, col}, 0);
-            if (inserted) it->second = jacobian.add(row, col);
-            jacobian_positions_.push_back(it->second);
-          }
-        for (int a = 0; a < Term::inputs; ++a)
-          for (int b = 0; b <= a; ++b)
-            hessian_positions_.push_back(
-                hessian.position(variable(k, point_index<nq, nu>(inputs[a])),
-                                 variable(k, point_index<nq, nu>(inputs[b]))));
+        (void)term;
+        for (int e : jacobian_entries_[t]) {
+          const int row = row_of(k, coords[e / W]);
+          const int col = variable(k, point_index<nq, nu>(inputs[e % W]));
+          auto [it, inserted] = local.try_emplace({row, col}, 0);
+          if (inserted) it->second = jacobian.add(row, col);
+          jacobian_positions_.push_back(it->second);
+        }
+        for (int pair : hessian_pairs_[t]) {
+          const auto [a, b] = unpack_pair(pair);
+          hessian_positions_.push_back(
+              hessian.position(variable(k, point_index<nq, nu>(inputs[a])),
+                               variable(k, point_index<nq, nu>(inputs[b]))));
+        }
+        ++t;
       });
     }
     jacobian_end_ = jacobian.size();
@@ -124,8 +146,10 @@ class StructuredDynamics final : public nlp::Component {
   void first_derivatives(const double* x, double* values) override {
     std::fill(values + jacobian_begin_, values + jacobian_end_, 0.0);
     const int* pos = jacobian_positions_.data();
-    for (int k = 1; k < layout_.points(); ++k)
+    for (int k = 1; k < layout_.points(); ++k) {
+      int t = 0;
       for_each_term_and_cache([&](const auto& term, auto& cache) {
+        const std::vector<int>& entries = jacobian_entries_[t++];
         using Term = std::decay_t<decltype(term)>;
         constexpr int W = Term::inputs, M = Term::rows;
         constexpr auto inputs = Term::input_map();
@@ -134,7 +158,7 @@ class StructuredDynamics final : public nlp::Component {
           for (int c = 0; c < W; ++c) z[c] = x[variable(k, point_index<nq, nu>(inputs[c]))];
           std::array<double, M * W> d;
           nlp::analytic_jacobian<W, M>(term, z, 0.0, d, cache_at(cache, k));
-          for (int e = 0; e < M * W; ++e) values[*pos++] += d[e];
+          for (int e : entries) values[*pos++] += d[e];
         } else {
           // In an else branch, so that a term with its own jacobian() never instantiates this.
           using J = Jet<double, W>;
@@ -142,21 +166,23 @@ class StructuredDynamics final : public nlp::Component {
           for (int c = 0; c < W; ++c) z[c] = J(x[variable(k, point_index<nq, nu>(inputs[c]))], c);
           Vector<J, M> out;
           term(z, 0.0, out);
-          for (int r = 0; r < M; ++r)
-            for (int c = 0; c < W; ++c) values[*pos++] += out[r].v[c];
+          for (int e : entries) values[*pos++] += out[e / W].v[e % W];
         }
       });
+    }
   }
 
   void add_hessian(const double* x, double, const double* lambda, double* hessian_values) override {
     const int* pos = hessian_positions_.data();
-    for (int k = 1; k < layout_.points(); ++k)
+    for (int k = 1; k < layout_.points(); ++k) {
+      int t = 0;
       for_each_term_and_cache([&](const auto& term, auto& cache) {
+        const std::vector<int>& pairs = hessian_pairs_[t++];
         using Term = std::decay_t<decltype(term)>;
         constexpr int W = Term::inputs, M = Term::rows;
         constexpr auto inputs = Term::input_map();
         constexpr auto coords = Term::coordinates();
-        constexpr int pairs = W * (W + 1) / 2;
+        constexpr int kPairs = W * (W + 1) / 2;
         std::array<double, M> weight;
         bool any = false;
         for (int r = 0; r < M; ++r) {
@@ -164,15 +190,15 @@ class StructuredDynamics final : public nlp::Component {
           any = any || weight[r] != 0.0;
         }
         if (!any || !Term::nonlinear) {
-          pos += pairs;
+          pos += pairs.size();
           return;
         }
         if constexpr (nlp::HasWeightedHessian<Term, W, M>) {
           std::array<double, W> z;
           for (int c = 0; c < W; ++c) z[c] = x[variable(k, point_index<nq, nu>(inputs[c]))];
-          std::array<double, pairs> h;
+          std::array<double, kPairs> h;
           nlp::analytic_weighted_hessian<W, M>(term, z, 0.0, weight, h, cache_at(cache, k));
-          for (int i = 0; i < pairs; ++i) hessian_values[*pos++] += h[i];
+          for (int i : pairs) hessian_values[*pos++] += h[i];
         } else {
           // The full-width fallback, in an else branch so that it is not instantiated for a term
           // with its own weighted_hessian() (for Baleka II, a fifth of its compile time).
@@ -181,16 +207,23 @@ class StructuredDynamics final : public nlp::Component {
           for (int c = 0; c < W; ++c) z[c] = H(x[variable(k, point_index<nq, nu>(inputs[c]))], c);
           Vector<H, M> out;
           term(z, 0.0, out);
-          for (int i = 0; i < H::kPairs; ++i) {
+          for (int i : pairs) {
             double h = 0;
             for (int r = 0; r < M; ++r) h += weight[r] * out[r].h[i];
             hessian_values[*pos++] += h;
           }
         }
       });
+    }
   }
 
  private:
+  // (i, j), i >= j, of packed pair index(i, j) = i (i + 1) / 2 + j.
+  static std::pair<int, int> unpack_pair(int pair) {
+    int i = 0;
+    while ((i + 1) * (i + 2) / 2 <= pair) ++i;
+    return {i, pair - i * (i + 1) / 2};
+  }
   int row_of(int point, int coordinate) const { return first_row_ + (point - 1) * nq + coordinate; }
   // z = [q, qd, qdd, u, f] is the prefix [x, w] of the point's variables.
   int variable(int point, int e) const {
@@ -223,6 +256,10 @@ class StructuredDynamics final : public nlp::Component {
   int jacobian_begin_ = 0, jacobian_end_ = 0;
   std::vector<int> jacobian_positions_;
   std::vector<int> hessian_positions_;
+  // Per term, in order: its Jacobian entries r * inputs + c and packed Hessian pairs that can be
+  // nonzero (the same at every point).
+  std::vector<std::vector<int>> jacobian_entries_;
+  std::vector<std::vector<int>> hessian_pairs_;
 };
 
 }  // namespace collo::mechanics

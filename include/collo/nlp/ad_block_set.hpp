@@ -9,11 +9,16 @@
 // (value, gradient and packed Hessian in one flat number). A function that knows its structure
 // (inputs that enter linearly, say) computes them with narrower duals. Because W is the width of
 // one instance (one collocation point), not of the whole NLP, the duals stay small; the global
-// arrays are filled by scatter positions that are computed once in structure(). A function with
-// a Cache gets one per instance, kept in the block set's data.
+// arrays are filled by scatter positions that are computed once in structure(). Only the entries
+// that can be nonzero are registered: structure() finds them once per distinct parameter by
+// running the function on structures (nlp/local_pattern.hpp). A function with a Cache gets one
+// per instance, kept in the block set's data.
 
 #include <array>
 #include <cmath>
+#include <cstdint>
+#include <cstring>
+#include <map>
 #include <utility>
 #include <vector>
 
@@ -22,6 +27,7 @@
 #include "collo/ad/vector.hpp"
 #include "collo/nlp/component.hpp"
 #include "collo/nlp/local_function.hpp"
+#include "collo/nlp/local_pattern.hpp"
 
 namespace collo::nlp {
 
@@ -57,7 +63,7 @@ class AdBlockSet final : public Component {
   }
 
   /// Adds one instance, with its inputs.
-  void add(const BlockInputs<W>& inputs) { instances_.push_back({inputs, {}, 0, 0, 0}); }
+  void add(const BlockInputs<W>& inputs) { instances_.push_back({inputs, {}, 0, 0, 0, 0, 0, 0}); }
   /// The number of instances added.
   int instances() const { return static_cast<int>(instances_.size()); }
 
@@ -77,6 +83,9 @@ class AdBlockSet final : public Component {
   void structure(int first_row, JacobianPattern& jacobian, HessianPattern& hessian) override {
     first_row_ = first_row;
     hessian_positions_.clear();
+    hessian_pairs_.clear();
+    entries_.clear();
+    patterns_.clear();
     if constexpr (HasCache<F>) caches_.assign(instances_.size(), CacheOf<F>{});
     for (int k = 0; k < instances(); ++k) {
       Instance& in = instances_[k];
@@ -89,21 +98,49 @@ class AdBlockSet final : public Component {
               in.inputs.variable[in.active_slots[a]] != in.inputs.variable[in.active_slots[b]],
               "internal: a block reads variable " << in.inputs.variable[in.active_slots[a]]
                                                   << " twice");
-      if (!cost_) {
-        in.jacobian_start = -1;
-        for (int m = 0; m < M; ++m)
-          for (int a = 0; a < in.active; ++a) {
-            const int pos =
-                jacobian.add(first_row + k * M + m, in.inputs.variable[in.active_slots[a]]);
-            if (in.jacobian_start < 0) in.jacobian_start = pos;
-          }
-      }
+      const LocalPattern<W, M>& pattern = pattern_of(in.inputs.parameter);
+      in.entry_begin = static_cast<int>(entries_.size());
+      in.jacobian_start = jacobian.size();
+      for (int m = 0; m < M; ++m)
+        for (int a = 0; a < in.active; ++a) {
+          const int slot = in.active_slots[a];
+          if (!pattern.jacobian[m][slot]) continue;
+          if (!cost_) jacobian.add(first_row + k * M + m, in.inputs.variable[slot]);
+          entries_.push_back(m * W + slot);
+        }
+      in.entry_end = static_cast<int>(entries_.size());
       in.hessian_start = static_cast<int>(hessian_positions_.size());
       for (int a = 0; a < in.active; ++a)
-        for (int b = 0; b <= a; ++b)
+        for (int b = 0; b <= a; ++b) {
+          // Active slots ascend, so slot a >= slot b: the packed lower triangle's order.
+          const int pair = HessianJet<W>::index(in.active_slots[a], in.active_slots[b]);
+          if (!pattern.hessian[pair]) continue;
           hessian_positions_.push_back(hessian.position(in.inputs.variable[in.active_slots[a]],
                                                         in.inputs.variable[in.active_slots[b]]));
+          hessian_pairs_.push_back(pair);
+        }
+      in.hessian_end = static_cast<int>(hessian_positions_.size());
     }
+  }
+
+  /// Registered Jacobian (or gradient) entries and Hessian pairs, and how many of the declared
+  /// ones the function's structure left out (for reports and tests).
+  struct Sparsity {
+    int jacobian = 0;          ///< entries registered
+    int hessian = 0;           ///< pairs registered
+    int jacobian_dropped = 0;  ///< declared entries that cannot be nonzero
+    int hessian_dropped = 0;   ///< declared pairs that cannot be nonzero
+  };
+  /// What structure() registered (valid after it).
+  Sparsity sparsity() const {
+    Sparsity s;
+    for (const Instance& in : instances_) {
+      s.jacobian += in.entry_end - in.entry_begin;
+      s.hessian += in.hessian_end - in.hessian_start;
+      s.jacobian_dropped += M * in.active - (in.entry_end - in.entry_begin);
+      s.hessian_dropped += in.active * (in.active + 1) / 2 - (in.hessian_end - in.hessian_start);
+    }
+    return s;
   }
 
   void values(const double* x, double* g) const override {
@@ -144,9 +181,20 @@ class AdBlockSet final : public Component {
     BlockInputs<W> inputs;
     std::array<int, W> active_slots;
     int active;
-    int jacobian_start;
-    int hessian_start;
+    int jacobian_start;              // position of the first Jacobian entry (constraints)
+    int entry_begin, entry_end;      // its entries m * W + slot in entries_
+    int hessian_start, hessian_end;  // its pairs in hessian_positions_ and hessian_pairs_
   };
+
+  // One pattern per distinct parameter (by its bits): a parameter may change the structure.
+  const LocalPattern<W, M>& pattern_of(double parameter) {
+    std::uint64_t key;
+    std::memcpy(&key, &parameter, sizeof key);
+    auto it = patterns_.find(key);
+    if (it == patterns_.end())
+      it = patterns_.emplace(key, local_pattern<W, M>(function_, parameter)).first;
+    return it->second;
+  }
 
   static constexpr int kPairs = W * (W + 1) / 2;
 
@@ -168,14 +216,7 @@ class AdBlockSet final : public Component {
     for (int k = 0; k < instances(); ++k) {
       const Instance& in = instances_[k];
       analytic_jacobian<W, M>(function_, inputs_of(in, x), in.inputs.parameter, jacobian, cache(k));
-      if (cost_) {
-        for (int a = 0; a < in.active; ++a)
-          values[in.inputs.variable[in.active_slots[a]]] += jacobian[in.active_slots[a]];
-      } else {
-        double* dst = values + in.jacobian_start;
-        for (int m = 0; m < M; ++m)
-          for (int a = 0; a < in.active; ++a) *dst++ = jacobian[m * W + in.active_slots[a]];
-      }
+      scatter(in, values, [&](int entry) { return jacobian[entry]; });
     }
   }
 
@@ -188,14 +229,20 @@ class AdBlockSet final : public Component {
       for (int s = 0; s < W; ++s)
         z[s] = J(in.inputs.variable[s] >= 0 ? x[in.inputs.variable[s]] : in.inputs.constant[s], s);
       function_(z, in.inputs.parameter, out);
-      if (cost_) {
-        for (int a = 0; a < in.active; ++a)
-          values[in.inputs.variable[in.active_slots[a]]] += out[0].v[in.active_slots[a]];
-      } else {
-        double* dst = values + in.jacobian_start;
-        for (int m = 0; m < M; ++m)
-          for (int a = 0; a < in.active; ++a) *dst++ = out[m].v[in.active_slots[a]];
-      }
+      scatter(in, values, [&](int entry) { return out[entry / W].v[entry % W]; });
+    }
+  }
+
+  // A cost adds its gradient entries into grad[variable]; a constraint writes its Jacobian
+  // entries at their consecutive positions from jacobian_start.
+  template <class Entry>
+  void scatter(const Instance& in, double* values, Entry&& entry) const {
+    if (cost_) {
+      for (int e = in.entry_begin; e < in.entry_end; ++e)
+        values[in.inputs.variable[entries_[e] % W]] += entry(entries_[e]);
+    } else {
+      for (int e = in.entry_begin; e < in.entry_end; ++e)
+        values[in.jacobian_start + (e - in.entry_begin)] = entry(entries_[e]);
     }
   }
 
@@ -220,12 +267,8 @@ class AdBlockSet final : public Component {
       for (int s = 0; s < W; ++s)
         z[s] = in.inputs.variable[s] >= 0 ? x[in.inputs.variable[s]] : in.inputs.constant[s];
       analytic_weighted_hessian<W, M>(function_, z, in.inputs.parameter, weight, packed, cache(k));
-      const int* pos = hessian_positions_.data() + in.hessian_start;
-      // Active slots ascend, so slot a >= slot b: the packed lower triangle's order.
-      for (int a = 0; a < in.active; ++a)
-        for (int b = 0; b <= a; ++b)
-          hessian_values[*pos++] +=
-              packed[HessianJet<W>::index(in.active_slots[a], in.active_slots[b])];
+      for (int e = in.hessian_start; e < in.hessian_end; ++e)
+        hessian_values[hessian_positions_[e]] += packed[hessian_pairs_[e]];
     }
   }
 
@@ -244,14 +287,11 @@ class AdBlockSet final : public Component {
         z[s] = H(value, s);
       }
       function_(z, in.inputs.parameter, out);
-      const int* pos = hessian_positions_.data() + in.hessian_start;
-      for (int a = 0; a < in.active; ++a)
-        for (int b = 0; b <= a; ++b) {
-          double h = 0.0;
-          for (int m = 0; m < M; ++m)
-            h += weight[m] * out[m].hessian(in.active_slots[a], in.active_slots[b]);
-          hessian_values[*pos++] += h;
-        }
+      for (int e = in.hessian_start; e < in.hessian_end; ++e) {
+        double h = 0.0;
+        for (int m = 0; m < M; ++m) h += weight[m] * out[m].h[hessian_pairs_[e]];
+        hessian_values[hessian_positions_[e]] += h;
+      }
     }
   }
 
@@ -260,7 +300,10 @@ class AdBlockSet final : public Component {
   bool cost_;
   int first_row_ = 0;
   std::vector<Instance> instances_;
-  std::vector<int> hessian_positions_;
+  std::vector<int> entries_;            // per instance: its Jacobian entries m * W + slot
+  std::vector<int> hessian_positions_;  // per instance: where its pairs go in the Hessian
+  std::vector<int> hessian_pairs_;      // and which packed pair each one is
+  std::map<std::uint64_t, LocalPattern<W, M>> patterns_;
   // One cache per instance for a function that declares one (else an empty placeholder).
   std::conditional_t<HasCache<F>, std::vector<CacheOf<F>>, NoCache> caches_;
 };
