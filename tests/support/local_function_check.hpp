@@ -19,6 +19,7 @@
 #include <collo/ad/hessian_jet.hpp>
 #include <collo/ad/jet.hpp>
 #include <collo/nlp/local_function.hpp>
+#include <collo/nlp/local_pattern.hpp>
 
 #include <algorithm>
 #include <array>
@@ -105,6 +106,16 @@ LocalPieces<W, M> check_local_function(const F& f, const std::array<double, W>& 
   }
   CHECK(worst_jacobian < 1e-6);
   CHECK(worst_hessian < 1e-6);
+
+  // The structure found once at set-up (nlp/local_pattern.hpp) holds every nonzero here.
+  const auto pattern = collo::nlp::local_pattern<W, M>(f, p);
+  int outside = 0;
+  for (int m = 0; m < M; ++m)
+    for (int c = 0; c < W; ++c)
+      if (jacobian[m * W + c] != 0.0 && !pattern.jacobian[m][c]) ++outside;
+  for (int e = 0; e < H::kPairs; ++e)
+    if (hessian[e] != 0.0 && !pattern.hessian[e]) ++outside;
+  CHECK(outside == 0);
 
   LocalPieces<W, M> pieces{jacobian, hessian};
   using Cache = collo::nlp::CacheOf<F>;
