@@ -284,7 +284,8 @@ inline Problem make_gait(const Model& model, const GaitOptions& o, Cost cost,
 
 /// The half gait's two-stage solve (5.1.5) from the default guess, or from `guess` if given.
 /// With both contact orders given there are no penalties (J_GP = 0), so one stage, with the
-/// monotone barrier; without, the complementarity's penalty stage first (adaptive barrier).
+/// adaptive barrier (collo's default); without, the complementarity's penalty stage first
+/// (Barrier::adaptive_filter).
 inline StagedResult solve_gait(const GaitOptions& o, const collo::IpoptOptions& ipopt,
                                const collo::Solution* guess = nullptr,
                                const collo::IpoptOptions* second_stage = nullptr) {
@@ -292,7 +293,7 @@ inline StagedResult solve_gait(const GaitOptions& o, const collo::IpoptOptions& 
   const Model model = detail::gait_model(o);
   const bool order_given = o.problem.schedule_a && o.problem.schedule_b;
   TwoStage stages{.ipopt = ipopt,
-                  .barrier = order_given ? Barrier::monotone : Barrier::adaptive,
+                  .barrier = order_given ? Barrier::adaptive : Barrier::adaptive_filter,
                   .penalty_stage = !order_given,
                   .isolated = o.isolated,
                   .guess = guess};

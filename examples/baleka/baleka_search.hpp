@@ -61,7 +61,7 @@ inline collo::Solution solve_order_stage(const GaitOptions& o, const collo::Ipop
                                          const collo::Solution* guess = nullptr,
                                          Cost cost = Cost::penalty) {
   const Model model = detail::gait_model(o);
-  const collo::IpoptOptions adaptive = with_barrier(ipopt, Barrier::adaptive);
+  const collo::IpoptOptions adaptive = with_barrier(ipopt, Barrier::adaptive_filter);
   if (o.mpcc == Mpcc::homotopy)
     return solve_homotopy([&](double eps) { return make_gait(model, o, cost, eps); }, adaptive,
                           o.homotopy, guess, o.isolated);

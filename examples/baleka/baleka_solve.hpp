@@ -80,16 +80,33 @@ inline collo::IpoptOptions ipopt_options(int max_iterations = 1000, int print_le
 }
 
 /// Ipopt's barrier-parameter update, chosen per problem by measurement (docs/benchmarks.md):
-/// with complementarity (contact order unknown) the monotone default stalls; a gait with a known
-/// contact order (smooth constraints) converges with monotone (1.5 m/s: 83 iterations, 10 s)
-/// where the adaptive update wanders (399-518 iterations, 76 s); the acceleration is the other
-/// way round (adaptive 47 iterations; monotone Infeasible_Problem_Detected after 514).
-enum class Barrier { monotone, adaptive };
+/// - adaptive, collo's default (IpoptOptions: adaptive mu, never-monotone, mu-based bound
+///   multipliers): a gait with a known contact order (smooth constraints) converges in 54, 50
+///   and 36 iterations at 0.5, 1.5 and 4.0 m/s, against 221, 75 and 160 with the monotone
+///   update, at the same optima;
+/// - adaptive_filter (adaptive mu with Ipopt's own safeguard, constant multipliers): with
+///   complementarity (contact order unknown) the monotone update stalls, and the BWE order stage
+///   at 1.5 m/s took 290 iterations with this against 407 with collo's default; the tasks too;
+/// - monotone (Ipopt's defaults): the transitions' two stages (the acceleration's first stage
+///   ended Infeasible_Problem_Detected after 807 iterations with adaptive_filter).
+enum class Barrier { monotone, adaptive_filter, adaptive };
 
-/// `o` with that barrier update, unless the caller set "mu_strategy" already.
+/// `o` with that barrier update. A caller's own "mu_strategy" in o.string_options (--ipopt) still
+/// wins: Ipopt gets the string options last.
 inline collo::IpoptOptions with_barrier(collo::IpoptOptions o, Barrier barrier) {
-  o.string_options.try_emplace("mu_strategy",
-                               barrier == Barrier::monotone ? "monotone" : "adaptive");
+  switch (barrier) {
+    case Barrier::monotone:
+      o.mu_strategy = "monotone";
+      o.bound_mult_init_method = "constant";
+      break;
+    case Barrier::adaptive_filter:
+      o.mu_strategy = "adaptive";
+      o.adaptive_mu_globalization = "obj-constr-filter";
+      o.bound_mult_init_method = "constant";
+      break;
+    case Barrier::adaptive:
+      break;
+  }
   return o;
 }
 
@@ -168,7 +185,7 @@ struct TwoStage {
   collo::IpoptOptions ipopt = ipopt_options();  ///< both stages
   /// Stage 2's own settings (the gait's --ipopt2), else `ipopt`.
   std::optional<collo::IpoptOptions> second_stage{};
-  Barrier barrier = Barrier::adaptive;  ///< both stages (with_barrier)
+  Barrier barrier = Barrier::adaptive_filter;  ///< both stages (with_barrier)
   /// false: no stage 1 (a known contact order, J_GP = 0: it would only look for a feasible
   /// point, which stage 2 does anyway).
   bool penalty_stage = true;

@@ -425,10 +425,18 @@ TEST_CASE("Baleka gait options are checked by name", "[baleka][locomotion][error
 
 TEST_CASE("Baleka barrier choice: per problem, unless the caller chose", "[baleka][locomotion]") {
   const collo::IpoptOptions plain = baleka::ipopt_options();
-  CHECK(baleka::with_barrier(plain, baleka::Barrier::monotone).string_options.at("mu_strategy") ==
-        "monotone");
-  CHECK(baleka::with_barrier(plain, baleka::Barrier::adaptive).string_options.at("mu_strategy") ==
-        "adaptive");
+  const auto monotone = baleka::with_barrier(plain, baleka::Barrier::monotone);
+  CHECK(monotone.mu_strategy == "monotone");
+  CHECK(monotone.bound_mult_init_method == "constant");
+  const auto filter = baleka::with_barrier(plain, baleka::Barrier::adaptive_filter);
+  CHECK(filter.mu_strategy == "adaptive");
+  CHECK(filter.adaptive_mu_globalization == "obj-constr-filter");
+  CHECK(filter.bound_mult_init_method == "constant");
+  const auto library = baleka::with_barrier(plain, baleka::Barrier::adaptive);
+  CHECK(library.mu_strategy == collo::IpoptOptions{}.mu_strategy);
+  CHECK(library.adaptive_mu_globalization == collo::IpoptOptions{}.adaptive_mu_globalization);
+  CHECK(library.bound_mult_init_method == collo::IpoptOptions{}.bound_mult_init_method);
+  // The caller's own choice (--ipopt mu_strategy=...) reaches Ipopt after these, so it wins.
   collo::IpoptOptions chosen = plain;
   chosen.string_options["mu_strategy"] = "adaptive";
   CHECK(baleka::with_barrier(chosen, baleka::Barrier::monotone).string_options.at("mu_strategy") ==

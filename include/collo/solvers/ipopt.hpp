@@ -283,6 +283,10 @@ inline NlpResult solve_nlp(nlp::SparseNlp& nlp, const IpoptOptions& options) {
   set_option("max_cpu_time", options.max_cpu_time);
   set_option("linear_solver", options.linear_solver);
   if (options.linear_solver == "mumps") set_option("mumps_mem_percent", options.mumps_mem_percent);
+  set_option("mu_strategy", options.mu_strategy);
+  if (options.mu_strategy == "adaptive")
+    set_option("adaptive_mu_globalization", options.adaptive_mu_globalization);
+  set_option("bound_mult_init_method", options.bound_mult_init_method);
   set_option("honor_original_bounds", std::string(options.honor_original_bounds ? "yes" : "no"));
   set_option("hessian_approximation",
              std::string(options.exact_hessian ? "exact" : "limited-memory"));

@@ -33,6 +33,20 @@ struct IpoptOptions {
   /// the 1.5 m/s gait, against 9,400 and 2.7 s at 200 (same iterations, same optimum; see
   /// docs/benchmarks.md). Ipopt raises it itself if MUMPS reports that it ran short (-9).
   int mumps_mem_percent = 200;
+  /// Ipopt's barrier-parameter update. Ipopt's default ("monotone", Fiacco-McCormick) lowers mu
+  /// only when the barrier problem is solved; "adaptive" (Nocedal, Waechter and Waltz, 2009)
+  /// chooses it at every iteration. With the two settings below it took 10, 10, 11 and 11
+  /// iterations on the cart-pole swing-up (BWE N = 100, Radau-2 N = 100, Radau-3 N = 100 and
+  /// 400) against Ipopt's defaults' 15, 21, 36 and 20 (CasADi with them: 15, 14, 15, 15), and
+  /// 50 and 36 on the Baleka 1.5 and 4.0 m/s gaits against 75 and 160, at the same optima
+  /// (docs/benchmarks.md, "Fewer and cheaper iterations").
+  std::string mu_strategy = "adaptive";
+  /// How the adaptive update is safeguarded: "never-monotone-mode" keeps it adaptive (Ipopt's
+  /// default, "obj-constr-filter", falls back to monotone steps when progress stalls).
+  std::string adaptive_mu_globalization = "never-monotone-mode";
+  /// The bound multipliers' first values: "mu-based" (mu / slack, consistent with the barrier
+  /// problem at the first iterate) rather than Ipopt's default "constant" (1).
+  std::string bound_mult_init_method = "mu-based";
   std::map<std::string, std::string> string_options;  ///< any other string option of Ipopt, by name
   std::map<std::string, int> integer_options;  ///< any other integer option of Ipopt, by name
   std::map<std::string, double>
