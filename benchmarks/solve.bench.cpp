@@ -12,6 +12,8 @@
 //   final_state_error     max |x(T) - x_goal| when the solution's control drives the continuous
 //                         model open loop (RK4); reference_final_state_error is the reference's
 // A solve that does not end with the solver's optimal status is a benchmark error.
+// solve/cartpole_lifted/... and solve/cartpole_differential/... are the cart-pole in each
+// transcription of its first-order dynamics (transcription/formulation.hpp).
 //
 //   ./build/benchmarks/bench_solve --benchmark_filter='^solve/cartpole/radau3/'
 //   --collo_lbfgs_max_seconds=S   CPU limit of an L-BFGS solve (default 60)
@@ -224,6 +226,16 @@ const bool registered = [] {
         return cartpole::make_swing_up(tableau, N);
       },
       true);
+  // The two transcriptions of the cart-pole's first-order dynamics (transcription/formulation.hpp),
+  // named explicitly whatever the default is; no accuracy counters (the same optima as above).
+  for (const collo::Formulation formulation :
+       {collo::Formulation::lifted, collo::Formulation::differential})
+    register_solves(
+        std::string("cartpole_") + collo::to_string(formulation), 1,
+        [formulation](const collo::ButcherTableau& tableau, int N) {
+          return cartpole::make_swing_up(tableau, N, {}, formulation);
+        },
+        false);
   register_cartpendulum<1>();
   register_cartpendulum<2>();
   register_cartpendulum<3>();

@@ -49,7 +49,7 @@ collo_add_test(NAME integrators SOURCES integrators/radau_iia.test.cpp)
 collo_add_test(NAME nlp SOURCES nlp/component.test.cpp nlp/ad_block_set.test.cpp
   nlp/sparse_nlp.test.cpp)
 collo_add_test(NAME transcription SOURCES transcription/derivatives.test.cpp
-  transcription/bad_input.test.cpp)
+  transcription/bad_input.test.cpp transcription/differential.test.cpp)
 collo_add_test(NAME contact SOURCES contact/complementarity.test.cpp)
 collo_add_test(NAME trajectory SOURCES trajectory/stitch.test.cpp trajectory/resample.test.cpp
   trajectory/multistart.test.cpp)
@@ -68,6 +68,7 @@ if(TARGET collo::ipopt)
     contact/penalty.test.cpp
     LIBRARIES collo::ipopt)
   collo_add_test(NAME examples SOURCES examples/cartpole.test.cpp examples/cartpendulum.test.cpp
+    examples/formulations.test.cpp
     LIBRARIES collo::ipopt $<TARGET_NAME_IF_EXISTS:collo::nlopt>)
 endif()
 # The mechanics tests that solve (lagrangian_system) need Ipopt; the derivative and thread tests

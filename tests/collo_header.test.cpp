@@ -55,6 +55,9 @@ TEST_CASE("collo.hpp alone provides every Eigen-only public header", "[umbrella]
   collo::OptimalControlProblem<Integrator1> problem(Integrator1{}, collo::RadauIIA<1>{},
                                                     collo::Mesh::fixed(2, 1.0));
   collo::add_rate_limit(problem, collo::var::u(0), 1.0, collo::NodeRange::all());
+  // transcription/formulation.hpp
+  CHECK(std::string(collo::to_string(problem.formulation())) ==
+        collo::to_string(collo::default_formulation<Integrator1>));
   problem.add_cost(collo::ControlEffort(1.0));
   problem.add_cost(collo::FinalTime(1.0));
   problem.add_cost(collo::TerminalCost([](const auto& x) { return x[0]; }));

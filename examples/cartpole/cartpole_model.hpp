@@ -44,11 +44,11 @@ struct SwingUpTask {
 };
 
 /// The swing-up as an optimal control problem on a fixed mesh of N intervals.
-inline collo::OptimalControlProblem<CartPole> make_swing_up(const collo::ButcherTableau& tableau,
-                                                            int intervals,
-                                                            const SwingUpTask& task = {}) {
-  collo::OptimalControlProblem<CartPole> problem(CartPole{}, tableau,
-                                                 collo::Mesh::fixed(intervals, task.duration));
+inline collo::OptimalControlProblem<CartPole> make_swing_up(
+    const collo::ButcherTableau& tableau, int intervals, const SwingUpTask& task = {},
+    collo::Formulation formulation = collo::default_formulation<CartPole>) {
+  collo::OptimalControlProblem<CartPole> problem(
+      CartPole{}, tableau, collo::Mesh::fixed(intervals, task.duration), formulation);
   using namespace collo::var;
   problem.bound(x(0), -task.max_position, task.max_position);
   problem.bound(u(0), -task.max_force, task.max_force);

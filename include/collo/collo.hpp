@@ -40,6 +40,7 @@
 #include "collo/trajectory/resample.hpp"
 #include "collo/trajectory/stitch.hpp"
 #include "collo/trajectory/trajectory.hpp"
+#include "collo/transcription/formulation.hpp"
 #include "collo/transcription/mesh.hpp"
 #include "collo/transcription/node_range.hpp"
 #include "collo/transcription/problem.hpp"

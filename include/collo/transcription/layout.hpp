@@ -24,6 +24,9 @@ struct VariableLayout {
   int stages = 1;      ///< K
   int intervals = 1;   ///< N
   int time_count = 0;  ///< time decision variables (0, N or 1)
+  /// Leading entries of a point's stage block (PointLayout order) that the NLP vector does not
+  /// hold: a first-order policy's xdot in the differential formulation (nx), else 0.
+  int derived_rates = 0;
 
   /// N K + 1 points.
   int points() const { return intervals * stages + 1; }
@@ -33,6 +36,11 @@ struct VariableLayout {
   int state(int point, int i) const { return point == 0 ? i : nx + (point - 1) * (nx + nw) + i; }
   /// The NLP index of stage variable i at `point` (point >= 1).
   int stage(int point, int i) const { return nx + (point - 1) * (nx + nw) + nx + i; }
+  /// The NLP index of entry i of a collocation point's stage block in PointLayout order (xdot, u,
+  /// ... for a first-order policy), or -1 for an entry the NLP vector does not hold.
+  int stage_entry(int point, int i) const {
+    return i < derived_rates ? -1 : stage(point, i - derived_rates);
+  }
   /// The NLP index of time variable `index`.
   int time(int index) const { return nx + (points() - 1) * (nx + nw) + index; }
   /// The NLP vector's size.

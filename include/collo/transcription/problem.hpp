@@ -47,7 +47,9 @@
 #include "collo/nlp/sparse_nlp.hpp"
 #include "collo/solution.hpp"
 #include "collo/transcription/defects.hpp"
+#include "collo/transcription/differential_defects.hpp"
 #include "collo/transcription/dynamics_rows.hpp"
+#include "collo/transcription/formulation.hpp"
 #include "collo/transcription/layout.hpp"
 #include "collo/transcription/mesh.hpp"
 #include "collo/transcription/node_range.hpp"
@@ -88,7 +90,8 @@ class OptimalControlProblem {
   using Layout = PointLayout<Policy, (0 + ... + Blocks::width)>;  ///< the layout of one point
   static constexpr int nx = Layout::nx;                           ///< states per point
   static constexpr int nu = Layout::nu;                           ///< controls
-  /// stage variables per collocation point (with the blocks)
+  /// entries of a collocation point's stage block (with the blocks), as PointLayout orders them;
+  /// the differential formulation holds nx fewer in the NLP vector (its xdot, computed from f)
   static constexpr int nw = Layout::nw;
   static constexpr int nf = Layout::nf;  ///< forces (second-order policies)
   /// A point's values by part.
@@ -99,11 +102,22 @@ class OptimalControlProblem {
   template <class B>
   static constexpr bool has_block = (std::is_same_v<B, Blocks> || ...);
 
-  /// The problem on `mesh` with the given tableau; every variable unbounded.
-  OptimalControlProblem(Policy policy, ButcherTableau tableau, Mesh mesh)
-      : policy_(std::move(policy)), tableau_(std::move(tableau)), mesh_(std::move(mesh)) {
+  /// The problem on `mesh` with the given tableau, transcribed in `formulation`
+  /// (formulation.hpp; the differential one needs a first-order policy); every variable unbounded.
+  OptimalControlProblem(Policy policy, ButcherTableau tableau, Mesh mesh,
+                        Formulation formulation = default_formulation<Policy>,
+                        std::source_location where = std::source_location::current())
+      : policy_(std::move(policy)),
+        tableau_(std::move(tableau)),
+        mesh_(std::move(mesh)),
+        formulation_(formulation) {
+    COLLO_CHECK_AT(where, !Layout::second_order || formulation == Formulation::lifted,
+                   "the differential formulation needs a first-order policy (xdot = f(x, u)); a "
+                   "second-order policy's accelerations are variables of its residual, so it is "
+                   "always transcribed in Formulation::lifted");
     layout_.nx = nx;
-    layout_.nw = nw;
+    layout_.derived_rates = formulation == Formulation::differential ? nx : 0;
+    layout_.nw = nw - layout_.derived_rates;
     layout_.stages = tableau_.stages;
     layout_.intervals = mesh_.intervals();
     layout_.time_count = mesh_.time_variables();
@@ -118,8 +132,11 @@ class OptimalControlProblem {
 
   /// The problem on `mesh` with integrator I's tableau (RadauIIA<K>{}, BackwardEuler{}).
   template <Integrator I>
-  OptimalControlProblem(Policy policy, I, Mesh mesh)
-      : OptimalControlProblem(std::move(policy), I::tableau(), std::move(mesh)) {}
+  OptimalControlProblem(Policy policy, I, Mesh mesh,
+                        Formulation formulation = default_formulation<Policy>,
+                        std::source_location where = std::source_location::current())
+      : OptimalControlProblem(std::move(policy), I::tableau(), std::move(mesh), formulation,
+                              where) {}
 
   /// The dynamics policy.
   const Policy& policy() const { return policy_; }
@@ -127,6 +144,8 @@ class OptimalControlProblem {
   const ButcherTableau& tableau() const { return tableau_; }
   /// The mesh.
   const Mesh& mesh() const { return mesh_; }
+  /// How the dynamics enter the NLP (formulation.hpp).
+  Formulation formulation() const { return formulation_; }
   /// Where each variable is in the NLP vector.
   const VariableLayout& layout() const { return layout_; }
   /// N.
@@ -156,7 +175,7 @@ class OptimalControlProblem {
                        upper > -std::numeric_limits<double>::infinity(),
                    "bounds of " << v.describe() << " are [" << lower << ", " << upper
                                 << "], which no finite value satisfies");
-    const int e = position(v, where);
+    const int e = stored_position(v, where);
     for_points(where, nodes, e >= nx, [&](int k) { set_one(point_variable(k, e), lower, upper); });
   }
   /// Fixes one variable at every point of the given nodes where it exists.
@@ -175,7 +194,7 @@ class OptimalControlProblem {
                       std::source_location where = std::source_location::current()) {
     check_bounds(lower, upper, nu, "control bounds", where);
     for_points(where, nodes, true,
-               [&](int k) { set_block(layout_.stage(k, Layout::u_offset), lower, upper); });
+               [&](int k) { set_block(layout_.stage_entry(k, Layout::u_offset), lower, upper); });
   }
   /// Second-order policies: bounds on the accelerations qdd.
   template <class L, class U>
@@ -332,7 +351,7 @@ class OptimalControlProblem {
     COLLO_CHECK_AT(
         where, point >= 0 && point < layout_.points(),
         "point " << point << " is out of range (expected 0.." << layout_.points() - 1 << ")");
-    const int e = position(v, where);
+    const int e = stored_position(v, where);
     COLLO_CHECK_AT(where, e < nx || point > 0,
                    "point 0 has no stage variables (Radau IIA has no "
                    "collocation point at t = 0); asked for "
@@ -453,9 +472,10 @@ class OptimalControlProblem {
     for (int n = 0; n < intervals(); ++n)
       for (int p = 1; p < stages(); ++p)
         for (int i = 0; i < nu; ++i)
-          add_linear_constraint({layout_.stage(layout_.point(n, p), Layout::u_offset + i),
-                                 layout_.stage(layout_.point(n, stages()), Layout::u_offset + i)},
-                                {1.0, -1.0}, 0.0, 0.0, 0.0, where);
+          add_linear_constraint(
+              {layout_.stage_entry(layout_.point(n, p), Layout::u_offset + i),
+               layout_.stage_entry(layout_.point(n, stages()), Layout::u_offset + i)},
+              {1.0, -1.0}, 0.0, 0.0, 0.0, where);
   }
 
   /// Stage variable `a` at every collocation point of node `node_a` equals stage variable `b` at
@@ -564,7 +584,8 @@ class OptimalControlProblem {
         z[layout_.state(k, i)] = (1 - a) * earlier.x(j, i) + a * earlier.x(j + 1, i);
       if (k > 0)
         for (int i = 0; i < nw; ++i)
-          z[layout_.stage(k, i)] = (1 - a) * earlier.stage(j, i) + a * earlier.stage(j + 1, i);
+          if (const int var = layout_.stage_entry(k, i); var >= 0)
+            z[var] = (1 - a) * earlier.stage(j, i) + a * earlier.stage(j + 1, i);
     }
     guess_ = z;
   }
@@ -624,7 +645,7 @@ class OptimalControlProblem {
                                const std::source_location& where) const {
     std::array<int, N> at{};
     for (std::size_t i = 0; i < N; ++i) {
-      at[i] = position(reads.variables[i], where);
+      at[i] = stored_position(reads.variables[i], where);
       for (std::size_t j = 0; j < i; ++j)
         COLLO_CHECK_AT(where, at[j] != at[i],
                        what << " reads " << reads.variables[i].describe() << " twice");
@@ -658,6 +679,10 @@ class OptimalControlProblem {
     const double f = nlp.objective(nlp.initial_guess().data());
     COLLO_CHECK(std::isfinite(f), "the objective is " << f << " at the initial guess");
   }
+
+  // The problem's own components, then finalize() and the check at the guess (after the
+  // defects and dynamics rows of transcribe()).
+  void add_components(nlp::SparseNlp& nlp) const;
 
   // A member template, so that an explicit instantiation of the class does not instantiate this
   // whole-point fallback (the width of every point variable) for a termwise policy.
@@ -700,14 +725,32 @@ class OptimalControlProblem {
     return slots;
   }
 
+  // The NLP index of entry e of point k's vector [x, w], or -1 for an entry the NLP vector does
+  // not hold (xdot in the differential formulation).
   int point_variable(int k, int e) const {
-    return e < nx ? layout_.state(k, e) : layout_.stage(k, e - nx);
+    return e < nx ? layout_.state(k, e) : layout_.stage_entry(k, e - nx);
+  }
+
+  // position(v), for a v the NLP vector holds: var::rate(i) of a first-order policy in the
+  // differential formulation is f_i(x, u), not a variable.
+  int stored_position(const Variable& v, const std::source_location& where) const {
+    const int e = position(v, where);
+    COLLO_CHECK_AT(where, e < nx || e - nx >= layout_.derived_rates,
+                   v.describe() << " is the derivative of state " << e - nx
+                                << ", which the differential formulation does not hold as a "
+                                   "variable (it is f(x, u)); to bound, fix or read it, "
+                                   "construct the problem with collo::Formulation::lifted");
+    return e;
   }
 
   nlp::BlockInputs<nx + nw> point_inputs(int k) const {
     nlp::BlockInputs<nx + nw> in;
     for (int i = 0; i < nx; ++i) in.variable[i] = layout_.state(k, i);
-    for (int i = 0; i < nw; ++i) in.variable[nx + i] = layout_.stage(k, i);
+    for (int i = 0; i < nw; ++i) {
+      // An entry the NLP vector does not hold reads as NaN (a whole-point view never exposes it).
+      in.variable[nx + i] = layout_.stage_entry(k, i);
+      in.constant[nx + i] = std::numeric_limits<double>::quiet_NaN();
+    }
     return in;
   }
 
@@ -813,9 +856,10 @@ class OptimalControlProblem {
         z[var] = clip(var, (1 - s) * x_start[i] + s * x_end[i]);
       }
       if (k == 0) continue;
-      for (int i = 0; i < nw; ++i) z[layout_.stage(k, i)] = clip(layout_.stage(k, i), 0.0);
+      for (int i = 0; i < layout_.nw; ++i) z[layout_.stage(k, i)] = clip(layout_.stage(k, i), 0.0);
       if constexpr (!Layout::second_order)
-        for (int i = 0; i < nx; ++i) z[layout_.stage(k, i)] = clip(layout_.stage(k, i), slope[i]);
+        for (int i = 0; i < (layout_.derived_rates == 0 ? nx : 0); ++i)
+          z[layout_.stage(k, i)] = clip(layout_.stage(k, i), slope[i]);
     }
     return z;
   }
@@ -832,7 +876,10 @@ class OptimalControlProblem {
     const int k = std::min(1, layout_.points() - 1);
     Vector<double, nx + nw> point;
     for (int i = 0; i < nx; ++i) point[i] = z[layout_.state(k, i)];
-    for (int i = 0; i < nw; ++i) point[nx + i] = z[layout_.stage(k, i)];
+    for (int i = 0; i < nw; ++i) {
+      const int var = layout_.stage_entry(k, i);
+      point[nx + i] = var >= 0 ? z[var] : 0.0;  // the residual xdot - f(x, u) at xdot = 0
+    }
     Vector<double, Layout::nr> r =
         Vector<double, Layout::nr>::Constant(std::numeric_limits<double>::quiet_NaN());
     Layout::template residual<double>(policy_, point, r, /*poison=*/true);
@@ -846,6 +893,7 @@ class OptimalControlProblem {
   Policy policy_;
   ButcherTableau tableau_;
   Mesh mesh_;
+  Formulation formulation_;
   VariableLayout layout_;
   Eigen::VectorXd lower_, upper_, guess_;
   // Descriptions only: transcribe() clones them, so each NLP owns its scatter positions.
@@ -864,6 +912,18 @@ nlp::SparseNlp OptimalControlProblem<Policy, Blocks...>::transcribe() const {
   nlp.initial_guess() = has_guess() ? guess_ : default_guess();
   probe_policy(nlp.initial_guess());
 
+  if constexpr (!Layout::second_order) {
+    if (formulation_ == Formulation::differential) {
+      nlp.add(std::make_unique<detail::DifferentialDefects<Policy>>(
+                  policy_, layout_, tableau_, mesh_,
+                  [this](int point, int i) {
+                    return layout_.stage_entry(point, Layout::u_offset + i);
+                  }),
+              "collocation defects");
+      add_components(nlp);
+      return nlp;
+    }
+  }
   nlp.add(std::make_unique<detail::CollocationDefects>(
               layout_, tableau_, mesh_,
               [this](int point, int i) {
@@ -876,15 +936,24 @@ nlp::SparseNlp OptimalControlProblem<Policy, Blocks...>::transcribe() const {
     nlp.add(dynamics_rows(policy_, layout_), "dynamics");
   else
     nlp.add(dynamics_component(), "dynamics");
+  add_components(nlp);
+  return nlp;
+}
+
+template <class Policy, VariableBlock... Blocks>
+void OptimalControlProblem<Policy, Blocks...>::add_components(nlp::SparseNlp& nlp) const {
   for (std::size_t i = 0; i < components_.size(); ++i) nlp.add(components_[i]->clone(), labels_[i]);
   nlp.finalize();
   check_finite_at_guess(nlp);
-  return nlp;
 }
 
 template <class Policy, Integrator I>
 OptimalControlProblem(Policy, I, Mesh) -> OptimalControlProblem<Policy>;
 template <class Policy>
 OptimalControlProblem(Policy, ButcherTableau, Mesh) -> OptimalControlProblem<Policy>;
+template <class Policy, Integrator I>
+OptimalControlProblem(Policy, I, Mesh, Formulation) -> OptimalControlProblem<Policy>;
+template <class Policy>
+OptimalControlProblem(Policy, ButcherTableau, Mesh, Formulation) -> OptimalControlProblem<Policy>;
 
 }  // namespace collo

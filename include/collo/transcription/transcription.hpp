@@ -14,7 +14,10 @@
 // (solvers/solve.hpp) is exactly the three lines above.
 
 #include <algorithm>
+#include <type_traits>
 #include <utility>
+
+#include "collo/ad/vector.hpp"
 
 #include "collo/nlp/sparse_nlp.hpp"
 #include "collo/solution.hpp"
@@ -33,6 +36,7 @@ class Transcription {
   /// Transcribes `problem` (its guess, bounds, constraints and costs) into an NLP.
   explicit Transcription(const Problem& problem)
       : layout_(problem.layout()),
+        policy_(problem.policy()),
         mesh_(problem.mesh()),
         tableau_(problem.tableau()),
         nlp_(problem.transcribe()) {}
@@ -81,8 +85,20 @@ class Transcription {
       s.node[k] = layout_.node_of(k);
       for (int i = 0; i < nx; ++i) s.x(k, i) = result.primal[layout_.state(k, i)];
       const int kw = std::max(k, 1);
-      for (int i = 0; i < nw; ++i) s.stage(k, i) = result.primal[layout_.stage(kw, i)];
+      for (int i = 0; i < nw; ++i)
+        if (const int var = layout_.stage_entry(kw, i); var >= 0)
+          s.stage(k, i) = result.primal[var];
     }
+    if constexpr (!Layout::second_order)
+      if (layout_.derived_rates > 0)  // the differential formulation: xdot = f(x, u)
+        for (int k = 0; k < P; ++k) {
+          const Vector<double, nx> x = s.x.row(std::max(k, 1)).transpose();
+          const Vector<double, Layout::nu> u =
+              s.stage.row(k).segment(Layout::u_offset, Layout::nu).transpose();
+          Vector<double, nx> xdot;
+          policy_.dynamics(x, u, xdot);
+          s.stage.row(k).head(nx) = xdot.transpose();
+        }
     s.u = s.stage.middleCols(Layout::u_offset, Layout::nu);
     s.position_of = [](const Variable& v) { return Problem::position(v); };
     return s;
@@ -90,6 +106,7 @@ class Transcription {
 
  private:
   VariableLayout layout_;
+  std::decay_t<decltype(std::declval<const Problem&>().policy())> policy_;
   Mesh mesh_;
   ButcherTableau tableau_;
   nlp::SparseNlp nlp_;

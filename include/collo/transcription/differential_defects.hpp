@@ -1,0 +1,232 @@
+// SPDX-License-Identifier: MIT
+#pragma once
+// The collocation defects of the differential formulation (formulation.hpp), for a first-order
+// policy xdot = f(x, u), with no xdot variables:
+//
+//   x[n, p] - x[n, 0] - h_n * sum_j A_pj * f(x[n, j], u[n, j]) = 0,   p = 1..K, every state,
+//
+// with h_n = scale_n * v_n (Mesh). Write z_j = (x[n, j], u[n, j]) for stage point j. The
+// Jacobian of row (p, i) is 1 on x[n, p]_i, -1 on x[n, 0]_i, -h_n A_pj df_i/dz_j on z_j, and
+// -scale_n sum_j A_pj f_i(z_j) on v_n. The Hessian of sum_{p,i} lambda_{p,i} * defect_{p,i} is,
+// with mu_{j,i} = sum_p lambda_{p,i} A_pj,
+//
+//   on (z_j, z_j):  -h_n sum_i mu_{j,i} Hess f_i(z_j)      (one small block per stage point)
+//   on (v_n, z_j):  -scale_n sum_i mu_{j,i} grad f_i(z_j)   (free steps only)
+//
+// so f, its Jacobian and its Hessian are taken by forward-mode AD once per stage point (Jet for
+// the Jacobian, HessianJet for the Hessian), never once per row.
+
+#include <Eigen/Core>
+#include <algorithm>
+#include <array>
+#include <memory>
+#include <vector>
+
+#include "collo/ad/hessian_jet.hpp"
+#include "collo/ad/jet.hpp"
+#include "collo/ad/vector.hpp"
+#include "collo/integrators/butcher_tableau.hpp"
+#include "collo/model/policy.hpp"
+#include "collo/nlp/component.hpp"
+#include "collo/transcription/layout.hpp"
+#include "collo/transcription/mesh.hpp"
+
+namespace collo::detail {
+
+template <FirstOrderPolicy P>
+class DifferentialDefects final : public nlp::Component {
+  static constexpr int nx = P::nx, nu = P::nu;
+  static constexpr int nz = nx + nu;  // inputs of f at one stage point
+  static constexpr int kPairs = nz * (nz + 1) / 2;
+
+ public:
+  /// control_variable(point, i) gives the NLP index of u_i at a collocation point.
+  template <class ControlIndex>
+  DifferentialDefects(P policy, const VariableLayout& layout, const ButcherTableau& tableau,
+                      const Mesh& mesh, ControlIndex control_variable)
+      : policy_(std::move(policy)), stages_(layout.stages), A_(tableau.A) {
+    const int K = layout.stages;
+    intervals_.reserve(layout.intervals);
+    stage_inputs_.reserve(static_cast<std::size_t>(layout.intervals) * K);
+    for (int n = 0; n < layout.intervals; ++n) {
+      const int tv = mesh.time_variable_of(n);
+      Interval interval;
+      interval.time = tv >= 0 ? layout.time(tv) : -1;
+      interval.scale = mesh.scale(n);
+      for (int i = 0; i < nx; ++i) interval.start[i] = layout.state(layout.point(n, 0), i);
+      intervals_.push_back(interval);
+      for (int j = 1; j <= K; ++j) {
+        const int point = layout.point(n, j);
+        std::array<int, nz> z;
+        for (int i = 0; i < nx; ++i) z[i] = layout.state(point, i);
+        for (int i = 0; i < nu; ++i) z[nx + i] = control_variable(point, i);
+        stage_inputs_.push_back(z);
+      }
+    }
+    value_.resize(K);
+    jacobian_.resize(K);
+  }
+
+  std::unique_ptr<nlp::Component> clone() const override {
+    return std::make_unique<DifferentialDefects>(*this);
+  }
+  int rows() const override { return static_cast<int>(intervals_.size()) * stages_ * nx; }
+  bool is_cost() const override { return false; }
+  void row_bounds(double* lower, double* upper) const override {
+    std::fill(lower, lower + rows(), 0.0);
+    std::fill(upper, upper + rows(), 0.0);
+  }
+
+  // Row (n, p, i) has, in order: x[n, 0]_i, then z_j for j = 1..K, then v_n if the step is free.
+  void structure(int first_row, nlp::JacobianPattern& jacobian,
+                 nlp::HessianPattern& hessian) override {
+    first_row_ = first_row;
+    jacobian_start_ = jacobian.size();
+    hessian_positions_.clear();
+    for (int n = 0; n < static_cast<int>(intervals_.size()); ++n) {
+      const Interval& interval = intervals_[n];
+      for (int p = 1; p <= stages_; ++p)
+        for (int i = 0; i < nx; ++i) {
+          const int row = row_of(n, p, i);
+          jacobian.add(row, interval.start[i]);
+          for (int j = 1; j <= stages_; ++j)
+            for (int c = 0; c < nz; ++c) jacobian.add(row, inputs(n, j)[c]);
+          if (interval.time >= 0) jacobian.add(row, interval.time);
+        }
+      for (int j = 1; j <= stages_; ++j) {
+        const std::array<int, nz>& z = inputs(n, j);
+        for (int a = 0; a < nz; ++a)
+          for (int b = 0; b <= a; ++b) hessian_positions_.push_back(hessian.position(z[a], z[b]));
+        if (interval.time >= 0)
+          for (int a = 0; a < nz; ++a)
+            hessian_positions_.push_back(hessian.position(interval.time, z[a]));
+      }
+    }
+  }
+
+  void values(const double* x, double* g) const override {
+    for (int n = 0; n < static_cast<int>(intervals_.size()); ++n) {
+      const Interval& interval = intervals_[n];
+      const double h = step(interval, x);
+      for (int p = 1; p <= stages_; ++p)
+        for (int i = 0; i < nx; ++i) g[row_of(n, p, i)] = x[inputs(n, p)[i]] - x[interval.start[i]];
+      for (int j = 1; j <= stages_; ++j) {
+        Vector<double, nx> f;
+        evaluate(inputs(n, j), x, f);
+        for (int p = 1; p <= stages_; ++p)
+          for (int i = 0; i < nx; ++i) g[row_of(n, p, i)] -= h * A_(p - 1, j - 1) * f[i];
+      }
+    }
+  }
+
+  void first_derivatives(const double* x, double* values) override {
+    using J = Jet<double, nz>;
+    double* dst = values + jacobian_start_;
+    for (int n = 0; n < static_cast<int>(intervals_.size()); ++n) {
+      const Interval& interval = intervals_[n];
+      const double h = step(interval, x);
+      for (int j = 1; j <= stages_; ++j) {
+        Vector<J, nx> f;
+        evaluate(inputs(n, j), x, f);
+        for (int i = 0; i < nx; ++i) {
+          value_[j - 1][i] = f[i].a;
+          jacobian_[j - 1].row(i) = f[i].v.transpose();
+        }
+      }
+      for (int p = 1; p <= stages_; ++p)
+        for (int i = 0; i < nx; ++i) {
+          *dst++ = -1.0;
+          for (int j = 1; j <= stages_; ++j) {
+            const double weight = -h * A_(p - 1, j - 1);
+            for (int c = 0; c < nz; ++c)
+              *dst++ = weight * jacobian_[j - 1](i, c) + (j == p && c == i ? 1.0 : 0.0);
+          }
+          if (interval.time >= 0) {
+            double quadrature = 0;
+            for (int j = 1; j <= stages_; ++j) quadrature += A_(p - 1, j - 1) * value_[j - 1][i];
+            *dst++ = -interval.scale * quadrature;
+          }
+        }
+    }
+  }
+
+  void add_hessian(const double* x, double, const double* lambda, double* hessian_values) override {
+    using H = HessianJet<nz>;
+    const int* pos = hessian_positions_.data();
+    for (int n = 0; n < static_cast<int>(intervals_.size()); ++n) {
+      const Interval& interval = intervals_[n];
+      const double h = step(interval, x);
+      for (int j = 1; j <= stages_; ++j) {
+        Vector<double, nx> mu = Vector<double, nx>::Zero();
+        for (int p = 1; p <= stages_; ++p)
+          for (int i = 0; i < nx; ++i) mu[i] += lambda[row_of(n, p, i)] * A_(p - 1, j - 1);
+        const int entries = kPairs + (interval.time >= 0 ? nz : 0);
+        if (mu.isZero(0.0)) {
+          pos += entries;
+          continue;
+        }
+        Vector<H, nx> f;
+        evaluate(inputs(n, j), x, f);
+        std::array<double, kPairs> block{};
+        for (int i = 0; i < nx; ++i)
+          for (int e = 0; e < kPairs; ++e) block[e] += mu[i] * f[i].h[e];
+        for (int a = 0; a < nz; ++a)
+          for (int b = 0; b <= a; ++b) hessian_values[*pos++] += -h * block[H::index(a, b)];
+        if (interval.time >= 0)
+          for (int a = 0; a < nz; ++a) {
+            double cross = 0;
+            for (int i = 0; i < nx; ++i) cross += mu[i] * f[i].g[a];
+            hessian_values[*pos++] += -interval.scale * cross;
+          }
+      }
+    }
+  }
+
+ private:
+  struct Interval {
+    std::array<int, nx> start;  // x[n, 0]
+    int time;                   // v_n, or -1 for a fixed step
+    double scale;
+  };
+
+  int row_of(int n, int p, int i) const { return first_row_ + (n * stages_ + p - 1) * nx + i; }
+  const std::array<int, nz>& inputs(int n, int j) const {
+    return stage_inputs_[static_cast<std::size_t>(n) * stages_ + j - 1];
+  }
+  static double step(const Interval& interval, const double* x) {
+    return interval.time >= 0 ? interval.scale * x[interval.time] : interval.scale;
+  }
+
+  // f at stage inputs z, in scalar S (double, or a dual seeded on the nz inputs).
+  template <class S>
+  void evaluate(const std::array<int, nz>& z, const double* x, Vector<S, nx>& f) const {
+    Vector<S, nx> state;
+    Vector<S, nu> control;
+    for (int c = 0; c < nz; ++c) {
+      S value;
+      if constexpr (std::is_same_v<S, double>)
+        value = x[z[c]];
+      else
+        value = S(x[z[c]], c);
+      if (c < nx)
+        state[c] = value;
+      else
+        control[c - nx] = value;
+    }
+    policy_.dynamics(state, control, f);
+  }
+
+  P policy_;
+  int stages_;
+  Eigen::MatrixXd A_;
+  std::vector<Interval> intervals_;
+  std::vector<std::array<int, nz>> stage_inputs_;
+  int first_row_ = 0;
+  int jacobian_start_ = 0;
+  std::vector<int> hessian_positions_;
+  // Working data of first_derivatives(): f and df/dz at the stage points of one interval.
+  std::vector<Vector<double, nx>> value_;
+  std::vector<Eigen::Matrix<double, nx, nz>> jacobian_;
+};
+
+}  // namespace collo::detail
