@@ -361,6 +361,10 @@ if(TARGET cartpole)
     COMMAND ${cp} --integrator radau2 --nodes 10 --json)
   collo_add_cli_test(NAME cartpole-unknown-option EXIT 2 MATCH "--bogus"
     COMMAND ${cp} --bogus)
+  collo_add_cli_test(NAME cartpole-lifted-solves EXIT 0 MATCH "\"status\":\"Solve_Succeeded\""
+    COMMAND ${cp} --integrator radau2 --nodes 10 --formulation lifted --json)
+  collo_add_cli_test(NAME cartpole-unknown-formulation EXIT 2 MATCH "--formulation"
+    COMMAND ${cp} --formulation integral)
   collo_add_cli_test(NAME cartpole-unknown-integrator EXIT 2 MATCH "unknown integrator 'rk4'"
     COMMAND ${cp} --integrator rk4)
   collo_add_cli_test(NAME cartpole-bad-nodes EXIT 2 MATCH "0 intervals.*N >= 1"

@@ -2,6 +2,7 @@
 // cartpole: the swing-up of Kelly (2017), section 6, solved by direct collocation.
 //
 //   cartpole --integrator radau3 --nodes 30 --solver ipopt --out cartpole.csv --json
+//   cartpole --formulation lifted    (xdot as variables; the default is differential)
 
 #include "../common/example_cli.hpp"
 #include "cartpole_model.hpp"
@@ -12,6 +13,12 @@ int main(int argc, char** argv) {
   examples::add_common_options(app, options);
   cartpole::SwingUpTask task;
   examples::add_swing_up_options(app, task);
+  std::string formulation = collo::to_string(collo::default_formulation<cartpole::CartPole>);
+  app.add_option("--formulation", formulation,
+                 "how the dynamics enter the NLP: differential (the defects call f) or lifted "
+                 "(xdot variables with rows xdot - f(x, u) = 0)")
+      ->check(CLI::IsMember({"differential", "lifted"}))
+      ->capture_default_str();
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -20,7 +27,9 @@ int main(int argc, char** argv) {
   return examples::guarded_main([&] {
     examples::check_common_options(options);
     const collo::ButcherTableau tableau = collo::integrator_from_name(options.integrator);
-    const auto problem = cartpole::make_swing_up(tableau, options.nodes, task);
+    const auto problem = cartpole::make_swing_up(
+        tableau, options.nodes, task,
+        formulation == "lifted" ? collo::Formulation::lifted : collo::Formulation::differential);
     const collo::Solution solution = examples::solve_with(problem, options);
     examples::print_summary(solution, options);
     if (!solution.success()) {

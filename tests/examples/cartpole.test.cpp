@@ -68,13 +68,31 @@ TEST_CASE("cart-pole with L-BFGS reaches the same optimum as the exact Hessian",
 
 #ifdef COLLO_HAS_NLOPT
 TEST_CASE("NLopt and Ipopt agree on a small cart-pole", "[examples][cartpole][nlopt]") {
-  const auto problem = cartpole::make_swing_up(collo::radau_iia(2), 10);
+  // The lifted form: from the default guess in the differential form SLSQP stops in another
+  // local minimum (J = 71.87 against Ipopt's 56.47); the differential case is below.
+  const auto problem =
+      cartpole::make_swing_up(collo::radau_iia(2), 10, {}, collo::Formulation::lifted);
   const collo::Solution ipopt = collo::solve(problem, collo::IpoptOptions{});
   const collo::Solution nlopt = collo::solve(problem, collo::NloptOptions{});
   REQUIRE(ipopt.success());
   INFO(nlopt.solver_status << " " << nlopt.message);
   REQUIRE(nlopt.success());
   CHECK(nlopt.solver == "nlopt-slsqp");
+  CHECK(nlopt.objective == Approx(ipopt.objective).epsilon(1e-5));
+  CHECK(nlopt.constraint_violation < 1e-7);
+  CHECK((nlopt.x - ipopt.x).cwiseAbs().maxCoeff() < 1e-3);
+}
+
+TEST_CASE("NLopt stays at Ipopt's optimum of the differential form",
+          "[examples][cartpole][nlopt]") {
+  auto problem =
+      cartpole::make_swing_up(collo::radau_iia(2), 10, {}, collo::Formulation::differential);
+  const collo::Solution ipopt = collo::solve(problem, collo::IpoptOptions{});
+  REQUIRE(ipopt.success());
+  problem.set_guess(ipopt);
+  const collo::Solution nlopt = collo::solve(problem, collo::NloptOptions{});
+  INFO(nlopt.solver_status << " " << nlopt.message);
+  REQUIRE(nlopt.success());
   CHECK(nlopt.objective == Approx(ipopt.objective).epsilon(1e-5));
   CHECK(nlopt.constraint_violation < 1e-7);
   CHECK((nlopt.x - ipopt.x).cwiseAbs().maxCoeff() < 1e-3);

@@ -35,9 +35,11 @@ struct Trapped {
 };
 
 template <class Policy>
-collo::OptimalControlProblem<Policy> rest_to_rest(Policy policy, double distance = 1.0) {
+collo::OptimalControlProblem<Policy> rest_to_rest(
+    Policy policy, double distance = 1.0,
+    collo::Formulation formulation = collo::default_formulation<Policy>) {
   collo::OptimalControlProblem problem(std::move(policy), collo::radau_iia(3),
-                                       collo::Mesh::fixed(10, 2.0));
+                                       collo::Mesh::fixed(10, 2.0), formulation);
   problem.fix_initial_state(Eigen::Vector2d(0, 0));
   problem.fix_final_state(Eigen::Vector2d(distance, 0));
   problem.add_cost(collo::ControlEffort(1.0));
@@ -61,12 +63,22 @@ const auto large_control = [](double, double, double u) { return std::abs(u) > 2
 TEST_CASE("NaN where every path must go: a failed status naming the rows", "[solvers][faults]") {
   for (const double bad : {kNaN, kInf}) {
     CAPTURE(bad);
-    const auto problem = rest_to_rest(Trapped<decltype(fast)>{fast, bad});
-    const collo::Solution s = collo::solve(problem, iterations(200));
+    // The lifted form evaluates the model in its dynamics rows, xdot - f(x, u).
+    const auto lifted =
+        rest_to_rest(Trapped<decltype(fast)>{fast, bad}, 1.0, collo::Formulation::lifted);
+    const collo::Solution s = collo::solve(lifted, iterations(200));
     CHECK_FALSE(s.success());
     CHECK(s.solver_status != "Solve_Succeeded");
     CHECK_THAT(s.message, Contains("not finite") && Contains("dynamics"));
     CHECK_THAT(s.message, Contains(bad != bad ? "nan" : "inf"));
+    // The differential form evaluates it in the defects, x_p - x_0 - h sum_j A_pj f_j, where an
+    // Inf of f can meet one of the other sign (A has entries of both), so the row may be nan.
+    const auto differential =
+        rest_to_rest(Trapped<decltype(fast)>{fast, bad}, 1.0, collo::Formulation::differential);
+    const collo::Solution d = collo::solve(differential, iterations(200));
+    CHECK_FALSE(d.success());
+    CHECK(d.solver_status != "Solve_Succeeded");
+    CHECK_THAT(d.message, Contains("not finite") && Contains("collocation defects"));
   }
 }
 

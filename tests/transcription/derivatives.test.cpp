@@ -27,8 +27,10 @@ TEST_CASE("cart-pole NLP derivatives match finite differences", "[transcription]
   const int K = GENERATE(1, 2, 3, 5);
   const int kind = GENERATE(0, 1, 2);
   CAPTURE(K, kind);
+  // The lifted form (the differential form's derivatives: transcription/differential.test.cpp).
   collo::OptimalControlProblem<cartpole::CartPole> problem(
-      cartpole::CartPole{}, collo::radau_iia(K), mesh_of_kind(kind, 4, 2.0));
+      cartpole::CartPole{}, collo::radau_iia(K), mesh_of_kind(kind, 4, 2.0),
+      collo::Formulation::lifted);
   problem.fix_initial_state(Eigen::Vector4d::Zero());
   problem.fix_final_state(Eigen::Vector4d(1, M_PI, 0, 0));
   problem.add_cost(collo::ControlEffort(1.0));
@@ -99,9 +101,10 @@ TEST_CASE("transcription sizes follow the layout", "[transcription][layout]") {
   const int K = GENERATE(1, 2, 4);
   const int N = 7;
   collo::OptimalControlProblem<cartpole::CartPole> problem(
-      cartpole::CartPole{}, collo::radau_iia(K), collo::Mesh::variable(N, 2.0));
+      cartpole::CartPole{}, collo::radau_iia(K), collo::Mesh::variable(N, 2.0),
+      collo::Formulation::lifted);
   auto nlp = problem.transcribe();
-  // x at N*K+1 points, [xdot, u] at N*K points, N step variables.
+  // The lifted form: x at N*K+1 points, [xdot, u] at N*K points, N step variables.
   CHECK(nlp.variables() == 4 * (N * K + 1) + 5 * N * K + N);
   // defects (4 per collocation point) + dynamics (4 per collocation point)
   CHECK(nlp.constraints() == 8 * N * K);

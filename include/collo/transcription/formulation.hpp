@@ -9,8 +9,9 @@
 //                 x[n,p] - x[n,0] - h_n sum_j A_pj f(x[n,j], u[n,j]) = 0.
 //
 // Both have the same optimum; the differential form has nx fewer variables and rows per
-// collocation point and, on the cart-pole swing-up, needs fewer Ipopt iterations
-// (docs/architecture.md, "Two transcriptions of first-order dynamics"). In the differential form
+// collocation point and, on the cart-pole swing-up, needs fewer Ipopt iterations and less time
+// (docs/architecture.md, "Two transcriptions of first-order dynamics"), so it is the default for
+// first-order policies. In the differential form
 // var::rate(i) names no variable: bounds and constraints on it are refused (use the lifted form),
 // and Solution::stage reports xdot as f(x, u). Second-order policies are always lifted: their
 // accelerations are variables of the implicit residual r(q, qd, qdd, u, f) = 0.
@@ -25,10 +26,12 @@ enum class Formulation {
   differential  ///< no xdot variables: the defects evaluate f(x, u) directly
 };
 
-/// The formulation a problem of this policy gets unless told otherwise.
+/// The formulation a problem of this policy gets unless told otherwise: differential for a
+/// first-order policy (fewer iterations and less time on the cart-pole), lifted for a second-order
+/// one (its only form).
 template <class Policy>
 inline constexpr Formulation default_formulation =
-    FirstOrderPolicy<Policy> ? Formulation::lifted : Formulation::lifted;
+    FirstOrderPolicy<Policy> ? Formulation::differential : Formulation::lifted;
 
 /// "lifted" or "differential".
 inline const char* to_string(Formulation f) {
