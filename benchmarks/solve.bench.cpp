@@ -7,7 +7,8 @@
 // solver call), eval_s (the part in collo's callbacks), s_per_iter, eval_s_per_iter, eval_share.
 // Cart-pole also reports its accuracy against a converged reference, radau5 at N = 400
 // (--collo_reference_nodes) warm-started from radau5 at N = 200 so that it lies in the basin the
-// sweep finds (from a cold start radau5 N = 400 lands in another local minimum, J = 57.94):
+// sweep finds (from a cold start the lifted form at radau5 N = 400 lands in another local minimum,
+// J = 57.94; the differential form, the default, does not):
 //   objective_error       J - J_ref
 //   final_state_error     max |x(T) - x_goal| when the solution's control drives the continuous
 //                         model open loop (RK4); reference_final_state_error is the reference's
