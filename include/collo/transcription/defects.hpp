@@ -1,6 +1,7 @@
 // SPDX-License-Identifier: MIT
 #pragma once
-// The collocation (integration) defects, written once for every Radau IIA stage count:
+// The collocation (integration) defects of the lifted formulation (formulation.hpp), written once
+// for every Radau IIA stage count:
 //
 //   x[n, p] - x[n, 0] - h_n * sum_j A_pj * d[n, j] = 0,   p = 1..K, every state component,
 //

@@ -9,7 +9,9 @@
 // as mechanics::LagrangianSystem does), OptimalControlProblem::transcribe() uses the component it
 // returns for the rows r = 0 of points 1..N K, one row per entry of r, starting at each point's
 // first row; otherwise it differentiates the policy's whole residual at each point with AD. The
-// component must give the same values as the policy's residual.
+// component must give the same values as the policy's residual. It serves the lifted
+// formulation (formulation.hpp): a first-order policy transcribed in the differential one has no
+// dynamics rows, its f is differentiated inside the defects (differential_defects.hpp).
 
 #include <concepts>
 #include <memory>

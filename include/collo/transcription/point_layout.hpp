@@ -16,7 +16,10 @@
 //
 // The derivative of each state component is one variable of the same point (first order: xdot_i;
 // second order: qd_i for q_i and qdd_i for qd_i), so the defects are bilinear in the step and
-// those variables, and their derivatives are exact and cheap.
+// those variables, and their derivatives are exact and cheap. That is the lifted formulation; in
+// the differential one (formulation.hpp, the default for first-order policies) the NLP vector
+// does not hold a first-order point's xdot (VariableLayout::stage_entry gives -1 for it), but the
+// positions in [x, w] below are the same in both.
 //
 // position(Variable) maps a handle (variables.hpp) to its place in the point vector [x, w]; the
 // problem adds the blocks' offsets. A whole-point function receives a Point<T> view with named
