@@ -50,7 +50,7 @@ collo_add_test(NAME integrators SOURCES integrators/radau_iia.test.cpp)
 collo_add_test(NAME nlp SOURCES nlp/component.test.cpp nlp/ad_block_set.test.cpp
   nlp/sparse_nlp.test.cpp)
 collo_add_test(NAME transcription SOURCES transcription/derivatives.test.cpp
-  transcription/bad_input.test.cpp)
+  transcription/bad_input.test.cpp transcription/differential.test.cpp)
 collo_add_test(NAME contact SOURCES contact/complementarity.test.cpp)
 collo_add_test(NAME trajectory SOURCES trajectory/stitch.test.cpp trajectory/resample.test.cpp
   trajectory/multistart.test.cpp)
@@ -69,6 +69,7 @@ if(TARGET collo::ipopt)
     contact/penalty.test.cpp
     LIBRARIES collo::ipopt)
   collo_add_test(NAME examples SOURCES examples/cartpole.test.cpp examples/cartpendulum.test.cpp
+    examples/formulations.test.cpp
     LIBRARIES collo::ipopt $<TARGET_NAME_IF_EXISTS:collo::nlopt>)
 endif()
 # The mechanics tests that solve (lagrangian_system) need Ipopt; the derivative and thread tests
@@ -361,6 +362,10 @@ if(TARGET cartpole)
     COMMAND ${cp} --integrator radau2 --nodes 10 --json)
   collo_add_cli_test(NAME cartpole-unknown-option EXIT 2 MATCH "--bogus"
     COMMAND ${cp} --bogus)
+  collo_add_cli_test(NAME cartpole-lifted-solves EXIT 0 MATCH "\"status\":\"Solve_Succeeded\""
+    COMMAND ${cp} --integrator radau2 --nodes 10 --formulation lifted --json)
+  collo_add_cli_test(NAME cartpole-unknown-formulation EXIT 2 MATCH "--formulation"
+    COMMAND ${cp} --formulation integral)
   collo_add_cli_test(NAME cartpole-unknown-integrator EXIT 2 MATCH "unknown integrator 'rk4'"
     COMMAND ${cp} --integrator rk4)
   collo_add_cli_test(NAME cartpole-bad-nodes EXIT 2 MATCH "0 intervals.*N >= 1"
