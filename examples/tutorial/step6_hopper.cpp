@@ -103,7 +103,9 @@ int main() {
   // (a) Through contact: the solver chooses when the foot is down.
   Problem free_order = make_hop();
   collo::contact::add_complementarity(free_order, contact, foot);
-  const collo::Solution a = collo::solve(free_order, collo::IpoptOptions{});
+  collo::IpoptOptions monotone;  // Ipopt's own barrier path: a lower local optimum here
+  monotone.mu_strategy = "monotone";
+  const collo::Solution a = collo::solve(free_order, monotone);
 
   // The contact order it found, node by node, then (b) the same hop with that order given: smooth
   // constraints instead of complementarity.
@@ -117,7 +119,7 @@ int main() {
   Problem known_order = make_hop();
   collo::contact::add_scheduled_contact(known_order, contact, foot, order);
   known_order.set_guess(a);
-  const collo::Solution b = collo::solve(known_order, collo::IpoptOptions{});
+  const collo::Solution b = collo::solve(known_order, monotone);
 
   bool ok = true;
   for (const auto& [name, s] : {std::pair{"complementarity", &a}, std::pair{"known order", &b}}) {

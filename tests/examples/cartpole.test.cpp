@@ -68,11 +68,14 @@ TEST_CASE("cart-pole with L-BFGS reaches the same optimum as the exact Hessian",
 
 #ifdef COLLO_HAS_NLOPT
 TEST_CASE("NLopt and Ipopt agree on a small cart-pole", "[examples][cartpole][nlopt]") {
-  // The lifted form: from the default guess in the differential form SLSQP stops in another
-  // local minimum (J = 71.87 against Ipopt's 56.47); the differential case is below.
+  // The lifted form and Ipopt's monotone barrier: from the default guess they and SLSQP reach
+  // the same local minimum (J = 71.87); the differential form, or collo's adaptive barrier,
+  // reach another (J = 56.47), which SLSQP keeps when started there (the case below).
   const auto problem =
       cartpole::make_swing_up(collo::radau_iia(2), 10, {}, collo::Formulation::lifted);
-  const collo::Solution ipopt = collo::solve(problem, collo::IpoptOptions{});
+  collo::IpoptOptions monotone;
+  monotone.mu_strategy = "monotone";
+  const collo::Solution ipopt = collo::solve(problem, monotone);
   const collo::Solution nlopt = collo::solve(problem, collo::NloptOptions{});
   REQUIRE(ipopt.success());
   INFO(nlopt.solver_status << " " << nlopt.message);
