@@ -106,7 +106,9 @@ inline StagedResult solve_task(const Model& model, Task task, ProblemOptions opt
         options.cost = cost;
         return make_task(model, task, options);
       },
-      {.ipopt = ipopt, .barrier = Barrier::adaptive_filter, .penalty_stage = task == Task::high_drop});
+      {.ipopt = ipopt,
+       .barrier = Barrier::adaptive_filter,
+       .penalty_stage = task == Task::high_drop});
 }
 
 }  // namespace baleka
