@@ -356,6 +356,16 @@ if(TARGET baleka AND EXISTS "${COLLO_VISUALS_PYTHON}")
   endif()
 endif()
 
+# scripts/sweep_summary.py: the success rates of a study, from a hand-written table (every outcome:
+# an order stage that failed, a gait that failed, an acceleration that failed).
+if(EXISTS "${COLLO_VISUALS_PYTHON}")
+  add_test(NAME scripts:sweep-summary
+    COMMAND ${COLLO_VISUALS_PYTHON} ${PROJECT_SOURCE_DIR}/scripts/sweep_summary.py
+            ${CMAKE_CURRENT_SOURCE_DIR}/data/sweep_summary_fixture.csv --markdown)
+  set_tests_properties(scripts:sweep-summary PROPERTIES PASS_REGULAR_EXPRESSION
+    "[|] 1[.]5 [|] 1 [|] 3 [|] 2/3 [(]67 %[)] [|] 2/3 [(]67 %[)] [|] 1/2 [(]50 %[)] [|] 0[.]750 [(]seed 2[)] [|]\n[|] 1[.]5 [|] 4 [|] 1 [|] 1/1 [(]100 %[)] [|] 0/1 [(]0 %[)] [|] - [|] - [|]")
+endif()
+
 if(TARGET cartpole)
   set(cp $<TARGET_FILE:cartpole>)
   collo_add_cli_test(NAME cartpole-solves EXIT 0 MATCH "\"status\":\"Solve_Succeeded\""
