@@ -1,7 +1,7 @@
 #!/usr/bin/env python3
 """Success rates per setup and speed from a `baleka sweep` table (issue 18's study).
 
-    python3 scripts/sweep_summary.py OUT/sweep.csv [--markdown]
+    python3 scripts/sweep_summary.py OUT/sweep.csv [MORE/sweep.csv ...] [--markdown]
     python3 scripts/sweep_summary.py OUT/results.jsonl [--markdown]   (a sweep still running)
 
 For each (speed, setup): the tasks, how many order stages converged (Ipopt's Solve_Succeeded),
@@ -65,19 +65,22 @@ def percent(k, n):
 
 def main():
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    parser.add_argument("table", help="sweep.csv of a baleka sweep")
+    parser.add_argument("tables", nargs="+", help="sweep.csv (or results.jsonl) of baleka sweeps, pooled")
     parser.add_argument("--markdown", action="store_true", help="a Markdown table")
     args = parser.parse_args()
-    try:
-        with open(args.table, newline="") as f:
-            rows = journal_rows(f) if args.table.endswith(".jsonl") else list(csv.DictReader(f))
-    except OSError as e:
-        sys.exit(f"sweep_summary: cannot read {args.table}: {e.strerror}")
     needed = {"speed", "setup", "seed", "order_status", "gait_status", "acceleration_status",
               "torque_cost"}
-    if not rows or not needed <= set(rows[0]):
-        sys.exit(f"sweep_summary: {args.table} is not a sweep table (expected the columns "
-                 f"{', '.join(sorted(needed))})")
+    rows = []
+    for table in args.tables:
+        try:
+            with open(table, newline="") as f:
+                these = journal_rows(f) if table.endswith(".jsonl") else list(csv.DictReader(f))
+        except OSError as e:
+            sys.exit(f"sweep_summary: cannot read {table}: {e.strerror}")
+        if not these or not needed <= set(these[0]):
+            sys.exit(f"sweep_summary: {table} is not a sweep table (expected the columns "
+                     f"{', '.join(sorted(needed))})")
+        rows += these
     summary = summarise(rows)
     if args.markdown:
         print("| speed (m/s) | setup | tasks | order stage converged | Radau-2 gait solved | "
