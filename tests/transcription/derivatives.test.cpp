@@ -6,22 +6,10 @@
 
 #include "../../examples/cartpole/cartpole_model.hpp"
 #include "../support/derivative_check.hpp"
+#include "../support/mesh_kinds.hpp"
 #include "../support/test_policies.hpp"
 
-namespace {
-
-collo::Mesh mesh_of_kind(int kind, int N, double T) {
-  switch (kind) {
-    case 0:
-      return collo::Mesh::fixed(N, T);
-    case 1:
-      return collo::Mesh::variable(N, T, 0.5, 1.2);
-    default:
-      return collo::Mesh::free_final_time(N, T, 0.5 * T, 2 * T);
-  }
-}
-
-}  // namespace
+using collo_test::mesh_of_kind;
 
 TEST_CASE("cart-pole NLP derivatives match finite differences", "[transcription][derivatives]") {
   const int K = GENERATE(1, 2, 3, 5);

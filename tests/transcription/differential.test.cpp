@@ -8,20 +8,12 @@
 #include "../../examples/cartpole/cartpole_model.hpp"
 #include "../support/derivative_check.hpp"
 #include "../support/error_matchers.hpp"
+#include "../support/mesh_kinds.hpp"
 #include "../support/test_policies.hpp"
 
-namespace {
+using collo_test::mesh_of_kind;
 
-collo::Mesh mesh_of_kind(int kind, int N, double T) {
-  switch (kind) {
-    case 0:
-      return collo::Mesh::fixed(N, T);
-    case 1:
-      return collo::Mesh::variable(N, T, 0.5, 1.2);
-    default:
-      return collo::Mesh::free_final_time(N, T, 0.5 * T, 2 * T);
-  }
-}
+namespace {
 
 using CartPoleProblem = collo::OptimalControlProblem<cartpole::CartPole>;
 
