@@ -80,13 +80,15 @@ inline collo::IpoptOptions ipopt_options(int max_iterations = 1000, int print_le
 }
 
 /// Ipopt's barrier-parameter update, chosen per problem by measurement (docs/benchmarks.md):
-/// - adaptive, collo's default (IpoptOptions: adaptive mu, never-monotone, mu-based bound
-///   multipliers): a gait with a known contact order (smooth constraints) converges in 54, 50
-///   and 36 iterations at 0.5, 1.5 and 4.0 m/s, against 221, 75 and 160 with the monotone
-///   update, at the same optima;
-/// - adaptive_filter (adaptive mu with Ipopt's own safeguard, constant multipliers): with
-///   complementarity (contact order unknown) the monotone update stalls, and the BWE order stage
-///   at 1.5 m/s took 290 iterations with this against 407 with collo's default; the tasks too;
+/// - adaptive (collo's IpoptOptions: adaptive mu, mu-based bound multipliers, with Ipopt's own
+///   obj-constr-filter safeguard in place of collo's never-monotone-mode): a gait with a known
+///   contact order (smooth constraints) converges in 37, 45 and 36 iterations at 0.5, 1.5 and
+///   4.0 m/s, against 221, 75 and 160 with the monotone update, at the same optima; without the
+///   safeguard, one of the pipeline's seeded restarts at 1.5 m/s ran to 1000 iterations, with it
+///   that restart took 50;
+/// - adaptive_filter (the same with constant multipliers, Ipopt's): with complementarity
+///   (contact order unknown) the monotone update stalls, and the BWE order stage at 1.5 m/s took
+///   290 iterations with this against 407 with collo's default; the tasks too;
 /// - monotone (Ipopt's defaults): the transitions' two stages (the acceleration's first stage
 ///   ended Infeasible_Problem_Detected after 807 iterations with adaptive_filter).
 enum class Barrier { monotone, adaptive_filter, adaptive };
@@ -105,6 +107,8 @@ inline collo::IpoptOptions with_barrier(collo::IpoptOptions o, Barrier barrier) 
       o.bound_mult_init_method = "constant";
       break;
     case Barrier::adaptive:
+      o.mu_strategy = "adaptive";
+      o.adaptive_mu_globalization = "obj-constr-filter";
       break;
   }
   return o;

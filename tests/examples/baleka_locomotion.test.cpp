@@ -432,10 +432,11 @@ TEST_CASE("Baleka barrier choice: per problem, unless the caller chose", "[balek
   CHECK(filter.mu_strategy == "adaptive");
   CHECK(filter.adaptive_mu_globalization == "obj-constr-filter");
   CHECK(filter.bound_mult_init_method == "constant");
-  const auto library = baleka::with_barrier(plain, baleka::Barrier::adaptive);
-  CHECK(library.mu_strategy == collo::IpoptOptions{}.mu_strategy);
-  CHECK(library.adaptive_mu_globalization == collo::IpoptOptions{}.adaptive_mu_globalization);
-  CHECK(library.bound_mult_init_method == collo::IpoptOptions{}.bound_mult_init_method);
+  // A known contact order: adaptive with Ipopt's filter safeguard and collo's mu-based multipliers.
+  const auto known_order = baleka::with_barrier(plain, baleka::Barrier::adaptive);
+  CHECK(known_order.mu_strategy == "adaptive");
+  CHECK(known_order.adaptive_mu_globalization == "obj-constr-filter");
+  CHECK(known_order.bound_mult_init_method == "mu-based");
   // The caller's own choice (--ipopt mu_strategy=...) reaches Ipopt after these, so it wins.
   collo::IpoptOptions chosen = plain;
   chosen.string_options["mu_strategy"] = "adaptive";

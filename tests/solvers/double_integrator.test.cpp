@@ -163,6 +163,31 @@ TEST_CASE("MUMPS's working space changes the cost of a factorisation, not the so
   CHECK(c.objective == Approx(b.objective).epsilon(1e-12));
 }
 
+TEST_CASE("MUMPS's scaling and ordering change the cost of a solve, not its optimum",
+          "[solvers][ipopt]") {
+  collo::OptimalControlProblem<collo_test::DoubleIntegrator> problem(
+      collo_test::DoubleIntegrator{}, collo::RadauIIA<5>{}, collo::Mesh::fixed(60, kT));
+  problem.fix_initial_state(Eigen::Vector2d(0, 0));
+  problem.fix_final_state(Eigen::Vector2d(1, 0));
+  problem.bound_controls(Eigen::VectorXd::Constant(1, -2), Eigen::VectorXd::Constant(1, 2));
+  problem.add_cost(collo::ControlEffort(1.0));
+  // Ipopt's defaults (MUMPS chooses both) against collo's (scaling 8, AMF ordering), and an
+  // integer option past Ipopt's range, which Ipopt refuses rather than ignores.
+  collo::IpoptOptions mumps_chooses;
+  mumps_chooses.mumps_scaling = 77;
+  mumps_chooses.mumps_pivot_order = 7;
+  const collo::Solution a = collo::solve(problem, mumps_chooses);
+  const collo::Solution b = collo::solve(problem, collo::IpoptOptions{});
+  REQUIRE(a.success());
+  REQUIRE(b.success());
+  CHECK(b.objective == Approx(a.objective).epsilon(1e-9));
+  collo::IpoptOptions out_of_range;
+  out_of_range.integer_options["mumps_scaling"] = 78;
+  const collo::Solution c = collo::solve(problem, out_of_range);
+  CHECK_FALSE(c.success());
+  CHECK(c.solver_status == "Invalid_Option");
+}
+
 TEST_CASE("warm start from a solution converges at once", "[solvers][ipopt][warmstart]") {
   collo::OptimalControlProblem<collo_test::DoubleIntegrator> problem(
       collo_test::DoubleIntegrator{}, collo::RadauIIA<3>{}, collo::Mesh::fixed(10, kT));

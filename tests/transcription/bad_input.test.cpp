@@ -170,6 +170,13 @@ TEST_CASE("solver options outside their ranges are refused by name", "[solvers][
   CHECK_THROWS_MATCHES(
       ipopt([](auto& o) { o.mumps_mem_percent = -1; }).check(), collo::Error,
       collo_test::MessageContains("IpoptOptions::mumps_mem_percent is -1 (expected >= 0)"));
+  CHECK_THROWS_MATCHES(ipopt([](auto& o) { o.mumps_scaling = 9; }).check(), collo::Error,
+                       collo_test::MessageContains("IpoptOptions::mumps_scaling is 9 (expected -2 "
+                                                   ".. 8, or 77 for MUMPS's choice)"));
+  CHECK_NOTHROW(ipopt([](auto& o) { o.mumps_scaling = 77; }).check());
+  CHECK_THROWS_MATCHES(
+      ipopt([](auto& o) { o.mumps_pivot_order = 8; }).check(), collo::Error,
+      collo_test::MessageContains("IpoptOptions::mumps_pivot_order is 8 (expected 0 .. 7)"));
   CHECK_THROWS_MATCHES(ipopt([](auto& o) { o.linear_solver.clear(); }).check(), collo::Error,
                        collo_test::MessageContains("IpoptOptions::linear_solver is empty"));
 

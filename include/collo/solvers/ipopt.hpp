@@ -282,7 +282,11 @@ inline NlpResult solve_nlp(nlp::SparseNlp& nlp, const IpoptOptions& options) {
   set_option("max_iter", options.max_iter);
   set_option("max_cpu_time", options.max_cpu_time);
   set_option("linear_solver", options.linear_solver);
-  if (options.linear_solver == "mumps") set_option("mumps_mem_percent", options.mumps_mem_percent);
+  if (options.linear_solver == "mumps") {
+    set_option("mumps_mem_percent", options.mumps_mem_percent);
+    set_option("mumps_scaling", options.mumps_scaling);
+    set_option("mumps_pivot_order", options.mumps_pivot_order);
+  }
   set_option("mu_strategy", options.mu_strategy);
   if (options.mu_strategy == "adaptive")
     set_option("adaptive_mu_globalization", options.adaptive_mu_globalization);

@@ -33,16 +33,33 @@ struct IpoptOptions {
   /// the 1.5 m/s gait, against 9,400 and 2.7 s at 200 (same iterations, same optimum; see
   /// docs/benchmarks.md). Ipopt raises it itself if MUMPS reports that it ran short (-9).
   int mumps_mem_percent = 200;
+  /// MUMPS's scaling of the KKT matrix: 8, simultaneous row and column iterative scaling
+  /// (Ipopt's default 77 lets MUMPS choose). With MUMPS's choice the larger collocation systems
+  /// are solved inaccurately and Ipopt's iterative refinement makes up for it: on the Radau-5
+  /// cart-pole, 110 refinement residuals in the whole solve at N = 400 against 20 at N = 50, so
+  /// the back-solves grew like N^1.5 and the time per iteration like N^1.2. Scaled, N = 400
+  /// needs 20 as well, and the Baleka gaits take 37/45/36 iterations at 0.5/1.5/4.0 m/s against
+  /// 54/50/36 (docs/benchmarks.md, "MUMPS's scaling and ordering").
+  int mumps_scaling = 8;
+  /// MUMPS's fill-reducing ordering: 2, approximate minimum fill (AMF). With the scaling above,
+  /// Ipopt's default 7 (MUMPS chooses) and METIS (5) changed the last bits of the same Radau-5
+  /// cart-pole solve from one run to the next, and a Baleka gait's iteration count (45 or 47);
+  /// AMF, AMD, PORD and QAMD did not, and AMF was the fastest of AMF, AMD and QAMD here.
+  int mumps_pivot_order = 2;
   /// Ipopt's barrier-parameter update. Ipopt's default ("monotone", Fiacco-McCormick) lowers mu
   /// only when the barrier problem is solved; "adaptive" (Nocedal, Waechter and Waltz, 2009)
-  /// chooses it at every iteration. With the two settings below it took 10, 10, 11 and 11
-  /// iterations on the cart-pole swing-up (BWE N = 100, Radau-2 N = 100, Radau-3 N = 100 and
-  /// 400) against Ipopt's defaults' 15, 21, 36 and 20 (CasADi with them: 15, 14, 15, 15), and
-  /// 50 and 36 on the Baleka 1.5 and 4.0 m/s gaits against 75 and 160, at the same optima
-  /// (docs/benchmarks.md, "Fewer and cheaper iterations").
+  /// chooses it at every iteration. With it, the two settings below and the MUMPS settings
+  /// above, the Baleka gaits (0.5, 1.5, 4.0 m/s, the dissertation's contact order) take 37, 45
+  /// and 36 iterations against 221, 75 and 160 with Ipopt's defaults, and the cart-pole swing-up
+  /// 13, 10, 9 and 9 (BWE N = 100, Radau-2 N = 100, Radau-3 N = 100 and 400; CasADi with
+  /// Ipopt's defaults: 15, 14, 15, 15), at the same optima (docs/benchmarks.md, "Fewer and
+  /// cheaper iterations").
   std::string mu_strategy = "adaptive";
-  /// How the adaptive update is safeguarded: "never-monotone-mode" keeps it adaptive (Ipopt's
-  /// default, "obj-constr-filter", falls back to monotone steps when progress stalls).
+  /// How the adaptive update is safeguarded: "never-monotone-mode" keeps it adaptive; Ipopt's
+  /// default, "obj-constr-filter", falls back to monotone steps when progress stalls. The two
+  /// took the same iterations on the cart-pole cases above, but with the filter the L-BFGS
+  /// cart-pole (BWE, N = 25) stopped at Solved_To_Acceptable_Level; from perturbed starts the
+  /// filter is the safer one (the Baleka example uses it for its seeded restarts).
   std::string adaptive_mu_globalization = "never-monotone-mode";
   /// The bound multipliers' first values: "mu-based" (mu / slack, consistent with the barrier
   /// problem at the first iterate) rather than Ipopt's default "constant" (1).
@@ -66,6 +83,12 @@ struct IpoptOptions {
     COLLO_CHECK_AT(
         where, mumps_mem_percent >= 0,
         "IpoptOptions::mumps_mem_percent is " << mumps_mem_percent << " (expected >= 0)");
+    COLLO_CHECK_AT(where, (mumps_scaling >= -2 && mumps_scaling <= 8) || mumps_scaling == 77,
+                   "IpoptOptions::mumps_scaling is "
+                       << mumps_scaling << " (expected -2 .. 8, or 77 for MUMPS's choice)");
+    COLLO_CHECK_AT(
+        where, mumps_pivot_order >= 0 && mumps_pivot_order <= 7,
+        "IpoptOptions::mumps_pivot_order is " << mumps_pivot_order << " (expected 0 .. 7)");
     COLLO_CHECK_AT(where, !linear_solver.empty(),
                    "IpoptOptions::linear_solver is empty (expected a solver name, e.g. mumps)");
   }
