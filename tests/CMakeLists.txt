@@ -50,7 +50,8 @@ collo_add_test(NAME integrators SOURCES integrators/radau_iia.test.cpp)
 collo_add_test(NAME nlp SOURCES nlp/component.test.cpp nlp/ad_block_set.test.cpp
   nlp/sparse_nlp.test.cpp)
 collo_add_test(NAME transcription SOURCES transcription/derivatives.test.cpp
-  transcription/bad_input.test.cpp transcription/differential.test.cpp)
+  transcription/bad_input.test.cpp transcription/differential.test.cpp
+  transcription/forward_dynamics.test.cpp)
 collo_add_test(NAME contact SOURCES contact/complementarity.test.cpp)
 collo_add_test(NAME trajectory SOURCES trajectory/stitch.test.cpp trajectory/resample.test.cpp
   trajectory/multistart.test.cpp)

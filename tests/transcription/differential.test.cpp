@@ -1,7 +1,7 @@
 // SPDX-License-Identifier: MIT
 // The differential formulation (transcription/formulation.hpp): its NLP's derivatives against
-// finite differences, its sizes, its defects against f evaluated by hand, and the refusals (rate
-// handles, second-order policies).
+// finite differences, its sizes, its defects against f evaluated by hand, and the refusal of rate
+// handles. Second-order policies' differential form: forward_dynamics.test.cpp.
 
 #include <catch2/catch.hpp>
 
@@ -120,15 +120,4 @@ TEST_CASE("rate handles are refused in the differential form, and name the lifte
   // States and controls are variables in both.
   CHECK_NOTHROW(problem.bound(collo::var::u(0), -1.0, 1.0));
   CHECK(problem.variable(collo::var::u(0), 3) != problem.variable(collo::var::x(3), 3));
-}
-
-TEST_CASE("a second-order policy refuses the differential form",
-          "[transcription][differential][bad_input]") {
-  CHECK_THROWS_MATCHES(collo::OptimalControlProblem<collo_test::DoubleIntegrator2>(
-                           collo_test::DoubleIntegrator2{}, collo::RadauIIA<2>{},
-                           collo::Mesh::fixed(4, 1.0), collo::Formulation::differential),
-                       collo::Error, collo_test::MessageContains("needs a first-order policy"));
-  CHECK_NOTHROW(collo::OptimalControlProblem<collo_test::DoubleIntegrator2>(
-      collo_test::DoubleIntegrator2{}, collo::RadauIIA<2>{}, collo::Mesh::fixed(4, 1.0),
-      collo::Formulation::lifted));
 }

@@ -50,6 +50,7 @@
 #include "collo/transcription/differential_defects.hpp"
 #include "collo/transcription/dynamics_rows.hpp"
 #include "collo/transcription/formulation.hpp"
+#include "collo/transcription/forward_dynamics_defects.hpp"
 #include "collo/transcription/layout.hpp"
 #include "collo/transcription/mesh.hpp"
 #include "collo/transcription/node_range.hpp"
@@ -91,7 +92,8 @@ class OptimalControlProblem {
   static constexpr int nx = Layout::nx;                           ///< states per point
   static constexpr int nu = Layout::nu;                           ///< controls
   /// entries of a collocation point's stage block (with the blocks), as PointLayout orders them;
-  /// the differential formulation holds nx fewer in the NLP vector (its xdot, computed from f)
+  /// the differential formulation holds nx fewer in the NLP vector (its xdot, computed from f),
+  /// or nq fewer for a second-order policy (its qdd, from the forward dynamics)
   static constexpr int nw = Layout::nw;
   static constexpr int nf = Layout::nf;  ///< forces (second-order policies)
   /// A point's values by part.
@@ -103,7 +105,7 @@ class OptimalControlProblem {
   static constexpr bool has_block = (std::is_same_v<B, Blocks> || ...);
 
   /// The problem on `mesh` with the given tableau, transcribed in `formulation`
-  /// (formulation.hpp; the differential one needs a first-order policy); every variable unbounded.
+  /// (formulation.hpp); every variable unbounded.
   OptimalControlProblem(Policy policy, ButcherTableau tableau, Mesh mesh,
                         Formulation formulation = default_formulation<Policy>,
                         std::source_location where = std::source_location::current())
@@ -111,12 +113,15 @@ class OptimalControlProblem {
         tableau_(std::move(tableau)),
         mesh_(std::move(mesh)),
         formulation_(formulation) {
-    COLLO_CHECK_AT(where, !Layout::second_order || formulation == Formulation::lifted,
-                   "the differential formulation needs a first-order policy (xdot = f(x, u)); a "
-                   "second-order policy's accelerations are variables of its residual, so it is "
-                   "always transcribed in Formulation::lifted");
+    COLLO_CHECK_AT(where,
+                   formulation == Formulation::lifted || formulation == Formulation::differential,
+                   "formulation " << static_cast<int>(formulation)
+                                  << " is not a collo::Formulation (expected lifted or "
+                                     "differential)");
     layout_.nx = nx;
-    layout_.derived_rates = formulation == Formulation::differential ? nx : 0;
+    // The leading entries of the stage block the differential form does not hold: xdot (nx) of
+    // a first-order policy, qdd (nq) of a second-order one.
+    layout_.derived_rates = formulation == Formulation::differential ? kDerivedRates : 0;
     layout_.nw = nw - layout_.derived_rates;
     layout_.stages = tableau_.stages;
     layout_.intervals = mesh_.intervals();
@@ -204,6 +209,10 @@ class OptimalControlProblem {
                            NodeRange nodes = NodeRange::all(),
                            std::source_location where = std::source_location::current()) {
     check_bounds(lower, upper, Layout::nq, "acceleration bounds", where);
+    COLLO_CHECK_AT(where, layout_.derived_rates == 0,
+                   "bound_accelerations: the differential formulation does not hold qdd as "
+                   "variables (it is the forward dynamics M(q)^-1 (-r(q, qd, 0, u, f))); to bound "
+                   "it, construct the problem with collo::Formulation::lifted");
     for_points(where, nodes, true, [&](int k) { set_block(layout_.stage(k, 0), lower, upper); });
   }
   /// Second-order policies: bounds on the force variables f.
@@ -214,7 +223,7 @@ class OptimalControlProblem {
                     std::source_location where = std::source_location::current()) {
     check_bounds(lower, upper, nf, "force bounds", where);
     for_points(where, nodes, true,
-               [&](int k) { set_block(layout_.stage(k, Layout::f_offset), lower, upper); });
+               [&](int k) { set_block(layout_.stage_entry(k, Layout::f_offset), lower, upper); });
   }
   /// Second-order policies: bounds on the auxiliary variables a.
   template <class L, class U>
@@ -225,7 +234,7 @@ class OptimalControlProblem {
                        std::source_location where = std::source_location::current()) {
     check_bounds(lower, upper, Layout::policy_na, "auxiliary bounds", where);
     for_points(where, nodes, true,
-               [&](int k) { set_block(layout_.stage(k, Layout::a_offset), lower, upper); });
+               [&](int k) { set_block(layout_.stage_entry(k, Layout::a_offset), lower, upper); });
   }
   /// Bounds on the states at the initial point.
   template <class L, class U>
@@ -687,7 +696,7 @@ class OptimalControlProblem {
   // A member template, so that an explicit instantiation of the class does not instantiate this
   // whole-point fallback (the width of every point variable) for a termwise policy.
   template <class P = Policy>
-  std::unique_ptr<nlp::Component> dynamics_component() const {
+  std::unique_ptr<nlp::Component> dynamics_component(const VariableLayout& layout) const {
     auto local = [policy = policy_](const auto& z, double, auto& out) {
       using T = detail::ScalarOf<decltype(z)>;
       Layout::template residual<T>(policy, z, out);
@@ -697,12 +706,23 @@ class OptimalControlProblem {
     using Set = nlp::AdBlockSet<W, Layout::nr, decltype(local)>;
     auto set = std::make_unique<Set>(local, Vector<double, Layout::nr>::Zero(),
                                      Vector<double, Layout::nr>::Zero());
-    for (int k = 1; k < layout_.points(); ++k) {
+    for (int k = 1; k < layout.points(); ++k) {
       nlp::BlockInputs<static_cast<int>(W)> in;
-      for (int e = 0; e < W; ++e) in.variable[e] = point_variable(k, e);
+      for (int e = 0; e < W; ++e)
+        in.variable[e] = e < nx ? layout.state(k, e) : layout.stage(k, e - nx);
       set->add(in);
     }
     return set;
+  }
+
+  // The dynamics rows of the lifted form at every collocation point of `layout` (which holds
+  // every stage entry): the policy's own (dynamics_rows.hpp) or AD of the whole residual. The
+  // differential form of a second-order policy differentiates its forward dynamics with them.
+  std::unique_ptr<nlp::Component> residual_rows(const VariableLayout& layout) const {
+    if constexpr (ProvidesDynamicsRows<Policy>)
+      return dynamics_rows(policy_, layout);
+    else
+      return dynamics_component(layout);
   }
 
   static std::array<int, nx + nw> all_point_variables() {
@@ -732,9 +752,17 @@ class OptimalControlProblem {
   }
 
   // position(v), for a v the NLP vector holds: var::rate(i) of a first-order policy in the
-  // differential formulation is f_i(x, u), not a variable.
+  // differential formulation is f_i(x, u), not a variable, and var::qdd(i) (or var::rate of a
+  // qd) of a second-order one is the forward dynamics.
   int stored_position(const Variable& v, const std::source_location& where) const {
     const int e = position(v, where);
+    if constexpr (Layout::second_order)
+      COLLO_CHECK_AT(where, e < nx || e - nx >= layout_.derived_rates,
+                     v.describe() << " is the acceleration qdd_" << e - nx
+                                  << ", which the differential formulation does not hold as a "
+                                     "variable (it is the forward dynamics M(q)^-1 (-r(q, qd, 0, "
+                                     "u, f))); to bound, fix or read it, construct the problem "
+                                     "with collo::Formulation::lifted");
     COLLO_CHECK_AT(where, e < nx || e - nx >= layout_.derived_rates,
                    v.describe() << " is the derivative of state " << e - nx
                                 << ", which the differential formulation does not hold as a "
@@ -890,6 +918,13 @@ class OptimalControlProblem {
                                   << " at the initial guess (unwritten, or not finite there)");
   }
 
+  static constexpr int kDerivedRates = [] {
+    if constexpr (Layout::second_order)
+      return Layout::nq;
+    else
+      return nx;
+  }();
+
   Policy policy_;
   ButcherTableau tableau_;
   Mesh mesh_;
@@ -923,6 +958,23 @@ nlp::SparseNlp OptimalControlProblem<Policy, Blocks...>::transcribe() const {
       add_components(nlp);
       return nlp;
     }
+  } else {
+    if (formulation_ == Formulation::differential) {
+      // z = (q, qd, u, f) at a collocation point: q and qd are its states. qdd's derivatives
+      // come from the lifted form's residual rows, on a layout of one point.
+      const VariableLayout one = detail::residual_point_layout(nx, nw);
+      detail::ResidualOracle residual(residual_rows(one), one, Layout::nq, nu, nf);
+      nlp.add(std::make_unique<detail::ForwardDynamicsDefects<Policy>>(
+                  policy_, layout_, tableau_, mesh_,
+                  [this](int point, int c) {
+                    return c < nx ? layout_.state(point, c)
+                                  : layout_.stage_entry(point, Layout::u_offset + c - nx);
+                  },
+                  std::move(residual)),
+              "collocation defects");
+      add_components(nlp);
+      return nlp;
+    }
   }
   nlp.add(std::make_unique<detail::CollocationDefects>(
               layout_, tableau_, mesh_,
@@ -932,10 +984,7 @@ nlp::SparseNlp OptimalControlProblem<Policy, Blocks...>::transcribe() const {
                                                       : layout_.stage(point, src.offset);
               }),
           "collocation defects");
-  if constexpr (ProvidesDynamicsRows<Policy>)
-    nlp.add(dynamics_rows(policy_, layout_), "dynamics");
-  else
-    nlp.add(dynamics_component(), "dynamics");
+  nlp.add(residual_rows(layout_), "dynamics");
   add_components(nlp);
   return nlp;
 }

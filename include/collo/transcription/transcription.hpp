@@ -18,6 +18,7 @@
 #include <utility>
 
 #include "collo/ad/vector.hpp"
+#include "collo/model/forward_dynamics.hpp"
 
 #include "collo/nlp/sparse_nlp.hpp"
 #include "collo/solution.hpp"
@@ -98,6 +99,20 @@ class Transcription {
           Vector<double, nx> xdot;
           policy_.dynamics(x, u, xdot);
           s.stage.row(k).head(nx) = xdot.transpose();
+        }
+    if constexpr (Layout::second_order)
+      if (layout_.derived_rates > 0)  // the differential formulation: qdd, the forward dynamics
+        for (int k = 0; k < P; ++k) {
+          constexpr int nq = Layout::nq;
+          const Eigen::RowVectorXd x = s.x.row(std::max(k, 1));
+          const Vector<double, nq> q = x.head(nq).transpose(), qd = x.tail(nq).transpose();
+          const Vector<double, Layout::nu> u =
+              s.stage.row(k).segment(Layout::u_offset, Layout::nu).transpose();
+          const Vector<double, Layout::nf> f =
+              s.stage.row(k).segment(Layout::f_offset, Layout::nf).transpose();
+          Vector<double, nq> qdd;
+          forward_dynamics<double>(policy_, q, qd, u, f, qdd);
+          s.stage.row(k).head(nq) = qdd.transpose();
         }
     s.u = s.stage.middleCols(Layout::u_offset, Layout::nu);
     s.position_of = [](const Variable& v) { return Problem::position(v); };
