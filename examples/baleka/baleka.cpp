@@ -6,6 +6,7 @@
 //   baleka low-drop     --integrator bwe --nodes 40
 //   baleka leg-rotation
 //   baleka gait         --speed 1.5 --schedule dissertation --out gait.csv
+//   baleka gait         --speed 1.5 --schedule dissertation --formulation differential
 //   baleka pipeline     --speed 1.5 --out out/          (the main job: search .. 1 kHz export)
 //   baleka accelerate | decelerate | stitch --speed 1.5 --out out/
 //   baleka topspeed
@@ -213,6 +214,7 @@ struct GaitCommand {
   int max_iter = 1000, print_level = 0;
   std::vector<std::string> ipopt, ipopt2;  ///< name=value
   bool legs_only_periodicity = false;
+  std::string formulation = "lifted";  ///< lifted or differential (every solve of the command)
   CLI::App* sub = nullptr;
 };
 
@@ -253,6 +255,12 @@ void add_gait(CLI::App& app, GaitCommand& g, Common& c) {
   sub->add_flag("--legs-only-periodicity", g.legs_only_periodicity,
                 "eq. 35 as written: only the legs' states periodic, not y_b and the body's "
                 "velocities (to compare with the dissertation)");
+  sub->add_option("--formulation", g.formulation,
+                  "how the dynamics enter the NLP: lifted (qdd variables with the residual rows, "
+                  "the dissertation's) or differential (the defects call the forward dynamics "
+                  "qdd = M(q)^-1 (-r(q, qd, 0, u, f)))")
+      ->check(CLI::IsMember({"lifted", "differential"}))
+      ->capture_default_str();
 }
 
 int run_gait(GaitCommand& g, const Common& c) {
@@ -270,6 +278,8 @@ int run_gait(GaitCommand& g, const Common& c) {
   const baleka::GaitOptions setup = baleka::gait_setup(gait.speed, gait.problem.nodes);
   if (g.sub->count("--duration") == 0) gait.problem.duration = setup.problem.duration;
   gait.min_body_height = setup.min_body_height;
+  gait.problem.formulation = g.formulation == "differential" ? collo::Formulation::differential
+                                                             : collo::Formulation::lifted;
   gait.periodic_body = !g.legs_only_periodicity;
   if (g.schedule == "dissertation") {
     // N first: the contact order is built for it (gait.check() below has the rest).

@@ -69,7 +69,7 @@ Problem make_problem(const Model& model, const ProblemOptions& o) {
   const collo::Mesh mesh =
       o.fixed_steps ? collo::Mesh::fixed(o.nodes, o.duration)
                     : collo::Mesh::variable(o.nodes, o.duration, o.h_min, o.h_max, o.h_guess);
-  Problem problem(Policy(model), o.tableau, mesh);
+  Problem problem(Policy(model), o.tableau, mesh, o.formulation);
   const Parameters& p = model.parameters();
   const Kinematics& k = model.kinematics();
 

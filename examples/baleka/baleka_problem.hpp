@@ -62,6 +62,10 @@ struct ProblemOptions {
   /// larger one in the relaxation homotopy's early steps (baleka_solve.hpp, Homotopy).
   double complementarity_bound = 1e-6;
   TouchdownLimits touchdown{};
+  /// lifted: qdd variables with the residual rows (the dissertation's); differential: the
+  /// forward dynamics qdd = M(q)^-1 (-r(q, qd, 0, u, f)) in the defects (docs/benchmarks.md,
+  /// issue 19).
+  collo::Formulation formulation = collo::Formulation::lifted;
 };
 
 /// The column of a stage variable (a control, force or slack) in a Solution's `stage`.

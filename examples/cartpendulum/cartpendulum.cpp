@@ -3,6 +3,7 @@
 // equations of motion collo generates from the bodies' poses, solved by direct collocation.
 //
 //   cartpendulum --links 2 --integrator radau3 --nodes 80 --solver ipopt --out chain.csv --json
+//   cartpendulum --links 3 --formulation differential   (forward dynamics; the default is lifted)
 //
 // Without --nodes the mesh is cartpendulum::recommended_intervals(n), not the common default 30.
 // The CSV columns are t, node, x, q1..qn, xd, q1d..qnd, u, qdd0..qddn.
@@ -25,9 +26,10 @@ std::vector<std::string> state_names(int links) {
 }
 
 template <int n>
-int run(const examples::CommonOptions& options, const cartpendulum::SwingUpTask& task) {
+int run(const examples::CommonOptions& options, const cartpendulum::SwingUpTask& task,
+        collo::Formulation formulation) {
   const collo::ButcherTableau tableau = collo::integrator_from_name(options.integrator);
-  const auto problem = cartpendulum::make_swing_up<n>(tableau, options.nodes, task);
+  const auto problem = cartpendulum::make_swing_up<n>(tableau, options.nodes, task, formulation);
   const collo::Solution solution = examples::solve_with(problem, options);
   examples::print_summary(solution, options);
   if (!solution.success()) {
@@ -55,6 +57,13 @@ int main(int argc, char** argv) {
                  "(faithful with radau3; see cartpendulum_model.hpp)")
       ->capture_default_str();
   examples::add_swing_up_options(app, task);
+  std::string formulation = "lifted";
+  app.add_option("--formulation", formulation,
+                 "how the dynamics enter the NLP: lifted (qdd variables with residual rows "
+                 "r(q, qd, qdd, u) = 0) or differential (the defects call the forward dynamics "
+                 "qdd = M(q)^-1 (-r(q, qd, 0, u)))")
+      ->check(CLI::IsMember({"differential", "lifted"}))
+      ->capture_default_str();
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -64,13 +73,15 @@ int main(int argc, char** argv) {
     examples::check_common_options(options);
     if (app.count("--nodes") == 0 && links >= 1 && links <= 3)
       options.nodes = cartpendulum::recommended_intervals(links);
+    const collo::Formulation form =
+        formulation == "lifted" ? collo::Formulation::lifted : collo::Formulation::differential;
     switch (links) {
       case 1:
-        return run<1>(options, task);
+        return run<1>(options, task, form);
       case 2:
-        return run<2>(options, task);
+        return run<2>(options, task, form);
       case 3:
-        return run<3>(options, task);
+        return run<3>(options, task, form);
       default:
         throw collo::Error("--links is " + std::to_string(links) + " (expected 1, 2 or 3)");
     }

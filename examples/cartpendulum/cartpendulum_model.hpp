@@ -114,12 +114,15 @@ Eigen::VectorXd upright(double x) {
 /// (n = 3, N = 30: 5.4 J of work for a 13.2 J gain; n = 2, N = 40: 5.75 J for 5.89 J).
 constexpr int recommended_intervals(int links) { return links == 1 ? 30 : links == 2 ? 80 : 60; }
 
-/// The swing-up of n rods as an optimal control problem on a fixed mesh of N intervals.
+/// The swing-up of n rods as an optimal control problem on a fixed mesh of N intervals, in the
+/// lifted formulation (qdd variables and residual rows) or the differential one (forward dynamics).
 template <int n>
 Problem<n> make_swing_up(const collo::ButcherTableau& tableau, int intervals,
-                         const SwingUpTask& task = {}) {
+                         const SwingUpTask& task = {},
+                         collo::Formulation formulation = collo::default_formulation<System<n>>) {
   constexpr int nx = 2 * (1 + n);
-  Problem<n> problem(System<n>{}, tableau, collo::Mesh::fixed(intervals, task.duration));
+  Problem<n> problem(System<n>{}, tableau, collo::Mesh::fixed(intervals, task.duration),
+                     formulation);
   const double inf = std::numeric_limits<double>::infinity();
   Eigen::VectorXd lower = Eigen::VectorXd::Constant(nx, -inf);
   Eigen::VectorXd upper = Eigen::VectorXd::Constant(nx, inf);

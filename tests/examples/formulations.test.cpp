@@ -2,11 +2,13 @@
 // The lifted and differential formulations (transcription/formulation.hpp) reach the same
 // optimum: the cart-pole swing-up of Kelly (2017) for backward Euler, Radau IIA 2 and 3, and the
 // minimum-time double integrator (tutorial step 2) with its free final time; a solution of one
-// form warm-starts the other.
+// form warm-starts the other. For second-order policies the differential form is the forward
+// dynamics: the cart-pendulum swing-up with one and two rods.
 
 #include <catch2/catch.hpp>
 #include <collo/solvers/ipopt.hpp>
 
+#include "../../examples/cartpendulum/cartpendulum_model.hpp"
 #include "../../examples/cartpole/cartpole_model.hpp"
 #include "../support/test_policies.hpp"
 
@@ -84,4 +86,54 @@ TEST_CASE("minimum-time double integrator in the differential form: T* = 2",
   const int mid = static_cast<int>(s.t.size()) / 2;
   CHECK(u[mid / 2] == Approx(1.0).margin(1e-6));
   CHECK(u[mid + mid / 2] == Approx(-1.0).margin(1e-6));
+}
+
+namespace {
+
+template <int n>
+collo::Solution solve_chain(collo::Formulation formulation,
+                            const collo::Solution* guess = nullptr) {
+  auto problem = cartpendulum::make_swing_up<n>(
+      collo::radau_iia(3), cartpendulum::recommended_intervals(n), {}, formulation);
+  if (guess) problem.set_guess(*guess);
+  return collo::solve(problem, collo::IpoptOptions{});
+}
+
+// The forward-dynamics solution against the lifted one: the same optimum, to Ipopt's tolerance.
+template <int n>
+void check_same_optimum(const collo::Solution& lifted, const collo::Solution& forward) {
+  constexpr int nq = n + 1;
+  REQUIRE(lifted.success());
+  REQUIRE(forward.success());
+  CHECK(forward.constraint_violation < 1e-6);
+  // nq fewer variables (qdd) and rows (the residual) per collocation point.
+  const int points = lifted.intervals * lifted.stages;
+  CHECK(lifted.variables - forward.variables == nq * points);
+  CHECK(lifted.constraints - forward.constraints == nq * points);
+  CHECK(forward.objective == Approx(lifted.objective).epsilon(1e-6));
+  REQUIRE(forward.x.rows() == lifted.x.rows());
+  CHECK((forward.x - lifted.x).cwiseAbs().maxCoeff() < 1e-4);
+  CHECK((forward.u - lifted.u).cwiseAbs().maxCoeff() < 1e-3);
+  // Solution::qdd() is the forward dynamics in the differential form: the lifted form's qdd.
+  CHECK((forward.qdd() - lifted.qdd()).cwiseAbs().maxCoeff() < 1e-3);
+  CHECK(forward.qdd().cwiseAbs().maxCoeff() > 1.0);
+}
+
+}  // namespace
+
+TEST_CASE("cart-pendulum: lifted (inverse) and forward dynamics reach the same optimum",
+          "[examples][differential][forward_dynamics]") {
+  SECTION("one rod, both from the linear guess") {
+    check_same_optimum<1>(solve_chain<1>(collo::Formulation::lifted),
+                          solve_chain<1>(collo::Formulation::differential));
+  }
+  SECTION("two rods, the forward form warm-started from the lifted optimum") {
+    // From the linear guess the two forms end in different local optima of the two-rod swing-up
+    // (docs/benchmarks.md, issue 19); started at the lifted one, the forward form stays there.
+    const collo::Solution lifted = solve_chain<2>(collo::Formulation::lifted);
+    REQUIRE(lifted.success());
+    const collo::Solution forward = solve_chain<2>(collo::Formulation::differential, &lifted);
+    check_same_optimum<2>(lifted, forward);
+    CHECK(forward.iterations < lifted.iterations);
+  }
 }
