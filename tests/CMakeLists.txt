@@ -200,6 +200,8 @@ if(TARGET baleka)
     COMMAND ${bk} gait --nodes 8 --transition-nodes 6)
   collo_add_cli_test(NAME baleka-gait-negative-transition-nodes EXIT 2
     MATCH "--transition-nodes is -1" COMMAND ${bk} gait --transition-nodes -1)
+  collo_add_cli_test(NAME baleka-gait-unknown-formulation EXIT 2 MATCH "--formulation"
+    COMMAND ${bk} gait --formulation forward)
   collo_add_cli_test(NAME baleka-gait-knee-max EXIT 2
     MATCH "--knee-max is 200 deg \\(expected above the knee minimum 10 deg and at most 180"
     COMMAND ${bk} gait --knee-max 200)
@@ -407,6 +409,10 @@ if(TARGET cartpendulum)
     COMMAND ${cpn} --links 2 --integrator radau3 --nodes 20 --json)
   collo_add_cli_test(NAME cartpendulum-bad-links EXIT 2 MATCH "--links is 4 .expected 1, 2 or 3."
     COMMAND ${cpn} --links 4)
+  collo_add_cli_test(NAME cartpendulum-unknown-formulation EXIT 2 MATCH "--formulation"
+    COMMAND ${cpn} --formulation forward)
+  collo_add_cli_test(NAME cartpendulum-forward-dynamics-solves EXIT 0
+    MATCH "\"status\":\"Solve_Succeeded\"" COMMAND ${cpn} --links 1 --formulation differential --json)
   collo_add_cli_test(NAME cartpendulum-negative-duration EXIT 2
     MATCH "--duration.*is -1 \\(expected a finite number > 0\\)" COMMAND ${cpn} --duration -1)
 endif()

@@ -14,16 +14,18 @@
 //                 u, f)) (forward_dynamics_defects.hpp; M and the bias from nq + 1 evaluations of
 //                 the residual, solved by Cholesky).
 //
-// Both have the same optimum. For a first-order policy the differential form has nx fewer
-// variables and rows per collocation point and, on the cart-pole swing-up, needs fewer Ipopt
-// iterations and less time (docs/architecture.md, "Two transcriptions"), so it is its default.
-// For a second-order policy the lifted form stays the default: its rows are sparse and cheap
-// (each term differentiated with its own width), while the forward dynamics couple every input of
-// a stage point through M^{-1} (docs/benchmarks.md, issue 19, for the measurements). In the
-// differential form the derivative's handles name no variable: var::rate(i) of a first-order
-// policy, var::qdd(i) (and var::rate of a qd) of a second-order one; bounds, constraints and costs
-// on them are refused (use the lifted form), and Solution::stage reports them as f(x, u) or the
-// forward dynamics.
+// Both have the same optima (the NLPs are equivalent), though from one guess Ipopt can end in
+// different local ones. For a first-order policy the differential form has nx fewer variables and
+// rows per collocation point and, on the cart-pole swing-up, needs fewer Ipopt iterations and less
+// time (docs/architecture.md, "Two transcriptions"), so it is its default. For a second-order
+// policy the lifted form stays the default: the forward dynamics couple every input of a stage
+// point through M^{-1} (2.5 times the Jacobian nonzeros on Baleka) and, from a poor guess,
+// converge less reliably (the two-rod cart-pendulum fails from the linear guess); on the Baleka
+// gaits they took fewer iterations at two of three speeds (docs/benchmarks.md, issue 19, item 5).
+// In the differential form the derivative's handles name no variable: var::rate(i) of a
+// first-order policy, var::qdd(i) (and var::rate of a qd) of a second-order one; bounds,
+// constraints and costs on them are refused (use the lifted form), and Solution::stage reports
+// them as f(x, u) or the forward dynamics.
 
 #include "collo/model/policy.hpp"
 
