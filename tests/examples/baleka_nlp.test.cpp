@@ -2,7 +2,8 @@
 // The whole Baleka II NLP against central finite differences: the constraint Jacobian, the cost
 // gradient and the Hessian of the Lagrangian (random multipliers), with their sparsity patterns,
 // at random points near the guess of two small half-gait problems (scheduled contact with the
-// touchdown limits, and the complementarity of eqs. 23-26).
+// touchdown limits, and the complementarity of eqs. 23-26), and of both in the forward-dynamics
+// form (Formulation::differential).
 //
 // The problems are built as tests/examples/baleka_locomotion.test.cpp builds them
 // (GaitOptions, use_dissertation_order, make_gait); nothing else of the example is used.
@@ -152,8 +153,11 @@ class Checker {
   std::vector<long> in_jacobian_, in_hessian_;
 };
 
-/// Checks the NLP at three random points near its guess.
-void check_against_differences(collo::nlp::SparseNlp nlp) {
+/// Checks the NLP at three random points near its guess; the tolerances bound the Jacobian's
+/// disagreement, and the Hessian's with the finite-difference Hessian's own asymmetry (the
+/// patterns are checked exactly).
+void check_against_differences(collo::nlp::SparseNlp nlp, double jacobian_tolerance = 1e-7,
+                               double hessian_tolerance = 1e-6) {
   Checker checker(nlp);
   INFO(checker.variables() << " variables, " << checker.constraints() << " constraints");
   for (unsigned seed : {1u, 2u, 3u}) {
@@ -169,11 +173,11 @@ void check_against_differences(collo::nlp::SparseNlp nlp) {
     // (Jacobian) and 2e-7 (Hessian) at these points, and are exactly 0 outside the patterns; an
     // entry wrong by 0.1 %, or one missing from a pattern, is off by far more.
     CHECK(d.gradient < 1e-7);
-    CHECK(d.jacobian < 1e-7);
-    CHECK(d.hessian < 1e-6);
+    CHECK(d.jacobian < jacobian_tolerance);
+    CHECK(d.hessian < hessian_tolerance);
     CHECK(d.off_jacobian < 1e-8);
     CHECK(d.off_hessian < 1e-8);
-    CHECK(d.symmetry < 1e-6);
+    CHECK(d.symmetry < hessian_tolerance);
     CHECK(d.gradient_norm > 0);
     CHECK(d.jacobian_norm > 0);
     CHECK(d.hessian_norm > 0);
@@ -208,4 +212,28 @@ TEST_CASE("Baleka NLP with complementarity contact matches finite differences",
   const baleka::Model model = baleka::detail::gait_model(o);
   const baleka::Problem problem = baleka::make_gait(model, o, baleka::Cost::penalty);
   check_against_differences(problem.transcribe());
+}
+
+TEST_CASE("Baleka NLP in the forward-dynamics form matches finite differences",
+          "[baleka][derivatives][forward_dynamics]") {
+  // Formulation::differential: no qdd variables or residual rows; the qd defects call
+  // qdd = M(q)^-1 (-r(q, qd, 0, u, f)), differentiated through the residual rows
+  // (transcription/forward_dynamics_defects.hpp). Both contact models, and nothing outside the
+  // patterns SparsityJet found.
+  const bool scheduled = GENERATE(true, false);
+  CAPTURE(scheduled);
+  baleka::GaitOptions o = small_gait();
+  if (scheduled) baleka::use_dissertation_order(o, baleka::SpeedClass::run);
+  o.problem.formulation = collo::Formulation::differential;
+  const baleka::Model model = baleka::detail::gait_model(o);
+  const baleka::Problem problem = baleka::make_gait(
+      model, o, scheduled ? baleka::Cost::penalty_and_torque : baleka::Cost::penalty);
+  REQUIRE(problem.formulation() == collo::Formulation::differential);
+  // qdd is stiff here: at these points it reaches 1e5-1e6 (M's eigenvalues span 0.008-8.9) and
+  // its derivatives 1e6, so central differences of the defects disagree with the exact Jacobian
+  // and Hessian by up to 6e-4 (2026-12-16), and the finite-difference Hessian is as asymmetric
+  // as it is far from the exact one: the differences' error, not the derivatives'. (Against
+  // HessianJet through forward_dynamics, exact on one Baleka point, they agree to 1e-8.) An entry
+  // wrong by 1 % still fails, and the patterns are checked as strictly as the lifted form's.
+  check_against_differences(problem.transcribe(), 3e-3, 3e-3);
 }
