@@ -33,6 +33,7 @@
 #include "collo/error.hpp"
 #include "collo/integrators/integrator.hpp"
 #include "collo/integrators/radau_iia.hpp"
+#include "collo/model/forward_dynamics.hpp"
 #include "collo/model/policy.hpp"
 #include "collo/multistart.hpp"
 #include "collo/solution.hpp"
