@@ -50,6 +50,10 @@ excluded=(
   # and stitch code runs under ASan in "acceleration and deceleration stitch with the gait"
   # (1.5 m/s, 158 s), and its 4.0 m/s gait in "4.0 m/s half gait runs".
   '^baleka_tests:Baleka 4\.0 m/s: acceleration with two strides'
+  # Forward dynamics' finite differences over a whole Baleka NLP: 11 s in Release, over 5 minutes
+  # under ASan. The same component's derivatives run sanitized in transcription's
+  # forward_dynamics tests (a two-link arm and the two-rod chain, every mesh kind).
+  '^baleka_tests:Baleka NLP in the forward-dynamics form matches finite differences$'
   # Whole pipelines run 15 and 3 times (the kill and determinism tests): their solves run under
   # ASan in baleka_tests and the cli: tests; what these add is process and file handling.
   '^reliability:'
