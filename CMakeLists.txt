@@ -16,6 +16,8 @@ option(COLLO_BUILD_FUZZERS "Build the libFuzzer targets in fuzz/ (needs clang)" 
 # Sanitizers for collo's own tests, examples, benchmarks and fuzzers (docs/reliability.md, "Sanitizers and valgrind"),
 # e.g. -DCOLLO_SANITIZE=address,undefined; never put on consumers.
 set(COLLO_SANITIZE "" CACHE STRING "Sanitizers for collo's own targets, e.g. address,undefined")
+# Checks to leave out of those groups, e.g. alignment,null (scripts/sanitize.sh says why).
+set(COLLO_NO_SANITIZE "" CACHE STRING "Checks left out of COLLO_SANITIZE, e.g. alignment,null")
 
 if(PROJECT_IS_TOP_LEVEL AND NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
   set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
@@ -111,12 +113,16 @@ install(FILES
 if(COLLO_SANITIZE)
   set(COLLO_SANITIZE_FLAGS -fsanitize=${COLLO_SANITIZE} -fno-sanitize-recover=all
                            -fno-omit-frame-pointer)
+  if(COLLO_NO_SANITIZE)
+    list(APPEND COLLO_SANITIZE_FLAGS -fno-sanitize=${COLLO_NO_SANITIZE})
+  endif()
   add_compile_options(${COLLO_SANITIZE_FLAGS})
   add_link_options(${COLLO_SANITIZE_FLAGS})
-  message(STATUS "collo: sanitizers ${COLLO_SANITIZE} on collo's own targets")
+  message(STATUS "collo: sanitizers ${COLLO_SANITIZE} (without: ${COLLO_NO_SANITIZE}) on collo's own targets")
 endif()
 # Examples first: the tests drive the example programs. The tests and benchmarks also link the
-# Baleka example's compiled problem (examples/baleka), so that directory comes with either.
+# examples' compiled problems (cartpole_problem, cartpendulum_problem, baleka_problem), so those
+# directories come with either.
 # Testing is enabled first: the tutorial's programs (examples/tutorial) register their own tests.
 if(COLLO_BUILD_TESTS)
   enable_testing()
@@ -124,6 +130,8 @@ endif()
 if(COLLO_BUILD_EXAMPLES)
   add_subdirectory(examples)
 elseif(COLLO_BUILD_TESTS OR COLLO_BUILD_BENCHMARKS)
+  add_subdirectory(examples/cartpole)
+  add_subdirectory(examples/cartpendulum)
   add_subdirectory(examples/baleka)
 endif()
 if(COLLO_BUILD_TESTS)

@@ -24,11 +24,13 @@ function(collo_add_benchmark)
 endfunction()
 
 # Evaluation cost of the cart-pole and cart-pendulum NLPs.
-collo_add_benchmark(NAME bench_eval SOURCES eval.bench.cpp)
+collo_add_benchmark(NAME bench_eval SOURCES eval.bench.cpp
+  LIBRARIES cartpole_problem cartpendulum_problem)
 if(TARGET collo::ipopt)
   # Whole solves of the cart models (Ipopt exact / L-BFGS, NLopt SLSQP where practical).
   collo_add_benchmark(NAME bench_solve SOURCES solve.bench.cpp
-    LIBRARIES collo::ipopt $<TARGET_NAME_IF_EXISTS:collo::nlopt>)
+    LIBRARIES cartpole_problem cartpendulum_problem collo::ipopt
+      $<TARGET_NAME_IF_EXISTS:collo::nlopt>)
   # Baleka II: gait NLP evaluation and gait solves.
   collo_add_benchmark(NAME bench_baleka SOURCES baleka.bench.cpp
     LIBRARIES baleka_problem collo::ipopt)

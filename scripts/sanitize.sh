@@ -23,10 +23,15 @@ skipped_executables="mechanics;examples"
 
 # -O1: ASan's own advice, and a shorter build than -O2; -g1 (line tables) for the reports' stack
 # traces. No NDEBUG: Eigen's index asserts stay on. No benchmarks: their smoke run is in the
-# Release pass.
-echo "+ cmake -S . -B ${build_dir} -DCOLLO_SANITIZE=address,undefined (-O1 -g1, no benchmarks)"
+# Release pass. UBSan without its null and alignment checks: they instrument every reference
+# binding and member access of the dual-number code and double the compile (cartpole.cpp: 76 s
+# with them, 38 s without, 36 s under ASan alone); a load through a null pointer still stops the
+# run as ASan's SEGV report, and Eigen's own asserts check its fixed-size types' alignment.
+# docs/reliability.md, "The sanitizer build".
+echo "+ cmake -S . -B ${build_dir} -DCOLLO_SANITIZE=address,undefined -DCOLLO_NO_SANITIZE=alignment,null (-O1 -g1, no benchmarks)"
 cmake -S . -B "${build_dir}" -DCMAKE_BUILD_TYPE=RelWithDebInfo \
   "-DCMAKE_CXX_FLAGS_RELWITHDEBINFO=-O1 -g1" -DCOLLO_SANITIZE=address,undefined \
+  -DCOLLO_NO_SANITIZE=alignment,null \
   -DCOLLO_BUILD_TESTS=ON -DCOLLO_BUILD_EXAMPLES=ON -DCOLLO_BUILD_BENCHMARKS=OFF \
   "-DCOLLO_SKIP_TEST_EXECUTABLES=${skipped_executables}" -DCOLLO_BUILD_TUTORIAL=OFF >/dev/null
 echo "+ cmake --build ${build_dir} -j${jobs}"

@@ -51,7 +51,8 @@ collo_add_test(NAME nlp SOURCES nlp/component.test.cpp nlp/ad_block_set.test.cpp
   nlp/sparse_nlp.test.cpp)
 collo_add_test(NAME transcription SOURCES transcription/derivatives.test.cpp
   transcription/bad_input.test.cpp transcription/differential.test.cpp
-  transcription/forward_dynamics.test.cpp)
+  transcription/forward_dynamics.test.cpp
+  LIBRARIES cartpole_problem cartpendulum_problem)
 collo_add_test(NAME contact SOURCES contact/complementarity.test.cpp)
 collo_add_test(NAME trajectory SOURCES trajectory/stitch.test.cpp trajectory/resample.test.cpp
   trajectory/multistart.test.cpp)
@@ -71,12 +72,13 @@ if(TARGET collo::ipopt)
     LIBRARIES collo::ipopt)
   collo_add_test(NAME examples SOURCES examples/cartpole.test.cpp examples/cartpendulum.test.cpp
     examples/formulations.test.cpp
-    LIBRARIES collo::ipopt $<TARGET_NAME_IF_EXISTS:collo::nlopt>)
+    LIBRARIES cartpole_problem cartpendulum_problem collo::ipopt
+      $<TARGET_NAME_IF_EXISTS:collo::nlopt>)
 endif()
 # The mechanics tests that solve (lagrangian_system) need Ipopt; the derivative and thread tests
 # are pure collo.
 set(mechanics_sources mechanics/structured_dynamics.test.cpp mechanics/threads.test.cpp)
-set(mechanics_libraries "")
+set(mechanics_libraries cartpendulum_problem)
 if(TARGET collo::ipopt)
   list(APPEND mechanics_sources mechanics/lagrangian_system.test.cpp)
   list(APPEND mechanics_libraries collo::ipopt)

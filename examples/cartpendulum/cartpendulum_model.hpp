@@ -140,3 +140,11 @@ Problem<n> make_swing_up(const collo::ButcherTableau& tableau, int intervals,
 }
 
 }  // namespace cartpendulum
+
+// The problem types are instantiated once, in cartpendulum_instantiation_<n>.cpp (library
+// cartpendulum_problem): every other translation unit that includes this header (the program,
+// its tests, the benchmarks) skips the chain's derivatives, 20-90 s of compile time each
+// (docs/benchmarks.md, "Build and test time").
+extern template class collo::OptimalControlProblem<cartpendulum::System<1>>;
+extern template class collo::OptimalControlProblem<cartpendulum::System<2>>;
+extern template class collo::OptimalControlProblem<cartpendulum::System<3>>;
