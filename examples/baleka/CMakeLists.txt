@@ -9,8 +9,10 @@ target_compile_options(baleka_problem PRIVATE ${COLLO_WARNING_FLAGS})
 # These two files hold every derivative evaluation of the model, and GCC's inliner stops at its
 # unit-growth limit there, leaving the dual numbers' small operators as calls. Raising the limits
 # made the Jacobian about 1.6 and the Hessian about 1.25 times faster for about 8 s more compile time per file
-# (docs/benchmarks.md, "NLP evaluation cost").
-if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
+# (docs/benchmarks.md, "NLP evaluation cost"). Not in a sanitizer build, where they buy no
+# speed worth having and cost compile time (baleka_instantiation.cpp under ASan + UBSan at -O1:
+# 186 s with them, 137 s without).
+if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU" AND NOT COLLO_SANITIZE)
   target_compile_options(baleka_problem PRIVATE --param=inline-unit-growth=1000
                                                 --param=large-function-growth=1000)
 endif()
