@@ -31,11 +31,13 @@ struct GaitOptions {
   /// end near t[N] = 0.5-0.55 TT, but a guess at h = 0.55 made the 0.5 m/s walk infeasible for
   /// Ipopt where h = 1 solves it (92 iterations; 1.5 m/s: 76 at 0.55, 83 at 1).
   ProblemOptions problem{.duration = 0.7};
-  double speed = 1.5;              ///< desired average body speed X_bDes [m/s] (eq. 34)
-  double knee_max_deg = 160.0;     ///< maximum knee angle [deg] (table 4, algorithms 1-3)
-  double min_body_height = 0.25;   ///< Y_b lower bound [m] (algorithms 2-3)
-  double start_foot_x = 0.05;      ///< PF_x of both feet at n = 1 is at most this [m]
-  double flight_clearance = 0.03;  ///< PF_y at n = 1 of a foot scheduled in flight there [m]
+  double speed = 1.5;             ///< desired average body speed X_bDes [m/s] (eq. 34)
+  double knee_max_deg = 160.0;    ///< maximum knee angle [deg] (table 4, algorithms 1-3)
+  double min_body_height = 0.25;  ///< Y_b lower bound [m] (algorithms 2-3)
+  double start_foot_x = 0.05;     ///< PF_x of both feet at n = 1 is at most this [m]
+  /// PF_y at n = 1 of a foot scheduled in flight there [m] (0 for a searched order:
+  /// with_searched_order).
+  double flight_clearance = 0.03;
   int transition_nodes = kDissertationTransitionNodes;  ///< i = 1..this in eq. 36
   /// Also hold y_b and the body's velocities periodic. Eq. 35 as written pairs only the legs'
   /// states, but a half gait that ends lower or slower than it began does not repeat; off only

@@ -182,6 +182,23 @@ inline collo::contact::Schedule without_flicker(collo::contact::Schedule s) {
   return s;
 }
 
+/// The order with each foot's contact at n = 1 made to continue the other foot's at N: the
+/// leg-swap periodicity (eq. 35) makes foot A's state at n = 1 foot B's at N and the reverse, so
+/// a foot in stance at N is the other foot in stance at n = 1. An order read off a BWE solution
+/// can miss that node (the foot lands a hair above 1 mm, with no force), and the Radau-2 gait of
+/// "A .####..., B ...#####" must then hold foot A above the ground at n = 1 while foot B, with
+/// the same angles, stands on it at N. Only stances are added: a foot in flight at N leaves the
+/// other's first node as it is.
+inline void make_leg_swap_consistent(collo::contact::Schedule& a, collo::contact::Schedule& b) {
+  COLLO_CHECK(a.size() == b.size() && a.size() >= 2, "contact orders of "
+                                                         << a.size() - 1 << " and " << b.size() - 1
+                                                         << " nodes (expected the same N >= 1)");
+  const std::size_t N = a.size() - 1;
+  const bool a_last = a[N], b_last = b[N];
+  if (b_last) a[1] = true;
+  if (a_last) b[1] = true;
+}
+
 /// "AAAA....BB" style: one character per node, '#' in contact, '.' in flight.
 inline std::string schedule_string(const collo::contact::Schedule& s) {
   std::string out;

@@ -42,14 +42,34 @@ inline Candidate run_candidate(std::string label, const GaitOptions& o,
   return candidate_of(std::move(label), o, solve_gait(o, ipopt, guess));
 }
 
+/// The Radau-2 gait `radau` with a contact order found by a search: the order (read off a
+/// solution on another mesh) on the gait's N without one-node flickers and consistent with the
+/// leg swap (make_leg_swap_consistent), and at n = 1 the conditions the order was found under,
+/// the BWE stage's (5.3.1: x_b, the flight feet's deflections zero, PF_x <= 0.05 m), without the
+/// generic rule's 3 cm clearance of a foot in flight there. That clearance is algorithm 2's for
+/// its swing foot in mid-stride; a searched order's foot in flight at n = 1 has often just
+/// lifted off or is about to land, and asking it to be 3 cm high left 18 of 25 searched orders
+/// at 1.5 m/s at Ipopt's iteration limit or infeasible (docs/baleka.md, "The contact-order
+/// search").
+inline GaitOptions with_searched_order(GaitOptions radau, const collo::contact::Schedule& a,
+                                       const collo::contact::Schedule& b) {
+  collo::contact::Schedule sa = without_flicker(transfer_schedule(a, radau.problem.nodes));
+  collo::contact::Schedule sb = without_flicker(transfer_schedule(b, radau.problem.nodes));
+  make_leg_swap_consistent(sa, sb);
+  radau.problem.schedule_a = std::move(sa);
+  radau.problem.schedule_b = std::move(sb);
+  radau.start.reset();
+  radau.clearances.clear();
+  radau.flight_clearance = 0.0;
+  return radau;
+}
+
 /// The Radau-2 gait of a search setup with the contact order its BWE stage found.
 inline GaitOptions transferred(const GaitOptions& o, GaitOptions radau,
                                const collo::Solution& search) {
   const Model model = detail::gait_model(o);
-  radau.problem.schedule_a =
-      without_flicker(transfer_schedule(contact_of(model, search, 0), radau.problem.nodes));
-  radau.problem.schedule_b =
-      without_flicker(transfer_schedule(contact_of(model, search, 1), radau.problem.nodes));
+  radau = with_searched_order(std::move(radau), contact_of(model, search, 0),
+                              contact_of(model, search, 1));
   radau.isolated = o.isolated;
   return radau;
 }

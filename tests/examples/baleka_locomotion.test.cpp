@@ -59,6 +59,13 @@ void check_gait(const baleka::GaitOptions& o, const collo::Solution& s) {
   }
 }
 
+// A contact order from fig. 28's strings: '#' in contact, '.' in flight, one per node 1..N.
+collo::contact::Schedule parse_order(const std::string& text) {
+  collo::contact::Schedule s(text.size() + 1, false);
+  for (std::size_t n = 0; n < text.size(); ++n) s[n + 1] = text[n] == '#';
+  return s;
+}
+
 }  // namespace
 
 TEST_CASE("Baleka 1.5 m/s half gait runs: flight phase, eq. 34-35, motor and knee limits",
@@ -253,10 +260,17 @@ TEST_CASE("Baleka contact-order search: complementarity finds an order, Radau-2 
   // The Radau-2 gait used the order read off the BWE solution's contact forces.
   const Model model = baleka::detail::gait_model(bwe);
   REQUIRE(c.options.problem.schedule_a.has_value());
-  CHECK(*c.options.problem.schedule_a == baleka::without_flicker(baleka::transfer_schedule(
-                                             baleka::contact_of(model, c.result.penalty, 0), 20)));
-  CHECK(*c.options.problem.schedule_b == baleka::without_flicker(baleka::transfer_schedule(
-                                             baleka::contact_of(model, c.result.penalty, 1), 20)));
+  collo::contact::Schedule read_a = baleka::without_flicker(
+      baleka::transfer_schedule(baleka::contact_of(model, c.result.penalty, 0), 20));
+  collo::contact::Schedule read_b = baleka::without_flicker(
+      baleka::transfer_schedule(baleka::contact_of(model, c.result.penalty, 1), 20));
+  // Each foot's first node continues the other's last (the leg swap), nothing else changes.
+  const bool a_last = read_a[20], b_last = read_b[20];
+  read_a[1] = read_a[1] || b_last;
+  read_b[1] = read_b[1] || a_last;
+  CHECK(*c.options.problem.schedule_a == read_a);
+  CHECK(*c.options.problem.schedule_b == read_b);
+  CHECK(c.options.flight_clearance == 0.0);
   CHECK(c.options.problem.nodes == 20);
   CHECK(c.options.problem.tableau.name == "radau2");
   // The Radau-2 gait ran with that order. On this small mesh it ends Infeasible_Problem_Detected
@@ -355,17 +369,45 @@ TEST_CASE("Baleka seeded search guesses: the stances move, the guess stays consi
 
 TEST_CASE("Baleka contact orders lose one-node flickers, not stances",
           "[baleka][locomotion][search]") {
-  const auto parse = [](const std::string& text) {
-    collo::contact::Schedule s(text.size() + 1, false);
-    for (std::size_t n = 0; n < text.size(); ++n) s[n + 1] = text[n] == '#';
-    return s;
-  };
   // A flight node inside a stance and a stance node inside a flight take their neighbours'.
-  CHECK(baleka::schedule_string(baleka::without_flicker(parse("#.####...#..##"))) ==
+  CHECK(baleka::schedule_string(baleka::without_flicker(parse_order("#.####...#..##"))) ==
         "######......##");
   // Runs of two nodes stay, and so do the first and last nodes (the half gait's ends).
-  CHECK(baleka::schedule_string(baleka::without_flicker(parse(".##..##..#"))) == ".##..##..#");
-  CHECK(baleka::schedule_string(baleka::without_flicker(parse("#......#"))) == "#......#");
+  CHECK(baleka::schedule_string(baleka::without_flicker(parse_order(".##..##..#"))) ==
+        ".##..##..#");
+  CHECK(baleka::schedule_string(baleka::without_flicker(parse_order("#......#"))) == "#......#");
+}
+
+TEST_CASE("Baleka searched contact orders continue across the leg swap",
+          "[baleka][locomotion][search]") {
+  const auto consistent = [&](const std::string& a, const std::string& b) {
+    collo::contact::Schedule sa = parse_order(a), sb = parse_order(b);
+    baleka::make_leg_swap_consistent(sa, sb);
+    return baleka::schedule_string(sa) + " " + baleka::schedule_string(sb);
+  };
+  // Foot B stands at N, so foot A (B's state at N, swapped) stands at n = 1.
+  CHECK(consistent(".####.....", "......####") == "#####..... ......####");
+  // And the reverse: foot A at N is foot B at n = 1.
+  CHECK(consistent("......####", ".####.....") == "......#### #####.....");
+  // Both ends in flight: a flight phase across the swap, left as it is. A stance at n = 1 with
+  // the other foot in flight at N (a touchdown at the swap) is kept too: only stances are added.
+  CHECK(consistent("...####...", "........#.") == "...####... ........#.");
+  CHECK(consistent("####......", ".....###..") == "####...... .....###..");
+  CHECK_THROWS_WITH(consistent("####", "###"), Catch::Contains("same N"));
+
+  // A searched order replaces algorithm 2's start: no 3 cm clearance of a foot in flight at
+  // n = 1, no algorithm's conditions, the order on the gait's mesh without flickers.
+  baleka::GaitOptions radau = baleka::gait_setup(1.5, 10);
+  baleka::use_dissertation_order(radau, baleka::SpeedClass::run);
+  REQUIRE(radau.start.has_value());
+  const baleka::GaitOptions searched = baleka::with_searched_order(
+      radau, parse_order("..########.........."), parse_order("#.........#.....####"));
+  CHECK(baleka::schedule_string(*searched.problem.schedule_a) == "#####.....");
+  CHECK(baleka::schedule_string(*searched.problem.schedule_b) == "#.......##");
+  CHECK(searched.flight_clearance == 0.0);
+  CHECK_FALSE(searched.start.has_value());
+  CHECK(searched.clearances.empty());
+  CHECK(searched.problem.nodes == 10);
 }
 
 TEST_CASE("Baleka best-solution categories rank and select", "[baleka][locomotion][select]") {
