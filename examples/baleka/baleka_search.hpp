@@ -48,9 +48,8 @@ inline Candidate run_candidate(std::string label, const GaitOptions& o,
 /// the BWE stage's (5.3.1: x_b, the flight feet's deflections zero, PF_x <= 0.05 m), without the
 /// generic rule's 3 cm clearance of a foot in flight there. That clearance is algorithm 2's for
 /// its swing foot in mid-stride; a searched order's foot in flight at n = 1 has often just
-/// lifted off or is about to land, and asking it to be 3 cm high left 18 of 25 searched orders
-/// at 1.5 m/s at Ipopt's iteration limit or infeasible (docs/baleka.md, "The contact-order
-/// search").
+/// lifted off or is about to land. With the two changes, 45 of 47 searched orders' gaits solve
+/// at 1.5 m/s (seeds 0-9), against 22 before (docs/baleka.md, "A searched order's start").
 inline GaitOptions with_searched_order(GaitOptions radau, const collo::contact::Schedule& a,
                                        const collo::contact::Schedule& b) {
   collo::contact::Schedule sa = without_flicker(transfer_schedule(a, radau.problem.nodes));
