@@ -445,11 +445,13 @@ inline PipelineResult run_pipeline(const PipelineOptions& options, std::ostream&
     if (out) write_solution_csv(out->file(std::string(name) + ".csv"), tm, r.final);
     return true;
   };
-  if (o.acceleration_phase &&
-      !transition(
-          "acceleration", acc,
-          [&] { return accelerate(g.x.row(0).transpose(), ca[1], cb[1], o.acceleration, ipopt); },
-          o.acceleration))
+  if (o.acceleration_phase && !transition(
+                                  "acceleration", acc,
+                                  [&] {
+                                    return accelerate(g.x.row(0).transpose(), gait_entry(ca, cb),
+                                                      o.acceleration, ipopt);
+                                  },
+                                  o.acceleration))
     return fall_back();
   // After whole cycles the legs are in the swapped half's end state.
   if (o.deceleration_phase && !transition(

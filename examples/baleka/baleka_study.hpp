@@ -140,8 +140,9 @@ inline StudyOutcome run_study_task(const StudyTask& t, const StudyBudgets& b,
   }
   TransitionOptions acc = acceleration_setup(t.speed);
   acc.parameters = parameters;
-  const StagedResult a = accelerate(g.final.x.row(0).transpose(), (*gait.problem.schedule_a)[1],
-                                    (*gait.problem.schedule_b)[1], acc, ipopt);
+  const StagedResult a =
+      accelerate(g.final.x.row(0).transpose(),
+                 gait_entry(*gait.problem.schedule_a, *gait.problem.schedule_b), acc, ipopt);
   out.acceleration = step_of(a.final);
   out.acceleration.iterations += a.penalty.iterations;
   out.acceleration.seconds += a.penalty.solve_seconds;

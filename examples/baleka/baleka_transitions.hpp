@@ -219,13 +219,48 @@ inline TransitionOptions acceleration_setup(double speed) {
   return t;
 }
 
+/// How a half gait begins, which is how an acceleration into it must end: each foot's contact at
+/// n = 1 and, for a foot in flight there, how many nodes before n = 1 it lifted off (0: not in
+/// the acceleration's landing phase).
+struct GaitEntry {
+  bool a_in_contact = false, b_in_contact = false;
+  int a_lifted_nodes_ago = 0, b_lifted_nodes_ago = 0;
+};
+
+/// The entry of a half gait with contact order (a, b). A gait that begins with both feet in the
+/// air ("A ....####, B ####." at 1.5 m/s) is entered from the stance of the foot that lifted off
+/// last: under the leg swap (eq. 35) foot A at n = 1 is foot B at N, so when B's last stance ends
+/// k nodes before N (k <= 0.3 N), foot A lifted off k nodes before the gait began, and the
+/// reverse. A gait with a foot down at n = 1 is entered with that foot down, as before.
+inline GaitEntry gait_entry(const collo::contact::Schedule& a, const collo::contact::Schedule& b) {
+  COLLO_CHECK(a.size() == b.size() && a.size() >= 2, "contact orders of "
+                                                         << a.size() - 1 << " and " << b.size() - 1
+                                                         << " nodes (expected the same N >= 1)");
+  const int N = static_cast<int>(a.size()) - 1;
+  GaitEntry entry{a[1], b[1]};
+  if (a[1] || b[1]) return entry;
+  const auto lifted = [N](const collo::contact::Schedule& other) {
+    int k = 0;
+    while (k < N && !other[N - k]) ++k;
+    return k >= 1 && k < N && k <= 0.3 * N ? k : 0;
+  };
+  const int ka = lifted(b), kb = lifted(a);
+  if (ka > 0 && (kb == 0 || ka <= kb))
+    entry.a_lifted_nodes_ago = ka;
+  else if (kb > 0)
+    entry.b_lifted_nodes_ago = kb;
+  return entry;
+}
+
 /// The acceleration's contact order: both feet push off for the first 30 % of the nodes. Without
-/// strides both are then in flight to 70 % and each foot takes the gait's contact state at n = 1.
+/// strides both are then in flight to 70 % and each foot takes the gait's contact state at n = 1;
+/// a foot that lifted off k nodes before the gait began (GaitEntry) lands at 70 % too and lifts
+/// off k nodes before the end, else a gait that begins in the air would ask for a flight from
+/// 30 % to the end (0.42 s at 1.5 m/s: every such acceleration failed, docs/baleka.md).
 /// With s strides the nodes after the push-off are split into 2 s + 1 equal parts, flight and
 /// single-leg stances alternating (the last stance B's), and the feet end in flight.
 inline std::array<collo::contact::Schedule, 2> acceleration_order(int nodes, int strides,
-                                                                  bool a_starts_in_contact,
-                                                                  bool b_starts_in_contact) {
+                                                                  const GaitEntry& entry) {
   COLLO_CHECK(strides >= 0, "acceleration strides is " << strides << " (expected >= 0)");
   std::array<collo::contact::Schedule, 2> order{collo::contact::Schedule(nodes + 1, false),
                                                 collo::contact::Schedule(nodes + 1, false)};
@@ -235,8 +270,11 @@ inline std::array<collo::contact::Schedule, 2> acceleration_order(int nodes, int
       order[0][n] = order[1][n] = true;
     } else if (strides == 0) {
       const bool land = n > 0.7 * nodes;
-      order[0][n] = land && a_starts_in_contact;
-      order[1][n] = land && b_starts_in_contact;
+      const auto down = [&](bool in_contact, int lifted_nodes_ago) {
+        return land && (in_contact || (lifted_nodes_ago > 0 && n <= nodes - lifted_nodes_ago));
+      };
+      order[0][n] = down(entry.a_in_contact, entry.a_lifted_nodes_ago);
+      order[1][n] = down(entry.b_in_contact, entry.b_lifted_nodes_ago);
     } else {
       const int part = (n - push - 1) * (2 * strides + 1) / rest;  // equal parts of the rest
       if (part % 2 == 1) {
@@ -248,16 +286,22 @@ inline std::array<collo::contact::Schedule, 2> acceleration_order(int nodes, int
   return order;
 }
 
+/// acceleration_order() into a gait entered with each foot's contact at n = 1 and no lift-off.
+inline std::array<collo::contact::Schedule, 2> acceleration_order(int nodes, int strides,
+                                                                  bool a_starts_in_contact,
+                                                                  bool b_starts_in_contact) {
+  return acceleration_order(nodes, strides, GaitEntry{a_starts_in_contact, b_starts_in_contact});
+}
+
 /// Acceleration (5.3.2): from standby to the gait's initial state (10 % relaxation, x_b and
 /// deflections free), Radau-2, with acceleration_order()'s contact order.
-inline StagedResult accelerate(const Eigen::VectorXd& gait_start, bool a_starts_in_contact,
-                               bool b_starts_in_contact, const TransitionOptions& t,
-                               const collo::IpoptOptions& ipopt) {
+inline StagedResult accelerate(const Eigen::VectorXd& gait_start, const GaitEntry& entry,
+                               const TransitionOptions& t, const collo::IpoptOptions& ipopt) {
   t.check("accel");
   const Model model = detail::transition_model(t);
   const int N = t.problem.nodes;
   ProblemOptions po = detail::transition_problem(t);
-  const auto order = acceleration_order(N, t.strides, a_starts_in_contact, b_starts_in_contact);
+  const auto order = acceleration_order(N, t.strides, entry);
   po.schedule_a = order[0];
   po.schedule_b = order[1];
   const Eigen::VectorXd x0 = standby_state(model);
@@ -276,6 +320,13 @@ inline StagedResult accelerate(const Eigen::VectorXd& gait_start, bool a_starts_
         return problem;
       },
       guess, t, ipopt);
+}
+
+/// accelerate() into a gait entered with each foot's contact at n = 1 and no lift-off.
+inline StagedResult accelerate(const Eigen::VectorXd& gait_start, bool a_starts_in_contact,
+                               bool b_starts_in_contact, const TransitionOptions& t,
+                               const collo::IpoptOptions& ipopt) {
+  return accelerate(gait_start, GaitEntry{a_starts_in_contact, b_starts_in_contact}, t, ipopt);
 }
 
 /// Deceleration (5.3.3): from the gait's final state (10 % relaxation, x_b and deflections

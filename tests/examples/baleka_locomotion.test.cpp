@@ -165,6 +165,41 @@ TEST_CASE("Baleka acceleration contact order: push-off, then strides ending in f
         std::string(15, '#') + std::string(21, '.') + std::string(7, '#') + std::string(7, '.'));
   CHECK_THROWS_WITH(baleka::acceleration_order(10, -1, false, false),
                     Catch::Contains("strides is -1"));
+
+  // A gait that begins in the air: foot B's stance ends one node before N, so foot A (B at N,
+  // swapped) lifted off one node before the gait; foot A's own stance ended three nodes before
+  // N. The acceleration enters it from the stance of the foot that lifted off last: A lands at
+  // 70 % and lifts off one node before the end.
+  const auto as_strings = [](const std::array<collo::contact::Schedule, 2>& order) {
+    return baleka::schedule_string(order[0]) + " " + baleka::schedule_string(order[1]);
+  };
+  const baleka::GaitEntry airborne =
+      baleka::gait_entry(parse_order("...####..."), parse_order(".......##."));
+  CHECK_FALSE(airborne.a_in_contact);
+  CHECK_FALSE(airborne.b_in_contact);
+  CHECK(airborne.a_lifted_nodes_ago == 1);
+  CHECK(airborne.b_lifted_nodes_ago == 0);
+  CHECK(as_strings(baleka::acceleration_order(10, 0, airborne)) == "###....##. ###.......");
+  // The legs swapped: B lands and lifts off.
+  const baleka::GaitEntry swapped =
+      baleka::gait_entry(parse_order(".......##."), parse_order("...####..."));
+  CHECK(swapped.a_lifted_nodes_ago == 0);
+  CHECK(swapped.b_lifted_nodes_ago == 1);
+  CHECK(as_strings(baleka::acceleration_order(10, 0, swapped)) == "###....... ###....##.");
+  // A foot down at n = 1 is entered down, whatever the other did; a lift-off longer ago than
+  // 0.3 N is no part of the landing phase (the feet stay in the air, as without an entry).
+  const baleka::GaitEntry down =
+      baleka::gait_entry(parse_order("####......"), parse_order("......###."));
+  CHECK(down.a_in_contact);
+  CHECK(down.a_lifted_nodes_ago + down.b_lifted_nodes_ago == 0);
+  CHECK(as_strings(baleka::acceleration_order(10, 0, down)) ==
+        as_strings(baleka::acceleration_order(10, 0, true, false)));
+  const baleka::GaitEntry long_ago =
+      baleka::gait_entry(parse_order("...##....."), parse_order("..###....."));
+  CHECK(long_ago.a_lifted_nodes_ago + long_ago.b_lifted_nodes_ago == 0);
+  CHECK(as_strings(baleka::acceleration_order(10, 0, long_ago)) == "###....... ###.......");
+  CHECK_THROWS_WITH(baleka::gait_entry(parse_order("###"), parse_order("##")),
+                    Catch::Contains("same N"));
 }
 
 TEST_CASE("Baleka speed classes: algorithms 1-3's thresholds drive every class default",
