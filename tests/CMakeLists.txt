@@ -6,7 +6,7 @@ add_library(collo_catch_main STATIC main.cpp)
 target_link_libraries(collo_catch_main PUBLIC Catch2::Catch2)
 target_compile_features(collo_catch_main PUBLIC cxx_std_20)
 
-# collo_add_test(NAME <name> SOURCES <files...> [LIBRARIES <targets...>])
+# collo_add_test(NAME <name> [NO_UNITY] SOURCES <files...> [LIBRARIES <targets...>])
 #
 # Builds executable <name> from SOURCES (relative to this directory), links it to the shared
 # Catch2 main, collo::collo and LIBRARIES, and registers every Catch2 test case as "<name>:<case>".
@@ -16,8 +16,13 @@ target_compile_features(collo_catch_main PUBLIC cxx_std_20)
 # Test executables named in COLLO_SKIP_TEST_EXECUTABLES are not built (the sanitizer pass skips
 # two whose code other sanitized tests run: scripts/sanitize.sh, docs/reliability.md).
 set(COLLO_SKIP_TEST_EXECUTABLES "" CACHE STRING "Catch2 test executables not to build")
+# Each test executable compiles as one translation unit (a CMake unity build): its files share
+# one parse of Catch2, Eigen and collo and one instantiation of the problems they have in common,
+# which more than halves the tests' compile (docs/architecture.md, "Compile time"). Off, each
+# file is compiled alone, as a check that it includes what it uses.
+option(COLLO_UNITY_TESTS "Compile each Catch2 test executable as one translation unit" ON)
 function(collo_add_test)
-  cmake_parse_arguments(PARSE_ARGV 0 arg "" "NAME" "SOURCES;LIBRARIES")
+  cmake_parse_arguments(PARSE_ARGV 0 arg "NO_UNITY" "NAME" "SOURCES;LIBRARIES")
   if(NOT arg_NAME OR NOT arg_SOURCES)
     message(FATAL_ERROR "collo_add_test: NAME and SOURCES are required")
   endif()
@@ -35,6 +40,9 @@ function(collo_add_test)
     list(APPEND sources "${abs}")
   endforeach()
   add_executable(${arg_NAME} ${sources})
+  if(COLLO_UNITY_TESTS AND NOT arg_NO_UNITY)
+    set_target_properties(${arg_NAME} PROPERTIES UNITY_BUILD ON UNITY_BUILD_BATCH_SIZE 0)
+  endif()
   target_link_libraries(${arg_NAME} PRIVATE collo_catch_main collo::collo ${arg_LIBRARIES})
   target_compile_options(${arg_NAME} PRIVATE ${COLLO_WARNING_FLAGS})
   catch_discover_tests(${arg_NAME} TEST_PREFIX "${arg_NAME}:")
@@ -83,7 +91,10 @@ if(TARGET collo::ipopt)
   list(APPEND mechanics_sources mechanics/lagrangian_system.test.cpp)
   list(APPEND mechanics_libraries collo::ipopt)
 endif()
-collo_add_test(NAME mechanics SOURCES ${mechanics_sources} LIBRARIES ${mechanics_libraries})
+# NO_UNITY: its files instantiate different models' derivatives, so one unit shares little and
+# is the build's longest compile (254 s of CPU against about 200 s as three files).
+collo_add_test(NAME mechanics NO_UNITY SOURCES ${mechanics_sources}
+  LIBRARIES ${mechanics_libraries})
 
 # --- command-line programs: exit codes and messages -----------------------------------------
 # collo_add_cli_test(NAME <name> EXIT <code> [MATCH <regex>] [NO_FILE <path>] [TIMEOUT <s>]

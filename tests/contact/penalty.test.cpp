@@ -48,12 +48,6 @@ Problem sliding(double speed, double duration, int N, const collo::contact::Pena
   return problem;
 }
 
-collo::IpoptOptions quiet() {
-  collo::IpoptOptions o;
-  o.print_level = 0;
-  return o;
-}
-
 }  // namespace
 
 TEST_CASE("penalty ground: a sliding block decelerates at mu g on a penetration of m g / k",
@@ -61,7 +55,7 @@ TEST_CASE("penalty ground: a sliding block decelerates at mu g on a penetration 
   collo::contact::PenaltyOptions o;
   o.friction = 0.5;
   const double v0 = 1.5, T = 0.2, g = 9.81, m = 2.0;
-  const collo::Solution s = collo::solve(sliding(v0, T, 40, o), quiet());
+  const collo::Solution s = collo::solve(sliding(v0, T, 40, o), collo::IpoptOptions{});
   REQUIRE(s.success());
   const Eigen::VectorXd vx = s.values(collo::var::qd(0)), y = s.values(collo::var::q(1));
   const Eigen::VectorXd depth = s.values(Depth::depth()), grf_y = s.values(collo::var::f(0)),
@@ -81,7 +75,7 @@ TEST_CASE("penalty ground: the block stops and stays stopped", "[contact][penalt
   o.friction = 0.5;
   const double v0 = 0.5, g = 9.81;
   const double stop = v0 / (o.friction * g);  // 0.102 s
-  const collo::Solution s = collo::solve(sliding(v0, 0.3, 60, o), quiet());
+  const collo::Solution s = collo::solve(sliding(v0, 0.3, 60, o), collo::IpoptOptions{});
   REQUIRE(s.success());
   const Eigen::VectorXd x = s.values(collo::var::q(0)), vx = s.values(collo::var::qd(0));
   // The stopping distance v0^2 / (2 mu g), less the creep below v_slip, which is of order

@@ -30,7 +30,7 @@ struct OneIntegrator {
   }
 };
 
-collo::IpoptOptions quiet() {
+collo::IpoptOptions tight() {  // a tighter tolerance than Ipopt's 1e-8
   collo::IpoptOptions o;
   o.tol = 1e-10;
   return o;
@@ -48,7 +48,7 @@ TEST_CASE("periodicity with a swap exchanges the two states", "[solvers][couplin
   problem.add_periodicity(
       {{collo::var::x(0), collo::var::x(1)}, {collo::var::x(1), collo::var::x(0)}});
   problem.add_cost(collo::ControlEffort(1.0));
-  const collo::Solution s = collo::solve(problem, quiet());
+  const collo::Solution s = collo::solve(problem, tight());
   REQUIRE(s.success());
   const int last = static_cast<int>(s.t.size()) - 1;
   CHECK(s.x(last, 0) == Approx(1.0).margin(1e-8));
@@ -69,7 +69,7 @@ TEST_CASE("average rate holds over a free horizon", "[solvers][coupling][analyti
   problem.fix_initial_state(Eigen::VectorXd::Zero(1));
   problem.add_average_rate(collo::var::x(0), v);
   problem.add_cost(collo::ControlEffort(1.0));
-  const collo::Solution s = collo::solve(problem, quiet());
+  const collo::Solution s = collo::solve(problem, tight());
   REQUIRE(s.success());
   const int last = static_cast<int>(s.t.size()) - 1;
   CHECK(s.final_time() == Approx(0.5 * T).epsilon(1e-7));
@@ -91,11 +91,11 @@ TEST_CASE("a stage link equates a control at two nodes", "[solvers][coupling]") 
     return problem;
   };
   auto free_problem = make();
-  const collo::Solution unlinked = collo::solve(free_problem, quiet());
+  const collo::Solution unlinked = collo::solve(free_problem, tight());
   REQUIRE(unlinked.success());
   auto linked_problem = make();
   linked_problem.link(collo::var::u(0), 1, collo::var::u(0), N);
-  const collo::Solution linked = collo::solve(linked_problem, quiet());
+  const collo::Solution linked = collo::solve(linked_problem, tight());
   REQUIRE(linked.success());
   const int K = 2;
   for (int p = 1; p <= K; ++p) {
@@ -118,7 +118,7 @@ TEST_CASE("piecewise-constant controls: one value per interval", "[solvers][coup
   problem.fix_final_state(Eigen::Vector2d(1, 0));
   problem.piecewise_constant_controls();
   problem.add_cost(collo::ControlEffort(1.0));
-  const collo::Solution s = collo::solve(problem, quiet());
+  const collo::Solution s = collo::solve(problem, tight());
   REQUIRE(s.success());
   for (int k = 1; k <= 3; ++k) CHECK(s.u(k, 0) == Approx(4 / (T * T)).epsilon(1e-8));
   for (int k = 4; k <= 6; ++k) CHECK(s.u(k, 0) == Approx(-4 / (T * T)).epsilon(1e-8));

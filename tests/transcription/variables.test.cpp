@@ -27,12 +27,6 @@ concept AddsPathConstraint = requires(Problem& p, const R& r, const G& g) {
   p.add_path_constraint(r, g, 0.0, 1.0);
 };
 
-collo::IpoptOptions quiet() {
-  collo::IpoptOptions o;
-  o.print_level = 0;
-  return o;
-}
-
 }  // namespace
 
 TEST_CASE("handles name the positions of a point's variables", "[transcription][variables]") {
@@ -96,7 +90,7 @@ TEST_CASE("a block's variables are laid out, constrained and read back by handle
       collo::reads(u(0), in<Excess>(1)),
       [](const auto& force, const auto& e) { return e - 2.0 * force; }, 0.0, 0.0);
   problem.bound(in<Excess>(0), -1.0, 2.0);
-  const collo::Solution s = collo::solve(problem, quiet());
+  const collo::Solution s = collo::solve(problem, collo::IpoptOptions{});
   REQUIRE(s.success());
   const Eigen::VectorXd e0 = s.values(in<Excess>(0)), e1 = s.values(in<Excess>(1));
   const Eigen::VectorXd p = s.values(x(0)), force = s.values(u(0));
@@ -119,7 +113,7 @@ TEST_CASE("links and fixes by handle", "[transcription][variables][solvers]") {
   problem.add_cost(collo::ControlEffort(1.0));
   problem.fix(u(0), 3.0, collo::NodeRange::only(1));
   problem.link(u(0), 6, u(0), 1);
-  const collo::Solution s = collo::solve(problem, quiet());
+  const collo::Solution s = collo::solve(problem, collo::IpoptOptions{});
   REQUIRE(s.success());
   CHECK(s.values(u(0))[1] == Approx(3.0).margin(1e-9));
   CHECK(s.values(u(0))[6] == Approx(3.0).margin(1e-8));
