@@ -46,11 +46,12 @@ struct Case {
   std::function<H3(const H3&, const H3&, const H3&)> numbers;
 };
 
-#define COLLO_CASE(expr)                                                      \
-  Case {                                                                      \
-#expr, [](const S3& x, const S3& y,                                       \
-              const S3& z) { return expr; }, [](const H3& x, const H3& y,     \
-                                                const H3& z) { return expr; } \
+// A case's expression need not read all of x, y and z.
+#define COLLO_ARGS(T) \
+  [[maybe_unused]] const T &x, [[maybe_unused]] const T &y, [[maybe_unused]] const T &z
+#define COLLO_CASE(expr)                                                            \
+  Case {                                                                            \
+#expr, [](COLLO_ARGS(S3)) { return expr; }, [](COLLO_ARGS(H3)) { return expr; } \
   }
 
 std::vector<Case> cases() {

@@ -143,7 +143,10 @@ std::string plan_header() {
 
 std::string plan_row(const std::string& t) {
   std::string r = t + ",gait";
-  for (int i = 0; i < 24; ++i) r += "," + std::to_string(i);
+  for (int i = 0; i < 24; ++i) {
+    r += ',';  // not "," + std::to_string(i): GCC 12 warns falsely on it (-Wrestrict)
+    r += std::to_string(i);
+  }
   return r;
 }
 
