@@ -18,7 +18,7 @@ target_compile_features(collo_catch_main PUBLIC cxx_std_20)
 set(COLLO_SKIP_TEST_EXECUTABLES "" CACHE STRING "Catch2 test executables not to build")
 # Each test executable compiles as one translation unit (a CMake unity build): its files share
 # one parse of Catch2, Eigen and collo and one instantiation of the problems they have in common,
-# which more than halves the tests' compile (docs/architecture.md, "Compile time"). Off, each
+# a third less compiler time for the tests (docs/architecture.md, "Compile time"). Off, each
 # file is compiled alone, as a check that it includes what it uses.
 option(COLLO_UNITY_TESTS "Compile each Catch2 test executable as one translation unit" ON)
 function(collo_add_test)
@@ -92,7 +92,7 @@ if(TARGET collo::ipopt)
   list(APPEND mechanics_libraries collo::ipopt)
 endif()
 # NO_UNITY: its files instantiate different models' derivatives, so one unit shares little and
-# is the build's longest compile (254 s of CPU against about 200 s as three files).
+# is the build's longest compile (269 s of CPU against 247 s as three files, Release).
 collo_add_test(NAME mechanics NO_UNITY SOURCES ${mechanics_sources}
   LIBRARIES ${mechanics_libraries})
 
