@@ -62,6 +62,7 @@ collo_add_test(NAME transcription SOURCES transcription/derivatives.test.cpp
   transcription/forward_dynamics.test.cpp
   LIBRARIES cartpole_problem cartpendulum_problem)
 collo_add_test(NAME contact SOURCES contact/complementarity.test.cpp)
+collo_add_test(NAME control SOURCES control/lqr.test.cpp)
 collo_add_test(NAME trajectory SOURCES trajectory/stitch.test.cpp trajectory/resample.test.cpp
   trajectory/multistart.test.cpp)
 # The programs' text parsers (examples/common, baleka's --select and CSV readers; fuzz/): pure
@@ -85,7 +86,8 @@ if(TARGET collo::ipopt)
 endif()
 # The mechanics tests that solve (lagrangian_system) need Ipopt; the derivative and thread tests
 # are pure collo.
-set(mechanics_sources mechanics/structured_dynamics.test.cpp mechanics/threads.test.cpp)
+set(mechanics_sources mechanics/structured_dynamics.test.cpp mechanics/threads.test.cpp
+  mechanics/friction.test.cpp)
 set(mechanics_libraries cartpendulum_problem)
 if(TARGET collo::ipopt)
   list(APPEND mechanics_sources mechanics/lagrangian_system.test.cpp)
@@ -484,7 +486,7 @@ set_tests_properties(downstream:add_subdirectory PROPERTIES TIMEOUT 600)
 # Baleka II in MuJoCo (docs/simulation.md): only when MuJoCo was found.
 if(TARGET baleka_sim)
   collo_add_test(NAME baleka_sim_tests SOURCES examples/baleka_sim_model.test.cpp
-    examples/baleka_sim_replay.test.cpp LIBRARIES baleka_sim)
+    examples/baleka_sim_physics.test.cpp examples/baleka_sim_replay.test.cpp LIBRARIES baleka_sim)
   target_compile_definitions(baleka_sim_tests PRIVATE
     BALEKA_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/data")
   if(TARGET baleka)

@@ -57,10 +57,12 @@ struct Common {
   bool json = false;
   baleka::VisualsOptions visuals;  ///< plots and animation of every run (baleka_visuals.hpp)
   std::string rotor_inertia = "reflected";
+  bool plan_motor_friction = false;
 
   baleka::Parameters parameters() const {
     baleka::Parameters p;
     p.reflected_rotor_inertia = rotor_inertia == "reflected";
+    p.plan_motor_friction = plan_motor_friction;
     return p;
   }
 };
@@ -836,8 +838,16 @@ int main(int argc, char** argv) {
   baleka::sim::SimulateRequest simulate;
   add_visuals_flags(baleka::sim::add_simulate_subcommand(app, simulate), common.visuals);
 #endif
-  for (CLI::App* sub : app.get_subcommands([](CLI::App*) { return true; }))
+  for (CLI::App* sub : app.get_subcommands([](CLI::App*) { return true; })) {
     add_rotor_option(sub, common.rotor_inertia);
+    // The sweep's tasks and the simulation do not take it (the simulation's motors always have
+    // their friction unless --no-motor-friction).
+    const std::string& name = sub->get_name();
+    if (name != "sweep" && name != "sweep-task" && name != "simulate")
+      sub->add_flag("--plan-motor-friction", common.plan_motor_friction,
+                    "plan with the motors' friction (7.1: 1 N m Coulomb, smoothed over 0.05 "
+                    "rad/s, and 1.2 N m s/rad viscous; docs/baleka.md, \"Motor friction\")");
+  }
 
   const std::string first = argc > 1 ? argv[1] : "";
   if (!first.empty() && first[0] != '-' && first != "simulate" &&

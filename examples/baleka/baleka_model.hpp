@@ -122,6 +122,8 @@ class Model {
     using namespace collo::mechanics;
     const Parameters& p = k_.p;
     const double g = p.gravity;
+    const double fc = p.plan_motor_friction ? p.motor_coulomb_friction : 0.0;
+    const double fb = p.plan_motor_friction ? p.motor_viscous_friction : 0.0;
     const Kinematics k = k_;
     return std::tuple{
         body<XB, YB, UL>(
@@ -181,8 +183,11 @@ class Model {
         // Foot spring (B.15) and damper (B.23, dissipative sign).
         potential<D>([K = p.foot_stiffness](const auto& c) { return 0.5 * K * c[0] * c[0]; }),
         damping<D>(p.foot_damping),
-        // Motor torques on the upper links (B.22).
+        // Motor torques on the upper links (B.22), less the motors' friction when the plan
+        // models it (7.1; zero coefficients otherwise, so that the model's type is one).
         actuation<TUL, UL>({1.0}), actuation<TUR, UR>({1.0}),
+        friction<UL>(fc, fb, p.motor_friction_smoothing),
+        friction<UR>(fc, fb, p.motor_friction_smoothing),
         // Ground reaction at the foot, GRF_x = GRF_x+ - GRF_x- (eq. 23, B.30).
         point_force<GRF + 1, GRF, XB, YB, UR, LR, D>(
             [k](const auto& c, auto& out) { out = k.foot(c[0], c[1], c[2], c[3], c[4]); }),
@@ -200,7 +205,9 @@ class Model {
     using namespace collo::mechanics;
     const Parameters& p = k_.p;
     const double g = p.gravity;
-    const double kx = p.boom_com_from_pivot / p.boom_radius_x;
+    // The CoM's horizontal ratio is its distance from the yaw axis over the body's, both at the
+    // upright height; the hinge sits off the yaw axis (docs/simulation.md, "The boom").
+    const double kx = p.boom_com_yaw_radius() / p.boom_radius_x;
     const double ky = p.boom_com_from_pivot / p.boom_radius_y;
     const double rx = p.boom_radius_x, ry = p.boom_radius_y, y0 = p.boom_pivot_height;
     auto global = std::tuple{body<XB, YB>(

@@ -31,7 +31,10 @@ struct Parameters {
   double boom_radius_x = 2.575;        ///< pivot to body CoM, horizontal swing (L_boom_x + L_x) [m]
   double boom_radius_y = 2.493;        ///< pivot to body CoM, pitch (L_boom_y + L_y) [m]
   double boom_pivot_height = 0.101;    ///< L_y_offset [m]
-  double boom_com_from_pivot = 1.149;  ///< [m]
+  double boom_com_from_pivot = 1.149;  ///< along the boom from its pitch hinge [m]
+  /// Body height at which the robot's plane is vertical on the rig, and at which the boom's
+  /// geometry below is taken [m] (the standby height of 6.4).
+  double boom_upright_height = 0.35;
   /// Fraction of the boom's pitch radius within which appendix A's pitch asin((y_b - y0) / Ry) is
   /// used (the yaw is the arc length x_b / Rx, valid at every x_b).
   double boom_valid_fraction = 0.8;
@@ -48,6 +51,14 @@ struct Parameters {
   double rated_speed_rpm = 222.0;  ///< output speed at rated torque [rpm]
   double supply_voltage = 24.0;    ///< [V]
   double kv = 100.0;               ///< [rpm/V], motor side
+  /// The motors' friction (7.1: 1 N m Coulomb from the motor tests, B = 1.2 N m s/rad from the
+  /// two points of its torque-speed line), as torques at the hip joints the motors drive.
+  double motor_coulomb_friction = 1.0;  ///< [N m]
+  double motor_viscous_friction = 1.2;  ///< [N m s/rad]
+  /// true: the optimiser's model has the motor friction too, its Coulomb part smoothed as
+  /// Fc tanh(w / w_s) (docs/baleka.md, "Motor friction"); false (default): the plans ignore it.
+  bool plan_motor_friction = false;
+  double motor_friction_smoothing = 0.05;  ///< w_s [rad/s]
 
   // Hip and foot geometry (not in the dissertation; docs/baleka.md).
   double hip_half_spacing = 0.06;                        ///< XB0 [m]
@@ -73,6 +84,21 @@ struct Parameters {
   /// TM of eqs. 19 and 30: the robot plus the half of the boom it carries [kg] (9.315; the GRF
   /// bound 915.3 N of table 5 implies 9.33).
   double total_mass() const { return robot_mass() + 0.5 * boom_mass; }
+  /// The boom's pitch at the upright height [rad] (appendix A, A.3).
+  double boom_upright_pitch() const {
+    return std::asin((boom_upright_height - boom_pivot_height) / boom_radius_y);
+  }
+  /// The pitch hinge's radial distance from the yaw axis [m]: the body is Rx from the yaw axis
+  /// and Ry from the pitch hinge at the upright height, so the hinge sits Rx - Ry cos(pitch)
+  /// out (0.0945 m; docs/simulation.md, "The boom").
+  double boom_hinge_offset() const {
+    return boom_radius_x - boom_radius_y * std::cos(boom_upright_pitch());
+  }
+  /// The boom's CoM distance from the yaw axis at the upright height [m]: the hinge's offset
+  /// plus the CoM's 1.149 m along the boom, projected (1.238 m).
+  double boom_com_yaw_radius() const {
+    return boom_hinge_offset() + boom_com_from_pivot * std::cos(boom_upright_pitch());
+  }
   /// Force bound of eq. 19 [N].
   double max_force() const { return 10.0 * total_mass() * gravity; }
 
@@ -120,6 +146,11 @@ struct Parameters {
     COLLO_CHECK(boom_com_from_pivot <= std::min(boom_radius_x, boom_radius_y),
                 "parameter boom_com_from_pivot is " << boom_com_from_pivot
                                                     << " (expected <= the boom radius)");
+    COLLO_CHECK(std::isfinite(boom_upright_height) && boom_upright_height > boom_pivot_height &&
+                    boom_upright_height < boom_pivot_height + boom_radius_y,
+                "parameter boom_upright_height is "
+                    << boom_upright_height << " m (expected within the boom's reach above "
+                    << boom_pivot_height << " m)");
     COLLO_CHECK(
         boom_valid_fraction > 0 && boom_valid_fraction < 1,
         "parameter boom_valid_fraction is " << boom_valid_fraction << " (expected in (0, 1))");
@@ -129,6 +160,9 @@ struct Parameters {
     positive(rated_torque, "rated_torque");
     positive(supply_voltage, "supply_voltage");
     positive(kv, "kv");
+    nonnegative(motor_coulomb_friction, "motor_coulomb_friction");
+    nonnegative(motor_viscous_friction, "motor_viscous_friction");
+    positive(motor_friction_smoothing, "motor_friction_smoothing");
     COLLO_CHECK(rated_speed() < no_load_speed(),
                 "motor rated speed " << rated_speed() << " rad/s is not below the no-load speed "
                                      << no_load_speed() << " rad/s");

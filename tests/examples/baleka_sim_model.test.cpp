@@ -46,6 +46,7 @@ TEST_CASE("MuJoCo's planar Baleka has collo's mass matrix and bias forces",
   const baleka::Policy policy{baleka::Model(p)};
   baleka::sim::ModelOptions o;
   o.variant = baleka::sim::Variant::planar;
+  o.motor_friction = false;  // collo's model: frictionless motors
   baleka::sim::Mujoco mj(p, o);
   REQUIRE(mj.m->nv == 12);
   const Eigen::MatrixXd T = baleka::sim::relative_to_absolute();
@@ -85,6 +86,7 @@ TEST_CASE("MuJoCo's planar Baleka has collo's energies", "[baleka][sim][model]")
   const baleka::Policy policy{baleka::Model(p)};
   baleka::sim::ModelOptions o;
   o.variant = baleka::sim::Variant::planar;
+  o.motor_friction = false;  // collo's model: frictionless motors
   baleka::sim::Mujoco mj(p, o);
   mj.m->opt.enableflags |= mjENBL_ENERGY;
   std::mt19937 rng(7);
@@ -103,6 +105,7 @@ TEST_CASE("The planar variant without damping, contact or closures conserves ene
           "[baleka][sim][model]") {
   baleka::sim::ModelOptions o;
   o.variant = baleka::sim::Variant::planar;
+  o.motor_friction = false;  // collo's model: frictionless motors
   o.floor = false;
   o.sole_damping = false;
   o.closures = false;

@@ -155,6 +155,7 @@ TEST_CASE("A short replay of the 1.5 m/s plan stays upright and tracks it",
     baleka::sim::SimulationOptions o;
     o.model.variant = variant;
     o.model.timestep = 1e-4;
+    o.model.motor_friction = false;  // the plan's motors: frictionless (below: with friction)
     o.from_plan = true;
     o.hold_after = 0.2;
     const auto r = baleka::sim::simulate(p, o, commands, &plan);
@@ -182,6 +183,22 @@ TEST_CASE("A short replay of the 1.5 m/s plan stays upright and tracks it",
     double impulse = 0;
     for (const auto& s : r.samples) impulse += (s.grf_y[0] + s.grf_y[1]) * 1e-3;
     CHECK(impulse == Approx(p.total_mass() * p.gravity * r.simulated_seconds).epsilon(0.25));
+    // The motors' friction (7.1), which this plan does not know of, costs tracking but the
+    // replay still holds.
+    o.model.motor_friction = true;
+    const auto rf = baleka::sim::simulate(p, o, commands, &plan);
+    const auto hf = baleka::sim::headline(p, rf, commands, &plan, o);
+    double position_friction = 0;
+    for (const auto& s : rf.samples)
+      for (int m = 0; m < 4; ++m) {
+        const int c = m < 2 ? 2 + 2 * m : 7 + 2 * (m - 2);
+        position_friction += std::pow(s.x[c] - s.motor_command[m], 2);
+      }
+    INFO("with motor friction: position RMS " << std::sqrt(position_friction / n)
+                                              << " rad against " << std::sqrt(position / n));
+    CHECK_FALSE(hf.fell);
+    CHECK(position_friction > position);
+    CHECK(hf.mean_speed < h.mean_speed);
   }
 }
 

@@ -4,7 +4,7 @@
 // motors' PD loops (6.3.1), the impedance standby (6.4) and the replay of the pipeline's 1 kHz
 // commands.csv, with the metrics of docs/simulation.md.
 //
-//   baleka::sim::SimulationOptions o;            // rig, Kp 250, Kd 4, dt 0.2 ms
+//   baleka::sim::SimulationOptions o;            // rig, Kp 250, Kd 4, defaults below
 //   auto commands = baleka::sim::read_commands("out/commands.csv");
 //   auto plan = baleka::sim::read_plan("out/stitched.csv");
 //   auto result = baleka::sim::simulate(Parameters{}, o, commands, &plan);
@@ -43,9 +43,21 @@ struct ModelOptions {
   bool floor = true;             ///< ground contact (mu = Parameters::friction)
   bool sole_damping = true;      ///< the sole's D (B.23); off for the energy test
   bool closures = true;          ///< the five-bar closures as equality constraints
-  double upright_height = 0.35;  ///< rig: body height at which the robot's plane is vertical [m]
+  /// MuJoCo's elliptic friction cone: the same mu in every sliding direction (the rig's walking
+  /// direction turns through 360 deg per rotation); false: the pyramidal default, whose mu is
+  /// 0.79 along its axes and 0.563 at 45 deg (docs/simulation.md, "Choices of MuJoCo").
+  bool elliptic_cone = true;
+  /// The motors' Coulomb and viscous friction at the hip hinges (Parameters, 7.1), times
+  /// `motor_friction_scale`; false: frictionless motors, as the dissertation's Simscape model.
+  bool motor_friction = true;
+  double motor_friction_scale = 1.0;
   double contact_timeconst = 0.002;  ///< solref of the foot contact [s]
   double closure_timeconst = 0.002;  ///< solref of the closures [s]
+  /// MuJoCo's impedance d of the closures (and the motors' dry friction) and of the foot
+  /// contacts (solimp d d 0.001): a constraint enforces the share d of its acceleration at once,
+  /// 1 - d of it is soft (docs/simulation.md, "Choices of MuJoCo").
+  double closure_impedance = 0.9999;
+  double contact_impedance = 0.95;
 };
 
 /// The MJCF text of the model (loadable by MuJoCo's own viewer).
@@ -102,6 +114,22 @@ struct ControllerOptions {
   /// P-only law sags by the load / Kp_r (about 0.07 m); off by default.
   bool weight_feedforward = false;
 };
+
+// ------------------------------------------------------------------------------ controller
+/// The virtual leg of 6.4 (appendix C): r from the body centre to the foot of a closed leg with
+/// upper links at ul, ur, and phi from the downward vertical (positive with the foot forward);
+/// `near_ll` picks the five-bar's branch as close_leg() does.
+Eigen::Vector2d virtual_leg(const Parameters& p, double ul, double ur,
+                            double near_ll = std::numeric_limits<double>::quiet_NaN());
+/// d(r, phi)/d(ul, ur) of virtual_leg(), by central differences (the standby's J, eq. 42).
+Eigen::Matrix2d virtual_leg_jacobian(const Parameters& p, double ul, double ur,
+                                     double near_ll = std::numeric_limits<double>::quiet_NaN());
+/// A demanded torque limited by the motor line (eqs. 20-22: slope w -+ T_stall) and
+/// |T| <= T_Des at output speed w [rad/s]; `saturated` (if given) says whether it was cut.
+double motor_torque(const Parameters& p, double demand, double w, bool* saturated = nullptr);
+/// The motor's PD law of 6.3.1: Kp (theta_cmd - theta) + Kd (w_cmd - w) + T_ff.
+double pd_demand(const ControllerOptions& c, double position_command, double position,
+                 double velocity_command, double velocity, double feed_forward);
 
 struct SimulationOptions {
   ModelOptions model;

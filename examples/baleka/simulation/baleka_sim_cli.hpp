@@ -14,6 +14,8 @@ struct SimulateRequest {
   std::string commands;  ///< commands.csv
   std::string plan;      ///< stitched.csv; empty: the one beside commands.csv, if any
   bool no_plan = false;  ///< ignore any plan
+  bool no_motor_friction = false;  ///< --no-motor-friction
+  bool pyramidal_cone = false;     ///< --pyramidal-cone
   std::string variant = "rig";
   double duration = 0;      ///< <= 0: the commands' length (plus the sequence and the hold)
   std::string out;          ///< output directory of sim.csv and sim_summary.json
@@ -57,6 +59,14 @@ inline CLI::App* add_simulate_subcommand(CLI::App& app, SimulateRequest& r) {
                 "add half the weight to each leg's radial force in the standby (not in 6.4)");
   sub->add_option("--hold", r.options.hold_after, "seconds simulated after the commands end")
       ->capture_default_str();
+  sub->add_flag("--no-motor-friction", r.no_motor_friction,
+                "frictionless motors (default: 7.1's 1 N m Coulomb and 1.2 N m s/rad at the hips)");
+  sub->add_option("--motor-friction-scale", r.options.model.motor_friction_scale,
+                  "the motors' friction times this (>= 0)")
+      ->capture_default_str();
+  sub->add_flag("--pyramidal-cone", r.pyramidal_cone,
+                "MuJoCo's pyramidal friction cone (default: elliptic, mu the same in every "
+                "direction)");
   return sub;
 }
 

@@ -33,6 +33,15 @@ struct Xml {
   }
 };
 
+// MuJoCo's solimp for a constraint of impedance d at every violation: the share of the
+// constraint's acceleration it enforces at once (1 - d is the soft part, its regulariser).
+std::string impedance(double d) {
+  std::ostringstream s;
+  s.precision(15);
+  s << d << ' ' << d << " 0.001";
+  return s.str();
+}
+
 std::string vec3(double x, double y, double z) {
   std::ostringstream s;
   s.precision(15);
@@ -49,9 +58,6 @@ std::string turned(double a) {
   return s.str();
 }
 
-double rig_pitch0(const Parameters& p, const ModelOptions& o) {
-  return std::asin((o.upright_height - p.boom_pivot_height) / p.boom_radius_y);
-}
 
 void link_inertial(Xml& x, const Link& link) {
   x << "<inertial pos=\"" << planar(-link.com_distance, 0) << "\" mass=\"" << link.mass
@@ -66,6 +72,16 @@ void leg(Xml& x, const Parameters& p, const ModelOptions& o, const char* name) {
   const auto [ll0, lr0] = close_leg(p, ul0, ur0);
   const std::string n = name;
   const double armature = p.rotor_reflected_inertia();
+  // The motors' friction acts between stator (body) and rotor (the upper link): on the hip
+  // hinge, as MuJoCo's dry friction (a constraint, so a joint under less torque sticks) and
+  // its joint damping (implicit under Euler).
+  std::ostringstream motor;
+  motor.precision(15);
+  if (o.motor_friction)
+    motor << " frictionloss=\"" << o.motor_friction_scale * p.motor_coulomb_friction
+          << "\" damping=\"" << o.motor_friction_scale * p.motor_viscous_friction
+          << "\" solreffriction=\"" << o.closure_timeconst << " 1\" solimpfriction=\""
+          << impedance(o.closure_impedance) << "\"";
   // Knee angles (Kinematics): left pi - (ll - ul), right pi + (lr - ur) - ankle_offset.
   const double left_lo = kPi - p.knee_max, left_hi = kPi - p.knee_min;
   const double right_lo = p.knee_min - kPi + p.ankle_offset,
@@ -75,7 +91,7 @@ void leg(Xml& x, const Parameters& p, const ModelOptions& o, const char* name) {
   x << "<body name=\"UL" << n << "\" pos=\"" << planar(-p.hip_half_spacing, -p.hip_drop)
     << "\" axisangle=\"" << turned(ul0) << "\">\n";
   x << "<joint name=\"UL" << n << "\" type=\"hinge\" axis=\"0 -1 0\" ref=\"" << ul0
-    << "\" armature=\"" << armature << "\"/>\n";
+    << "\" armature=\"" << armature << "\"" << motor.str() << "/>\n";
   link_inertial(x, p.upper);
   x << "<geom type=\"capsule\" size=\"0.008\" fromto=\"0 0 0 " << planar(-p.upper.length, 0)
     << "\" rgba=\"0.3 0.5 0.8 1\" " << visual << "/>\n";
@@ -102,7 +118,7 @@ void leg(Xml& x, const Parameters& p, const ModelOptions& o, const char* name) {
   x << "<body name=\"UR" << n << "\" pos=\"" << planar(p.hip_half_spacing, -p.hip_drop)
     << "\" axisangle=\"" << turned(ur0) << "\">\n";
   x << "<joint name=\"UR" << n << "\" type=\"hinge\" axis=\"0 -1 0\" ref=\"" << ur0
-    << "\" armature=\"" << armature << "\"/>\n";
+    << "\" armature=\"" << armature << "\"" << motor.str() << "/>\n";
   link_inertial(x, p.upper);
   x << "<geom type=\"capsule\" size=\"0.008\" fromto=\"0 0 0 " << planar(-p.upper.length, 0)
     << "\" rgba=\"0.8 0.4 0.3 1\" " << visual << "/>\n";
@@ -129,7 +145,8 @@ void leg(Xml& x, const Parameters& p, const ModelOptions& o, const char* name) {
     << vec3(kTinyInertia, kTinyInertia, kTinyInertia) << "\"/>\n";
   x << "<geom name=\"foot" << n << "\" type=\"sphere\" size=\"" << kFootRadius
     << "\" contype=\"1\" conaffinity=\"0\" condim=\"3\" friction=\"" << p.friction
-    << " 0 0\" solref=\"" << o.contact_timeconst << " 1\" solimp=\"0.95 0.99 0.001\""
+    << " 0 0\" solref=\"" << o.contact_timeconst << " 1\" solimp=\"" << impedance(o.contact_impedance)
+    << "\""
     << " rgba=\"0.1 0.1 0.1 1\"/>\n";
   x << "</body>\n</body>\n</body>\n";
 }
@@ -186,7 +203,8 @@ std::string make_mjcf(const Parameters& p, const ModelOptions& o) {
   // Euler integrates joint damping implicitly: the sole's D = 1e3 N s/m on 0.01 kg has a time
   // constant of 1e-5 s, far below any usable explicit step.
   x << "<option timestep=\"" << o.timestep << "\" integrator=\"Euler\" gravity=\""
-    << vec3(0, 0, -p.gravity) << "\">\n";
+    << vec3(0, 0, -p.gravity) << "\" cone=\"" << (o.elliptic_cone ? "elliptic" : "pyramidal")
+    << "\">\n";
   x << "<flag" << (o.closures ? "" : " equality=\"disable\"")
     << (o.floor ? "" : " contact=\"disable\"") << "/>\n";
   x << "</option>\n";
@@ -194,14 +212,15 @@ std::string make_mjcf(const Parameters& p, const ModelOptions& o) {
   x << "<visual><global offwidth=\"1280\" offheight=\"720\"/></visual>\n";
   x << "<default><joint limited=\"false\" solreflimit=\"0.004 1\"/>"
        "<equality solref=\""
-    << o.closure_timeconst << " 1\" solimp=\"0.95 0.99 0.001\"/></default>\n";
+    << o.closure_timeconst << " 1\" solimp=\"" << impedance(o.closure_impedance)
+    << "\"/></default>\n";
   x << "<worldbody>\n";
   x << "<light pos=\"0 -2 3\" dir=\"0 1 -1\"/>\n";
   // The floor under the foot spheres' centres: contact starts when the foot point reaches y = 0.
   x << "<geom name=\"floor\" type=\"plane\" size=\"40 40 0.1\" pos=\"" << vec3(0, 0, -kFootRadius)
     << "\" contype=\"0\" conaffinity=\"3\" condim=\"3\" friction=\"" << p.friction
     << " 0 0\" solref=\"" << o.contact_timeconst
-    << " 1\" solimp=\"0.95 0.99 0.001\" rgba=\"0.8 0.8 0.8 1\"/>\n";
+    << " 1\" solimp=\"" << impedance(o.contact_impedance) << "\" rgba=\"0.8 0.8 0.8 1\"/>\n";
   const double body_inertia = kTinyInertia;
   if (o.variant == Variant::planar) {
     x << "<body name=\"body\" pos=\"0 0 0\">\n";
@@ -211,8 +230,8 @@ std::string make_mjcf(const Parameters& p, const ModelOptions& o) {
     // The boom (appendix A): yaw about the vertical axis through the pivot at height y0, pitch
     // about a horizontal axis offset radially so that the body is Rx from the yaw axis at the
     // upright height, the body Ry from the pitch axis. Its CoM is boom_com_from_pivot along it.
-    const double pitch0 = rig_pitch0(p, o);
-    const double offset = p.boom_radius_x - p.boom_radius_y * std::cos(pitch0);
+    const double pitch0 = p.boom_upright_pitch();
+    const double offset = p.boom_hinge_offset();
     x << "<body name=\"boom_yaw\" pos=\"" << vec3(0, p.boom_radius_x, p.boom_pivot_height)
       << "\">\n";
     x << "<joint name=\"boom_yaw\" type=\"hinge\" axis=\"0 0 1\"/>\n";
@@ -304,7 +323,7 @@ Mujoco::Mujoco(const Parameters& p, const ModelOptions& o) : p_(p), o_(o) {
     ankle_site[leg][1] = mj_name2id(m, mjOBJ_SITE, ("ankle_right" + n).c_str());
   }
   body_id = mj_name2id(m, mjOBJ_BODY, "body");
-  pitch_offset_ = p.boom_radius_x - p.boom_radius_y * std::cos(rig_pitch0(p, o));
+  pitch_offset_ = p.boom_hinge_offset();
   mj_forward(m, d);
 }
 

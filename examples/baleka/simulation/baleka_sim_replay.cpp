@@ -120,6 +120,25 @@ nlohmann::json number_or_null(double v) {
 
 }  // namespace
 
+// ------------------------------------------------------------------------------ controller
+Eigen::Vector2d virtual_leg(const Parameters& p, double ul, double ur, double near_ll) {
+  return polar_of(p, ul, ur, near_ll);
+}
+Eigen::Matrix2d virtual_leg_jacobian(const Parameters& p, double ul, double ur, double near_ll) {
+  return leg_jacobian(p, ul, ur, near_ll);
+}
+double motor_torque(const Parameters& p, double demand, double w, bool* saturated) {
+  bool cut = false;
+  const double t = limit_torque(p, demand, w, cut);
+  if (saturated) *saturated = cut;
+  return t;
+}
+double pd_demand(const ControllerOptions& c, double position_command, double position,
+                 double velocity_command, double velocity, double feed_forward) {
+  return c.kp * (position_command - position) + c.kd * (velocity_command - velocity) +
+         feed_forward;
+}
+
 // ------------------------------------------------------------------------------ input files
 Commands read_commands(const std::string& path) {
   std::ifstream in(path);
@@ -200,8 +219,8 @@ SimulationResult simulate(const Parameters& p, const SimulationOptions& o, const
         s.motor_velocity_command[m] = after ? 0.0 : commands.velocity(row, m);
         s.feed_forward[m] = commands.torque(row, m);
         const int c = kMotorCoordinate[m];
-        demand[m] = o.controller.kp * (s.motor_command[m] - q[c]) +
-                    o.controller.kd * (s.motor_velocity_command[m] - qd[c]) + s.feed_forward[m];
+        demand[m] = pd_demand(o.controller, s.motor_command[m], q[c], s.motor_velocity_command[m],
+                              qd[c], s.feed_forward[m]);
       }
     } else if (t + 1e-9 >= o.standby_start) {
       s.phase = "standby";
@@ -478,6 +497,10 @@ std::string summary_json(const Parameters& p, const SimulationOptions& o, const 
   s["plan"] = plan ? json(plan->path) : json(nullptr);
   s["commands_start"] = t0;
   s["rotor_armature"] = p.rotor_reflected_inertia();
+  s["friction_cone"] = o.model.elliptic_cone ? "elliptic" : "pyramidal";
+  const double motor_scale = o.model.motor_friction ? o.model.motor_friction_scale : 0.0;
+  s["motor_friction"] = {{"coulomb", motor_scale * p.motor_coulomb_friction},
+                         {"viscous", motor_scale * p.motor_viscous_friction}};
   s["simulated_seconds"] = r.simulated_seconds;
   s["wall_seconds"] = r.wall_seconds;
   s["real_time_factor"] = r.wall_seconds > 0 ? r.simulated_seconds / r.wall_seconds : 0.0;

@@ -38,6 +38,11 @@ void SimulateRequest::check() const {
        {std::pair{options.controller.kp, "--kp"}, std::pair{options.controller.kd, "--kd"}})
     COLLO_CHECK(std::isfinite(gain) && gain >= 0,
                 name << " is " << gain << " (expected finite, >= 0)");
+  const double scale = options.model.motor_friction_scale;
+  COLLO_CHECK(std::isfinite(scale) && scale >= 0 && scale <= 100,
+              "--motor-friction-scale is " << scale << " (expected finite, 0 .. 100)");
+  COLLO_CHECK(!(no_motor_friction && scale != 1.0),
+              "--motor-friction-scale " << scale << " and --no-motor-friction exclude each other");
   for (const auto& [seconds, name] :
        {std::pair{options.hold_after, "--hold"}, std::pair{duration, "--duration"}})
     COLLO_CHECK(std::isfinite(seconds) && seconds <= 3600,
@@ -49,6 +54,8 @@ Headline run_simulate(SimulateRequest r, const Parameters& p, std::ostream& log)
   const double nan = std::numeric_limits<double>::quiet_NaN();
   r.check();
   r.options.model.variant = parse_variant(r.variant);
+  if (r.no_motor_friction) r.options.model.motor_friction = false;
+  if (r.pyramidal_cone) r.options.model.elliptic_cone = false;
   const std::string mjcf = make_mjcf(p, r.options.model);
   if (r.commands.empty()) {
     collo::write_atomically(r.write_model, [&](std::ostream& out) { out << mjcf; });

@@ -11,6 +11,8 @@
 //                                       (inertia, gravity)
 //   potential<I...>(V)                  dV/dq (springs, ...)
 //   damping<I>(d)                       + d qd_I (Q_I = -d qd_I)
+//   friction<I>(c, b, w)                + c tanh(qd_I / w) + b qd_I (a joint's Coulomb and
+//                                       viscous friction, the Coulomb step smoothed over w)
 //   actuation<J, I...>(b)               - b u_J on coordinates I... (Q = B u)
 //   point_force<FX, FY, I...>(p, s)     - s J_p(q)^T [f_FX, f_FY] (contact, closure)
 //
@@ -347,6 +349,36 @@ struct Damping {
 template <int I>
 Damping<I> damping(double coefficient) {
   return {coefficient};
+}
+
+/// Joint friction on coordinate I: Q_I = -(c tanh(qd_I / w) + b qd_I). The Coulomb part c sign(qd)
+/// is smoothed over the speed w so that the residual stays twice differentiable; it is within
+/// 2 c exp(-2 |qd| / w) of the exact law, e.g. 1e-3 c from |qd| = 3.8 w.
+template <int I>
+struct Friction {
+  static constexpr int inputs = 1;         ///< its input: qd_I
+  static constexpr int rows = 1;           ///< its residual row: coordinate I's
+  static constexpr bool nonlinear = true;  ///< tanh
+  double coulomb;    ///< c [N or N m]
+  double viscous;    ///< b [N s/m or N m s/rad]
+  double smoothing;  ///< w [m/s or rad/s], > 0
+  static constexpr std::array<int, 1> coordinates() { return {I}; }  ///< the coordinate I
+  static constexpr std::array<std::pair<Part, int>, 1> input_map() {
+    return {{{Part::qd, I}}};
+  }  ///< its input: qd_I
+  /// c tanh(qd_I / w) + b qd_I at inputs z (the residual's sign: -Q_I).
+  template <class Z, class S>
+  void operator()(const Z& z, double, Vector<S, 1>& out) const {
+    using std::tanh;
+    const S rate = z[0];
+    out[0] = coulomb * tanh(rate * (1.0 / smoothing)) + viscous * rate;
+  }
+};
+
+/// Friction<I> with Coulomb c, viscous b and smoothing speed w (> 0).
+template <int I>
+Friction<I> friction(double coulomb, double viscous, double smoothing) {
+  return {coulomb, viscous, smoothing};
 }
 
 /// Control u_J acting on coordinates I... with gains b (a column of B): Q_I += b u_J.

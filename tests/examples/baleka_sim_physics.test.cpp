@@ -1,0 +1,306 @@
+// SPDX-License-Identifier: MIT
+// The simulation's physics beyond the planar, unconstrained model of baleka_sim_model.test.cpp:
+// the friction cone, the motors' friction, the rig's boom against collo's model entry by entry,
+// the five-bar closures' constrained accelerations, and the controller's pieces (the motor
+// line, the PD law, the standby's Jacobian) against values worked out by hand.
+
+#include <Eigen/Dense>
+#include <catch2/catch.hpp>
+#include <cmath>
+#include <numbers>
+#include <random>
+
+#include "../../examples/baleka/baleka_model.hpp"
+#include "../../examples/baleka/simulation/baleka_sim_mujoco.hpp"
+
+namespace {
+
+using baleka::sim::Mujoco;
+using baleka::sim::Variant;
+
+/// A closed standing pose: both legs at upper-link angles pi/2 -+ spread, the body at height y.
+Eigen::VectorXd closed_pose(const baleka::Parameters& p, double spread, double y) {
+  const double ul = std::numbers::pi / 2 - spread, ur = std::numbers::pi / 2 + spread;
+  const auto [ll, lr] = baleka::sim::close_leg(p, ul, ur);
+  Eigen::VectorXd q(12);
+  q << 0.0, y, ul, ll, ur, lr, 0.0, ul, ll, ur, lr, 0.0;
+  return q;
+}
+
+/// Sliding friction over normal force of foot A pressed 1 mm into the floor while the robot
+/// slides forward at 0.5 m/s, with the boom turned to `yaw` (the walking direction in the world).
+double sliding_friction_ratio(bool elliptic, double yaw) {
+  const baleka::Parameters p;
+  baleka::sim::ModelOptions o;
+  o.elliptic_cone = elliptic;
+  Mujoco mj(p, o);
+  Eigen::VectorXd q = closed_pose(p, 0.6, 0.35), qd = Eigen::VectorXd::Zero(12);
+  q[0] = yaw * p.boom_radius_x;
+  // Foot B up out of the way, foot A's point 1 mm below the floor's surface (y = 0).
+  q[7] += 0.5, q[9] += 0.5;
+  const auto [llb, lrb] = baleka::sim::close_leg(p, q[7], q[9]);
+  q[8] = llb, q[10] = lrb;
+  mj.set_state(q, qd);
+  const int foot = mj.foot_geom[0];
+  q[1] -= mj.d->geom_xpos[3 * foot + 2] + 0.002 + 0.001;  // the sphere's centre 2 mm up
+  qd[0] = 0.5;
+  mj.set_state(q, qd);
+  const Eigen::Vector2d f = mj.grf(0);  // vertical, forward
+  REQUIRE(f[0] > 1);
+  return -f[1] / f[0];
+}
+
+}  // namespace
+
+TEST_CASE("The floor's friction is mu in every sliding direction on the rig",
+          "[baleka][sim][physics]") {
+  // The rig turns the walking direction through 360 deg per boom rotation; with MuJoCo's
+  // pyramidal cone mu would depend on it (0.79 along the pyramid's axes, 0.563 at 45 deg).
+  const double mu = baleka::Parameters{}.friction;
+  for (double yaw : {0.0, std::numbers::pi / 8, std::numbers::pi / 4, 1.0}) {
+    const double ratio = sliding_friction_ratio(true, yaw);
+    INFO("elliptic cone, walking direction " << yaw << " rad: friction / normal " << ratio);
+    CHECK(ratio == Approx(mu).epsilon(0.02));
+  }
+  // The test tells the two apart: the pyramid's ratio at 45 deg is mu / sqrt(2)-ish.
+  const double pyramid_axis = sliding_friction_ratio(false, 0.0);
+  const double pyramid_diagonal = sliding_friction_ratio(false, std::numbers::pi / 4);
+  INFO("pyramidal: " << pyramid_axis << " along its axis, " << pyramid_diagonal << " at 45 deg");
+  CHECK(pyramid_diagonal < 0.8 * pyramid_axis);
+}
+
+TEST_CASE("The motors' friction acts at the hip hinges", "[baleka][sim][physics]") {
+  const baleka::Parameters p;
+  baleka::sim::ModelOptions o;
+  o.variant = Variant::planar;
+  o.floor = false;
+  // Viscous: MuJoCo's passive force on a hip hinge turning at w is -B w, on the hips alone.
+  {
+    Mujoco mj(p, o);
+    Eigen::VectorXd q = closed_pose(p, 0.6, 0.5), qd = Eigen::VectorXd::Zero(12);
+    qd[2] = 2.0;  // ULA turns; its LL follows in the absolute angle
+    qd[3] = 2.0;
+    mj.set_state(q, qd);
+    CHECK(mj.d->qfrc_passive[mj.dof_of[2]] == Approx(-p.motor_viscous_friction * 2.0));
+    CHECK(mj.d->qfrc_passive[mj.dof_of[3]] == Approx(0.0).margin(1e-12));  // the knee is free
+    o.motor_friction = false;
+    Mujoco frictionless(p, o);
+    frictionless.set_state(q, qd);
+    CHECK(frictionless.d->qfrc_passive[frictionless.dof_of[2]] == Approx(0.0).margin(1e-12));
+    o.motor_friction = true;
+  }
+  // Coulomb: a hip under 0.5 N m (below the 1 N m) sticks; under 2 N m it turns, against 1 N m.
+  // Closures off: one hinge with its link alone, so the torque is all the friction sees.
+  o.closures = false;
+  o.motor_friction_scale = 1.0;
+  auto hip_rate_after = [&](double torque, bool friction) {
+    baleka::sim::ModelOptions m = o;
+    m.motor_friction = friction;
+    m.sole_damping = true;
+    baleka::Parameters zero_g = p;
+    zero_g.gravity = 1e-9;  // no weight on the links
+    Mujoco mj(zero_g, m);
+    mj.set_state(closed_pose(p, 0.6, 0.5), Eigen::VectorXd::Zero(12));
+    mj.d->ctrl[mj.actuator_of[0]] = torque;
+    for (int k = 0; k < 400; ++k) mj_step(mj.m, mj.d);  // 20 ms
+    return mj.d->qvel[mj.dof_of[2]];
+  };
+  const double stuck = hip_rate_after(0.5, true), free = hip_rate_after(0.5, false);
+  const double pushed = hip_rate_after(2.0, true), pushed_free = hip_rate_after(2.0, false);
+  INFO("hip rate after 20 ms: 0.5 N m " << stuck << " (frictionless " << free << "), 2 N m "
+                                         << pushed << " (frictionless " << pushed_free << ")");
+  CHECK(std::abs(stuck) < 0.01 * std::abs(free));
+  // Under 2 N m the net torque is 2 - 1 less the viscous part: about half the frictionless rate.
+  CHECK(pushed > 0.3 * pushed_free);
+  CHECK(pushed < 0.6 * pushed_free);
+}
+
+namespace {
+
+/// Largest per-entry relative difference |a - b| / |b|, entries with |b| below `floor` times
+/// b's largest entry compared absolutely against that floor instead.
+double per_entry_error(const Eigen::MatrixXd& a, const Eigen::MatrixXd& b, double floor = 1e-9) {
+  const double scale = floor * b.cwiseAbs().maxCoeff();
+  double worst = 0;
+  for (int i = 0; i < b.rows(); ++i)
+    for (int j = 0; j < b.cols(); ++j)
+      worst = std::max(worst, std::abs(a(i, j) - b(i, j)) / std::max(std::abs(b(i, j)), scale));
+  return worst;
+}
+
+/// The four closure constraints c(q) = ankle_right - ankle_left of legs A and B.
+Eigen::Vector4d closures(const baleka::Kinematics& k, const Eigen::VectorXd& q) {
+  Eigen::Vector4d c;
+  c.head<2>() = k.ankle_right(q[0], q[1], q[4], q[5]) - k.ankle_left(q[0], q[1], q[2], q[3]);
+  c.tail<2>() = k.ankle_right(q[0], q[1], q[9], q[10]) - k.ankle_left(q[0], q[1], q[7], q[8]);
+  return c;
+}
+
+Eigen::Matrix<double, 4, 12> closure_jacobian(const baleka::Kinematics& k,
+                                              const Eigen::VectorXd& q) {
+  Eigen::Matrix<double, 4, 12> J;
+  constexpr double h = 1e-6;
+  for (int i = 0; i < 12; ++i) {
+    Eigen::VectorXd a = q, b = q;
+    a[i] += h, b[i] -= h;
+    J.col(i) = (closures(k, a) - closures(k, b)) / (2 * h);
+  }
+  return J;
+}
+
+}  // namespace
+
+namespace {
+
+/// The largest per-entry relative difference between MuJoCo's accelerations of closed five-bars
+/// and collo's constrained ones over 20 random closed states, closures of impedance d.
+double closure_acceleration_error(double impedance) {
+  // Independent of collo's closure rows: the constraint Jacobian and its rate by differences of
+  // the ankle points, the constrained accelerations from [M J^T; J 0] with collo's M and bias.
+  baleka::Parameters p;
+  p.boom_mass = 0, p.boom_inertia = 0;
+  const baleka::Model model(p);
+  const baleka::Policy policy(model);
+  baleka::sim::ModelOptions o;
+  o.variant = Variant::planar;
+  o.floor = false;
+  o.motor_friction = false;  // collo's model has none by default
+  o.closure_impedance = impedance;
+  Mujoco mj(p, o);
+  const Eigen::MatrixXd T = baleka::sim::relative_to_absolute();
+  std::mt19937 rng(3);
+  std::uniform_real_distribution<double> unit(-1, 1);
+  double worst = 0;
+  for (int trial = 0; trial < 20; ++trial) {
+    Eigen::VectorXd q = closed_pose(p, 0.5 + 0.2 * unit(rng), 0.45 + 0.05 * unit(rng));
+    q[7] += 0.3 * unit(rng), q[9] += 0.3 * unit(rng);  // leg B turned: another closed pose
+    std::tie(q[8], q[10]) = baleka::sim::close_leg(p, q[7], q[9]);
+    q[6] = 0.005 * unit(rng), q[11] = 0.005 * unit(rng);
+    const auto& k = model.kinematics();
+    REQUIRE(closures(k, q).norm() < 1e-12);
+    const Eigen::Matrix<double, 4, 12> J = closure_jacobian(k, q);
+    // A velocity the closures allow: a random one projected on J's null space.
+    Eigen::VectorXd qd(12);
+    for (int i = 0; i < 12; ++i) qd[i] = 2 * unit(rng);
+    qd -= J.transpose() * (J * J.transpose()).ldlt().solve(J * qd);
+    constexpr double h = 1e-4;
+    const Eigen::Vector4d jdot_qd =
+        (closures(k, q + h * qd) - 2 * closures(k, q) + closures(k, q - h * qd)) / (h * h);
+    const Eigen::Matrix<double, 12, 12> M = policy.mass_matrix(q);
+    const Eigen::Matrix<double, 12, 1> bias =
+        policy.bias(q, qd, Eigen::Vector4d::Zero(), Eigen::Matrix<double, 10, 1>::Zero());
+    Eigen::MatrixXd K = Eigen::MatrixXd::Zero(16, 16);
+    K.topLeftCorner(12, 12) = M;
+    K.topRightCorner(12, 4) = J.transpose();
+    K.bottomLeftCorner(4, 12) = J;
+    Eigen::VectorXd rhs(16);
+    rhs << -bias, -jdot_qd;
+    const Eigen::VectorXd qdd_collo = K.fullPivLu().solve(rhs).head(12);
+
+    mj.set_state(q, qd);
+    Eigen::VectorXd qacc(12);
+    for (int i = 0; i < 12; ++i) qacc[i] = mj.d->qacc[mj.dof_of[i]];
+    worst = std::max(worst, per_entry_error(T * qacc, qdd_collo, 1e-3));
+  }
+  return worst;
+}
+
+}  // namespace
+
+TEST_CASE("MuJoCo's closed five-bars accelerate as collo's constrained dynamics",
+          "[baleka][sim][physics]") {
+  const double d = baleka::sim::ModelOptions{}.closure_impedance;
+  const double error = closure_acceleration_error(d);
+  for (double other : {0.95, 0.99, 0.999, 0.9999, 0.99999})
+    WARN("closure impedance " << other << ": largest per-entry relative difference "
+                              << closure_acceleration_error(other));
+  INFO("default impedance " << d << ": " << error);
+  CHECK(error < 0.01);
+  // The check tells a soft closure apart: MuJoCo's default-like 0.95 is 30 % off.
+  CHECK(closure_acceleration_error(0.95) > 10 * error);
+}
+
+TEST_CASE("The rig's mass matrix is collo's plus the boom's out-of-plane motion, entry by entry",
+          "[baleka][sim][physics]") {
+  // At the upright height the robot's plane is vertical, Rx from the yaw axis and its body Ry
+  // from the pitch hinge. Collo's planar model (appendix A) keeps each point's in-plane velocity:
+  // forward x_b' from the yaw, vertical y_b' from the pitch. On the rig a point of mass m at
+  // forward offset s and height offset h from the body also moves out of the plane: the yaw
+  // gives it a radial velocity -s yaw', the pitch (Ry sin(theta) + h) theta', and every link
+  // turns with the yaw and the pitch rates (MuJoCo's link inertias are isotropic). With
+  // yaw' = x_b' / Rx, theta' = y_b' / (Ry cos(theta)), the difference is, worked out by hand:
+  //   dM_xx = (sum m s^2 + sum I - (I_boom - I_boom,axial) sin^2(theta)) / Rx^2
+  //   dM_yy = (sum m (Ry sin(theta) + h)^2 + sum I + m_boom (L sin(theta))^2) / (Ry cos(theta))^2
+  //   dM_xy = sum m s (Ry sin(theta) + h) / (Rx Ry cos(theta)),   every other entry 0,
+  // the sums over the robot's bodies (the boom's CoM lies in the yaw's radial plane: s = 0), the
+  // boom's own yaw inertia less by its tilt (it is I about its across axis, 1 % of I along it).
+  const baleka::Parameters p;
+  const baleka::Policy policy{baleka::Model(p)};
+  baleka::sim::ModelOptions o;
+  Mujoco mj(p, o);
+  REQUIRE(mj.m->nv == 12);
+  const Eigen::MatrixXd T = baleka::sim::relative_to_absolute();
+  const Eigen::MatrixXd Tinv = T.inverse();
+  std::mt19937 rng(21);
+  std::uniform_real_distribution<double> unit(-1, 1);
+  const int boom = mj_name2id(mj.m, mjOBJ_BODY, "boom");
+  double worst = 0, worst_planar = 0, worst_diagonal = 0, worst_coupling = 0;
+  for (int trial = 0; trial < 10; ++trial) {
+    Eigen::VectorXd q = closed_pose(p, 0.5 + 0.2 * unit(rng), p.boom_upright_height);
+    q[0] = 3 * unit(rng);
+    q[2] += 0.3 * unit(rng), q[4] += 0.3 * unit(rng);
+    std::tie(q[3], q[5]) = baleka::sim::close_leg(p, q[2], q[4]);
+    q[6] = 0.005 * unit(rng), q[11] = 0.005 * unit(rng);
+    mj.set_state(q, Eigen::VectorXd::Zero(12));
+    Eigen::Matrix<double, 12, 12, Eigen::RowMajor> m_mj;
+    mj_fullM(mj.m, m_mj.data(), mj.d->qM);
+    const double pitch = mj.d->qpos[mj.pitch_qpos];
+    Eigen::MatrixXd P = Eigen::MatrixXd::Zero(12, 12);
+    P(mj.yaw_dof, 0) = 1 / p.boom_radius_x;
+    P(mj.pitch_dof, 1) = 1 / (p.boom_radius_y * std::cos(pitch));
+    for (int i = 2; i < 12; ++i)
+      for (int j = 2; j < 12; ++j) P(mj.dof_of[i], j) = Tinv(i, j);
+    const Eigen::MatrixXd m_rig = P.transpose() * m_mj * P;
+    const Eigen::MatrixXd m_collo = policy.mass_matrix(q);
+
+    const double* R = mj.d->xmat + 9 * mj.body_id;
+    const Eigen::Vector3d forward(R[0], R[3], R[6]);
+    const Eigen::Vector3d centre(mj.d->xpos + 3 * mj.body_id);
+    double sxx = 0, syy = 0, sxy = 0;
+    for (int b = mj.body_id; b < mj.m->nbody; ++b) {  // the body and everything below it
+      const double m = mj.m->body_mass[b];
+      const Eigen::Vector3d c(mj.d->xipos + 3 * b);
+      const double s = (c - centre).dot(forward), h = c.z() - centre.z();
+      const double lever = p.boom_radius_y * std::sin(pitch) + h;
+      sxx += m * s * s + mj.m->body_inertia[3 * b];
+      syy += m * lever * lever + mj.m->body_inertia[3 * b];
+      sxy += m * s * lever;
+    }
+    syy += mj.m->body_mass[boom] * std::pow(p.boom_com_from_pivot * std::sin(pitch), 2);
+    // The boom is pitched: the yaw turns it about an axis theta from its own vertical one.
+    const double* boom_inertia = mj.m->body_inertia + 3 * boom;  // tangent, along, across
+    sxx -= (boom_inertia[2] - boom_inertia[1]) * std::pow(std::sin(pitch), 2);
+    const double rx = p.boom_radius_x, ry = p.boom_radius_y * std::cos(pitch);
+    Eigen::MatrixXd dM = Eigen::MatrixXd::Zero(12, 12);
+    dM(0, 0) = sxx / (rx * rx);
+    dM(1, 1) = syy / (ry * ry);
+    dM(0, 1) = dM(1, 0) = sxy / (rx * ry);
+    const double e = per_entry_error(m_collo + dM, m_rig, 1e-9);
+    worst = std::max(worst, e);
+    worst_planar = std::max(worst_planar, per_entry_error(m_collo, m_rig, 1e-9));
+    for (int i = 0; i < 12; ++i)
+      worst_diagonal = std::max(worst_diagonal, std::abs(m_collo(i, i) / m_rig(i, i) - 1));
+    worst_coupling = std::max(worst_coupling,
+                              std::abs(m_rig(0, 1)) / std::sqrt(m_rig(0, 0) * m_rig(1, 1)));
+    INFO("trial " << trial << ": dM_xx " << dM(0, 0) << ", dM_yy " << dM(1, 1) << ", dM_xy "
+                  << dM(0, 1) << "; rig - collo " << (m_rig - m_collo).topLeftCorner(2, 2));
+    CHECK(e < 1e-6);
+  }
+  WARN("rig against collo + the out-of-plane terms: largest per-entry relative difference "
+       << worst << " (collo alone: " << worst_planar << ", diagonal " << worst_diagonal
+       << ", M_xy / sqrt(M_xx M_yy) " << worst_coupling << ")");
+  // Collo's own model is within 1 % of the rig's diagonal (M_yy's tan^2 term is the most), and
+  // the rig's M_xy, which collo's model does not have, is 1e-3 of the diagonal's scale.
+  CHECK(worst_diagonal < 0.012);
+  CHECK(worst_coupling < 1e-3);
+}
