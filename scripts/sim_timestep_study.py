@@ -26,7 +26,6 @@ def metrics(summary):
         "height RMS [m]": summary["height_error_rms"],
         "height max [m]": summary["height_error_max"],
         "peak GRF [N]": max(peaks),
-        "peak GRF 10 ms [N]": max(p.get("grf_peak_10ms", 0) for p in summary["phases"].values()),
         "steady speed [m/s]": steady.get("mean_speed", float("nan")),
         "steady saturated": steady.get("torque_saturation_share", float("nan")),
         "steady stances": steady.get("stances", 0),

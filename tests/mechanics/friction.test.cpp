@@ -45,7 +45,7 @@ TEST_CASE("Joint friction is Coulomb plus viscous, smoothed within its bound",
     CAPTURE(rate);
     // The stated bound: within 2 c exp(-2 |qd| / w) of the exact law.
     CHECK(std::abs(out[0] - exact) <= 2 * c * std::exp(-2 * std::abs(rate) / w) + 1e-15);
-    if (std::abs(rate) >= 3.8 * w) CHECK(std::abs(out[0] - exact) <= 1e-3 * c);
+    if (std::abs(rate) >= 3.9 * w) CHECK(std::abs(out[0] - exact) <= 1e-3 * c);
   }
   // Odd in the rate; zero at rest.
   collo::Vector<double, 1> at_rest;

@@ -353,7 +353,7 @@ Damping<I> damping(double coefficient) {
 
 /// Joint friction on coordinate I: Q_I = -(c tanh(qd_I / w) + b qd_I). The Coulomb part c sign(qd)
 /// is smoothed over the speed w so that the residual stays twice differentiable; it is within
-/// 2 c exp(-2 |qd| / w) of the exact law, e.g. 1e-3 c from |qd| = 3.8 w.
+/// 2 c exp(-2 |qd| / w) of the exact law, below 1e-3 c from |qd| = 3.9 w.
 template <int I>
 struct Friction {
   static constexpr int inputs = 1;         ///< its input: qd_I
