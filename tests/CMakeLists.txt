@@ -526,6 +526,22 @@ if(TARGET baleka_sim)
     collo_add_cli_test(NAME baleka-simulate-from-plan-without-plan EXIT 2
       MATCH "--from-plan needs the plan \\(stitched.csv\\); it excludes --no-plan" NO_FILE ${sim_out}
       COMMAND ${bk} simulate --commands ${commands} --from-plan --no-plan --out ${sim_out})
+    collo_add_cli_test(NAME baleka-simulate-bad-controller EXIT 2
+      MATCH "unknown controller 'mpc' \\(expected pd or lqr\\)" NO_FILE ${sim_out}
+      COMMAND ${bk} simulate --commands ${commands} --controller mpc --out ${sim_out})
+    collo_add_cli_test(NAME baleka-simulate-noise-without-seed EXIT 2
+      MATCH "--sensor-noise 0.001 needs --noise-seed N" NO_FILE ${sim_out}
+      COMMAND ${bk} simulate --commands ${commands} --sensor-noise 0.001 --out ${sim_out})
+    collo_add_cli_test(NAME baleka-simulate-negative-delay EXIT 2
+      MATCH "--delay-ms is -1 \\(expected 0 .. 100 ms\\)" NO_FILE ${sim_out}
+      COMMAND ${bk} simulate --commands ${commands} --delay-ms -1 --out ${sim_out})
+    collo_add_cli_test(NAME baleka-simulate-lqr-without-plan EXIT 2
+      MATCH "--controller lqr needs the plan \\(stitched.csv\\); it excludes --no-plan"
+      NO_FILE ${sim_out}
+      COMMAND ${bk} simulate --commands ${commands} --controller lqr --no-plan --out ${sim_out})
+    collo_add_cli_test(NAME baleka-simulate-negative-motor-friction EXIT 2
+      MATCH "--motor-friction-scale is -1 \\(expected finite, 0 .. 100\\)" NO_FILE ${sim_out}
+      COMMAND ${bk} simulate --commands ${commands} --motor-friction-scale -1 --out ${sim_out})
     collo_add_cli_test(NAME baleka-simulate-write-model-directory EXIT 2
       MATCH "--write-model '.*' is a directory" COMMAND ${bk} simulate --write-model ${cli_a_dir})
   endif()

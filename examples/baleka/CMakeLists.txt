@@ -76,7 +76,7 @@ if(TARGET mujoco::mujoco AND TARGET CLI11::CLI11 AND TARGET nlohmann_json::nlohm
   set_target_properties(mujoco::mujoco PROPERTIES
     INTERFACE_INCLUDE_DIRECTORIES "${mujoco_existing_includes}")
   add_library(baleka_sim STATIC simulation/baleka_sim_model.cpp simulation/baleka_sim_replay.cpp
-                                simulation/baleka_sim_run.cpp)
+                                simulation/baleka_sim_run.cpp simulation/baleka_sim_lqr.cpp)
   target_include_directories(baleka_sim PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}
                                                ${CMAKE_CURRENT_SOURCE_DIR}/simulation)
   target_link_libraries(baleka_sim PUBLIC collo::collo mujoco::mujoco CLI11::CLI11

@@ -359,6 +359,7 @@ struct LocomotionCommand {
   int run_cycles = 0;
   int feasibility_iter = baleka::TransitionOptions{}.feasibility_max_iterations;
   bool no_search = false, no_simulate = false;
+  std::string replay_controller = "pd";
   CLI::App* sub = nullptr;
 };
 
@@ -417,6 +418,11 @@ void add_locomotion(CLI::App& app, LocomotionCommand& l, Common& c) {
   if (!pipeline) return;
   sub->add_flag("--no-search", l.no_search, "skip the BWE search; use algorithms 1-3's order");
   sub->add_flag("--no-simulate", l.no_simulate, "do not replay commands.csv in MuJoCo at the end");
+  sub->add_option("--replay-controller", l.replay_controller,
+                  "the replay's controller: pd (each motor's PD of 6.3.1, measured best at 0.5 "
+                  "and 1.5 m/s) or lqr (the plan's LQR); the standby carries the robot's weight")
+      ->check(CLI::IsMember({"lqr", "pd"}))
+      ->capture_default_str();
   sub->add_option("--search-nodes", pipe.search_nodes, "N of the BWE search")
       ->capture_default_str();
   sub->add_option(
@@ -493,6 +499,10 @@ int run_locomotion(LocomotionCommand& l, const Common& c) {
       baleka::sim::SimulateRequest run;
       run.commands = dir + "/commands.csv";
       run.out = dir;
+      run.controller = l.replay_controller;
+      // The standby carries the weight, so that the plan starts where the robot stands
+      // (docs/simulation.md: 0.067 m of sag otherwise).
+      run.options.controller.weight_feedforward = true;
       try {
         baleka::sim::run_simulate(run, pipe.parameters, std::cout);
       } catch (const collo::Error& e) {

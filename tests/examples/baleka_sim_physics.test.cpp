@@ -11,6 +11,7 @@
 #include <random>
 
 #include "../../examples/baleka/baleka_model.hpp"
+#include "../../examples/baleka/simulation/baleka_sim_lqr.hpp"
 #include "../../examples/baleka/simulation/baleka_sim_mujoco.hpp"
 
 namespace {
@@ -303,4 +304,95 @@ TEST_CASE("The rig's mass matrix is collo's plus the boom's out-of-plane motion,
   // the rig's M_xy, which collo's model does not have, is 1e-3 of the diagonal's scale.
   CHECK(worst_diagonal < 0.012);
   CHECK(worst_coupling < 1e-3);
+}
+
+TEST_CASE("The LQR's model accelerates as MuJoCo's closed five-bars", "[baleka][sim][lqr]") {
+  // constrained_acceleration() is the model the gains come from: against MuJoCo's planar
+  // variant with stiff closures, no floor, no motor friction, torques on the hips.
+  baleka::Parameters p;
+  p.boom_mass = 0, p.boom_inertia = 0;
+  baleka::sim::ModelOptions o;
+  o.variant = Variant::planar;
+  o.floor = false;
+  o.motor_friction = false;
+  Mujoco mj(p, o);
+  const Eigen::MatrixXd T = baleka::sim::relative_to_absolute();
+  std::mt19937 rng(8);
+  std::uniform_real_distribution<double> unit(-1, 1);
+  const baleka::Model model(p);
+  for (int trial = 0; trial < 5; ++trial) {
+    Eigen::VectorXd q = closed_pose(p, 0.5 + 0.2 * unit(rng), 0.45);
+    const Eigen::Matrix<double, 4, 12> J = closure_jacobian(model.kinematics(), q);
+    Eigen::VectorXd qd(12);
+    for (int i = 0; i < 12; ++i) qd[i] = unit(rng);
+    qd -= J.transpose() * (J * J.transpose()).ldlt().solve(J * qd);
+    const Eigen::Vector4d u(3 * unit(rng), 3 * unit(rng), 3 * unit(rng), 3 * unit(rng));
+    mj.set_state(q, qd);
+    for (int m = 0; m < 4; ++m) mj.d->ctrl[mj.actuator_of[m]] = u[m];
+    mj_forward(mj.m, mj.d);
+    Eigen::VectorXd qacc(12);
+    for (int i = 0; i < 12; ++i) qacc[i] = mj.d->qacc[mj.dof_of[i]];
+    Eigen::Matrix<double, 24, 1> x;
+    x << q, qd;
+    const Eigen::VectorXd collo = baleka::sim::constrained_acceleration(p, x, u, {false, false});
+    CHECK(per_entry_error(T * qacc, collo, 1e-3) < 0.01);
+    // Its linearisation: qdd's rows only, with xdot = qd on top.
+    Eigen::Matrix<double, 24, 24> A;
+    Eigen::Matrix<double, 24, 4> B;
+    baleka::sim::linearize_constrained(p, x, u, {false, false}, A, B);
+    CHECK((A.topLeftCorner<12, 12>()).isZero(0));
+    CHECK((A.topRightCorner<12, 12>() - Eigen::Matrix<double, 12, 12>::Identity()).isZero(0));
+    CHECK((B.topRows<12>()).isZero(0));
+    // qdd is affine in u: B's columns predict a torque step exactly.
+    const Eigen::Vector4d du(0.5, -0.3, 0.2, 0.1);
+    const Eigen::VectorXd stepped = baleka::sim::constrained_acceleration(p, x, u + du, {false, false});
+    CHECK((stepped - collo - B.bottomRows<12>() * du).cwiseAbs().maxCoeff() <
+          1e-5 * (1 + collo.cwiseAbs().maxCoeff()));
+  }
+}
+
+TEST_CASE("The LQR's feedback holds the plan's start, which its feed-forward alone does not",
+          "[baleka][sim][lqr]") {
+  const baleka::Parameters p;
+  const std::string data = BALEKA_TEST_DATA;
+  baleka::sim::Commands commands = baleka::sim::read_commands(data + "/baleka_commands_1.5.csv");
+  const auto plan = baleka::sim::read_plan(data + "/baleka_stitched_1.5.csv");
+  const auto gains = baleka::sim::tracking_gains(p, commands, plan, {});
+  REQUIRE(static_cast<int>(gains.K.size()) == commands.rows());
+  CHECK(gains.stance[0] != "");
+  CHECK(gains.K[0].allFinite());
+  CHECK(gains.K[0].cwiseAbs().maxCoeff() > 1);  // N m per rad or m: the feedback is not nil
+  baleka::sim::TrackingGains open_loop = gains;
+  for (auto& K : open_loop.K) K.setZero();
+  baleka::sim::SimulationOptions o;
+  o.from_plan = true;
+  o.model.motor_friction = false;
+  o.hold_after = 0;
+  o.controller.kind = baleka::sim::Controller::lqr;
+  o.controller.friction_compensation = false;
+  double rms[2];
+  for (int c = 0; c < 2; ++c) {
+    o.controller.gains = c ? &gains : &open_loop;
+    const auto r = baleka::sim::simulate(p, o, commands, &plan);
+    const auto h = baleka::sim::headline(p, r, commands, &plan, o);
+    INFO((c ? "lqr" : "feed-forward alone") << ": height RMS " << h.height_rms << ", speed "
+                                            << h.mean_speed << " of " << h.planned_speed);
+    rms[c] = h.height_rms;
+    if (c) {
+      CHECK_FALSE(h.fell);
+      CHECK(h.height_rms < 0.015);
+      CHECK(h.mean_speed == Approx(h.planned_speed).epsilon(0.1));
+    }
+  }
+  CHECK(rms[1] < 0.5 * rms[0]);
+  // Bad requests: no gains, or gains for other commands.
+  o.controller.kind = baleka::sim::Controller::lqr;
+  o.controller.gains = nullptr;
+  CHECK_THROWS_WITH(baleka::sim::simulate(p, o, commands, &plan),
+                    Catch::Contains("the LQR controller needs one gain per command"));
+  o.controller.gains = &gains;
+  CHECK_THROWS_WITH(baleka::sim::simulate(p, o, commands, nullptr),
+                    Catch::Contains("the LQR controller needs the plan"));
+  o.delay = -1;
+  CHECK_THROWS_WITH(baleka::sim::simulate(p, o, commands, &plan), Catch::Contains("delay is -1"));
 }

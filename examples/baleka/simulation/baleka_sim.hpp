@@ -17,6 +17,7 @@
 // This header does not include mujoco.h; baleka_sim_mujoco.hpp does, for the tests.
 
 #include <Eigen/Core>
+#include <cstdint>
 #include <functional>
 #include <limits>
 #include <optional>
@@ -104,7 +105,23 @@ struct Plan {
 Plan read_plan(const std::string& path);
 
 // ------------------------------------------------------------------------------ simulation
+/// What drives the motors while the commands run.
+enum class Controller {
+  pd,  ///< each motor's PD of 6.3.1 about the commanded angle and rate, plus the feed-forward
+  lqr  ///< the feed-forward plus the time-varying LQR on the whole state (baleka_sim_lqr.hpp)
+};
+/// "pd" or "lqr"; anything else throws collo::Error.
+Controller parse_controller(const std::string& name);
+
+struct TrackingGains;
+
 struct ControllerOptions {
+  Controller kind = Controller::pd;
+  /// The LQR's gains at the commands' times (kind lqr; not owned).
+  const TrackingGains* gains = nullptr;
+  /// LQR: add the motors' friction at the planned rates to the feed-forward (for a plan made
+  /// without it; `baleka simulate --plan-had-motor-friction` turns it off).
+  bool friction_compensation = true;
   double kp = 250;  ///< motor PD (6.3.1) [N m/rad]
   double kd = 4;    ///< [N m s/rad]
   // Impedance standby (6.4, table 11).
@@ -145,6 +162,12 @@ struct SimulationOptions {
   double hold_after = 1.0;
   /// Total simulated time [s]; <= 0: commands_start + the commands' length + hold_after.
   double duration = 0;
+  /// Standard deviation of the noise on every measured coordinate the controllers read [rad or
+  /// m]; the rates get it divided by 0.01 s (a rate from a 10 ms filter). 0: exact state.
+  double sensor_noise = 0;
+  std::uint64_t noise_seed = 0;  ///< the noise's seed (reproducible runs)
+  /// The torques computed at a command are applied this much later [s] (>= 0).
+  double delay = 0;
   double fall_height = 0.15;      ///< the body below this height [m] counts as a fall
   double closure_broken = 0.005;  ///< closure error above this [m] counts as broken
   std::function<void(const std::string&)> progress;  ///< progress lines (may be empty)

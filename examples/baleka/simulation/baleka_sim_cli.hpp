@@ -7,6 +7,7 @@
 #include <string>
 
 #include "baleka_sim.hpp"
+#include "baleka_sim_lqr.hpp"
 
 namespace baleka::sim {
 
@@ -16,6 +17,10 @@ struct SimulateRequest {
   bool no_plan = false;  ///< ignore any plan
   bool no_motor_friction = false;  ///< --no-motor-friction
   bool pyramidal_cone = false;     ///< --pyramidal-cone
+  std::string controller = "pd";   ///< --controller
+  bool noise_seed_given = false;   ///< --noise-seed was given
+  double delay_ms = 0;             ///< --delay-ms
+  LqrWeights lqr;                  ///< --lqr-*
   std::string variant = "rig";
   double duration = 0;      ///< <= 0: the commands' length (plus the sequence and the hold)
   std::string out;          ///< output directory of sim.csv and sim_summary.json
@@ -63,6 +68,33 @@ inline CLI::App* add_simulate_subcommand(CLI::App& app, SimulateRequest& r) {
                 "frictionless motors (default: 7.1's 1 N m Coulomb and 1.2 N m s/rad at the hips)");
   sub->add_option("--motor-friction-scale", r.options.model.motor_friction_scale,
                   "the motors' friction times this (>= 0)")
+      ->capture_default_str();
+  sub->add_option("--controller", r.controller,
+                  "pd (each motor's PD of 6.3.1) or lqr (the time-varying LQR from the plan's "
+                  "linearisation, gains.csv beside sim.csv)")
+      ->capture_default_str();
+  sub->add_option("--sensor-noise", r.options.sensor_noise,
+                  "noise on every measured coordinate [rad or m] (rates: it / 0.01 s); needs "
+                  "--noise-seed")
+      ->capture_default_str();
+  sub->add_option_function<std::uint64_t>(
+      "--noise-seed",
+      [&r](std::uint64_t seed) {
+        r.options.noise_seed = seed;
+        r.noise_seed_given = true;
+      },
+      "seed of the sensor noise");
+  sub->add_option("--lqr-height", r.lqr.body_y,
+                  "LQR: the body height error weighed as acceptable (Bryson) [m]")
+      ->capture_default_str();
+  sub->add_option("--lqr-angle", r.lqr.angle, "LQR: the link angle error weighed as acceptable [rad]")
+      ->capture_default_str();
+  sub->add_option("--lqr-rate", r.lqr.angle_rate,
+                  "LQR: the link rate error weighed as acceptable [rad/s]")
+      ->capture_default_str();
+  sub->add_option("--lqr-torque", r.lqr.torque, "LQR: the torque weighed as acceptable [N m]")
+      ->capture_default_str();
+  sub->add_option("--delay-ms", r.delay_ms, "the torques are applied this much later [ms]")
       ->capture_default_str();
   sub->add_flag("--pyramidal-cone", r.pyramidal_cone,
                 "MuJoCo's pyramidal friction cone (default: elliptic, mu the same in every "

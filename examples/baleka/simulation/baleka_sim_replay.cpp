@@ -10,7 +10,9 @@
 #include <cstdlib>
 #include <fstream>
 #include <limits>
+#include <deque>
 #include <map>
+#include <random>
 #include <nlohmann/json.hpp>
 #include <numbers>
 #include <sstream>
@@ -19,6 +21,7 @@
 
 #include "baleka_csv.hpp"
 #include "baleka_sim_csv.hpp"
+#include "baleka_sim_lqr.hpp"
 #include "baleka_sim_mujoco.hpp"
 
 namespace baleka::sim {
@@ -121,6 +124,13 @@ nlohmann::json number_or_null(double v) {
 }  // namespace
 
 // ------------------------------------------------------------------------------ controller
+Controller parse_controller(const std::string& name) {
+  if (name == "pd") return Controller::pd;
+  if (name == "lqr") return Controller::lqr;
+  COLLO_CHECK(false, "unknown controller '" << name << "' (expected pd or lqr)");
+  return Controller::pd;
+}
+
 Eigen::Vector2d virtual_leg(const Parameters& p, double ul, double ur, double near_ll) {
   return polar_of(p, ul, ur, near_ll);
 }
@@ -169,7 +179,24 @@ SimulationResult simulate(const Parameters& p, const SimulationOptions& o, const
   const int substeps = static_cast<int>(std::lround(kControlPeriod / o.model.timestep));
   COLLO_CHECK(substeps >= 1 && std::abs(substeps * o.model.timestep - kControlPeriod) < 1e-12,
               "timestep " << o.model.timestep << " s does not divide the 1 ms command period");
+  const bool lqr = o.controller.kind == Controller::lqr;
+  if (lqr) {
+    COLLO_CHECK(plan, "the LQR controller needs the plan (stitched.csv)");
+    COLLO_CHECK(o.controller.gains &&
+                    static_cast<int>(o.controller.gains->K.size()) == commands.rows(),
+                "the LQR controller needs one gain per command ("
+                    << commands.rows() << ", got "
+                    << (o.controller.gains ? o.controller.gains->K.size() : 0) << ")");
+  }
+  COLLO_CHECK(std::isfinite(o.sensor_noise) && o.sensor_noise >= 0,
+              "sensor noise is " << o.sensor_noise << " (expected >= 0)");
+  COLLO_CHECK(std::isfinite(o.delay) && o.delay >= 0 && o.delay <= 0.1,
+              "delay is " << o.delay << " s (expected 0 .. 0.1 s)");
   Mujoco mj(p, o.model);
+  std::mt19937_64 noise_rng(o.noise_seed);
+  std::normal_distribution<double> gauss(0.0, 1.0);
+  // Torques waiting for their time (the delay), in the order computed.
+  std::deque<std::pair<double, Eigen::Vector4d>> pending;
   const double start = o.from_plan ? 0.0 : o.commands_start;
   const double length = commands.t[commands.rows() - 1] - commands.t[0];
   const double duration =
@@ -204,6 +231,11 @@ SimulationResult simulate(const Parameters& p, const SimulationOptions& o, const
     Sample s;
     s.t = t;
     s.x << q, qd;
+    if (o.sensor_noise > 0)  // what the controllers read: the state with the sensors' noise
+      for (int i = 0; i < 12; ++i) {
+        q[i] += o.sensor_noise * gauss(noise_rng);
+        qd[i] += o.sensor_noise / 0.01 * gauss(noise_rng);
+      }
     s.motor_command.setZero();
     s.motor_velocity_command.setZero();
     s.feed_forward.setZero();
@@ -221,6 +253,18 @@ SimulationResult simulate(const Parameters& p, const SimulationOptions& o, const
         const int c = kMotorCoordinate[m];
         demand[m] = pd_demand(o.controller, s.motor_command[m], q[c], s.motor_velocity_command[m],
                               qd[c], s.feed_forward[m]);
+      }
+      if (lqr && !after) {
+        Eigen::Matrix<double, 24, 1> x;
+        x << q, qd;
+        const Eigen::Matrix<double, 24, 1> target = plan->state_at(tc);
+        demand = s.feed_forward + o.controller.gains->K[row] * (target - x);
+        if (o.controller.friction_compensation)  // the motors' friction at the planned rates
+          for (int m = 0; m < 4; ++m) {
+            const double w = target[12 + kMotorCoordinate[m]];
+            demand[m] += p.motor_coulomb_friction * std::tanh(w / p.motor_friction_smoothing) +
+                         p.motor_viscous_friction * w;
+          }
       }
     } else if (t + 1e-9 >= o.standby_start) {
       s.phase = "standby";
@@ -246,8 +290,8 @@ SimulationResult simulate(const Parameters& p, const SimulationOptions& o, const
       bool saturated = false;
       s.torque[m] = actuated ? limit_torque(p, demand[m], qd[kMotorCoordinate[m]], saturated) : 0.0;
       s.saturated[m] = saturated ? 1.0 : 0.0;
-      mj.d->ctrl[mj.actuator_of[m]] = s.torque[m];
     }
+    pending.emplace_back(t + o.delay, s.torque);
     for (int leg = 0; leg < 2; ++leg) {
       const Eigen::Vector2d f = mj.grf(leg);
       s.grf_y[leg] = f[0];
@@ -263,7 +307,14 @@ SimulationResult simulate(const Parameters& p, const SimulationOptions& o, const
     }
     result.samples.push_back(std::move(s));
     if (k == ticks) break;
-    for (int i = 0; i < substeps; ++i) mj_step(mj.m, mj.d);
+    for (int i = 0; i < substeps; ++i) {
+      const double now = t + i * o.model.timestep;
+      while (!pending.empty() && pending.front().first <= now + 1e-12) {
+        for (int m = 0; m < 4; ++m) mj.d->ctrl[mj.actuator_of[m]] = pending.front().second[m];
+        pending.pop_front();
+      }
+      mj_step(mj.m, mj.d);
+    }
     COLLO_CHECK(std::isfinite(mj.d->qpos[0]) && std::isfinite(mj.d->qvel[0]),
                 "MuJoCo's state became non-finite at t = " << t << " s");
     if (o.progress && t >= next_progress) {
@@ -505,6 +556,9 @@ std::string summary_json(const Parameters& p, const SimulationOptions& o, const 
   s["wall_seconds"] = r.wall_seconds;
   s["real_time_factor"] = r.wall_seconds > 0 ? r.simulated_seconds / r.wall_seconds : 0.0;
   s["controller"] = {
+      {"kind", o.controller.kind == Controller::lqr ? "lqr" : "pd"},
+      {"sensor_noise", o.sensor_noise},
+      {"delay", o.delay},
       {"kp", o.controller.kp},         {"kd", o.controller.kd},
       {"r_des", o.controller.r_des},   {"kp_r", o.controller.kp_r},
       {"kd_r", o.controller.kd_r},     {"kp_phi", o.controller.kp_phi},

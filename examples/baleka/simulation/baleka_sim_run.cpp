@@ -10,6 +10,7 @@
 
 #include "../../common/file_checks.hpp"
 #include "baleka_sim_cli.hpp"
+#include "baleka_sim_lqr.hpp"
 
 namespace baleka::sim {
 
@@ -38,6 +39,22 @@ void SimulateRequest::check() const {
        {std::pair{options.controller.kp, "--kp"}, std::pair{options.controller.kd, "--kd"}})
     COLLO_CHECK(std::isfinite(gain) && gain >= 0,
                 name << " is " << gain << " (expected finite, >= 0)");
+  const Controller kind = parse_controller(controller);
+  COLLO_CHECK(!(kind == Controller::lqr && no_plan),
+              "--controller lqr needs the plan (stitched.csv); it excludes --no-plan");
+  COLLO_CHECK(std::isfinite(options.sensor_noise) && options.sensor_noise >= 0 &&
+                  options.sensor_noise <= 0.1,
+              "--sensor-noise is " << options.sensor_noise << " (expected 0 .. 0.1 rad or m)");
+  COLLO_CHECK(options.sensor_noise == 0 || noise_seed_given,
+              "--sensor-noise " << options.sensor_noise
+                                << " needs --noise-seed N (so that the run can be repeated)");
+  COLLO_CHECK(std::isfinite(delay_ms) && delay_ms >= 0 && delay_ms <= 100,
+              "--delay-ms is " << delay_ms << " (expected 0 .. 100 ms)");
+  for (const auto& [weight, name] :
+       {std::pair{lqr.body_y, "--lqr-height"}, std::pair{lqr.angle, "--lqr-angle"},
+        std::pair{lqr.angle_rate, "--lqr-rate"}, std::pair{lqr.torque, "--lqr-torque"}})
+    COLLO_CHECK(std::isfinite(weight) && weight > 0 && weight < 1e6,
+                name << " is " << weight << " (expected > 0)");
   const double scale = options.model.motor_friction_scale;
   COLLO_CHECK(std::isfinite(scale) && scale >= 0 && scale <= 100,
               "--motor-friction-scale is " << scale << " (expected finite, 0 .. 100)");
@@ -76,6 +93,23 @@ Headline run_simulate(SimulateRequest r, const Parameters& p, std::ostream& log)
   log << "simulate: " << commands.rows() << " commands from " << r.commands << " on the "
       << r.variant << (plan ? ", plan " + plan->path : ", no plan") << '\n';
   r.options.duration = r.duration;
+  r.options.delay = 1e-3 * r.delay_ms;
+  r.options.controller.kind = parse_controller(r.controller);
+  std::optional<TrackingGains> gains;
+  if (r.options.controller.kind == Controller::lqr) {
+    COLLO_CHECK(plan, "--controller lqr needs the plan: no stitched.csv beside '"
+                          << r.commands << "' (give --plan FILE)");
+    // The gains know the motors' friction the simulated motors have (smoothed, as in plans).
+    Parameters model = p;
+    model.plan_motor_friction = r.options.model.motor_friction;
+    model.motor_coulomb_friction *= r.options.model.motor_friction_scale;
+    model.motor_viscous_friction *= r.options.model.motor_friction_scale;
+    gains = tracking_gains(model, commands, *plan, r.lqr);
+    if (!r.options.model.motor_friction) r.options.controller.friction_compensation = false;
+    r.options.controller.gains = &*gains;
+    log << "simulate: LQR gains at " << gains->K.size() << " commands in " << std::fixed
+        << std::setprecision(1) << gains->seconds << " s" << std::defaultfloat << '\n';
+  }
   if (!r.options.progress)
     r.options.progress = [&log](const std::string& s) { log << "simulate: " << s << std::endl; };
   const SimulationResult result = simulate(p, r.options, commands, plan ? &*plan : nullptr);
@@ -84,6 +118,7 @@ Headline run_simulate(SimulateRequest r, const Parameters& p, std::ostream& log)
   fs::create_directories(r.out, ec);
   COLLO_CHECK(fs::is_directory(r.out), "cannot create output directory '" << r.out << "'");
   write_sim_csv(result, (fs::path(r.out) / "sim.csv").string());
+  if (gains) write_gains_csv(*gains, (fs::path(r.out) / "gains.csv").string());
   collo::write_atomically((fs::path(r.out) / "sim_summary.json").string(),
                           [&](std::ostream& out) { out << summary; });
   if (!r.write_model.empty())
