@@ -202,6 +202,10 @@ if(TARGET baleka)
   # Every option checked before any work (docs/input-checks.md), in the library's option structs
   # (GaitOptions::check, TransitionOptions::check, PipelineOptions::check, TopSpeedOptions::check)
   # and the program's file checks.
+  collo_add_cli_test(NAME baleka-gait-torque-headroom-out-of-range EXIT 2
+    MATCH "--torque-headroom: Value 40 not in range" COMMAND ${bk} gait --torque-headroom 40)
+  collo_add_cli_test(NAME baleka-gait-friction-margin-negative EXIT 2
+    MATCH "--friction-margin: Value -1 not in range" COMMAND ${bk} gait --friction-margin -1)
   collo_add_cli_test(NAME baleka-gait-speed-too-high EXIT 2
     MATCH "--speed is 100 m/s \\(expected >= 0 and <= 6 m/s, the fast run's class"
     COMMAND ${bk} gait --speed 100)

@@ -58,11 +58,14 @@ struct Common {
   baleka::VisualsOptions visuals;  ///< plots and animation of every run (baleka_visuals.hpp)
   std::string rotor_inertia = "reflected";
   bool plan_motor_friction = false;
+  double torque_headroom = 0, friction_margin = 0;
 
   baleka::Parameters parameters() const {
     baleka::Parameters p;
     p.reflected_rotor_inertia = rotor_inertia == "reflected";
     p.plan_motor_friction = plan_motor_friction;
+    p.plan_torque_headroom = torque_headroom;
+    p.plan_friction_margin = friction_margin;
     return p;
   }
 };
@@ -853,10 +856,20 @@ int main(int argc, char** argv) {
     // The sweep's tasks and the simulation do not take it (the simulation's motors always have
     // their friction unless --no-motor-friction).
     const std::string& name = sub->get_name();
-    if (name != "sweep" && name != "sweep-task" && name != "simulate")
+    if (name != "sweep" && name != "sweep-task" && name != "simulate") {
       sub->add_flag("--plan-motor-friction", common.plan_motor_friction,
                     "plan with the motors' friction (7.1: 1 N m Coulomb, smoothed over 0.05 "
                     "rad/s, and 1.2 N m s/rad viscous; docs/baleka.md, \"Motor friction\")");
+      sub->add_option("--torque-headroom", common.torque_headroom,
+                      "plan with |T| and the motor line this much inside the motor's [N m], "
+                      "for the feedback (0 .. 30)")
+          ->check(CLI::Range(0.0, 29.0))
+          ->capture_default_str();
+      sub->add_option("--friction-margin", common.friction_margin,
+                      "plan with mu this much below the ground's 0.8 (0 .. 0.7)")
+          ->check(CLI::Range(0.0, 0.7))
+          ->capture_default_str();
+    }
   }
 
   const std::string first = argc > 1 ? argv[1] : "";

@@ -59,6 +59,11 @@ struct Parameters {
   /// Fc tanh(w / w_s) (docs/baleka.md, "Motor friction"); false (default): the plans ignore it.
   bool plan_motor_friction = false;
   double motor_friction_smoothing = 0.05;  ///< w_s [rad/s]
+  /// Margins the plans keep for the feedback and the ground (issue 31; 0: none): the optimiser
+  /// bounds |T| by torque_limit less the headroom and moves the motor line in by it, and plans
+  /// with mu less the friction margin. The simulation keeps the physical torque_limit and mu.
+  double plan_torque_headroom = 0.0;  ///< [N m]
+  double plan_friction_margin = 0.0;  ///< [-]
 
   // Hip and foot geometry (not in the dissertation; docs/baleka.md).
   double hip_half_spacing = 0.06;                        ///< XB0 [m]
@@ -163,6 +168,16 @@ struct Parameters {
     nonnegative(motor_coulomb_friction, "motor_coulomb_friction");
     nonnegative(motor_viscous_friction, "motor_viscous_friction");
     positive(motor_friction_smoothing, "motor_friction_smoothing");
+    COLLO_CHECK(std::isfinite(plan_torque_headroom) && plan_torque_headroom >= 0 &&
+                    plan_torque_headroom < torque_limit,
+                "parameter plan_torque_headroom is " << plan_torque_headroom
+                                                     << " N m (expected 0 <= it < torque_limit "
+                                                     << torque_limit << ")");
+    COLLO_CHECK(std::isfinite(plan_friction_margin) && plan_friction_margin >= 0 &&
+                    plan_friction_margin < friction,
+                "parameter plan_friction_margin is " << plan_friction_margin
+                                                     << " (expected 0 <= it < mu " << friction
+                                                     << ")");
     COLLO_CHECK(rated_speed() < no_load_speed(),
                 "motor rated speed " << rated_speed() << " rad/s is not below the no-load speed "
                                      << no_load_speed() << " rad/s");

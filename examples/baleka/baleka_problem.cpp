@@ -46,7 +46,7 @@ void add_leg_constraints(Problem& problem, const Kinematics& k, const LegIndex& 
   // Motor line (eqs. 20-22). With a negative slope, T <= slope w + T_stall binds only for w >= 0
   // and T >= slope w - T_stall only for w < 0 (|T| <= 30 < T_stall covers the other sides), so
   // both hold as smooth linear inequalities everywhere.
-  const double slope = p.torque_speed_slope(), stall = p.stall_torque();
+  const double slope = p.torque_speed_slope(), stall = p.stall_torque() - p.plan_torque_headroom;
   for (const std::pair<int, int>& motor : {std::pair{t_ul, leg.ul}, std::pair{t_ur, leg.ur}})
     problem.add_path_constraint(
         collo::reads(u(motor.first), qd(motor.second)),
@@ -79,8 +79,9 @@ Problem make_problem(const Model& model, const ProblemOptions& o) {
                 p.boom_pivot_height + p.boom_valid_fraction * p.boom_radius_y);
   for (const LegIndex& leg : {kLegA, kLegB})
     problem.bound(q(leg.deflection), -p.max_deflection, p.max_deflection);
-  problem.bound_controls(collo::Vector<double, Model::nu>::Constant(-p.torque_limit),
-                         collo::Vector<double, Model::nu>::Constant(p.torque_limit));
+  const double torque = p.torque_limit - p.plan_torque_headroom;
+  problem.bound_controls(collo::Vector<double, Model::nu>::Constant(-torque),
+                         collo::Vector<double, Model::nu>::Constant(torque));
   for (int i : {LAMBDA_AX, LAMBDA_AY, LAMBDA_BX, LAMBDA_BY})
     problem.bound(f(i), -p.max_force(), p.max_force());
 
@@ -88,7 +89,7 @@ Problem make_problem(const Model& model, const ProblemOptions& o) {
   detail::add_leg_constraints(problem, k, kLegB, T_ULB, T_URB, o.closure_at_start);
 
   collo::contact::Options contact;
-  contact.friction = p.friction;
+  contact.friction = p.friction - p.plan_friction_margin;
   contact.max_force = p.max_force();
   COLLO_CHECK(
       std::isfinite(o.complementarity_bound) && o.complementarity_bound > 0,
