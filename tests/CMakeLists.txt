@@ -543,6 +543,16 @@ if(TARGET baleka_sim)
       MATCH "--controller lqr needs the plan \\(stitched.csv\\); it excludes --no-plan"
       NO_FILE ${sim_out}
       COMMAND ${bk} simulate --commands ${commands} --controller lqr --no-plan --out ${sim_out})
+    collo_add_cli_test(NAME baleka-simulate-gains-without-lqr EXIT 2
+      MATCH "--gains '.*' needs --controller lqr" NO_FILE ${sim_out}
+      COMMAND ${bk} simulate --commands ${commands}
+        --gains ${CMAKE_CURRENT_SOURCE_DIR}/data/baleka_gains_2rows.csv --out ${sim_out})
+    collo_add_cli_test(NAME baleka-simulate-gains-do-not-match EXIT 2
+      MATCH "the gains have 2 rows, the commands .* \\(expected one gain per command\\)"
+      NO_FILE ${sim_out}
+      COMMAND ${bk} simulate --commands ${commands} --controller lqr
+        --plan ${CMAKE_CURRENT_SOURCE_DIR}/data/baleka_stitched_1.5.csv
+        --gains ${CMAKE_CURRENT_SOURCE_DIR}/data/baleka_gains_2rows.csv --out ${sim_out})
     collo_add_cli_test(NAME baleka-simulate-negative-motor-friction EXIT 2
       MATCH "--motor-friction-scale is -1 \\(expected finite, 0 .. 100\\)" NO_FILE ${sim_out}
       COMMAND ${bk} simulate --commands ${commands} --motor-friction-scale -1 --out ${sim_out})

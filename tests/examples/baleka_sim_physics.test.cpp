@@ -7,6 +7,8 @@
 #include <Eigen/Dense>
 #include <catch2/catch.hpp>
 #include <cmath>
+#include <filesystem>
+#include <fstream>
 #include <numbers>
 #include <random>
 
@@ -362,6 +364,39 @@ TEST_CASE("The LQR's feedback holds the plan's start, which its feed-forward alo
   CHECK(gains.stance[0] != "");
   CHECK(gains.K[0].allFinite());
   CHECK(gains.K[0].cwiseAbs().maxCoeff() > 1);  // N m per rad or m: the feedback is not nil
+  // gains.csv round trip, and the refusals of a file that does not fit the commands.
+  const std::string file = (std::filesystem::temp_directory_path() / "baleka_gains_test.csv").string();
+  baleka::sim::write_gains_csv(gains, file);
+  const baleka::sim::TrackingGains back = baleka::sim::read_gains(file);
+  REQUIRE(back.K.size() == gains.K.size());
+  CHECK(back.stance == gains.stance);
+  double worst = 0;
+  for (std::size_t r = 0; r < gains.K.size(); ++r)
+    worst = std::max(worst, (back.K[r] - gains.K[r]).cwiseAbs().maxCoeff() /
+                                (1 + gains.K[r].cwiseAbs().maxCoeff()));
+  CHECK(worst < 1e-8);
+  CHECK_NOTHROW(baleka::sim::check_gains_match(back, commands));
+  baleka::sim::Commands shorter = commands;
+  shorter.t.conservativeResize(commands.rows() - 1);
+  shorter.position.conservativeResize(commands.rows() - 1, 4);
+  CHECK_THROWS_WITH(baleka::sim::check_gains_match(back, shorter),
+                    Catch::Contains("the gains have " + std::to_string(commands.rows()) + " rows"));
+  baleka::sim::TrackingGains shifted = back;
+  shifted.t[3] += 1e-3;
+  CHECK_THROWS_WITH(baleka::sim::check_gains_match(shifted, commands),
+                    Catch::Contains("the gains' row 4 is at t ="));
+  {
+    std::ifstream in(file);
+    std::string header, zeroth, first;
+    std::getline(in, header);
+    std::getline(in, zeroth);
+    std::getline(in, first);
+    const std::string bad = (std::filesystem::temp_directory_path() / "baleka_gains_nan.csv").string();
+    std::ofstream out(bad);
+    out << header << '\n' << zeroth << '\n' << first.substr(0, first.rfind(',')) << ",nan\n";
+    out.close();
+    CHECK_THROWS_WITH(baleka::sim::read_gains(bad), Catch::Contains("line 3"));
+  }
   baleka::sim::TrackingGains open_loop = gains;
   for (auto& K : open_loop.K) K.setZero();
   baleka::sim::SimulationOptions o;

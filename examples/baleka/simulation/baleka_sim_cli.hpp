@@ -18,6 +18,7 @@ struct SimulateRequest {
   bool no_motor_friction = false;  ///< --no-motor-friction
   bool pyramidal_cone = false;     ///< --pyramidal-cone
   std::string controller = "pd";   ///< --controller
+  std::string gains;               ///< --gains: gains.csv to use instead of computing them
   bool noise_seed_given = false;   ///< --noise-seed was given
   double delay_ms = 0;             ///< --delay-ms
   LqrWeights lqr;                  ///< --lqr-*
@@ -73,6 +74,8 @@ inline CLI::App* add_simulate_subcommand(CLI::App& app, SimulateRequest& r) {
                   "pd (each motor's PD of 6.3.1) or lqr (the time-varying LQR from the plan's "
                   "linearisation, gains.csv beside sim.csv)")
       ->capture_default_str();
+  sub->add_option("--gains", r.gains,
+                  "with --controller lqr: the gains.csv to use (default: computed from the plan)");
   sub->add_option("--sensor-noise", r.options.sensor_noise,
                   "noise on every measured coordinate [rad or m] (rates: it / 0.01 s); needs "
                   "--noise-seed")

@@ -9,6 +9,7 @@
 #include <cmath>
 #include <collo/control/lqr.hpp>
 #include <collo/error.hpp>
+#include <fstream>
 #include <thread>
 
 #include "baleka_csv.hpp"
@@ -205,6 +206,48 @@ void write_gains_csv(const TrackingGains& g, const std::string& path) {
                       for (int m = 0; m < 4; ++m)
                         for (int i = 0; i < 24; ++i) row << g.K[r](m, i);
                     });
+}
+
+TrackingGains read_gains(const std::string& path) {
+  using namespace csv_detail;
+  std::ifstream in(path);
+  COLLO_CHECK(in.good(), "gains file '" << path << "' cannot be opened");
+  const char* what = "gains file";
+  const Table table = read_table(in, path, what);
+  std::vector<std::string> expected{"t", "stance"};
+  const std::vector<std::string> states = state_columns();
+  for (const char* m : kMotorNames)
+    for (const std::string& x : states) expected.push_back(std::string("K_") + m + "_" + x);
+  for (std::size_t i = 0; i < std::max(expected.size(), table.header.size()); ++i) {
+    const std::string got = i < table.header.size() ? table.header[i] : "(none)";
+    const std::string want = i < expected.size() ? expected[i] : "(none)";
+    COLLO_CHECK(got == want, what << " '" << path << "' line 1 column " << i + 1 << " is '"
+                                  << examples::printable(got) << "' (expected '" << want << "')");
+  }
+  TrackingGains g;
+  g.t = read_time(table, 0, path, what);
+  const int n = static_cast<int>(table.rows.size());
+  g.K.resize(n);
+  for (int r = 0; r < n; ++r) {
+    const std::string& stance = table.rows[r][1];
+    COLLO_CHECK(stance == "A" || stance == "B" || stance == "AB" || stance == "-",
+                what << " '" << path << "' line " << table.line[r] << ": stance '"
+                     << examples::printable(stance) << "' (expected A, B, AB or -)");
+    g.stance.push_back(stance);
+    for (int m = 0; m < 4; ++m)
+      for (int i = 0; i < 24; ++i) g.K[r](m, i) = number(table, r, 2 + 24 * m + i, path, what);
+  }
+  return g;
+}
+
+void check_gains_match(const TrackingGains& g, const Commands& commands) {
+  COLLO_CHECK(static_cast<int>(g.K.size()) == commands.rows(),
+              "the gains have " << g.K.size() << " rows, the commands '" << commands.path << "' "
+                                << commands.rows() << " (expected one gain per command)");
+  for (int r = 0; r < commands.rows(); ++r)
+    COLLO_CHECK(std::abs(g.t[r] - commands.t[r]) <= 1e-6,
+                "the gains' row " << r + 1 << " is at t = " << g.t[r] << " s, the command at "
+                                  << commands.t[r] << " s (expected the commands' times)");
 }
 
 }  // namespace baleka::sim

@@ -66,4 +66,12 @@ TrackingGains tracking_gains(const Parameters& p, const Commands& commands, cons
 /// names), one row per command, written atomically.
 void write_gains_csv(const TrackingGains& g, const std::string& path);
 
+/// gains.csv read back (write_gains_csv()'s columns, in that order); every defect (a missing or
+/// unknown column, a short row, a non-number, NaN, time not increasing, an unknown stance)
+/// throws collo::Error naming the file and line.
+TrackingGains read_gains(const std::string& path);
+
+/// Throws collo::Error unless `g` has one gain per command at the commands' times (to 1 us).
+void check_gains_match(const TrackingGains& g, const Commands& commands);
+
 }  // namespace baleka::sim

@@ -40,6 +40,9 @@ void SimulateRequest::check() const {
     COLLO_CHECK(std::isfinite(gain) && gain >= 0,
                 name << " is " << gain << " (expected finite, >= 0)");
   const Controller kind = parse_controller(controller);
+  COLLO_CHECK(gains.empty() || kind == Controller::lqr,
+              "--gains '" << gains << "' needs --controller lqr");
+  if (!gains.empty()) examples::check_input_file("--gains", gains);
   COLLO_CHECK(!(kind == Controller::lqr && no_plan),
               "--controller lqr needs the plan (stitched.csv); it excludes --no-plan");
   COLLO_CHECK(std::isfinite(options.sensor_noise) && options.sensor_noise >= 0 &&
@@ -99,12 +102,17 @@ Headline run_simulate(SimulateRequest r, const Parameters& p, std::ostream& log)
   if (r.options.controller.kind == Controller::lqr) {
     COLLO_CHECK(plan, "--controller lqr needs the plan: no stitched.csv beside '"
                           << r.commands << "' (give --plan FILE)");
-    // The gains know the motors' friction the simulated motors have (smoothed, as in plans).
-    Parameters model = p;
-    model.plan_motor_friction = r.options.model.motor_friction;
-    model.motor_coulomb_friction *= r.options.model.motor_friction_scale;
-    model.motor_viscous_friction *= r.options.model.motor_friction_scale;
-    gains = tracking_gains(model, commands, *plan, r.lqr);
+    if (!r.gains.empty()) {
+      gains = read_gains(r.gains);
+      check_gains_match(*gains, commands);
+    } else {
+      // The gains know the motors' friction the simulated motors have (smoothed, as in plans).
+      Parameters model = p;
+      model.plan_motor_friction = r.options.model.motor_friction;
+      model.motor_coulomb_friction *= r.options.model.motor_friction_scale;
+      model.motor_viscous_friction *= r.options.model.motor_friction_scale;
+      gains = tracking_gains(model, commands, *plan, r.lqr);
+    }
     if (!r.options.model.motor_friction) r.options.controller.friction_compensation = false;
     r.options.controller.gains = &*gains;
     log << "simulate: LQR gains at " << gains->K.size() << " commands in " << std::fixed
