@@ -153,9 +153,9 @@ struct Parameters {
                                                     << " (expected <= the boom radius)");
     COLLO_CHECK(std::isfinite(boom_upright_height) && boom_upright_height > boom_pivot_height &&
                     boom_upright_height < boom_pivot_height + boom_radius_y,
-                "parameter boom_upright_height is "
-                    << boom_upright_height << " m (expected within the boom's reach above "
-                    << boom_pivot_height << " m)");
+                "parameter boom_upright_height is " << boom_upright_height
+                                                    << " m (expected within the boom's reach above "
+                                                    << boom_pivot_height << " m)");
     COLLO_CHECK(
         boom_valid_fraction > 0 && boom_valid_fraction < 1,
         "parameter boom_valid_fraction is " << boom_valid_fraction << " (expected in (0, 1))");
@@ -175,9 +175,8 @@ struct Parameters {
                                                      << torque_limit << ")");
     COLLO_CHECK(std::isfinite(plan_friction_margin) && plan_friction_margin >= 0 &&
                     plan_friction_margin < friction,
-                "parameter plan_friction_margin is " << plan_friction_margin
-                                                     << " (expected 0 <= it < mu " << friction
-                                                     << ")");
+                "parameter plan_friction_margin is "
+                    << plan_friction_margin << " (expected 0 <= it < mu " << friction << ")");
     COLLO_CHECK(rated_speed() < no_load_speed(),
                 "motor rated speed " << rated_speed() << " rad/s is not below the no-load speed "
                                      << no_load_speed() << " rad/s");

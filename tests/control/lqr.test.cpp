@@ -13,8 +13,7 @@
 using Catch::Contains;
 using collo::control::DiscreteLinearSystem;
 
-TEST_CASE("The zero-order hold of the double integrator and of a scalar system",
-          "[control][lqr]") {
+TEST_CASE("The zero-order hold of the double integrator and of a scalar system", "[control][lqr]") {
   const double dt = 0.01;
   Eigen::MatrixXd A(2, 2), B(2, 1);
   A << 0, 1, 0, 0;
@@ -117,7 +116,8 @@ TEST_CASE("The LQR refuses weights and systems that do not fit, by name", "[cont
   const Eigen::MatrixXd I2 = Eigen::MatrixXd::Identity(2, 2), I1 = Eigen::MatrixXd::Identity(1, 1);
   using collo::control::time_varying_lqr;
   CHECK_THROWS_WITH(time_varying_lqr({}, {{I2}, {I1}, I2}), Contains("no steps"));
-  CHECK_THROWS_WITH(time_varying_lqr({s}, {{I1}, {I1}, I2}), Contains("Q[0] is 1 x 1 (expected 2 x 2)"));
+  CHECK_THROWS_WITH(time_varying_lqr({s}, {{I1}, {I1}, I2}),
+                    Contains("Q[0] is 1 x 1 (expected 2 x 2)"));
   CHECK_THROWS_WITH(time_varying_lqr({s}, {{-I2}, {I1}, I2}),
                     Contains("Q[0] is not symmetric positive semi-definite"));
   CHECK_THROWS_WITH(time_varying_lqr({s}, {{I2}, {-I1}, Eigen::MatrixXd::Zero(2, 2)}),

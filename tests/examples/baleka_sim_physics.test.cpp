@@ -111,7 +111,7 @@ TEST_CASE("The motors' friction acts at the hip hinges", "[baleka][sim][physics]
   const double stuck = hip_rate_after(0.5, true), free = hip_rate_after(0.5, false);
   const double pushed = hip_rate_after(2.0, true), pushed_free = hip_rate_after(2.0, false);
   INFO("hip rate after 20 ms: 0.5 N m " << stuck << " (frictionless " << free << "), 2 N m "
-                                         << pushed << " (frictionless " << pushed_free << ")");
+                                        << pushed << " (frictionless " << pushed_free << ")");
   CHECK(std::abs(stuck) < 0.01 * std::abs(free));
   // Under 2 N m the net torque is 2 - 1 less the viscous part: about half the frictionless rate.
   CHECK(pushed > 0.3 * pushed_free);
@@ -293,8 +293,8 @@ TEST_CASE("The rig's mass matrix is collo's plus the boom's out-of-plane motion,
     worst_planar = std::max(worst_planar, per_entry_error(m_collo, m_rig, 1e-9));
     for (int i = 0; i < 12; ++i)
       worst_diagonal = std::max(worst_diagonal, std::abs(m_collo(i, i) / m_rig(i, i) - 1));
-    worst_coupling = std::max(worst_coupling,
-                              std::abs(m_rig(0, 1)) / std::sqrt(m_rig(0, 0) * m_rig(1, 1)));
+    worst_coupling =
+        std::max(worst_coupling, std::abs(m_rig(0, 1)) / std::sqrt(m_rig(0, 0) * m_rig(1, 1)));
     INFO("trial " << trial << ": dM_xx " << dM(0, 0) << ", dM_yy " << dM(1, 1) << ", dM_xy "
                   << dM(0, 1) << "; rig - collo " << (m_rig - m_collo).topLeftCorner(2, 2));
     CHECK(e < 1e-6);
@@ -347,7 +347,8 @@ TEST_CASE("The LQR's model accelerates as MuJoCo's closed five-bars", "[baleka][
     CHECK((B.topRows<12>()).isZero(0));
     // qdd is affine in u: B's columns predict a torque step exactly.
     const Eigen::Vector4d du(0.5, -0.3, 0.2, 0.1);
-    const Eigen::VectorXd stepped = baleka::sim::constrained_acceleration(p, x, u + du, {false, false});
+    const Eigen::VectorXd stepped =
+        baleka::sim::constrained_acceleration(p, x, u + du, {false, false});
     CHECK((stepped - collo - B.bottomRows<12>() * du).cwiseAbs().maxCoeff() <
           1e-5 * (1 + collo.cwiseAbs().maxCoeff()));
   }
@@ -365,7 +366,8 @@ TEST_CASE("The LQR's feedback holds the plan's start, which its feed-forward alo
   CHECK(gains.K[0].allFinite());
   CHECK(gains.K[0].cwiseAbs().maxCoeff() > 1);  // N m per rad or m: the feedback is not nil
   // gains.csv round trip, and the refusals of a file that does not fit the commands.
-  const std::string file = (std::filesystem::temp_directory_path() / "baleka_gains_test.csv").string();
+  const std::string file =
+      (std::filesystem::temp_directory_path() / "baleka_gains_test.csv").string();
   baleka::sim::write_gains_csv(gains, file);
   const baleka::sim::TrackingGains back = baleka::sim::read_gains(file);
   REQUIRE(back.K.size() == gains.K.size());
@@ -391,7 +393,8 @@ TEST_CASE("The LQR's feedback holds the plan's start, which its feed-forward alo
     std::getline(in, header);
     std::getline(in, zeroth);
     std::getline(in, first);
-    const std::string bad = (std::filesystem::temp_directory_path() / "baleka_gains_nan.csv").string();
+    const std::string bad =
+        (std::filesystem::temp_directory_path() / "baleka_gains_nan.csv").string();
     std::ofstream out(bad);
     out << header << '\n' << zeroth << '\n' << first.substr(0, first.rfind(',')) << ",nan\n";
     out.close();

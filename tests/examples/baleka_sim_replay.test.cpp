@@ -194,8 +194,8 @@ TEST_CASE("A short replay of the 1.5 m/s plan stays upright and tracks it",
         const int c = m < 2 ? 2 + 2 * m : 7 + 2 * (m - 2);
         position_friction += std::pow(s.x[c] - s.motor_command[m], 2);
       }
-    INFO("with motor friction: position RMS " << std::sqrt(position_friction / n)
-                                              << " rad against " << std::sqrt(position / n));
+    INFO("with motor friction: position RMS " << std::sqrt(position_friction / n) << " rad against "
+                                              << std::sqrt(position / n));
     CHECK_FALSE(hf.fell);
     CHECK(position_friction > position);
     CHECK(hf.mean_speed < h.mean_speed);

@@ -41,9 +41,9 @@ struct ModelOptions {
   /// [s] MuJoCo's step, 20 per 1 kHz command: the headline metrics change by about 1 % at
   /// half of it (docs/simulation.md).
   double timestep = 5e-5;
-  bool floor = true;             ///< ground contact (mu = Parameters::friction)
-  bool sole_damping = true;      ///< the sole's D (B.23); off for the energy test
-  bool closures = true;          ///< the five-bar closures as equality constraints
+  bool floor = true;         ///< ground contact (mu = Parameters::friction)
+  bool sole_damping = true;  ///< the sole's D (B.23); off for the energy test
+  bool closures = true;      ///< the five-bar closures as equality constraints
   /// MuJoCo's elliptic friction cone: the same mu in every sliding direction (the rig's walking
   /// direction turns through 360 deg per rotation); false: the pyramidal default, whose mu is
   /// 0.79 along its axes and 0.563 at 45 deg (docs/simulation.md, "Choices of MuJoCo").

@@ -12,9 +12,9 @@
 namespace baleka::sim {
 
 struct SimulateRequest {
-  std::string commands;  ///< commands.csv
-  std::string plan;      ///< stitched.csv; empty: the one beside commands.csv, if any
-  bool no_plan = false;  ///< ignore any plan
+  std::string commands;            ///< commands.csv
+  std::string plan;                ///< stitched.csv; empty: the one beside commands.csv, if any
+  bool no_plan = false;            ///< ignore any plan
   bool no_motor_friction = false;  ///< --no-motor-friction
   bool pyramidal_cone = false;     ///< --pyramidal-cone
   std::string controller = "pd";   ///< --controller
@@ -90,7 +90,8 @@ inline CLI::App* add_simulate_subcommand(CLI::App& app, SimulateRequest& r) {
   sub->add_option("--lqr-height", r.lqr.body_y,
                   "LQR: the body height error weighed as acceptable (Bryson) [m]")
       ->capture_default_str();
-  sub->add_option("--lqr-angle", r.lqr.angle, "LQR: the link angle error weighed as acceptable [rad]")
+  sub->add_option("--lqr-angle", r.lqr.angle,
+                  "LQR: the link angle error weighed as acceptable [rad]")
       ->capture_default_str();
   sub->add_option("--lqr-rate", r.lqr.angle_rate,
                   "LQR: the link rate error weighed as acceptable [rad/s]")

@@ -24,7 +24,8 @@ using State = Eigen::Matrix<double, 24, 1>;
 
 /// The held constraints at q: the two closures (ankle_right - ankle_left), then each foot in
 /// stance (its point); `rows` is their number.
-Eigen::VectorXd constraints(const Kinematics& k, const Vector12& q, const std::array<bool, 2>& stance) {
+Eigen::VectorXd constraints(const Kinematics& k, const Vector12& q,
+                            const std::array<bool, 2>& stance) {
   Eigen::VectorXd c(4 + 2 * (stance[0] + stance[1]));
   c.segment<2>(0) = k.ankle_right(q[0], q[1], q[4], q[5]) - k.ankle_left(q[0], q[1], q[2], q[3]);
   c.segment<2>(2) = k.ankle_right(q[0], q[1], q[9], q[10]) - k.ankle_left(q[0], q[1], q[7], q[8]);
@@ -117,12 +118,12 @@ TrackingGains tracking_gains(const Parameters& p, const Commands& commands, cons
     COLLO_CHECK(std::isfinite(v) && v > 0, "an LQR weight is " << v << " (expected > 0)");
   COLLO_CHECK(commands.rows() >= 2, "no commands to compute gains for");
   const double plan_end = plan.t[plan.rows() - 1];
-  COLLO_CHECK(commands.t[0] >= plan.t[0] - 1e-9 &&
-                  commands.t[commands.rows() - 1] <= plan_end + 2e-3,
-              "the plan '" << plan.path << "' covers " << plan.t[0] << " .. " << plan_end
-                           << " s, the commands " << commands.t[0] << " .. "
-                           << commands.t[commands.rows() - 1] << " s (expected the plan to "
-                           << "cover the commands)");
+  COLLO_CHECK(
+      commands.t[0] >= plan.t[0] - 1e-9 && commands.t[commands.rows() - 1] <= plan_end + 2e-3,
+      "the plan '" << plan.path << "' covers " << plan.t[0] << " .. " << plan_end
+                   << " s, the commands " << commands.t[0] << " .. "
+                   << commands.t[commands.rows() - 1] << " s (expected the plan to "
+                   << "cover the commands)");
   const auto start = std::chrono::steady_clock::now();
   const Linearizer linearizer(p);
   const Kinematics& k = linearizer.model.kinematics();
@@ -137,7 +138,10 @@ TrackingGains tracking_gains(const Parameters& p, const Commands& commands, cons
       const int b = leg ? 7 : 2;
       stance[r][leg] = k.foot(x[0], x[1], x[b + 2], x[b + 3], x[b + 4])[1] < kPlanStanceHeight;
     }
-    g.stance[r] = stance[r][0] && stance[r][1] ? "AB" : stance[r][0] ? "A" : stance[r][1] ? "B" : "-";
+    g.stance[r] = stance[r][0] && stance[r][1] ? "AB"
+                  : stance[r][0]               ? "A"
+                  : stance[r][1]               ? "B"
+                                               : "-";
   }
   // The model is linearised every kLinearizationStride commands and at both sides of every
   // change of stance; between two such commands of one stance A and B are interpolated

@@ -21,12 +21,12 @@ namespace baleka::sim {
 
 /// The LQR's weights, by Bryson's rule: each state's or torque's largest acceptable deviation.
 struct LqrWeights {
-  double body_x = 0.05;       ///< x_b [m]: the robot keeps to the plan's place on the circle
-  double body_y = 0.01;       ///< y_b [m]: the height error target of 6.5
-  double angle = 0.05;        ///< each link angle [rad]
-  double deflection = 0.005;  ///< each sole's D [m]
-  double body_rate = 0.1;     ///< x_b', y_b' [m/s]
-  double angle_rate = 1.0;    ///< each link's rate [rad/s]
+  double body_x = 0.05;          ///< x_b [m]: the robot keeps to the plan's place on the circle
+  double body_y = 0.01;          ///< y_b [m]: the height error target of 6.5
+  double angle = 0.05;           ///< each link angle [rad]
+  double deflection = 0.005;     ///< each sole's D [m]
+  double body_rate = 0.1;        ///< x_b', y_b' [m/s]
+  double angle_rate = 1.0;       ///< each link's rate [rad/s]
   double deflection_rate = 1.0;  ///< D' [m/s]
   double torque = 10.0;          ///< each motor [N m]
 };

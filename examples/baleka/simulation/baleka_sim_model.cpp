@@ -58,7 +58,6 @@ std::string turned(double a) {
   return s.str();
 }
 
-
 void link_inertial(Xml& x, const Link& link) {
   x << "<inertial pos=\"" << planar(-link.com_distance, 0) << "\" mass=\"" << link.mass
     << "\" diaginertia=\""
@@ -145,8 +144,8 @@ void leg(Xml& x, const Parameters& p, const ModelOptions& o, const char* name) {
     << vec3(kTinyInertia, kTinyInertia, kTinyInertia) << "\"/>\n";
   x << "<geom name=\"foot" << n << "\" type=\"sphere\" size=\"" << kFootRadius
     << "\" contype=\"1\" conaffinity=\"0\" condim=\"3\" friction=\"" << p.friction
-    << " 0 0\" solref=\"" << o.contact_timeconst << " 1\" solimp=\"" << impedance(o.contact_impedance)
-    << "\""
+    << " 0 0\" solref=\"" << o.contact_timeconst << " 1\" solimp=\""
+    << impedance(o.contact_impedance) << "\""
     << " rgba=\"0.1 0.1 0.1 1\"/>\n";
   x << "</body>\n</body>\n</body>\n";
 }
@@ -219,8 +218,8 @@ std::string make_mjcf(const Parameters& p, const ModelOptions& o) {
   // The floor under the foot spheres' centres: contact starts when the foot point reaches y = 0.
   x << "<geom name=\"floor\" type=\"plane\" size=\"40 40 0.1\" pos=\"" << vec3(0, 0, -kFootRadius)
     << "\" contype=\"0\" conaffinity=\"3\" condim=\"3\" friction=\"" << p.friction
-    << " 0 0\" solref=\"" << o.contact_timeconst
-    << " 1\" solimp=\"" << impedance(o.contact_impedance) << "\" rgba=\"0.8 0.8 0.8 1\"/>\n";
+    << " 0 0\" solref=\"" << o.contact_timeconst << " 1\" solimp=\""
+    << impedance(o.contact_impedance) << "\" rgba=\"0.8 0.8 0.8 1\"/>\n";
   const double body_inertia = kTinyInertia;
   if (o.variant == Variant::planar) {
     x << "<body name=\"body\" pos=\"0 0 0\">\n";

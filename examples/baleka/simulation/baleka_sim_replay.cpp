@@ -8,13 +8,13 @@
 #include <collo/atomic_file.hpp>
 #include <collo/error.hpp>
 #include <cstdlib>
+#include <deque>
 #include <fstream>
 #include <limits>
-#include <deque>
 #include <map>
-#include <random>
 #include <nlohmann/json.hpp>
 #include <numbers>
+#include <random>
 #include <sstream>
 
 #include <Eigen/LU>
@@ -145,8 +145,7 @@ double motor_torque(const Parameters& p, double demand, double w, bool* saturate
 }
 double pd_demand(const ControllerOptions& c, double position_command, double position,
                  double velocity_command, double velocity, double feed_forward) {
-  return c.kp * (position_command - position) + c.kd * (velocity_command - velocity) +
-         feed_forward;
+  return c.kp * (position_command - position) + c.kd * (velocity_command - velocity) + feed_forward;
 }
 
 // ------------------------------------------------------------------------------ input files
@@ -182,11 +181,11 @@ SimulationResult simulate(const Parameters& p, const SimulationOptions& o, const
   const bool lqr = o.controller.kind == Controller::lqr;
   if (lqr) {
     COLLO_CHECK(plan, "the LQR controller needs the plan (stitched.csv)");
-    COLLO_CHECK(o.controller.gains &&
-                    static_cast<int>(o.controller.gains->K.size()) == commands.rows(),
-                "the LQR controller needs one gain per command ("
-                    << commands.rows() << ", got "
-                    << (o.controller.gains ? o.controller.gains->K.size() : 0) << ")");
+    COLLO_CHECK(
+        o.controller.gains && static_cast<int>(o.controller.gains->K.size()) == commands.rows(),
+        "the LQR controller needs one gain per command ("
+            << commands.rows() << ", got "
+            << (o.controller.gains ? o.controller.gains->K.size() : 0) << ")");
   }
   COLLO_CHECK(std::isfinite(o.sensor_noise) && o.sensor_noise >= 0,
               "sensor noise is " << o.sensor_noise << " (expected >= 0)");
@@ -555,14 +554,17 @@ std::string summary_json(const Parameters& p, const SimulationOptions& o, const 
   s["simulated_seconds"] = r.simulated_seconds;
   s["wall_seconds"] = r.wall_seconds;
   s["real_time_factor"] = r.wall_seconds > 0 ? r.simulated_seconds / r.wall_seconds : 0.0;
-  s["controller"] = {
-      {"kind", o.controller.kind == Controller::lqr ? "lqr" : "pd"},
-      {"sensor_noise", o.sensor_noise},
-      {"delay", o.delay},
-      {"kp", o.controller.kp},         {"kd", o.controller.kd},
-      {"r_des", o.controller.r_des},   {"kp_r", o.controller.kp_r},
-      {"kd_r", o.controller.kd_r},     {"kp_phi", o.controller.kp_phi},
-      {"kd_phi", o.controller.kd_phi}, {"weight_feedforward", o.controller.weight_feedforward}};
+  s["controller"] = {{"kind", o.controller.kind == Controller::lqr ? "lqr" : "pd"},
+                     {"sensor_noise", o.sensor_noise},
+                     {"delay", o.delay},
+                     {"kp", o.controller.kp},
+                     {"kd", o.controller.kd},
+                     {"r_des", o.controller.r_des},
+                     {"kp_r", o.controller.kp_r},
+                     {"kd_r", o.controller.kd_r},
+                     {"kp_phi", o.controller.kp_phi},
+                     {"kd_phi", o.controller.kd_phi},
+                     {"weight_feedforward", o.controller.weight_feedforward}};
   const Headline h = headline(p, r, commands, plan, o);
   s["planned_speed"] = number_or_null(h.planned_speed);
   s["mean_speed"] = number_or_null(h.mean_speed);

@@ -33,8 +33,7 @@ inline DiscreteLinearSystem zero_order_hold(
   const Eigen::Index n = A.rows(), m = B.cols();
   COLLO_CHECK_AT(where, A.cols() == n && n > 0,
                  "A is " << A.rows() << " x " << A.cols() << " (expected square, n >= 1)");
-  COLLO_CHECK_AT(where, B.rows() == n,
-                 "B has " << B.rows() << " rows (expected A's " << n << ")");
+  COLLO_CHECK_AT(where, B.rows() == n, "B has " << B.rows() << " rows (expected A's " << n << ")");
   COLLO_CHECK_AT(where, std::isfinite(dt) && dt > 0, "dt is " << dt << " (expected > 0)");
   COLLO_CHECK_AT(where, A.allFinite() && B.allFinite(), "A or B has a non-finite entry");
   Eigen::MatrixXd augmented = Eigen::MatrixXd::Zero(n + m, n + m);

@@ -39,8 +39,7 @@ struct LqrGains {
 
 namespace detail {
 inline bool symmetric(const Eigen::MatrixXd& M) {
-  return (M - M.transpose()).cwiseAbs().maxCoeff() <=
-         1e-9 * std::max(1.0, M.cwiseAbs().maxCoeff());
+  return (M - M.transpose()).cwiseAbs().maxCoeff() <= 1e-9 * std::max(1.0, M.cwiseAbs().maxCoeff());
 }
 inline bool positive_semidefinite(const Eigen::MatrixXd& M) {
   const Eigen::LDLT<Eigen::MatrixXd> ldlt(M);
@@ -61,31 +60,30 @@ inline LqrGains time_varying_lqr(const std::vector<DiscreteLinearSystem>& system
                  "Q has " << w.Q.size() << " entries (expected 1 or " << N << ")");
   COLLO_CHECK_AT(where, w.R.size() == 1 || static_cast<int>(w.R.size()) == N,
                  "R has " << w.R.size() << " entries (expected 1 or " << N << ")");
-  COLLO_CHECK_AT(where, w.Qf.rows() == n && w.Qf.cols() == n,
-                 "Qf is " << w.Qf.rows() << " x " << w.Qf.cols() << " (expected " << n << " x "
-                          << n << ")");
+  COLLO_CHECK_AT(
+      where, w.Qf.rows() == n && w.Qf.cols() == n,
+      "Qf is " << w.Qf.rows() << " x " << w.Qf.cols() << " (expected " << n << " x " << n << ")");
   COLLO_CHECK_AT(where, detail::symmetric(w.Qf) && detail::positive_semidefinite(w.Qf),
                  "Qf is not symmetric positive semi-definite");
   for (std::size_t k = 0; k < w.Q.size(); ++k) {
     COLLO_CHECK_AT(where, w.Q[k].rows() == n && w.Q[k].cols() == n,
-                   "Q[" << k << "] is " << w.Q[k].rows() << " x " << w.Q[k].cols()
-                        << " (expected " << n << " x " << n << ")");
+                   "Q[" << k << "] is " << w.Q[k].rows() << " x " << w.Q[k].cols() << " (expected "
+                        << n << " x " << n << ")");
     COLLO_CHECK_AT(where, detail::symmetric(w.Q[k]) && detail::positive_semidefinite(w.Q[k]),
                    "Q[" << k << "] is not symmetric positive semi-definite");
   }
   for (std::size_t k = 0; k < w.R.size(); ++k) {
     COLLO_CHECK_AT(where, w.R[k].rows() == m && w.R[k].cols() == m,
-                   "R[" << k << "] is " << w.R[k].rows() << " x " << w.R[k].cols()
-                        << " (expected " << m << " x " << m << ")");
+                   "R[" << k << "] is " << w.R[k].rows() << " x " << w.R[k].cols() << " (expected "
+                        << m << " x " << m << ")");
     COLLO_CHECK_AT(where, detail::symmetric(w.R[k]), "R[" << k << "] is not symmetric");
   }
   for (int k = 0; k < N; ++k) {
     const DiscreteLinearSystem& s = systems[k];
-    COLLO_CHECK_AT(where,
-                   s.A.rows() == n && s.A.cols() == n && s.B.rows() == n && s.B.cols() == m,
+    COLLO_CHECK_AT(where, s.A.rows() == n && s.A.cols() == n && s.B.rows() == n && s.B.cols() == m,
                    "step " << k << ": A is " << s.A.rows() << " x " << s.A.cols() << " and B "
-                           << s.B.rows() << " x " << s.B.cols() << " (expected " << n << " x "
-                           << n << " and " << n << " x " << m << ")");
+                           << s.B.rows() << " x " << s.B.cols() << " (expected " << n << " x " << n
+                           << " and " << n << " x " << m << ")");
     COLLO_CHECK_AT(where, s.A.allFinite() && s.B.allFinite(),
                    "step " << k << ": A or B has a non-finite entry");
   }

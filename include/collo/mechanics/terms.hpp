@@ -359,9 +359,9 @@ struct Friction {
   static constexpr int inputs = 1;         ///< its input: qd_I
   static constexpr int rows = 1;           ///< its residual row: coordinate I's
   static constexpr bool nonlinear = true;  ///< tanh
-  double coulomb;    ///< c [N or N m]
-  double viscous;    ///< b [N s/m or N m s/rad]
-  double smoothing;  ///< w [m/s or rad/s], > 0
+  double coulomb;                          ///< c [N or N m]
+  double viscous;                          ///< b [N s/m or N m s/rad]
+  double smoothing;                        ///< w [m/s or rad/s], > 0
   static constexpr std::array<int, 1> coordinates() { return {I}; }  ///< the coordinate I
   static constexpr std::array<std::pair<Part, int>, 1> input_map() {
     return {{{Part::qd, I}}};
