@@ -110,6 +110,17 @@ inline Eigen::VectorXd read_time(const Table& table, int col, const std::string&
   return t;
 }
 
+/// Throws unless the header is exactly `expected`, naming the first column that differs.
+inline void check_columns(const Table& table, const std::vector<std::string>& expected,
+                          const std::string& path, const char* what) {
+  for (std::size_t i = 0; i < std::max(expected.size(), table.header.size()); ++i) {
+    const std::string got = i < table.header.size() ? table.header[i] : "(none)";
+    const std::string want = i < expected.size() ? expected[i] : "(none)";
+    COLLO_CHECK(got == want, what << " '" << path << "' line 1 column " << i + 1 << " is '"
+                                  << examples::printable(got) << "' (expected '" << want << "')");
+  }
+}
+
 }  // namespace csv_detail
 
 /// The plan's 24 state columns (baleka_csv.hpp's state_names()): q in collo's order, then "d"q.
@@ -131,12 +142,7 @@ inline Commands parse_commands(std::istream& in, const std::string& path) {
     expected.push_back(std::string("vel_") + m);
   }
   for (const char* m : kMotorNames) expected.push_back(std::string("torque_") + m);
-  for (std::size_t i = 0; i < std::max(expected.size(), table.header.size()); ++i) {
-    const std::string got = i < table.header.size() ? table.header[i] : "(none)";
-    const std::string want = i < expected.size() ? expected[i] : "(none)";
-    COLLO_CHECK(got == want, what << " '" << path << "' line 1 column " << i + 1 << " is '"
-                                  << examples::printable(got) << "' (expected '" << want << "')");
-  }
+  check_columns(table, expected, path, what);
   Commands c;
   c.path = path;
   c.t = read_time(table, 0, path, what);

@@ -10,6 +10,7 @@
 #include <collo/control/lqr.hpp>
 #include <collo/error.hpp>
 #include <fstream>
+#include <system_error>
 #include <thread>
 
 #include "baleka_csv.hpp"
@@ -162,10 +163,13 @@ TrackingGains tracking_gains(const Parameters& p, const Commands& commands, cons
     }
   };
   const unsigned threads = std::max(1u, std::min(2u, std::thread::hardware_concurrency()));
-  std::vector<std::thread> pool;
-  for (unsigned i = 1; i < threads; ++i) pool.emplace_back(work, i, threads);
-  work(0, threads);
-  for (std::thread& t : pool) t.join();
+  std::thread helper;
+  try {
+    if (threads > 1) helper = std::thread(work, 1, threads);
+  } catch (const std::system_error&) {  // no thread to be had: all of it on this one
+  }
+  work(0, helper.joinable() ? threads : 1);
+  if (helper.joinable()) helper.join();
   std::vector<collo::control::DiscreteLinearSystem> systems(n);
   std::size_t key = 0;
   for (int r = 0; r < n; ++r) {
@@ -222,12 +226,7 @@ TrackingGains read_gains(const std::string& path) {
   const std::vector<std::string> states = state_columns();
   for (const char* m : kMotorNames)
     for (const std::string& x : states) expected.push_back(std::string("K_") + m + "_" + x);
-  for (std::size_t i = 0; i < std::max(expected.size(), table.header.size()); ++i) {
-    const std::string got = i < table.header.size() ? table.header[i] : "(none)";
-    const std::string want = i < expected.size() ? expected[i] : "(none)";
-    COLLO_CHECK(got == want, what << " '" << path << "' line 1 column " << i + 1 << " is '"
-                                  << examples::printable(got) << "' (expected '" << want << "')");
-  }
+  check_columns(table, expected, path, what);
   TrackingGains g;
   g.t = read_time(table, 0, path, what);
   const int n = static_cast<int>(table.rows.size());
