@@ -18,20 +18,28 @@ import sys
 
 def metrics(summary):
     steady = summary["phases"].get("steady", {})
-    peaks = [p.get("grf_peak", 0) for p in summary["phases"].values()]
+    def peak(key):
+        return max(p.get(key, 0) for p in summary["phases"].values())
     sat = [p["torque_saturation_share"] for n, p in summary["phases"].items()
            if n not in ("rest", "standby") and "torque_saturation_share" in p]
     return {
         "mean speed [m/s]": summary["mean_speed"],
         "height RMS [m]": summary["height_error_rms"],
         "height max [m]": summary["height_error_max"],
-        "peak GRF [N]": max(peaks),
+        "peak GRF [N]": peak("grf_peak"),
+        "peak GRF 1 ms [N]": peak("grf_peak_1ms"),
+        "peak GRF 10 ms [N]": peak("grf_peak_10ms"),
         "steady speed [m/s]": steady.get("mean_speed", float("nan")),
         "steady saturated": steady.get("torque_saturation_share", float("nan")),
         "steady stances": steady.get("stances", 0),
         "closure max [mm]": 1e3 * summary["closure_error_max"],
         "real-time factor": summary["real_time_factor"],
     }
+
+
+# The metrics whose change per halving is tabulated.
+CONVERGED = ["mean speed [m/s]", "height RMS [m]", "height max [m]", "peak GRF [N]",
+             "peak GRF 1 ms [N]", "peak GRF 10 ms [N]", "steady speed [m/s]"]
 
 
 def main():
@@ -67,11 +75,11 @@ def main():
     print()
     print("Change per halving (relative, %):")
     print()
-    print("| from -> to | " + " | ".join(names[:5]) + " |")
-    print("| --- " * 6 + "|")
+    print("| from -> to | " + " | ".join(CONVERGED) + " |")
+    print("| --- " * (len(CONVERGED) + 1) + "|")
     for i in range(1, len(steps)):
         cells = []
-        for n in names[:5]:
+        for n in CONVERGED:
             prev, cur = rows[i - 1][n], rows[i][n]
             cells.append(f"{100 * (cur - prev) / prev:+.2f}" if prev else "-")
         print(f"| {steps[i - 1] * 1e3:g} -> {steps[i] * 1e3:g} ms | " + " | ".join(cells) + " |")

@@ -118,6 +118,47 @@ TEST_CASE("The motors' friction acts at the hip hinges", "[baleka][sim][physics]
   CHECK(pushed < 0.6 * pushed_free);
 }
 
+TEST_CASE("A motor with 7.1's friction runs free at most at 20.1 rad/s", "[baleka][sim][physics]") {
+  // The motor line of eqs. 20-22 (T <= slope w + T_stall, |T| <= 30 N m) against 7.1's
+  // friction Fc + B w: an unloaded hip commanded its full torque settles where the two meet.
+  // Worked by hand from table 3: no-load 24 * 100 / 9 rpm = 27.925 rad/s, rated 15 N m at
+  // 222 rpm = 23.248 rad/s, slope 15 / (23.248 - 27.925) = -3.207 N m s/rad, T_stall 89.56 N m;
+  // above 18.58 rad/s the line is under 30 N m, and 89.56 - 3.207 w = 1 + 1.2 w at 20.10 rad/s.
+  // The 4.0 m/s plans turn the hips at up to 25-28 rad/s (docs/simulation.md).
+  const baleka::Parameters p;
+  const double slope = p.torque_speed_slope(), stall = p.stall_torque();
+  CHECK(slope == Approx(-3.207).epsilon(1e-3));
+  CHECK(stall == Approx(89.56).epsilon(1e-3));
+  const double hand_worked =
+      (stall - p.motor_coulomb_friction) / (p.motor_viscous_friction - slope);  // line = friction
+  CHECK(hand_worked == Approx(20.10).epsilon(1e-3));
+  baleka::sim::ModelOptions o;
+  o.variant = Variant::planar;
+  o.floor = false;
+  o.closures = false;  // one hinge with its link: the motor drives nothing but its own leg
+  auto free_running_rate = [&](bool friction) {
+    baleka::sim::ModelOptions m = o;
+    m.motor_friction = friction;
+    baleka::Parameters zero_g = p;
+    zero_g.gravity = 1e-9;
+    Mujoco mj(zero_g, m);
+    mj.set_state(closed_pose(p, 0.6, 0.5), Eigen::VectorXd::Zero(12));
+    const int steps_per_ms = static_cast<int>(std::lround(1e-3 / mj.m->opt.timestep));
+    double w = 0;
+    for (int ms = 0; ms < 1500; ++ms) {  // 1.5 s at the controller's 1 kHz
+      w = mj.d->qvel[mj.dof_of[2]];      // the hip hinge (the body does not pitch)
+      mj.d->ctrl[mj.actuator_of[0]] = baleka::sim::motor_torque(p, p.torque_limit, w);
+      for (int k = 0; k < steps_per_ms; ++k) mj_step(mj.m, mj.d);
+    }
+    return w;
+  };
+  const double with_friction = free_running_rate(true), without = free_running_rate(false);
+  INFO("free-running hip: " << with_friction << " rad/s with 7.1's friction, " << without
+                            << " rad/s without (no-load " << p.no_load_speed() << " rad/s)");
+  CHECK(with_friction == Approx(hand_worked).epsilon(0.01));
+  CHECK(without == Approx(p.no_load_speed()).epsilon(0.01));
+}
+
 namespace {
 
 /// Largest per-entry relative difference |a - b| / |b|, entries with |b| below `floor` times

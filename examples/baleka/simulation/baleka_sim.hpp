@@ -179,8 +179,12 @@ struct Sample {
   std::string phase;               ///< rest, standby, the commands' phase, hold
   Eigen::Matrix<double, 24, 1> x;  ///< collo's q and qd (rig: x_b = boom arc, y_b = height)
   Eigen::Vector4d motor_command, motor_velocity_command, feed_forward, torque;
-  Eigen::Vector4d saturated;            ///< 1 where the limits cut the PD torque
-  Eigen::Vector2d grf_y, grf_x;         ///< feet A, B, world vertical and forward [N]
+  Eigen::Vector4d saturated;     ///< 1 where the limits cut the PD torque
+  Eigen::Vector2d grf_y, grf_x;  ///< feet A, B, world vertical and forward [N]
+  /// Feet A, B: the vertical force averaged over the physics steps of the millisecond that
+  /// follows the sample (the impulse over 1 ms) [N]; the instant `grf_y` aliases a touchdown's
+  /// spike, this converges with the timestep.
+  Eigen::Vector2d grf_y_mean = Eigen::Vector2d::Zero();
   Eigen::Vector2d closure_error;        ///< legs A, B [m]
   Eigen::Vector4d knee;                 ///< knee angles LA RA LB RB [rad]
   double boom_yaw = 0, boom_pitch = 0;  ///< rig [rad]

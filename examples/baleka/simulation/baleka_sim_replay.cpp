@@ -306,6 +306,7 @@ SimulationResult simulate(const Parameters& p, const SimulationOptions& o, const
     }
     result.samples.push_back(std::move(s));
     if (k == ticks) break;
+    Eigen::Vector2d grf_sum = Eigen::Vector2d::Zero();
     for (int i = 0; i < substeps; ++i) {
       const double now = t + i * o.model.timestep;
       while (!pending.empty() && pending.front().first <= now + 1e-12) {
@@ -313,7 +314,10 @@ SimulationResult simulate(const Parameters& p, const SimulationOptions& o, const
         pending.pop_front();
       }
       mj_step(mj.m, mj.d);
+      // mj_step leaves the contacts of the state it stepped from; their forces act over it.
+      for (int leg = 0; leg < 2; ++leg) grf_sum[leg] += mj.grf(leg)[0];
     }
+    result.samples.back().grf_y_mean = grf_sum / substeps;
     COLLO_CHECK(std::isfinite(mj.d->qpos[0]) && std::isfinite(mj.d->qvel[0]),
                 "MuJoCo's state became non-finite at t = " << t << " s");
     if (o.progress && t >= next_progress) {
@@ -356,6 +360,25 @@ void write_sim_csv(const SimulationResult& r, const std::string& path) {
 }
 
 namespace {
+
+/// Over samples first..last, the largest vertical force of a foot averaged over 1 ms (each
+/// sample's `grf_y_mean`) and over 10 ms (a moving window of ten of them) [N]: impulses, so
+/// unlike the instant's peak they converge as the timestep shrinks (docs/simulation.md).
+std::pair<double, double> mean_force_peaks(const SimulationResult& r, int first, int last) {
+  constexpr int window = 10;
+  double peak_1ms = 0, peak_10ms = 0;
+  for (int leg = 0; leg < 2; ++leg) {
+    double sum = 0;
+    for (int i = first; i <= last; ++i) {
+      const double f = r.samples[i].grf_y_mean[leg];
+      peak_1ms = std::max(peak_1ms, f);
+      sum += f;
+      if (i - first >= window) sum -= r.samples[i - window].grf_y_mean[leg];
+      if (i - first + 1 >= window) peak_10ms = std::max(peak_10ms, sum / window);
+    }
+  }
+  return {peak_1ms, peak_10ms};
+}
 
 struct Fall {
   bool fell = false;
@@ -537,6 +560,9 @@ std::string summary_json(const Parameters& p, const SimulationOptions& o, const 
     }
     j["stances"] = count;
     j["grf_peak"] = peak;
+    const auto [peak_1ms, peak_10ms] = mean_force_peaks(r, g.first, g.last);
+    j["grf_peak_1ms"] = peak_1ms;
+    j["grf_peak_10ms"] = peak_10ms;
     j["impulse_per_stance_mean"] = count ? number_or_null(impulse_sum / count) : json(nullptr);
     phases[g.name] = j;
   }
