@@ -183,6 +183,22 @@ TEST_CASE("A short replay of the 1.5 m/s plan stays upright and tracks it",
     double impulse = 0;
     for (const auto& s : r.samples) impulse += (s.grf_y[0] + s.grf_y[1]) * 1e-3;
     CHECK(impulse == Approx(p.total_mass() * p.gravity * r.simulated_seconds).epsilon(0.25));
+    if (variant == baleka::sim::Variant::planar) {
+      // Without the boom (the planar model has the robot's mass alone) the floor and gravity are
+      // the only vertical forces: the impulse of the feet's millisecond means is the weight's
+      // plus the change of vertical momentum (the body's, m dy_b, the legs' moving with it),
+      // where the 1 kHz instants only sample it.
+      double mean_impulse = 0;
+      for (std::size_t i = 0; i + 1 < r.samples.size(); ++i)
+        mean_impulse += (r.samples[i].grf_y_mean[0] + r.samples[i].grf_y_mean[1]) * 1e-3;
+      const double seconds = r.samples.back().t - r.samples.front().t;
+      const double mass = p.robot_mass();
+      const double momentum = mass * (r.samples.back().x[13] - r.samples.front().x[13]);
+      INFO("impulse of the millisecond means " << mean_impulse << " N s, of the instants "
+                                               << impulse << " N s, weight x time + momentum "
+                                               << mass * p.gravity * seconds + momentum);
+      CHECK(mean_impulse == Approx(mass * p.gravity * seconds + momentum).epsilon(1e-3));
+    }
     // The motors' friction (7.1), which this plan does not know of, costs tracking but the
     // replay still holds.
     o.model.motor_friction = true;
