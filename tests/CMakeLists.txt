@@ -67,7 +67,7 @@ collo_add_test(NAME trajectory SOURCES trajectory/stitch.test.cpp trajectory/res
   trajectory/multistart.test.cpp)
 # The programs' text parsers (examples/common, baleka's --select and CSV readers; fuzz/): pure
 # collo, no Ipopt or MuJoCo.
-collo_add_test(NAME parsers SOURCES parsers/parsers.test.cpp)
+collo_add_test(NAME parsers SOURCES parsers/parsers.test.cpp parsers/strict_number.test.cpp)
 target_include_directories(parsers PRIVATE ${PROJECT_SOURCE_DIR}/examples/baleka)
 if(TARGET collo::ipopt)
   collo_add_test(NAME baleka_tests SOURCES examples/baleka.test.cpp
@@ -141,7 +141,7 @@ if(TARGET baleka)
     COMMAND ${bk} pipeline --out ${CMAKE_CURRENT_SOURCE_DIR})
   collo_add_cli_test(NAME baleka-bad-selection EXIT 2 MATCH "unknown category 'Z'"
     COMMAND ${bk} pipeline --select Z)
-  collo_add_cli_test(NAME baleka-bad-restart-timeout EXIT 2 MATCH "--restart-timeout: Value 0"
+  collo_add_cli_test(NAME baleka-bad-restart-timeout EXIT 2 MATCH "--restart-timeout: 0 is out of range \\(expected > 0\\)"
     COMMAND ${bk} pipeline --restart-timeout 0)
   # baleka sweep (docs/sweep.md): every axis and budget checked before any task runs.
   set(sweep_out ${CMAKE_CURRENT_BINARY_DIR}/sweep-never-written)
@@ -175,9 +175,9 @@ if(TARGET baleka)
   set(sweep_bad_budget "${CMAKE_CURRENT_BINARY_DIR}/sweep-bad-budget.json")
   file(WRITE "${sweep_bad_budget}" "{\"budgets\": {\"max_iter\": \"many\"}}\n")
   collo_add_cli_test(NAME baleka-sweep-task-file-type EXIT 2 NO_FILE ${sweep_out}
-    MATCH "'max_iter' is \"many\" \\(expected a number\\)"
+    MATCH "'max_iter' is \"many\" \\(not a whole number\\)"
     COMMAND ${bk} sweep --tasks ${sweep_bad_budget} --out ${sweep_out})
-  collo_add_cli_test(NAME baleka-bad-parallel EXIT 2 MATCH "--parallel: Value 0"
+  collo_add_cli_test(NAME baleka-bad-parallel EXIT 2 MATCH "--parallel: 0 is out of range \\(expected > 0\\)"
     COMMAND ${bk} pipeline --threads 0)
   collo_add_cli_test(NAME baleka-topspeed-bad-step EXIT 2 MATCH "--step is 0 m/s \\(expected > 0"
     COMMAND ${bk} topspeed --step 0)
@@ -203,13 +203,13 @@ if(TARGET baleka)
   # (GaitOptions::check, TransitionOptions::check, PipelineOptions::check, TopSpeedOptions::check)
   # and the program's file checks.
   collo_add_cli_test(NAME baleka-gait-torque-headroom-out-of-range EXIT 2
-    MATCH "--torque-headroom: Value 40 not in range" COMMAND ${bk} gait --torque-headroom 40)
+    MATCH "--torque-headroom: 40 is out of range \\(expected 0 .. 29\\)" COMMAND ${bk} gait --torque-headroom 40)
   collo_add_cli_test(NAME baleka-gait-friction-margin-negative EXIT 2
-    MATCH "--friction-margin: Value -1 not in range" COMMAND ${bk} gait --friction-margin -1)
+    MATCH "--friction-margin: -1 is out of range \\(expected 0 .. 0.7\\)" COMMAND ${bk} gait --friction-margin -1)
   collo_add_cli_test(NAME baleka-gait-speed-too-high EXIT 2
     MATCH "--speed is 100 m/s \\(expected >= 0 and <= 6 m/s, the fast run's class"
     COMMAND ${bk} gait --speed 100)
-  collo_add_cli_test(NAME baleka-gait-speed-nan EXIT 2 MATCH "--speed is nan m/s"
+  collo_add_cli_test(NAME baleka-gait-speed-nan EXIT 2 MATCH "--speed: 'nan' is not a finite number"
     COMMAND ${bk} gait --speed nan)
   collo_add_cli_test(NAME baleka-gait-transition-nodes EXIT 2
     MATCH "--transition-nodes is 100 \\(expected 0 .. 24 for --nodes 50: eq. 36"
@@ -227,7 +227,7 @@ if(TARGET baleka)
   collo_add_cli_test(NAME baleka-gait-h-max EXIT 2
     MATCH "--h-max is 0.1 with h_min 0.5 \\(expected 0 < h_min <= h_max"
     COMMAND ${bk} gait --h-max 0.1)
-  collo_add_cli_test(NAME baleka-gait-h-guess EXIT 2 MATCH "--h-guess is nan"
+  collo_add_cli_test(NAME baleka-gait-h-guess EXIT 2 MATCH "--h-guess: 'nan' is not a finite number"
     COMMAND ${bk} gait --h-guess nan)
   collo_add_cli_test(NAME baleka-gait-zero-duration EXIT 2 MATCH "--duration is 0 s \\(expected TT > 0"
     COMMAND ${bk} gait --duration 0)
@@ -235,7 +235,7 @@ if(TARGET baleka)
     MATCH "--duration is 100 s \\(expected TT > 0, at most 10 s\\)" COMMAND ${bk} gait --duration 100)
   collo_add_cli_test(NAME baleka-gait-too-many-nodes EXIT 2
     MATCH "--nodes is 5000 \\(expected N >= 2, at most 1000\\)" COMMAND ${bk} gait --nodes 5000)
-  collo_add_cli_test(NAME baleka-gait-nodes-out-of-range EXIT 2 MATCH "--nodes.*20000.*not in range"
+  collo_add_cli_test(NAME baleka-gait-nodes-out-of-range EXIT 2 MATCH "--nodes: 20000 is out of range \\(expected 0 .. 10000\\)"
     COMMAND ${bk} gait --nodes 20000)
   collo_add_cli_test(NAME baleka-gait-bad-schedule EXIT 2
     MATCH "--schedule 'weird' \\(expected search, dissertation or none\\)" COMMAND ${bk} gait --schedule weird)
@@ -244,7 +244,7 @@ if(TARGET baleka)
   collo_add_cli_test(NAME baleka-gait-out-missing-directory EXIT 2
     MATCH "--out '/nonexistent-dir/gait.csv': cannot open, directory '/nonexistent-dir' does not exist"
     COMMAND ${bk} gait --out /nonexistent-dir/gait.csv)
-  collo_add_cli_test(NAME baleka-gait-print-level EXIT 2 MATCH "--print-level.*13.*not in range"
+  collo_add_cli_test(NAME baleka-gait-print-level EXIT 2 MATCH "--print-level: 13 is out of range \\(expected 0 .. 12\\)"
     COMMAND ${bk} gait --print-level 13)
   collo_add_cli_test(NAME baleka-gait-negative-grf-rate EXIT 2 MATCH "--grf-rate"
     COMMAND ${bk} gait --grf-rate -5)
@@ -300,14 +300,14 @@ if(TARGET baleka)
     COMMAND ${bk} pipeline --distance 900 --speed 0.5)
   collo_add_cli_test(NAME baleka-stitch-too-many-cycles EXIT 2 MATCH "run length is 5000 cycles"
     COMMAND ${bk} stitch --cycles 5000)
-  collo_add_cli_test(NAME baleka-stitch-nan-duration EXIT 2 MATCH "run length is nan s"
+  collo_add_cli_test(NAME baleka-stitch-nan-duration EXIT 2 MATCH "--duration: 'nan' is not a finite number"
     COMMAND ${bk} stitch --duration nan)
   collo_add_cli_test(NAME baleka-accelerate-too-few-nodes EXIT 2
     MATCH "--accel-nodes is 3 \\(expected N >= 4" COMMAND ${bk} accelerate --accel-nodes 3)
   collo_add_cli_test(NAME baleka-accelerate-too-many-strides EXIT 2
     MATCH "--accel-strides is 30 \\(expected 0 .. 17 for --accel-nodes 50"
     COMMAND ${bk} accelerate --accel-strides 30)
-  collo_add_cli_test(NAME baleka-accelerate-nan-duration EXIT 2 MATCH "--accel-duration is nan s"
+  collo_add_cli_test(NAME baleka-accelerate-nan-duration EXIT 2 MATCH "--accel-duration: 'nan' is not a finite number"
     COMMAND ${bk} accelerate --accel-duration nan)
   collo_add_cli_test(NAME baleka-decelerate-negative-duration EXIT 2
     MATCH "--decel-duration is -1 s \\(expected TT > 0" COMMAND ${bk} decelerate --decel-duration -1)
@@ -324,6 +324,71 @@ if(TARGET baleka)
     COMMAND ${bk} topspeed --nodes 1)
   collo_add_cli_test(NAME baleka-topspeed-zero-max-iter EXIT 2 MATCH "--max-iter"
     COMMAND ${bk} topspeed --max-iter 0)
+endif()
+
+# --- issue 32: one boundary (examples::guarded_main: every exception a one-line message and
+# exit 2 or 1, never an abort), every output path checked before any work (the 5 s timeout of
+# an exit-2 test is far below any solve), and --check-only. The /dev/null tests run with
+# --check-only, which stops before any output even if the check were lost: a program that wrote
+# its CSV over /dev/null (as root) would replace the system's device with a regular file.
+if(TARGET baleka)
+  collo_add_cli_test(NAME baleka-sweep-task-spec-not-json EXIT 2 MATCH "--spec is not JSON \\(.*parse error"
+    COMMAND ${bk} sweep-task --spec nope)
+  collo_add_cli_test(NAME baleka-sweep-task-spec-not-object EXIT 2 MATCH "--spec is a JSON array"
+    COMMAND ${bk} sweep-task --spec [1])
+  set(sweep_wrong_journal ${CMAKE_CURRENT_BINARY_DIR}/sweep-journal-wrong-type)
+  file(MAKE_DIRECTORY ${sweep_wrong_journal})
+  file(WRITE ${sweep_wrong_journal}/results.jsonl "{\"sweep\": 5}\n")
+  collo_add_cli_test(NAME baleka-sweep-journal-wrong-type EXIT 2
+    MATCH "results.jsonl' does not start with a sweep's grid"
+    COMMAND ${bk} sweep --setups 1 --out ${sweep_wrong_journal})
+  string(REPEAT "a" 300 cli_long_name)
+  collo_add_cli_test(NAME baleka-out-name-too-long EXIT 2
+    MATCH "--out '.*[.][.][.] \\([0-9]+ bytes\\)' has a name of 300 bytes \\(expected a directory path whose names are at most 255 bytes\\)"
+    COMMAND ${bk} pipeline --out ${CMAKE_CURRENT_BINARY_DIR}/${cli_long_name})
+  collo_add_cli_test(NAME baleka-task-out-name-too-long EXIT 2 MATCH "--out '.*' has a name of 304 bytes"
+    COMMAND ${bk} high-drop --out ${CMAKE_CURRENT_BINARY_DIR}/${cli_long_name}.csv)
+  foreach(sub high-drop gait pipeline sweep)
+    collo_add_cli_test(NAME baleka-${sub}-empty-out EXIT 2 MATCH "--out: '' is empty \\(expected a path\\)"
+      COMMAND sh -c "exec ${bk} ${sub} --out ''")
+  endforeach()
+  collo_add_cli_test(NAME baleka-sweep-empty-tasks EXIT 2 MATCH "--tasks: '' is empty"
+    COMMAND sh -c "exec ${bk} sweep --tasks '' --out ${sweep_out}")
+  collo_add_cli_test(NAME baleka-task-out-dev-null EXIT 2
+    MATCH "--out '/dev/null' is a character device \\(expected a file path\\)"
+    COMMAND ${bk} high-drop --out /dev/null --check-only)
+  collo_add_cli_test(NAME baleka-pipeline-out-dev-null EXIT 2
+    MATCH "--out '/dev/null' is a character device \\(expected a directory path\\)"
+    COMMAND ${bk} pipeline --out /dev/null --check-only)
+  collo_add_cli_test(NAME baleka-sweep-out-dev-null EXIT 2 MATCH "--out '/dev/null' is a character device"
+    COMMAND ${bk} sweep --out /dev/null --check-only)
+  # A FIFO, and a symbolic link to one, made by the test itself (sh; no ';' in a CMake list).
+  set(cli_fifo ${CMAKE_CURRENT_BINARY_DIR}/cli-a-fifo)
+  set(cli_fifo_link ${CMAKE_CURRENT_BINARY_DIR}/cli-a-link-to-a-fifo)
+  collo_add_cli_test(NAME baleka-gait-out-fifo EXIT 2 MATCH "--out '.*cli-a-fifo' is a FIFO \\(expected a file path\\)"
+    COMMAND sh -c "rm -f ${cli_fifo} && mkfifo ${cli_fifo} && exec ${bk} gait --out ${cli_fifo}")
+  collo_add_cli_test(NAME baleka-pipeline-out-link-to-fifo EXIT 2
+    MATCH "--out '.*cli-a-link-to-a-fifo' is a symbolic link to a FIFO \\(expected a directory path\\)"
+    COMMAND sh -c "rm -f ${cli_fifo} ${cli_fifo_link} && mkfifo ${cli_fifo} && ln -s ${cli_fifo} ${cli_fifo_link} && exec ${bk} pipeline --out ${cli_fifo_link}")
+  collo_add_cli_test(NAME baleka-check-only EXIT 0 MATCH "options checked:.--speed=1.5.--nodes=20"
+    COMMAND ${bk} gait --speed 1.5 --nodes 20 --check-only)
+  collo_add_cli_test(NAME baleka-check-only-still-refuses EXIT 2 MATCH "--speed is 9 m/s"
+    COMMAND ${bk} pipeline --speed 9 --check-only)
+  collo_add_cli_test(NAME baleka-negative-seed EXIT 2 MATCH "--seeds: '-1' is negative"
+    COMMAND ${bk} sweep --seeds 0,-1 --out ${sweep_out})
+  set(sweep_float_budget "${CMAKE_CURRENT_BINARY_DIR}/sweep-float-budget.json")
+  file(WRITE "${sweep_float_budget}" "{\"budgets\": {\"max_iter\": 2.7}}\n")
+  collo_add_cli_test(NAME baleka-sweep-task-file-truncation EXIT 2 NO_FILE ${sweep_out}
+    MATCH "'max_iter' is 2.7 \\(not a whole number\\)"
+    COMMAND ${bk} sweep --tasks ${sweep_float_budget} --out ${sweep_out})
+endif()
+if(TARGET cartpole)
+  collo_add_cli_test(NAME cartpole-empty-out EXIT 2 MATCH "--out: '' is empty"
+    COMMAND sh -c "exec $<TARGET_FILE:cartpole> --out ''")
+  collo_add_cli_test(NAME cartpole-out-dev-null EXIT 2 MATCH "--out '/dev/null' is a character device"
+    COMMAND $<TARGET_FILE:cartpole> --out /dev/null --check-only)
+  collo_add_cli_test(NAME cartpole-octal-nodes EXIT 2 MATCH "--nodes: '010' has a leading zero"
+    COMMAND $<TARGET_FILE:cartpole> --nodes 010)
 endif()
 
 # --- plots and animation of a run (scripts/baleka_plots.py): Debian's Python with matplotlib,
@@ -404,15 +469,15 @@ if(TARGET cartpole)
     COMMAND ${cp} --nodes 0)
   collo_add_cli_test(NAME cartpole-bad-solver EXIT 2 MATCH "--solver"
     COMMAND ${cp} --solver cplex)
-  collo_add_cli_test(NAME cartpole-zero-duration EXIT 2 MATCH "--duration.*is 0 \\(expected a finite number > 0\\)"
+  collo_add_cli_test(NAME cartpole-zero-duration EXIT 2 MATCH "--duration: 0 is out of range \\(expected > 0\\)"
     COMMAND ${cp} --duration 0)
-  collo_add_cli_test(NAME cartpole-nan-distance EXIT 2 MATCH "--distance.*is nan \\(expected a finite number\\)"
+  collo_add_cli_test(NAME cartpole-nan-distance EXIT 2 MATCH "--distance: 'nan' is not a finite number"
     COMMAND ${cp} --distance nan)
   collo_add_cli_test(NAME cartpole-out-is-directory EXIT 2 MATCH "--out '.*' is a directory"
     COMMAND ${cp} --out ${cli_a_dir})
-  collo_add_cli_test(NAME cartpole-print-level EXIT 2 MATCH "--print-level.*20.*not in range"
+  collo_add_cli_test(NAME cartpole-print-level EXIT 2 MATCH "--print-level: 20 is out of range \\(expected 0 .. 12\\)"
     COMMAND ${cp} --print-level 20)
-  collo_add_cli_test(NAME cartpole-too-many-nodes EXIT 2 MATCH "--nodes.*100000.*not in range"
+  collo_add_cli_test(NAME cartpole-too-many-nodes EXIT 2 MATCH "--nodes: 100000 is out of range \\(expected 0 .. 10000\\)"
     COMMAND ${cp} --nodes 100000)
   collo_add_cli_test(NAME cartpole-unwritable-out EXIT 2 MATCH "cannot open"
     COMMAND ${cp} --integrator bwe --nodes 10 --out /nonexistent-dir/traj.csv)
@@ -433,7 +498,25 @@ if(TARGET cartpendulum)
   collo_add_cli_test(NAME cartpendulum-forward-dynamics-solves EXIT 0
     MATCH "\"status\":\"Solve_Succeeded\"" COMMAND ${cpn} --links 1 --formulation differential --json)
   collo_add_cli_test(NAME cartpendulum-negative-duration EXIT 2
-    MATCH "--duration.*is -1 \\(expected a finite number > 0\\)" COMMAND ${cpn} --duration -1)
+    MATCH "--duration: -1 is out of range \\(expected > 0\\)" COMMAND ${cpn} --duration -1)
+endif()
+
+# --- every numeric option of every program against issue 32's 16 hostile values
+# (tests/cli/hostile_numbers.py; --check-only keeps it before any solve): exit 2 with the option
+# named, or "-0" run exactly as "0".
+if(EXISTS "${COLLO_VISUALS_PYTHON}" AND (TARGET baleka OR TARGET cartpole OR TARGET cartpendulum))
+  set(hostile_programs)
+  foreach(program baleka cartpole cartpendulum)
+    if(TARGET ${program})
+      list(APPEND hostile_programs $<TARGET_FILE:${program}>)
+    else()
+      list(APPEND hostile_programs -)
+    endif()
+  endforeach()
+  add_test(NAME cli:hostile-numbers
+    COMMAND ${COLLO_VISUALS_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/cli/hostile_numbers.py
+      ${hostile_programs})
+  set_tests_properties(cli:hostile-numbers PROPERTIES TIMEOUT 300)
 endif()
 
 # --- downstream: consume collo the two supported ways, from scratch, inside the build tree ----

@@ -24,6 +24,7 @@
 #include <CLI/CLI.hpp>
 #include <algorithm>
 #include <cstdio>
+#include <cstring>
 #include <iomanip>
 #include <iostream>
 #include <map>
@@ -55,6 +56,8 @@ using examples::kExitSolverFailed;
 /// What every subcommand shares: --json, the pictures and the robot's rotor inertia.
 struct Common {
   bool json = false;
+  bool check_only = false;         ///< --check-only: check every option, report, exit 0
+  const CLI::App* app = nullptr;   ///< for --check-only's report
   baleka::VisualsOptions visuals;  ///< plots and animation of every run (baleka_visuals.hpp)
   std::string rotor_inertia = "reflected";
   bool plan_motor_friction = false;
@@ -83,11 +86,11 @@ void add_touchdown_options(CLI::App* sub, baleka::TouchdownLimits& limits) {
   sub->add_option("--touchdown-speed", limits.max_foot_speed,
                   "largest downward foot speed before each scheduled stance [m/s] (default: no "
                   "limit)")
-      ->check(CLI::PositiveNumber);
+      ->check(examples::positive());
   sub->add_option("--grf-rate", limits.max_grf_rate,
                   "largest rate of change of GRF_y between collocation points [N/s] (default: no "
                   "limit)")
-      ->check(CLI::PositiveNumber);
+      ->check(examples::positive());
 }
 
 void add_rotor_option(CLI::App* sub, std::string& rotor_inertia) {
@@ -147,6 +150,12 @@ void write_outputs(const std::string& out, const baleka::Model& model, const col
   baleka::write_visuals(out, model.parameters(), c.visuals, std::cout);
 }
 
+/// --check-only: every option passed its checks; print them as parsed and stop before any work.
+int checked(const Common& c) {
+  std::cout << examples::check_only_report(*c.app);
+  return kExitSolved;
+}
+
 int solver_failed(const collo::Solution& s) {
   std::cerr << "error: the solver ended with " << s.solver_status << "; no trajectory written\n";
   return kExitSolverFailed;
@@ -183,6 +192,7 @@ int run_task(const TaskCommand& t, const Common& c) {
   const baleka::Model model(c.parameters());
   baleka::ProblemOptions options;
   options.tableau = collo::integrator_from_name(t.integrator);
+  if (c.check_only) return checked(c);
   options.nodes = t.nodes > 0 ? t.nodes : baleka::setup_of(t.task).nodes;
   options.fixed_steps = t.fixed_steps;
   const baleka::StagedResult r =
@@ -241,7 +251,7 @@ void add_gait(CLI::App& app, GaitCommand& g, Common& c) {
   sub->add_option("--search-setup", g.search_setup,
                   "table 4's setup whose BWE stage finds the order (--schedule search)")
       ->capture_default_str()
-      ->check(CLI::Range(1, 5));
+      ->check(examples::number_range(1, 5));
   examples::add_out_option(*sub, g.out);
   examples::add_json_flag(*sub, c.json);
   add_max_iter(sub, g.max_iter);
@@ -269,6 +279,8 @@ void add_gait(CLI::App& app, GaitCommand& g, Common& c) {
 }
 
 int run_gait(GaitCommand& g, const Common& c) {
+  // With --json, stdout holds the JSON only: the text lines go to stderr.
+  FILE* const text = c.json ? stderr : stdout;
   baleka::GaitOptions& gait = g.gait;
   // Every option before any work (docs/input-checks.md); gait.check() below has the rest.
   baleka::check_speed(gait.speed, "--speed");
@@ -298,6 +310,14 @@ int run_gait(GaitCommand& g, const Common& c) {
   examples::apply_ipopt_settings(ipopt, g.ipopt, "--ipopt");
   collo::IpoptOptions ipopt2 = ipopt;
   examples::apply_ipopt_settings(ipopt2, g.ipopt2, "--ipopt2");
+  if (g.schedule == "search") {
+    const baleka::SearchOptions search{.speed = gait.speed,
+                                       .radau_nodes = gait.problem.nodes,
+                                       .setups = {g.search_setup},
+                                       .parameters = gait.parameters};
+    (void)search.chosen_setups();  // checks the setup against the speed's table 4
+  }
+  if (c.check_only) return checked(c);
   baleka::StagedResult r;
   if (g.schedule == "search") {
     // The order first (5.3.1's search for one setup), then the gait with it fixed.
@@ -312,21 +332,21 @@ int run_gait(GaitCommand& g, const Common& c) {
     collo::IpoptOptions search_ipopt = ipopt;
     search_ipopt.max_iter = std::min(ipopt.max_iter, baleka::kSearchMaxIterations);
     const baleka::Candidate c = baleka::search_candidate("search", bwe, gait, search_ipopt, ipopt);
-    std::printf(
-        "contact order stage: table 4's setup %d (TT %.2f s, knees <= %.0f deg), Backward "
-        "Euler N = %d, %s: %s, %d iterations, %.1f s\n",
-        g.search_setup, bwe.problem.duration, bwe.knee_max_deg, search.nodes,
-        baleka::to_string(bwe.mpcc), c.result.penalty.solver_status.c_str(),
-        c.result.penalty.iterations, c.result.penalty.solve_seconds);
+    std::fprintf(text,
+                 "contact order stage: table 4's setup %d (TT %.2f s, knees <= %.0f deg), Backward "
+                 "Euler N = %d, %s: %s, %d iterations, %.1f s\n",
+                 g.search_setup, bwe.problem.duration, bwe.knee_max_deg, search.nodes,
+                 baleka::to_string(bwe.mpcc), c.result.penalty.solver_status.c_str(),
+                 c.result.penalty.iterations, c.result.penalty.solve_seconds);
     if (c.ok()) {
       gait = c.options;
       r = c.result;
-      std::printf("contact order from the search:\n  foot A %s\n  foot B %s\n",
-                  baleka::schedule_string(*gait.problem.schedule_a).c_str(),
-                  baleka::schedule_string(*gait.problem.schedule_b).c_str());
+      std::fprintf(text, "contact order from the search:\n  foot A %s\n  foot B %s\n",
+                   baleka::schedule_string(*gait.problem.schedule_a).c_str(),
+                   baleka::schedule_string(*gait.problem.schedule_b).c_str());
     } else {
-      std::printf(
-          "%s; using algorithms 1-3's contact order\n",
+      std::fprintf(
+          text, "%s; using algorithms 1-3's contact order\n",
           c.result.penalty.success()
               ? ("the gait with the found order ended with " + c.result.final.solver_status).c_str()
               : ("the order stage ended with " + c.result.penalty.solver_status).c_str());
@@ -336,13 +356,14 @@ int run_gait(GaitCommand& g, const Common& c) {
   } else {
     r = baleka::solve_gait(gait, ipopt, nullptr, &ipopt2);
   }
-  std::printf("%s", baleka::stage_lines(r).c_str());
-  std::printf("t[N] = %.4f s\n", r.final.final_time());
-  std::printf("%s%s", baleka::worst_violations(r).c_str(), baleka::evaluation_lines(r).c_str());
+  std::fprintf(text, "%s", baleka::stage_lines(r).c_str());
+  std::fprintf(text, "t[N] = %.4f s\n", r.final.final_time());
+  std::fprintf(text, "%s%s", baleka::worst_violations(r).c_str(),
+               baleka::evaluation_lines(r).c_str());
   if (!r.final.success()) return solver_failed(r.final);
   const baleka::Model model = baleka::detail::gait_model(gait);
   const baleka::Metrics m = baleka::metrics_of(model, r.final);
-  std::printf("%s\n%s\n", baleka::table_header().c_str(), baleka::table_row(1, m).c_str());
+  std::fprintf(text, "%s\n%s\n", baleka::table_header().c_str(), baleka::table_row(1, m).c_str());
   if (c.json) {
     nlohmann::json j = baleka::stage_json(r.final);
     j["metrics"] = baleka::metrics_json(m);
@@ -397,7 +418,7 @@ void add_locomotion(CLI::App& app, LocomotionCommand& l, Common& c) {
                   "iteration limit of each transition's first stage (a feasible point; J_T then "
                   "starts from where it stopped)")
       ->capture_default_str()
-      ->check(CLI::PositiveNumber);
+      ->check(examples::positive());
   sub->add_option("--decel-nodes", pipe.deceleration.problem.nodes, "N of the deceleration")
       ->capture_default_str();
   sub->add_option("--decel-duration", pipe.deceleration.problem.duration,
@@ -432,12 +453,12 @@ void add_locomotion(CLI::App& app, LocomotionCommand& l, Common& c) {
          "--search-max-iter", pipe.search_max_iterations,
          "Ipopt iteration limit of each setup's BWE stage (a setup that hits it is skipped)")
       ->capture_default_str()
-      ->check(CLI::PositiveNumber);
+      ->check(examples::positive());
   sub->add_option("--search-max-seconds", pipe.search_max_seconds,
                   "Ipopt CPU-time limit of each BWE solve [s], a safety net reported when it "
                   "fires (default: none; results then depend on the machine's load)")
       ->default_str("none")
-      ->check(CLI::PositiveNumber);
+      ->check(examples::positive());
   sub->add_option("--search-setups", pipe.search_setups,
                   "table 4's setups the search runs, comma-separated (all: 1,2,3,4,5)")
       ->delimiter(',')
@@ -445,22 +466,20 @@ void add_locomotion(CLI::App& app, LocomotionCommand& l, Common& c) {
   sub->add_option("--search-seeds", pipe.search_seeds,
                   "guesses per setup: seed 0 (the kinematic guess), then perturbed ones")
       ->capture_default_str()
-      ->check(CLI::Range(1, 1000));
+      ->check(examples::number_range(1, 1000));
   add_mpcc_options(sub, pipe.mpcc, pipe.homotopy);
   sub->add_option("--seeds", pipe.seeds, "seeded restarts")->capture_default_str();
-  // NonNegativeNumber: CLI11 would wrap "-1" round to 2^64 - 1 and start the pipeline.
-  sub->add_option("--seed", pipe.seed, "base seed of the restarts")
-      ->capture_default_str()
-      ->check(CLI::NonNegativeNumber);
+  // A UINT: strict_numbers refuses "-1" (CLI11 alone would wrap it round to 2^64 - 1).
+  sub->add_option("--seed", pipe.seed, "base seed of the restarts")->capture_default_str();
   sub->add_option("--parallel,--threads", pipe.parallel,
                   "restarts and search setups solved at once, each in its own process")
       ->capture_default_str()
-      ->check(CLI::PositiveNumber);
+      ->check(examples::positive());
   sub->add_option("--restart-timeout", pipe.restart_timeout,
                   "wall-clock limit of each restart and search setup [s]; one past it is killed "
                   "and reported, the others go on")
       ->capture_default_str()
-      ->check(CLI::PositiveNumber);
+      ->check(examples::positive());
   sub->add_option("--seed-fraction", pipe.seed_fraction,
                   "restart perturbation, a fraction of each state's range")
       ->capture_default_str();
@@ -507,7 +526,7 @@ int run_locomotion(LocomotionCommand& l, const Common& c) {
       // (docs/simulation.md: 0.067 m of sag otherwise).
       run.options.controller.weight_feedforward = true;
       try {
-        baleka::sim::run_simulate(run, pipe.parameters, std::cout);
+        baleka::sim::run_simulate(run, pipe.parameters, c.json ? std::cerr : std::cout);
       } catch (const collo::Error& e) {
         simulation_failure = e.what();
       }
@@ -517,7 +536,13 @@ int run_locomotion(LocomotionCommand& l, const Common& c) {
     visuals.report_as = pipe.out_dir;  // the lines name where the run will be, not its staging
     baleka::write_visuals(dir, pipe.parameters, visuals, std::cout);
   };
-  const baleka::PipelineResult r = baleka::run_pipeline(pipe, std::cout, {}, finish);
+  if (c.check_only) {
+    pipe.check();
+    return checked(c);
+  }
+  // With --json, stdout holds the JSON only: the progress goes to stderr.
+  std::ostream& log = c.json ? std::cerr : std::cout;
+  const baleka::PipelineResult r = baleka::run_pipeline(pipe, log, {}, finish);
   if (c.json) std::cout << r.summary.dump() << std::endl;
   if (!r.ok) {
     std::cerr << "error: " << r.failure << "; no results written\n";
@@ -547,17 +572,22 @@ void add_topspeed(CLI::App& app, baleka::TopSpeedOptions& t, Common& c) {
 
 int run_topspeed(baleka::TopSpeedOptions& t, const Common& c) {
   t.parameters = c.parameters();
-  const baleka::TopSpeed top = baleka::find_top_speed(t, std::cout);
+  if (c.check_only) {
+    t.check();
+    return checked(c);
+  }
+  FILE* const text = c.json ? stderr : stdout;
+  const baleka::TopSpeed top = baleka::find_top_speed(t, c.json ? std::cerr : std::cout);
   if (top.solved == 0) {
     std::cerr << "error: no speed solved (the first failure was at " << top.failed << " m/s)\n";
     return kExitSolverFailed;
   }
   if (top.failed == 0)
-    std::printf("top speed: at least %.3f m/s, the highest speed a gait is set up for\n",
-                top.solved);
+    std::fprintf(text, "top speed: at least %.3f m/s, the highest speed a gait is set up for\n",
+                 top.solved);
   else
-    std::printf("top speed: %.3f m/s (the gait at %.3f m/s did not solve)\n", top.solved,
-                top.failed);
+    std::fprintf(text, "top speed: %.3f m/s (the gait at %.3f m/s did not solve)\n", top.solved,
+                 top.failed);
   if (c.json)
     std::cout << nlohmann::json{{"top_speed", top.solved}, {"failed_at", top.failed}}.dump()
               << std::endl;
@@ -639,14 +669,15 @@ void add_sweep(CLI::App& app, SweepCommand& s, Common& c) {
   sub->add_option("--out", s.out,
                   "output directory: results.jsonl (appended as tasks end; a sweep killed "
                   "halfway resumes from it), then sweep.csv and sweep.json")
-      ->required();
+      ->required()
+      ->check(examples::non_empty_path());
   sub->add_flag("--overwrite", s.overwrite,
                 "discard the results already in --out instead of resuming them");
   sub->add_option("--parallel", s.parallel,
                   "without MPI: tasks solved at once, each in its own process (default: the "
                   "machine's cores); under mpirun each rank solves one task at a time")
       ->capture_default_str()
-      ->check(CLI::Range(1, 256));
+      ->check(examples::number_range(1, 256));
   sub->add_option("--task-timeout", s.timeout,
                   "wall-clock limit of each task [s]; a task past it is killed and recorded as "
                   "timed_out, the sweep goes on (default: none)")
@@ -683,6 +714,8 @@ baleka::sweep::SweepGrid sweep_grid(const SweepCommand& s, const Common& c) {
 /// The table once every task has a row, and the summary.
 int finish_sweep(const std::string& out, const nlohmann::json& identity,
                  const baleka::sweep::ResultsLog& log, std::size_t total, const Common& c) {
+  // With --json, stdout holds the JSON only: the text lines go to stderr.
+  FILE* const text = c.json ? stderr : stdout;
   std::vector<baleka::sweep::SweepRow> rows;
   int ok = 0, not_run = 0;
   for (const auto& [index, row] : log.rows()) {
@@ -696,10 +729,10 @@ int finish_sweep(const std::string& out, const nlohmann::json& identity,
     return kExitSolverFailed;
   }
   baleka::sweep::write_table(out, identity, rows);
-  std::printf(
-      "sweep: %zu tasks, %d ok (the gait and the acceleration solved), %d whose process "
-      "failed (crash, timeout, exception)\ntable: %s/sweep.csv, %s/sweep.json\n",
-      total, ok, not_run, out.c_str(), out.c_str());
+  std::fprintf(text,
+               "sweep: %zu tasks, %d ok (the gait and the acceleration solved), %d whose process "
+               "failed (crash, timeout, exception)\ntable: %s/sweep.csv, %s/sweep.json\n",
+               total, ok, not_run, out.c_str(), out.c_str());
   if (c.json)
     std::cout << nlohmann::json{{"tasks", total},
                                 {"ok", ok},
@@ -712,15 +745,19 @@ int finish_sweep(const std::string& out, const nlohmann::json& identity,
 }
 
 int run_sweep(const SweepCommand& s, const Common& c, const char* argv0) {
+  FILE* const text = c.json ? stderr : stdout;
   // Every option before any work (docs/input-checks.md).
   const baleka::sweep::SweepGrid grid = sweep_grid(s, c);
   const std::vector<baleka::StudyTask> tasks = grid.tasks();
   const nlohmann::json identity = baleka::sweep::grid_identity(grid);
+  examples::check_output_directory("--out", s.out);
+  if (c.check_only) return checked(c);
   const auto record = [&](baleka::sweep::ResultsLog& log) {
-    return [&log, total = tasks.size()](const baleka::sweep::SweepRow& row) {
+    return [&log, text, total = tasks.size()](const baleka::sweep::SweepRow& row) {
       log.append(row);
-      std::printf("%s\n", baleka::sweep::progress_line(row, log.rows().size(), total).c_str());
-      std::fflush(stdout);
+      std::fprintf(text, "%s\n",
+                   baleka::sweep::progress_line(row, log.rows().size(), total).c_str());
+      std::fflush(text);
     };
   };
   const auto pending_of = [&](const baleka::sweep::ResultsLog& log) {
@@ -728,8 +765,8 @@ int run_sweep(const SweepCommand& s, const Common& c, const char* argv0) {
     for (int i = 0; i < static_cast<int>(tasks.size()); ++i)
       if (!log.has(i)) pending.push_back(i);
     if (log.resumed() > 0)
-      std::printf("sweep: resuming %s: %zu of %zu tasks already have a row\n", log.path().c_str(),
-                  log.resumed(), tasks.size());
+      std::fprintf(text, "sweep: resuming %s: %zu of %zu tasks already have a row\n",
+                   log.path().c_str(), log.resumed(), tasks.size());
     return pending;
   };
 #ifdef BALEKA_HAS_MPI
@@ -761,8 +798,8 @@ int run_sweep(const SweepCommand& s, const Common& c, const char* argv0) {
     if (code == kExitSolved) {
       try {
         if (rank == 0) {
-          std::printf("sweep: %zu tasks on %d MPI ranks (one task per rank at a time)\n",
-                      tasks.size(), ranks);
+          std::fprintf(text, "sweep: %zu tasks on %d MPI ranks (one task per rank at a time)\n",
+                       tasks.size(), ranks);
           baleka::sweep::coordinate(ranks, exe, pending_of(*log), tasks, grid, s.timeout,
                                     record(*log));
           code = finish_sweep(s.out, identity, *log, tasks.size(), c);
@@ -786,8 +823,8 @@ int run_sweep(const SweepCommand& s, const Common& c, const char* argv0) {
   (void)argv0;
   baleka::sweep::ResultsLog log(s.out, identity, s.overwrite);
   const std::vector<int> pending = pending_of(log);
-  std::printf("sweep: %zu tasks on this machine, %d at a time\n", tasks.size(), s.parallel);
-  std::fflush(stdout);
+  std::fprintf(text, "sweep: %zu tasks on this machine, %d at a time\n", tasks.size(), s.parallel);
+  std::fflush(text);
   baleka::sweep::run_local(pending, tasks, grid, s.parallel, s.timeout, record(log));
   return finish_sweep(s.out, identity, log, tasks.size(), c);
 }
@@ -805,13 +842,28 @@ void add_sweep_task(CLI::App& app, SweepTaskCommand& t) {
   sub->add_option("--result-fd", t.result_fd, "where the outcome goes")->capture_default_str();
 }
 
-int run_sweep_task(const SweepTaskCommand& t) {
-  const std::string reply = baleka::sweep::child_reply(nlohmann::json::parse(t.spec)).dump() + "\n";
+int run_sweep_task(const SweepTaskCommand& t, const Common& c) {
+  nlohmann::json spec;
+  try {
+    spec = nlohmann::json::parse(t.spec);
+  } catch (const nlohmann::json::exception& e) {
+    throw collo::Error("--spec is not JSON (" + examples::printable(e.what()) +
+                       "; expected the task object that baleka sweep writes)");
+  }
+  COLLO_CHECK(spec.is_object(), "--spec is a JSON " << spec.type_name()
+                                                    << " (expected the task object that baleka "
+                                                       "sweep writes)");
+  if (c.check_only) return checked(c);
+  const std::string reply = baleka::sweep::child_reply(spec).dump() + "\n";
   std::size_t done = 0;
   while (done < reply.size()) {
     const ssize_t n = ::write(t.result_fd, reply.data() + done, reply.size() - done);
     if (n < 0 && errno == EINTR) continue;
-    if (n <= 0) return kExitSolverFailed;
+    if (n <= 0) {
+      std::cerr << "error: --result-fd " << t.result_fd << ": cannot write the task's outcome ("
+                << std::strerror(errno) << ")\n";
+      return kExitSolverFailed;
+    }
     done += static_cast<std::size_t>(n);
   }
   return kExitSolved;
@@ -853,6 +905,7 @@ int main(int argc, char** argv) {
 #endif
   for (CLI::App* sub : app.get_subcommands([](CLI::App*) { return true; })) {
     add_rotor_option(sub, common.rotor_inertia);
+    examples::add_check_only_flag(*sub, common.check_only);
     // The sweep's tasks and the simulation do not take it (the simulation's motors always have
     // their friction unless --no-motor-friction).
     const std::string& name = sub->get_name();
@@ -863,11 +916,11 @@ int main(int argc, char** argv) {
       sub->add_option("--torque-headroom", common.torque_headroom,
                       "plan with |T| and the motor line this much inside the motor's [N m], "
                       "for the feedback (0 .. 30)")
-          ->check(CLI::Range(0.0, 29.0))
+          ->check(examples::number_range(0.0, 29.0))
           ->capture_default_str();
       sub->add_option("--friction-margin", common.friction_margin,
                       "plan with mu this much below the ground's 0.8 (0 .. 0.7)")
-          ->check(CLI::Range(0.0, 0.7))
+          ->check(examples::number_range(0.0, 0.7))
           ->capture_default_str();
     }
   }
@@ -880,23 +933,28 @@ int main(int argc, char** argv) {
                  "decelerate, stitch, topspeed, sweep or simulate; see --help)\n";
     return kExitBadInput;
   }
-  try {
-    app.parse(argc, argv);
-  } catch (const CLI::ParseError& e) {
-    return app.exit(e) == 0 ? kExitSolved : kExitBadInput;
-  }
-  common.visuals.messages_to_stderr = common.json;  // with --json, stdout holds the JSON only
-  const std::string name = app.get_subcommands().front()->get_name();
-  return examples::guarded_main([&] {
+  // Every numeric option, the simulation's too: one strict parser (strict_number.hpp).
+  examples::strict_numbers(app);
+  // Every path option given as '' is refused (the --out of examples::add_out_option already).
+  examples::non_empty_paths(
+      app, {"--tasks", "--commands", "--plan", "--gains", "--write-model", "--spec"});
+  common.app = &app;
+  return examples::parse_and_run(app, argc, argv, [&] {
+    common.visuals.messages_to_stderr = common.json;  // with --json, stdout holds the JSON only
+    const std::string name = app.get_subcommands().front()->get_name();
     if (tasks.count(name)) return run_task(tasks[name], common);
     if (name == "gait") return run_gait(gait, common);
     if (locomotion.count(name)) return run_locomotion(locomotion[name], common);
     if (name == "topspeed") return run_topspeed(topspeed, common);
     if (name == "sweep") return run_sweep(sweep, common, argv[0]);
-    if (name == "sweep-task") return run_sweep_task(sweep_task);
+    if (name == "sweep-task") return run_sweep_task(sweep_task, common);
 #ifdef BALEKA_HAS_MUJOCO
     if (name == "simulate") {
       const baleka::Parameters parameters = common.parameters();
+      if (common.check_only) {
+        simulate.check();
+        return checked(common);
+      }
       baleka::sim::run_simulate(simulate, parameters, std::cout);
       if (!simulate.out.empty())
         baleka::write_visuals(simulate.out, parameters, common.visuals, std::cout);

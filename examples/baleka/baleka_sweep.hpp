@@ -38,6 +38,8 @@
 #include <thread>
 #include <vector>
 
+#include "../common/strict_number.hpp"
+
 #include <collo/atomic_file.hpp>
 #include <collo/isolation/process_pool.hpp>
 
@@ -242,18 +244,31 @@ inline void read_task_file(const std::string& path, SweepGrid& g) {
   for (const auto& [key, value] : j.items())
     COLLO_CHECK(axes.count(key), "--tasks: '" << path << "' has the key '" << key << "' (expected "
                                               << list(axes) << ")");
+  // Numbers as the command line reads them (strict_number.hpp): 2.7 is not an int, true not a
+  // number, -1 not a seed; never truncated or wrapped.
   const auto get = [&](const json& obj, const std::string& key, auto& into) {
     if (!obj.contains(key)) return;
-    try {
-      obj.at(key).get_to(into);
-    } catch (const json::exception&) {
-      COLLO_CHECK(
-          false,
-          "--tasks: '" << path << "': '" << key << "' is " << obj.at(key).dump() << " (expected "
-                       << (std::is_same_v<std::decay_t<decltype(into)>, bool>   ? "true or false"
-                           : std::is_arithmetic_v<std::decay_t<decltype(into)>> ? "a number"
-                                                                                : "a list")
-                       << ")");
+    using T = std::decay_t<decltype(into)>;
+    const json& v = obj.at(key);
+    const std::string what = "--tasks '" + path + "': '" + key + "'";
+    if constexpr (std::is_same_v<T, bool>) {
+      COLLO_CHECK(v.is_boolean(), what << " is " << v.dump() << " (expected true or false)");
+      into = v.get<bool>();
+    } else if constexpr (std::is_arithmetic_v<T>) {
+      into = examples::json_number<T>(v, what);
+    } else if constexpr (std::is_arithmetic_v<typename T::value_type>) {
+      COLLO_CHECK(v.is_array(), what << " is " << v.dump() << " (expected a list of numbers)");
+      T out;
+      for (std::size_t i = 0; i < v.size(); ++i)
+        out.push_back(examples::json_number<typename T::value_type>(
+            v[i], what + "[" + std::to_string(i) + "]"));
+      into = std::move(out);
+    } else {
+      try {
+        v.get_to(into);
+      } catch (const json::exception&) {
+        COLLO_CHECK(false, what << " is " << v.dump() << " (expected a list of names)");
+      }
     }
   };
   get(j, "speeds", g.speeds);
@@ -486,7 +501,8 @@ class ResultsLog {
         head = json::parse(line);
       } catch (const json::exception&) {
       }
-      COLLO_CHECK(head.is_object() && head.contains("sweep"),
+      COLLO_CHECK(head.is_object() && head.contains("sweep") && head["sweep"].is_object() &&
+                      head["sweep"].contains("tasks") && head["sweep"]["tasks"].is_array(),
                   "'" << path_
                       << "' does not start with a sweep's grid (expected the first line "
                          "{\"sweep\": ...} written by baleka sweep; --overwrite to start "

@@ -27,9 +27,13 @@ std::vector<std::string> state_names(int links) {
 
 template <int n>
 int run(const examples::CommonOptions& options, const cartpendulum::SwingUpTask& task,
-        collo::Formulation formulation) {
+        collo::Formulation formulation, const CLI::App& app) {
   const collo::ButcherTableau tableau = collo::integrator_from_name(options.integrator);
   const auto problem = cartpendulum::make_swing_up<n>(tableau, options.nodes, task, formulation);
+  if (options.check_only) {
+    std::cout << examples::check_only_report(app);
+    return examples::kExitSolved;
+  }
   const collo::Solution solution = examples::solve_with(problem, options);
   examples::print_summary(solution, options);
   if (!solution.success()) {
@@ -64,12 +68,8 @@ int main(int argc, char** argv) {
                  "qdd = M(q)^-1 (-r(q, qd, 0, u)))")
       ->check(CLI::IsMember({"differential", "lifted"}))
       ->capture_default_str();
-  try {
-    app.parse(argc, argv);
-  } catch (const CLI::ParseError& e) {
-    return app.exit(e) == 0 ? 0 : examples::kExitBadInput;
-  }
-  return examples::guarded_main([&] {
+  examples::strict_numbers(app);
+  return examples::parse_and_run(app, argc, argv, [&] {
     examples::check_common_options(options);
     if (app.count("--nodes") == 0 && links >= 1 && links <= 3)
       options.nodes = cartpendulum::recommended_intervals(links);
@@ -77,11 +77,11 @@ int main(int argc, char** argv) {
         formulation == "lifted" ? collo::Formulation::lifted : collo::Formulation::differential;
     switch (links) {
       case 1:
-        return run<1>(options, task, form);
+        return run<1>(options, task, form, app);
       case 2:
-        return run<2>(options, task, form);
+        return run<2>(options, task, form, app);
       case 3:
-        return run<3>(options, task, form);
+        return run<3>(options, task, form, app);
       default:
         throw collo::Error("--links is " + std::to_string(links) + " (expected 1, 2 or 3)");
     }

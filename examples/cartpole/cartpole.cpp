@@ -19,17 +19,17 @@ int main(int argc, char** argv) {
                  "(xdot variables with rows xdot - f(x, u) = 0)")
       ->check(CLI::IsMember({"differential", "lifted"}))
       ->capture_default_str();
-  try {
-    app.parse(argc, argv);
-  } catch (const CLI::ParseError& e) {
-    return app.exit(e) == 0 ? 0 : examples::kExitBadInput;
-  }
-  return examples::guarded_main([&] {
+  examples::strict_numbers(app);
+  return examples::parse_and_run(app, argc, argv, [&] {
     examples::check_common_options(options);
     const collo::ButcherTableau tableau = collo::integrator_from_name(options.integrator);
     const auto problem = cartpole::make_swing_up(
         tableau, options.nodes, task,
         formulation == "lifted" ? collo::Formulation::lifted : collo::Formulation::differential);
+    if (options.check_only) {
+      std::cout << examples::check_only_report(app);
+      return examples::kExitSolved;
+    }
     const collo::Solution solution = examples::solve_with(problem, options);
     examples::print_summary(solution, options);
     if (!solution.success()) {
