@@ -517,6 +517,11 @@ if(EXISTS "${COLLO_VISUALS_PYTHON}" AND (TARGET baleka OR TARGET cartpole OR TAR
     COMMAND ${COLLO_VISUALS_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/cli/hostile_numbers.py
       ${hostile_programs})
   set_tests_properties(cli:hostile-numbers PROPERTIES TIMEOUT 300)
+  # --json prints JSON only on stdout (tests/cli/json_stdout.py: small solves, about 20 s).
+  add_test(NAME cli:json-stdout
+    COMMAND ${COLLO_VISUALS_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/cli/json_stdout.py
+      ${hostile_programs})
+  set_tests_properties(cli:json-stdout PROPERTIES TIMEOUT 300)
 endif()
 
 # --- downstream: consume collo the two supported ways, from scratch, inside the build tree ----
