@@ -73,14 +73,18 @@ struct ClassRules {
   /// it (docs/baleka.md).
   double acceleration_duration;
   int acceleration_strides;
+  /// The deceleration's TT [s]. 5.3.3's 0.5 s stops the 0.5 and 1.5 m/s gaits; from 4 m/s it
+  /// asks for 8 m/s^2, and replayed in MuJoCo a knee reaches its limit 0.2 s into it, where
+  /// with 1.0 s the robot stops upright (docs/simulation.md, "4.0 m/s").
+  double deceleration_duration;
 };
 
 inline const ClassRules& rules_of(SpeedClass c) {
   static const ClassRules walk{
-      0.7, 0.25, {{0.4, 150}, {0.6, 160}, {0.7, 145}, {1.0, 145}, {1.4, 150}}, 0.6, 0};
+      0.7, 0.25, {{0.4, 150}, {0.6, 160}, {0.7, 145}, {1.0, 145}, {1.4, 150}}, 0.6, 0, 0.5};
   static const ClassRules run{
-      0.7, 0.27, {{0.3, 145}, {0.6, 150}, {1.0, 160}, {1.2, 150}, {1.5, 160}}, 0.6, 0};
-  static const ClassRules fast_run{0.4, 0.25, {{0.4, 160}, {0.6, 160}}, 1.0, 2};
+      0.7, 0.27, {{0.3, 145}, {0.6, 150}, {1.0, 160}, {1.2, 150}, {1.5, 160}}, 0.6, 0, 0.5};
+  static const ClassRules fast_run{0.4, 0.25, {{0.4, 160}, {0.6, 160}}, 1.0, 2, 1.0};
   return c == SpeedClass::walk ? walk : c == SpeedClass::run ? run : fast_run;
 }
 

@@ -53,6 +53,10 @@ struct TransitionOptions {
   /// stage ran to 1000 iterations (61 s) without converging, and J_T then reached 0.857728 in
   /// 36; stopped at 50, 150 or 300 iterations, J_T reached the same 0.857728 in 53, 54 and 41.
   int feasibility_max_iterations = 150;
+  /// Deceleration only: the feet at least this far apart along the walking direction at the end
+  /// [m], 7.1's "deceleration with the largest leg separation" (a wider base to stop on); 0: no
+  /// bound, as 5.3.3.
+  double final_foot_spread = 0;
   /// The robot (its knee_max is replaced by knee_max_deg).
   Parameters parameters{};
 
@@ -61,6 +65,9 @@ struct TransitionOptions {
   /// the program's user typed them (docs/input-checks.md).
   void check(const std::string& which) const;
 };
+
+/// The largest final_foot_spread: two legs of 0.5 m at most reach 1 m apart.
+inline constexpr double kMaxFootSpread = 1.0;
 
 /// The acceleration's push-off: both feet on the ground for the first 30 % of the nodes.
 inline int push_off_nodes(int nodes) { return static_cast<int>(0.3 * nodes); }
@@ -86,6 +93,11 @@ inline void TransitionOptions::check(const std::string& which) const {
               "--feasibility-iter is "
                   << feasibility_max_iterations << " (the transition's feasibility stage limit is "
                   << feasibility_max_iterations << " iterations; expected >= 1)");
+  COLLO_CHECK(std::isfinite(final_foot_spread) && final_foot_spread >= 0 &&
+                  final_foot_spread <= kMaxFootSpread && (final_foot_spread == 0 || !acceleration),
+              "--decel-foot-spread is " << final_foot_spread << " m (expected 0 .. "
+                                        << kMaxFootSpread
+                                        << " m, the legs' reach, and only for a deceleration)");
   COLLO_CHECK(
       std::isfinite(relaxation) && relaxation >= 0 && std::isfinite(floor) && floor >= 0,
       which << " relaxation " << relaxation << ", floor " << floor << " (expected finite, >= 0)");
@@ -216,6 +228,13 @@ inline TransitionOptions acceleration_setup(double speed) {
   TransitionOptions t;
   t.problem.duration = rules.acceleration_duration;
   t.strides = rules.acceleration_strides;
+  return t;
+}
+
+/// The deceleration's TT by speed class (rules_of()).
+inline TransitionOptions deceleration_setup(double speed) {
+  TransitionOptions t;
+  t.problem.duration = rules_of(speed_class(speed)).deceleration_duration;
   return t;
 }
 
@@ -364,6 +383,20 @@ inline StagedResult decelerate(const Eigen::VectorXd& gait_end, bool a_ends_in_c
         const double inf = std::numeric_limits<double>::infinity();
         for (int i = 0; i < nq; ++i)
           problem.bound(collo::var::qd(i), 0.0, i == XB ? inf : 0.0, last_fifth);
+        if (t.final_foot_spread > 0) {
+          // (PF_xA - PF_xB)^2 >= spread^2: either foot may be the front one.
+          using collo::var::q;
+          const Kinematics k = model.kinematics();
+          problem.add_path_constraint(
+              collo::reads(q(XB), q(YB), q(kLegA.ur), q(kLegA.lr), q(kLegA.deflection),
+                           q(kLegB.ur), q(kLegB.lr), q(kLegB.deflection)),
+              [k](const auto& xb, const auto& yb, const auto& ura, const auto& lra,
+                  const auto& da, const auto& urb, const auto& lrb, const auto& db) {
+                const auto dx = k.foot(xb, yb, ura, lra, da).x() - k.foot(xb, yb, urb, lrb, db).x();
+                return dx * dx;
+              },
+              t.final_foot_spread * t.final_foot_spread, inf, collo::NodeRange::only(N));
+        }
         return problem;
       },
       guess, t, ipopt);

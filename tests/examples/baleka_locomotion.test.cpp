@@ -143,6 +143,29 @@ TEST_CASE("Baleka 4.0 m/s: acceleration with two strides and deceleration solve 
       baleka::stitch_locomotion(acc.final, g, 1, dec.final, 0.1, 0.02);
   CHECK(stitched.final_time() ==
         Approx(acc.final.final_time() + 2 * g.final_time() + dec.final.final_time()));
+  // 7.1's deceleration with the legs apart: the feet end at least the spread apart, where
+  // 5.3.3's ends with them closer.
+  const auto spread_at_end = [](const collo::Solution& s) {
+    const auto feet = baleka::detail::feet_of(Model(), s.x.bottomRows(1).transpose());
+    return std::abs(feet[0].x() - feet[1].x());
+  };
+  d.final_foot_spread = 0.3;
+  const baleka::StagedResult apart = baleka::decelerate(
+      baleka::swap_legs(g.x.bottomRows(1).transpose()), (*o.problem.schedule_b)[N],
+      (*o.problem.schedule_a)[N], d, baleka::ipopt_options());
+  INFO("deceleration with the legs apart: " << apart.final.solver_status << ", spread "
+                                            << spread_at_end(apart.final) << " m, without "
+                                            << spread_at_end(dec.final) << " m");
+  REQUIRE(apart.final.solver_status == "Solve_Succeeded");
+  CHECK(spread_at_end(dec.final) < 0.3);
+  CHECK(spread_at_end(apart.final) >= 0.3 - 1e-6);
+  // Refused by name: negative, beyond the legs' reach, or on an acceleration.
+  d.final_foot_spread = -0.1;
+  CHECK_THROWS_WITH(d.check("decel"), Catch::Contains("--decel-foot-spread is -0.1 m"));
+  d.final_foot_spread = 2.0;
+  CHECK_THROWS_WITH(d.check("decel"), Catch::Contains("expected 0 .. 1 m"));
+  t.final_foot_spread = 0.3;
+  CHECK_THROWS_WITH(t.check("accel"), Catch::Contains("only for a deceleration"));
 }
 
 TEST_CASE("Baleka acceleration contact order: push-off, then strides ending in flight",
@@ -221,6 +244,8 @@ TEST_CASE("Baleka speed classes: algorithms 1-3's thresholds drive every class d
   CHECK(baleka::table4_setups(at).size() == 2);
   CHECK(baleka::acceleration_setup(below).strides == 0);
   CHECK(baleka::acceleration_setup(at).strides == 2);
+  CHECK(baleka::deceleration_setup(below).problem.duration == 0.5);
+  CHECK(baleka::deceleration_setup(at).problem.duration == 1.0);
 }
 
 TEST_CASE("Baleka acceleration and deceleration stitch with the gait into one trajectory",
