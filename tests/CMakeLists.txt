@@ -376,6 +376,20 @@ if(TARGET baleka)
     COMMAND ${bk} pipeline --speed 9 --check-only)
   collo_add_cli_test(NAME baleka-negative-seed EXIT 2 MATCH "--seeds: '-1' is negative"
     COMMAND ${bk} sweep --seeds 0,-1 --out ${sweep_out})
+  # Repeated and contradicting options refused by name, not ignored.
+  collo_add_cli_test(NAME baleka-sweep-repeated-setup EXIT 2 NO_FILE ${sweep_out}
+    MATCH "--setups has 1 twice \\(expected each setup once"
+    COMMAND ${bk} sweep --setups 1,1,1 --out ${sweep_out})
+  collo_add_cli_test(NAME baleka-sweep-repeated-speed EXIT 2 NO_FILE ${sweep_out}
+    MATCH "--speeds has 1.5 twice" COMMAND ${bk} sweep --speeds 1.5,1.50 --out ${sweep_out})
+  collo_add_cli_test(NAME baleka-pipeline-repeated-search-setup EXIT 2
+    MATCH "--search-setups has 2 twice" COMMAND ${bk} pipeline --search-setups 1,2,2)
+  collo_add_cli_test(NAME baleka-gait-search-setup-without-search EXIT 2
+    MATCH "--search-setup 5 needs --schedule search"
+    COMMAND ${bk} gait --schedule dissertation --search-setup 5)
+  collo_add_cli_test(NAME baleka-gait-ipopt2-under-search EXIT 2
+    MATCH "--ipopt2 with --schedule search: .* would be ignored"
+    COMMAND ${bk} gait --ipopt2 tol=1e-6)
   set(sweep_float_budget "${CMAKE_CURRENT_BINARY_DIR}/sweep-float-budget.json")
   file(WRITE "${sweep_float_budget}" "{\"budgets\": {\"max_iter\": 2.7}}\n")
   collo_add_cli_test(NAME baleka-sweep-task-file-truncation EXIT 2 NO_FILE ${sweep_out}

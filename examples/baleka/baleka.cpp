@@ -286,6 +286,14 @@ int run_gait(GaitCommand& g, const Common& c) {
   baleka::check_speed(gait.speed, "--speed");
   COLLO_CHECK(g.schedule == "search" || g.schedule == "none" || g.schedule == "dissertation",
               "--schedule '" << g.schedule << "' (expected search, dissertation or none)");
+  // Options that the schedule would ignore are refused, not dropped.
+  COLLO_CHECK(g.schedule == "search" || g.sub->count("--search-setup") == 0,
+              "--search-setup " << g.search_setup << " needs --schedule search (--schedule "
+                                << g.schedule << " searches no contact order)");
+  COLLO_CHECK(g.schedule != "search" || g.ipopt2.empty(),
+              "--ipopt2 with --schedule search: the gait with the found order is solved with "
+              "--ipopt only, so --ipopt2 would be ignored (expected --schedule dissertation or "
+              "none for --ipopt2)");
   baleka::check_ipopt_limits(g.max_iter, g.print_level);
   if (!g.out.empty()) examples::check_output_file("--out", g.out);
   gait.parameters = c.parameters();

@@ -18,6 +18,7 @@
 #include <functional>
 
 #include "../common/file_checks.hpp"
+#include "../common/parse_text.hpp"
 #include "baleka_csv.hpp"
 #include "baleka_locomotion.hpp"
 #include "baleka_report.hpp"
@@ -149,6 +150,7 @@ inline void PipelineOptions::check() const {
               "--search-seeds is " << search_seeds << " (expected 1 .. 1000)");
   homotopy.check();
   const int setups = static_cast<int>(table4_setups(speed).size());
+  examples::check_no_repeats(search_setups, "--search-setups", "setup");
   for (int i : search_setups)
     COLLO_CHECK(i >= 1 && i <= setups, "--search-setups has " << i << " (expected 1 .. " << setups
                                                               << ", table 4's setups)");

@@ -97,6 +97,12 @@ struct SweepGrid {
     COLLO_CHECK(!integrators.empty(), "--integrators is empty (expected bwe or radauK)");
     COLLO_CHECK(!nodes.empty(), "--nodes is empty (expected at least one N)");
     COLLO_CHECK(!mpcc.empty(), "--mpcc is empty (expected homotopy and/or penalty)");
+    examples::check_no_repeats(speeds, "--speeds", "speed");
+    examples::check_no_repeats(setups, "--setups", "setup");
+    examples::check_no_repeats(seeds, "--seeds", "seed");
+    examples::check_no_repeats(integrators, "--integrators", "integrator");
+    examples::check_no_repeats(nodes, "--nodes", "N");
+    examples::check_no_repeats(mpcc, "--mpcc", "method");
     for (double v : speeds) check_speed(v, "--speeds");
     for (double v : speeds) {
       const int n = static_cast<int>(table4_setups(v).size());

@@ -8,10 +8,13 @@
 #include <cctype>
 #include <charconv>
 #include <cmath>
+#include <collo/error.hpp>
 #include <optional>
+#include <sstream>
 #include <string>
 #include <string_view>
 #include <system_error>
+#include <vector>
 
 namespace examples {
 
@@ -62,6 +65,22 @@ inline std::optional<double> parse_double(std::string_view text) {
   if (ec != std::errc{} || end != text.data() + text.size() || !std::isfinite(value))
     return std::nullopt;
   return value;
+}
+
+/// A list option's items, each once: "--setups has 1 twice (expected each setup once: a
+/// repeated item would run the same work again)". Items compare by value (1.5 and 1.50 are
+/// one speed).
+template <class T>
+void check_no_repeats(const std::vector<T>& items, const std::string& option,
+                      const std::string& item) {
+  for (std::size_t i = 0; i < items.size(); ++i)
+    for (std::size_t k = 0; k < i; ++k)
+      if (items[k] == items[i]) {
+        std::ostringstream s;
+        s << option << " has " << items[i] << " twice (expected each " << item
+          << " once: a repeated one would only run the same work again)";
+        throw collo::Error(s.str());
+      }
 }
 
 }  // namespace examples
