@@ -11,6 +11,7 @@
 
 #include <algorithm>
 #include <optional>
+#include <sstream>
 #include <string>
 
 #include "baleka_guess.hpp"
@@ -284,16 +285,87 @@ inline Problem make_gait(const Model& model, const GaitOptions& o, Cost cost,
   return problem;
 }
 
+inline StagedResult solve_gait(const GaitOptions& o, const collo::IpoptOptions& ipopt,
+                               const collo::Solution* guess = nullptr,
+                               const collo::IpoptOptions* second_stage = nullptr);
+
+namespace detail {
+
+/// The smallest step of the friction continuation, as a share of the motors' friction.
+inline constexpr double kSmallestFrictionStep = 1.0 / 32;
+
+/// A gait planned with the motors' friction (Parameters::plan_motor_friction), its contact
+/// order given and no guess, by continuation: first without friction, then the friction raised
+/// in steps of a quarter, each solve warm-started from the last; a step that fails is halved and
+/// retried from the last solved gait, down to 1/32. From the kinematic guess Ipopt found no such
+/// gait at 2.0-4.0 m/s (1000 iterations each); at 1.5 m/s this reaches the same J_T (2.2042) in
+/// 189 iterations instead of 695 (docs/baleka.md, "Motor friction"). Iterations and times are
+/// the whole continuation's; a failure's message says how much of the friction was reached.
+inline StagedResult solve_gait_by_friction_continuation(const GaitOptions& o,
+                                                        const collo::IpoptOptions& ipopt,
+                                                        const collo::IpoptOptions* second_stage) {
+  const auto at_scale = [&](double scale) {
+    GaitOptions g = o;
+    g.parameters.motor_coulomb_friction *= scale;
+    g.parameters.motor_viscous_friction *= scale;
+    g.parameters.plan_motor_friction = scale > 0;
+    return g;
+  };
+  int iterations = 0;
+  double seconds = 0, eval_seconds = 0;
+  const auto count = [&](const StagedResult& r) {
+    iterations += r.penalty.iterations + r.final.iterations;
+    seconds += r.penalty.solve_seconds + r.final.solve_seconds;
+    eval_seconds += r.penalty.eval_seconds + r.final.eval_seconds;
+  };
+  StagedResult solved = solve_gait(at_scale(0.0), ipopt, nullptr, second_stage);
+  count(solved);
+  double reached = 0, step = 0.25, tried = 0;
+  StagedResult last = solved;
+  while (solved.final.success() && reached < 1.0) {
+    const double next = tried = std::min(1.0, reached + step);
+    last = solve_gait(at_scale(next), ipopt, &solved.final, second_stage);
+    count(last);
+    if (last.final.success()) {
+      solved = last;
+      reached = next;
+    } else if ((step /= 2) < kSmallestFrictionStep) {
+      break;
+    }
+  }
+  StagedResult r = reached >= 1.0 ? solved : last;
+  r.final.iterations = iterations - r.penalty.iterations;
+  r.final.solve_seconds = seconds - r.penalty.solve_seconds;
+  r.final.eval_seconds = eval_seconds - r.penalty.eval_seconds;
+  if (reached < 1.0) {
+    std::ostringstream m;
+    m << "the motors' friction continuation stopped at " << reached << " of the friction";
+    if (tried > 0)
+      m << " (the smallest step on, to " << tried << ", ended " << last.final.solver_status << ")";
+    else
+      m << " (the frictionless gait ended " << last.final.solver_status << ")";
+    if (!r.final.message.empty()) m << "; " << r.final.message;
+    r.final.message = m.str();
+  }
+  return r;
+}
+
+}  // namespace detail
+
 /// The half gait's two-stage solve (5.1.5) from the default guess, or from `guess` if given.
 /// With both contact orders given there are no penalties (J_GP = 0), so one stage, with the
 /// adaptive barrier (collo's default); without, the complementarity's penalty stage first
-/// (Barrier::adaptive_filter).
+/// (Barrier::adaptive_filter). A gait with the motors' friction, its order given and no guess,
+/// is found by continuation in the friction (detail::solve_gait_by_friction_continuation).
 inline StagedResult solve_gait(const GaitOptions& o, const collo::IpoptOptions& ipopt,
-                               const collo::Solution* guess = nullptr,
-                               const collo::IpoptOptions* second_stage = nullptr) {
+                               const collo::Solution* guess,
+                               const collo::IpoptOptions* second_stage) {
   o.check();
   const Model model = detail::gait_model(o);
   const bool order_given = o.problem.schedule_a && o.problem.schedule_b;
+  if (o.parameters.plan_motor_friction && order_given && !guess &&
+      (o.parameters.motor_coulomb_friction > 0 || o.parameters.motor_viscous_friction > 0))
+    return detail::solve_gait_by_friction_continuation(o, ipopt, second_stage);
   TwoStage stages{.ipopt = ipopt,
                   .barrier = order_given ? Barrier::adaptive : Barrier::adaptive_filter,
                   .penalty_stage = !order_given,

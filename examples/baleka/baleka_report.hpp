@@ -50,7 +50,9 @@ inline std::string stage_lines(const StagedResult& r) {
                   stage->solver_status.c_str(), stage->iterations, stage->objective,
                   stage->solve_seconds, stage->eval_seconds);
     out += line;
-    if (stage->message.rfind("homotopy", 0) == 0) out += "  " + stage->message + "\n";
+    if (stage->message.rfind("homotopy", 0) == 0 ||
+        stage->message.rfind("the motors' friction", 0) == 0)
+      out += "  " + stage->message + "\n";
   }
   return out;
 }

@@ -388,10 +388,10 @@ inline StagedResult decelerate(const Eigen::VectorXd& gait_end, bool a_ends_in_c
           using collo::var::q;
           const Kinematics k = model.kinematics();
           problem.add_path_constraint(
-              collo::reads(q(XB), q(YB), q(kLegA.ur), q(kLegA.lr), q(kLegA.deflection),
-                           q(kLegB.ur), q(kLegB.lr), q(kLegB.deflection)),
-              [k](const auto& xb, const auto& yb, const auto& ura, const auto& lra,
-                  const auto& da, const auto& urb, const auto& lrb, const auto& db) {
+              collo::reads(q(XB), q(YB), q(kLegA.ur), q(kLegA.lr), q(kLegA.deflection), q(kLegB.ur),
+                           q(kLegB.lr), q(kLegB.deflection)),
+              [k](const auto& xb, const auto& yb, const auto& ura, const auto& lra, const auto& da,
+                  const auto& urb, const auto& lrb, const auto& db) {
                 const auto dx = k.foot(xb, yb, ura, lra, da).x() - k.foot(xb, yb, urb, lrb, db).x();
                 return dx * dx;
               },

@@ -85,6 +85,30 @@ TEST_CASE("Baleka 1.5 m/s half gait runs: flight phase, eq. 34-35, motor and kne
   CHECK(m.peak_grf_y > model_weight_newtons());
 }
 
+TEST_CASE("Baleka gaits with the motors' friction come by continuation; a stop says where",
+          "[baleka][locomotion]") {
+  baleka::GaitOptions o = reduced_gait(1.5, 20);
+  const baleka::StagedResult frictionless = baleka::solve_gait(o, baleka::ipopt_options());
+  REQUIRE(frictionless.final.success());
+  o.parameters.plan_motor_friction = true;
+  const baleka::StagedResult r = baleka::solve_gait(o, baleka::ipopt_options());
+  INFO(r.final.solver_status << " " << r.final.worst_violation << " " << r.final.message);
+  REQUIRE(r.final.solver_status == "Solve_Succeeded");
+  check_gait(o, r.final);
+  CHECK(r.final.message.empty());
+  // The iterations are the whole continuation's: more than the frictionless solve's alone.
+  CHECK(r.final.iterations > frictionless.final.iterations);
+  // The friction costs torque: J_T (the torques squared) is well above the frictionless gait's.
+  CHECK(r.final.objective > 1.2 * frictionless.final.objective);
+  // A friction no gait can carry (100 N m s/rad): the continuation stops and says where.
+  o.parameters.motor_viscous_friction = 100;
+  const baleka::StagedResult stuck = baleka::solve_gait(o, baleka::ipopt_options(150));
+  INFO(stuck.final.message);
+  CHECK_FALSE(stuck.final.success());
+  CHECK_THAT(stuck.final.message,
+             Catch::StartsWith("the motors' friction continuation stopped at "));
+}
+
 TEST_CASE("Baleka 0.5 m/s half gait walks: a foot is always on the ground",
           "[baleka][locomotion]") {
   const baleka::GaitOptions o = reduced_gait(0.5, 20);
