@@ -188,11 +188,12 @@ inline json budgets_json(const StudyBudgets& b) {
 
 inline StudyBudgets budgets_of(const json& j) {
   StudyBudgets b;
-  b.order_max_iterations = j.at("order_max_iter").get<int>();
+  b.order_max_iterations = examples::json_number<int>(j.at("order_max_iter"), "'order_max_iter'");
   b.homotopy.bounds = j.at("homotopy").get<std::vector<double>>();
-  b.homotopy.step_max_iterations = j.at("homotopy_step_iter").get<int>();
-  b.max_iterations = j.at("max_iter").get<int>();
-  b.gait_nodes = j.at("gait_nodes").get<int>();
+  b.homotopy.step_max_iterations =
+      examples::json_number<int>(j.at("homotopy_step_iter"), "'homotopy_step_iter'");
+  b.max_iterations = examples::json_number<int>(j.at("max_iter"), "'max_iter'");
+  b.gait_nodes = examples::json_number<int>(j.at("gait_nodes"), "'gait_nodes'");
   b.seed_jitter = j.at("seed_jitter").get<double>();
   b.acceleration = j.at("acceleration").get<bool>();
   b.order_cost = cost_of(j.at("order_cost").get<std::string>(), "order_cost");
@@ -206,11 +207,12 @@ inline json task_json(const StudyTask& t) {
 
 inline StudyTask task_of(const json& j) {
   StudyTask t;
-  t.speed = j.at("speed").get<double>();
-  t.setup = j.at("setup").get<int>();
-  t.seed = j.at("seed").get<std::uint64_t>();
+  // Numbers as strictly as the command line's (strict_number.hpp): 2.7 is no setup.
+  t.speed = examples::json_number<double>(j.at("speed"), "'speed'");
+  t.setup = examples::json_number<int>(j.at("setup"), "'setup'");
+  t.seed = examples::json_number<std::uint64_t>(j.at("seed"), "'seed'");
   t.integrator = j.at("integrator").get<std::string>();
-  t.nodes = j.at("nodes").get<int>();
+  t.nodes = examples::json_number<int>(j.at("nodes"), "'nodes'");
   t.mpcc = mpcc_of(j.at("mpcc").get<std::string>(), "mpcc");
   return t;
 }
@@ -342,7 +344,8 @@ inline json step_json(const StepOutcome& s) {
           {"objective", number(s.objective)}};
 }
 inline StepOutcome step_of_json(const json& j) {
-  return {j.at("status").get<std::string>(), j.at("iterations").get<int>(),
+  return {j.at("status").get<std::string>(),
+          examples::json_number<int>(j.at("iterations"), "'iterations'"),
           j.at("seconds").get<double>(), number_of(j.at("objective"))};
 }
 
@@ -383,7 +386,7 @@ inline json row_json(const SweepRow& r) {
 }
 inline SweepRow row_of(const json& j) {
   SweepRow r;
-  r.index = j.at("index").get<int>();
+  r.index = examples::json_number<int>(j.at("index"), "'index'");
   r.task = task_of(j.at("task"));
   r.run_status = j.at("run_status").get<std::string>();
   r.error = j.at("error").get<std::string>();
@@ -520,11 +523,22 @@ class ResultsLog {
                       << " tasks, budgets " << identity["budgets"].dump()
                       << "): expected the same options or task file to resume, or --overwrite "
                          "to start again");
+      int line_number = 1;
       while (std::getline(in, line)) {
+        ++line_number;
         if (in.eof()) {  // no newline after it: torn by a kill
           torn = true;
           break;
         }
+        // A whole line (with its newline) that is no row of this grid is not a kill's doing:
+        // refused with its number, the file left as it is (before, it and every row after it
+        // were dropped from the file).
+        const auto corrupt = [&](const std::string& why) {
+          throw collo::Error("'" + path_ + "' line " + std::to_string(line_number) +
+                             " is not a row of this sweep (" + examples::printable(why) +
+                             "): expected a row written by baleka sweep; repair or delete the "
+                             "line to resume the other rows, or --overwrite to start again");
+        };
         try {
           SweepRow r = row_of(json::parse(line));
           COLLO_CHECK(
@@ -535,9 +549,10 @@ class ResultsLog {
             done_.emplace(r.index, std::move(r));
             kept.push_back(line);
           }
-        } catch (const json::exception&) {
-          torn = true;  // a line cut short
-          break;
+        } catch (const json::exception& e) {
+          corrupt(e.what());
+        } catch (const collo::Error& e) {
+          corrupt(e.what());
         }
       }
       resumed_ = done_.size();

@@ -15,7 +15,8 @@
                                  line appended as a kill during a write would leave, then the
                                  same command: it runs only the missing tasks and its table is
                                  that of an uninterrupted run; a different grid on that
-                                 directory is refused (exit 2) and the file is left as it was.
+                                 directory is refused (exit 2) and the file is left as it was;
+                                 so is a corrupt line inside the file (with its line number).
 
 BALEKA names the program, MPIEXEC mpirun (mpi only), SWEEP_WORK a directory shared by the
 groups (`local` writes its table there, `mpi` compares with it).
@@ -205,6 +206,22 @@ def test_resume():
     text = run([BALEKA] + other + ["--out", out], False, expect=2)
     check("belongs to a different grid" in text, "a different grid was not refused by name")
     check([l for l in results_lines(out) if l] == final, "the refused run changed the file")
+    # A corrupt line inside the file (a whole line, not a torn last one): refused with its line
+    # number and the file left as it was (the line and every row after it were dropped).
+    second = json.loads(final[2])["index"]
+    for name, line in [("resume-corrupt-line", final[2][:40] + "#" + final[2][40:]),
+                       ("resume-fractional-index",
+                        final[2].replace(f'"index":{second},', f'"index":{second}.5,', 1))]:
+        check(line != final[2], f"{name}: the line was not changed")
+        corrupt = fresh(name)
+        shutil.copytree(out, corrupt)
+        lines = final[:2] + [line] + final[3:]
+        with open(os.path.join(corrupt, "results.jsonl"), "w") as f:
+            f.write("\n".join(lines) + "\n")
+        text = run([BALEKA] + GRID + ["--out", corrupt], False, expect=2)
+        check("results.jsonl' line 3 is not a row of this sweep" in text,
+              f"{name}: not refused with its line number")
+        check([l for l in results_lines(corrupt) if l] == lines, f"{name}: the file was changed")
 
 
 if __name__ == "__main__":
