@@ -429,8 +429,13 @@ void add_locomotion(CLI::App& app, LocomotionCommand& l, Common& c) {
       ->check(examples::positive());
   sub->add_option("--decel-nodes", pipe.deceleration.problem.nodes, "N of the deceleration")
       ->capture_default_str();
-  sub->add_option("--decel-duration", pipe.deceleration.problem.duration,
-                  "TT of the deceleration [s]")
+  sub->add_option(
+      "--decel-duration", pipe.deceleration.problem.duration,
+      "TT of the deceleration [s]; default " +
+          by_class([](const baleka::ClassRules& r) { return seconds(r.deceleration_duration); }));
+  sub->add_option("--decel-foot-spread", pipe.deceleration.final_foot_spread,
+                  "the feet at least this far apart at the deceleration's end [m] (7.1's stop "
+                  "with the legs apart; 0: no bound, 5.3.3)")
       ->capture_default_str();
   CLI::Option* distance =
       sub->add_option("--distance", l.run_distance,
@@ -520,6 +525,8 @@ int run_locomotion(LocomotionCommand& l, const Common& c) {
   if (l.sub->count("--accel-duration") == 0)
     pipe.acceleration.problem.duration = setup.problem.duration;
   if (l.sub->count("--accel-strides") == 0) pipe.acceleration.strides = setup.strides;
+  if (l.sub->count("--decel-duration") == 0)
+    pipe.deceleration.problem.duration = baleka::deceleration_setup(pipe.speed).problem.duration;
   // The replay in MuJoCo and the pictures go into the output directory before it is moved into
   // place, so that a run killed at any moment leaves all of it or none (docs/reliability.md).
   std::string simulation_failure;

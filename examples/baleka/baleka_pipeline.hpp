@@ -357,6 +357,8 @@ inline PipelineResult run_pipeline(const PipelineOptions& options, std::ostream&
   j["transfer"] = stages_json(transfer.result);
   if (!transfer.ok()) {
     result.failure = "the Radau-2 gait ended with " + transfer.result.final.solver_status;
+    if (!transfer.result.final.message.empty())
+      result.failure += " (" + transfer.result.final.message + ")";
     j["failure"] = result.failure;
     return result;
   }
