@@ -67,7 +67,8 @@ collo_add_test(NAME trajectory SOURCES trajectory/stitch.test.cpp trajectory/res
   trajectory/multistart.test.cpp)
 # The programs' text parsers (examples/common, baleka's --select and CSV readers; fuzz/): pure
 # collo, no Ipopt or MuJoCo.
-collo_add_test(NAME parsers SOURCES parsers/parsers.test.cpp parsers/strict_number.test.cpp)
+collo_add_test(NAME parsers SOURCES parsers/parsers.test.cpp parsers/strict_number.test.cpp
+  parsers/boundary.test.cpp)
 target_include_directories(parsers PRIVATE ${PROJECT_SOURCE_DIR}/examples/baleka)
 if(TARGET collo::ipopt)
   collo_add_test(NAME baleka_tests SOURCES examples/baleka.test.cpp
