@@ -532,6 +532,13 @@ if(EXISTS "${COLLO_VISUALS_PYTHON}" AND (TARGET baleka OR TARGET cartpole OR TAR
     COMMAND ${COLLO_VISUALS_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/cli/hostile_numbers.py
       ${hostile_programs})
   set_tests_properties(cli:hostile-numbers PROPERTIES TIMEOUT 300)
+  # Every path option against hostile paths (tests/cli/hostile_paths.py, --check-only): '',
+  # /dev/null, a FIFO, a symlink to it, a symlink loop, a 300-byte name, a path under a file, a
+  # directory or a file of the wrong kind; each exit 2 with the option named, none a hang.
+  add_test(NAME cli:hostile-paths
+    COMMAND ${COLLO_VISUALS_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/cli/hostile_paths.py
+      ${hostile_programs})
+  set_tests_properties(cli:hostile-paths PROPERTIES TIMEOUT 120)
   # --json prints JSON only on stdout (tests/cli/json_stdout.py: small solves, about 20 s).
   add_test(NAME cli:json-stdout
     COMMAND ${COLLO_VISUALS_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/cli/json_stdout.py

@@ -627,8 +627,7 @@ void add_sweep(CLI::App& app, SweepCommand& s, Common& c) {
   baleka::sweep::SweepGrid& g = s.grid;
   sub->add_option("--tasks", s.tasks_file,
                   "a JSON task file with the grid's axes and budgets (docs/sweep.md); options "
-                  "given beside it replace its keys")
-      ->check(CLI::ExistingFile);
+                  "given beside it replace its keys");  // checked by read_task_file
   sub->add_option("--speeds", g.speeds, "speeds [m/s], comma-separated")
       ->delimiter(',')
       ->default_str("1.5");
@@ -952,7 +951,7 @@ int main(int argc, char** argv) {
   examples::strict_numbers(app);
   // Every path option given as '' is refused (the --out of examples::add_out_option already).
   examples::non_empty_paths(
-      app, {"--tasks", "--commands", "--plan", "--gains", "--write-model", "--spec"});
+      app, {"--out", "--tasks", "--commands", "--plan", "--gains", "--write-model", "--spec"});
   common.app = &app;
   return examples::parse_and_run(app, argc, argv, [&] {
     common.visuals.messages_to_stderr = common.json;  // with --json, stdout holds the JSON only

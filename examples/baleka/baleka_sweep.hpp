@@ -38,6 +38,7 @@
 #include <thread>
 #include <vector>
 
+#include "../common/file_checks.hpp"
 #include "../common/strict_number.hpp"
 
 #include <collo/atomic_file.hpp>
@@ -229,6 +230,8 @@ inline json grid_identity(const SweepGrid& g) {
 /// Reads a JSON task file into `g` (its keys replace the defaults; the command line's options,
 /// applied after, replace its keys). Unknown keys and wrong types are refused by name.
 inline void read_task_file(const std::string& path, SweepGrid& g) {
+  // A readable regular file: a FIFO would block the read forever, a device feed it garbage.
+  examples::check_input_file("--tasks", path);
   std::ifstream in(path);
   COLLO_CHECK(in.good(), "--tasks: cannot read '" << path << "' (expected a JSON task file)");
   json j;

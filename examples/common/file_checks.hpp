@@ -64,14 +64,11 @@ inline std::string path_text(const std::string& path) {
   return out;
 }
 
-/// The checks every output path shares: not empty, each name within NAME_MAX (255 bytes on
-/// Linux) and the whole within PATH_MAX (4096), no loop of symbolic links, and, if it exists
-/// (through symbolic links), a node of the kind expected: never a device, a FIFO or a socket,
-/// which a write would block on or replace with a regular file.
-inline void check_output_path(const std::string& option, const std::string& path,
-                              std::filesystem::file_type expected, const char* what) {
+/// The names of `path` given as `option`: each within NAME_MAX (255 bytes on Linux), the whole
+/// within PATH_MAX (4096), and no loop of symbolic links. `what` is what is expected ("a file
+/// path").
+inline void check_path_names(const std::string& option, const std::string& path, const char* what) {
   namespace fs = std::filesystem;
-  COLLO_CHECK(!path.empty(), option << " is empty (expected " << what << ")");
   const std::size_t name_max = 255, path_max = 4095;
   std::size_t start = 0;
   while (start <= path.size()) {
@@ -87,10 +84,22 @@ inline void check_output_path(const std::string& option, const std::string& path
                                               << " bytes long (expected " << what << " of at most "
                                               << path_max << " bytes)");
   std::error_code ec;
-  const fs::file_status status = fs::status(path, ec);
+  (void)fs::status(path, ec);
   COLLO_CHECK(ec != std::errc::too_many_symbolic_link_levels,
               option << " '" << path_text(path) << "' is a loop of symbolic links (expected "
                      << what << ")");
+}
+
+/// The checks every output path shares: not empty, check_path_names, and, if it exists
+/// (through symbolic links), a node of the kind expected: never a device, a FIFO or a socket,
+/// which a write would block on or replace with a regular file.
+inline void check_output_path(const std::string& option, const std::string& path,
+                              std::filesystem::file_type expected, const char* what) {
+  namespace fs = std::filesystem;
+  COLLO_CHECK(!path.empty(), option << " is empty (expected " << what << ")");
+  check_path_names(option, path, what);
+  std::error_code ec;
+  const fs::file_status status = fs::status(path, ec);
   if (fs::exists(status) && status.type() != expected) {
     const bool link = fs::is_symlink(fs::symlink_status(path, ec));
     COLLO_CHECK(false, option << " '" << path_text(path) << "' is "
@@ -127,13 +136,18 @@ inline void check_output_file(const std::string& option, const std::string& path
 inline void check_input_file(const std::string& option, const std::string& path) {
   namespace fs = std::filesystem;
   COLLO_CHECK(!path.empty(), option << " is empty (expected a file path)");
+  check_path_names(option, path, "a readable file");
   std::error_code ec;
   COLLO_CHECK(fs::exists(path, ec), option
                                         << " '" << path
                                         << "' cannot be opened: no such file (expected a readable "
                                            "file)");
-  COLLO_CHECK(fs::is_regular_file(path, ec),
-              option << " '" << path << "' is not a regular file (expected a readable file)");
+  const fs::file_type type = fs::status(path, ec).type();
+  COLLO_CHECK(type == fs::file_type::regular,
+              option << " '" << path_text(path)
+                     << "' is not a regular file (expected a readable file); it is "
+                     << (fs::is_symlink(fs::symlink_status(path, ec)) ? "a symbolic link to " : "")
+                     << file_kind(type));
   COLLO_CHECK(::access(path.c_str(), R_OK) == 0,
               option << " '" << path << "' cannot be opened: not readable");
 }

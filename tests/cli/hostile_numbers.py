@@ -22,6 +22,7 @@ separates two items (1 and 5, both well-formed). Prints one line per verdict and
 """
 import os
 import re
+import shutil
 import subprocess
 import sys
 import tempfile
@@ -110,6 +111,7 @@ def main():
           f"{counts['canonical']} accepted as the canonical spelling, {len(failures)} failures")
     for f in failures:
         print("FAIL", f)
+    shutil.rmtree(scratch, ignore_errors=True)
     return 1 if failures or options_tried == 0 else 0
 
 
