@@ -197,8 +197,9 @@ Eigen::Matrix<double, 4, 12> closure_jacobian(const baleka::Kinematics& k,
 namespace {
 
 /// The largest per-entry relative difference between MuJoCo's accelerations of closed five-bars
-/// and collo's constrained ones over 20 random closed states, closures of impedance d.
-double closure_acceleration_error(double impedance) {
+/// and collo's constrained ones over 20 random closed states, closures of impedance d. With
+/// `centripetal` false collo's constraint rows leave out J' q' (J qdd = 0), as MuJoCo's do.
+double closure_acceleration_error(double impedance, bool centripetal = true) {
   // Independent of collo's closure rows: the constraint Jacobian and its rate by differences of
   // the ankle points, the constrained accelerations from [M J^T; J 0] with collo's M and bias.
   baleka::Parameters p;
@@ -238,7 +239,7 @@ double closure_acceleration_error(double impedance) {
     K.topRightCorner(12, 4) = J.transpose();
     K.bottomLeftCorner(4, 12) = J;
     Eigen::VectorXd rhs(16);
-    rhs << -bias, -jdot_qd;
+    rhs << -bias, centripetal ? Eigen::Vector4d(-jdot_qd) : Eigen::Vector4d::Zero();
     const Eigen::VectorXd qdd_collo = K.fullPivLu().solve(rhs).head(12);
 
     mj.set_state(q, qd);
@@ -262,6 +263,19 @@ TEST_CASE("MuJoCo's closed five-bars accelerate as collo's constrained dynamics"
   CHECK(error < 0.01);
   // The check tells a soft closure apart: MuJoCo's default-like 0.95 is 30 % off.
   CHECK(closure_acceleration_error(0.95) > 10 * error);
+  // The 0.55 % that is left is MuJoCo's: its equality constraints hold J qacc = a_ref, without
+  // the centripetal J' q' (the closure drifts by it and solref pulls it back: the replays'
+  // closure gap of about 0.2 mm). Collo's accelerations without J' q' agree to 6e-4, and that
+  // rest is the soft constraint's regularisation, (1 - d) / d: it shrinks tenfold from d = 0.999
+  // to 0.9999. MuJoCo clamps d at 0.9999 (mjMAXIMP), so 0.99999 changes nothing.
+  const double without_centripetal = closure_acceleration_error(d, false);
+  const double softer = closure_acceleration_error(0.999, false);
+  INFO("without J' q': " << without_centripetal << " at d = " << d << ", " << softer
+                         << " at 0.999; with it at 0.99999: "
+                         << closure_acceleration_error(0.99999));
+  CHECK(without_centripetal < 1e-3);
+  CHECK(softer > 5 * without_centripetal);
+  CHECK(closure_acceleration_error(0.99999) == error);
 }
 
 TEST_CASE("The rig's mass matrix is collo's plus the boom's out-of-plane motion, entry by entry",
