@@ -371,6 +371,10 @@ if(TARGET baleka)
   collo_add_cli_test(NAME baleka-pipeline-out-link-to-fifo EXIT 2
     MATCH "--out '.*cli-a-link-to-a-fifo' is a symbolic link to a FIFO \\(expected a directory path\\)"
     COMMAND sh -c "rm -f ${cli_fifo} ${cli_fifo_link} && mkfifo ${cli_fifo} && ln -s ${cli_fifo} ${cli_fifo_link} && exec ${bk} pipeline --out ${cli_fifo_link}")
+  set(cli_fifo_journal ${CMAKE_CURRENT_BINARY_DIR}/sweep-fifo-journal)
+  collo_add_cli_test(NAME baleka-sweep-journal-fifo EXIT 2
+    MATCH "--out: '.*sweep-fifo-journal/results.jsonl' is a FIFO \\(expected the regular file results.jsonl"
+    COMMAND sh -c "rm -rf ${cli_fifo_journal} && mkdir ${cli_fifo_journal} && mkfifo ${cli_fifo_journal}/results.jsonl && exec ${bk} sweep --setups 1 --out ${cli_fifo_journal}")
   collo_add_cli_test(NAME baleka-check-only EXIT 0 MATCH "options checked:.--speed=1.5.--nodes=20"
     COMMAND ${bk} gait --speed 1.5 --nodes 20 --check-only)
   collo_add_cli_test(NAME baleka-check-only-still-refuses EXIT 2 MATCH "--speed is 9 m/s"

@@ -491,6 +491,12 @@ class ResultsLog {
         for (const char* f : {"results.jsonl", "sweep.csv", "sweep.json"})
           fs::remove(dir + "/" + f, ec);
       const bool has_log = fs::exists(path_, ec);
+      // A FIFO or a device would block the read below or feed it garbage.
+      const fs::file_type log_type = fs::status(path_, ec).type();
+      COLLO_CHECK(!has_log || log_type == fs::file_type::regular,
+                  "--out: '" << path_ << "' is " << examples::file_kind(log_type)
+                             << " (expected the regular file results.jsonl that baleka sweep "
+                                "writes, or none)");
       const bool empty = fs::directory_iterator(dir, ec) == fs::directory_iterator();
       COLLO_CHECK(has_log || empty, "--out '"
                                         << dir
