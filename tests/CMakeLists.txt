@@ -364,13 +364,15 @@ if(TARGET baleka)
   collo_add_cli_test(NAME baleka-sweep-out-dev-null EXIT 2 MATCH "--out '/dev/null' is a character device"
     COMMAND ${bk} sweep --out /dev/null --check-only)
   # A FIFO, and a symbolic link to one, made by the test itself (sh; no ';' in a CMake list).
+  # (each test its own FIFO: ctest -j runs them at once)
   set(cli_fifo ${CMAKE_CURRENT_BINARY_DIR}/cli-a-fifo)
+  set(cli_fifo2 ${CMAKE_CURRENT_BINARY_DIR}/cli-a-fifo-behind-a-link)
   set(cli_fifo_link ${CMAKE_CURRENT_BINARY_DIR}/cli-a-link-to-a-fifo)
   collo_add_cli_test(NAME baleka-gait-out-fifo EXIT 2 MATCH "--out '.*cli-a-fifo' is a FIFO \\(expected a file path\\)"
     COMMAND sh -c "rm -f ${cli_fifo} && mkfifo ${cli_fifo} && exec ${bk} gait --out ${cli_fifo}")
   collo_add_cli_test(NAME baleka-pipeline-out-link-to-fifo EXIT 2
     MATCH "--out '.*cli-a-link-to-a-fifo' is a symbolic link to a FIFO \\(expected a directory path\\)"
-    COMMAND sh -c "rm -f ${cli_fifo} ${cli_fifo_link} && mkfifo ${cli_fifo} && ln -s ${cli_fifo} ${cli_fifo_link} && exec ${bk} pipeline --out ${cli_fifo_link}")
+    COMMAND sh -c "rm -f ${cli_fifo2} ${cli_fifo_link} && mkfifo ${cli_fifo2} && ln -s ${cli_fifo2} ${cli_fifo_link} && exec ${bk} pipeline --out ${cli_fifo_link}")
   set(cli_fifo_journal ${CMAKE_CURRENT_BINARY_DIR}/sweep-fifo-journal)
   collo_add_cli_test(NAME baleka-sweep-journal-fifo EXIT 2
     MATCH "--out: '.*sweep-fifo-journal/results.jsonl' is a FIFO \\(expected the regular file results.jsonl"
