@@ -409,6 +409,77 @@ TEST_CASE("The LQR's model accelerates as MuJoCo's closed five-bars", "[baleka][
   }
 }
 
+TEST_CASE("The LQR's model holds the feet in stance as MuJoCo's pinned soles",
+          "[baleka][sim][lqr]") {
+  // constrained_acceleration() with feet in stance holds each stance foot's point (the sole,
+  // after its deflection D) where it is. MuJoCo's planar variant with that sole connected to the
+  // world has the same constrained dynamics, entry by entry (the closures' 1 % bound, above).
+  baleka::Parameters p;
+  p.boom_mass = 0, p.boom_inertia = 0;
+  baleka::sim::ModelOptions o;
+  o.variant = Variant::planar;
+  o.floor = false;
+  o.motor_friction = false;
+  o.foot_pins = true;
+  const baleka::Model model(p);
+  const baleka::Kinematics& k = model.kinematics();
+  const Eigen::MatrixXd T = baleka::sim::relative_to_absolute();
+  std::mt19937 rng(21);
+  std::uniform_real_distribution<double> unit(-1, 1);
+  for (const std::array<bool, 2> stance : {std::array{true, false}, std::array{true, true}}) {
+    const auto held = [&](const Eigen::VectorXd& q) {
+      Eigen::VectorXd c(4 + 2 * (stance[0] + stance[1]));
+      c.head<4>() = closures(k, q);
+      int row = 4;
+      for (int leg = 0; leg < 2; ++leg)
+        if (stance[leg]) {
+          const int b = leg ? 7 : 2;
+          c.segment<2>(row) = k.foot(q[0], q[1], q[b + 2], q[b + 3], q[b + 4]);
+          row += 2;
+        }
+      return c;
+    };
+    double worst = 0, worst_free = 1e300;
+    for (int trial = 0; trial < 5; ++trial) {
+      Eigen::VectorXd q = closed_pose(p, 0.5 + 0.2 * unit(rng), 0.45);
+      q[6] = 0.003 * unit(rng), q[11] = 0.003 * unit(rng);
+      const int rows = static_cast<int>(held(q).size());
+      Eigen::MatrixXd J(rows, 12);
+      constexpr double h = 1e-6;
+      for (int i = 0; i < 12; ++i) {
+        Eigen::VectorXd a = q, b = q;
+        a[i] += h, b[i] -= h;
+        J.col(i) = (held(a) - held(b)) / (2 * h);
+      }
+      Eigen::VectorXd qd(12);
+      for (int i = 0; i < 12; ++i) qd[i] = unit(rng);
+      qd -= J.transpose() * (J * J.transpose()).ldlt().solve(J * qd);  // a motion they allow
+      const Eigen::Vector4d u(3 * unit(rng), 3 * unit(rng), 3 * unit(rng), 3 * unit(rng));
+      Eigen::Matrix<double, 24, 1> x;
+      x << q, qd;
+      const Eigen::VectorXd lqr = baleka::sim::constrained_acceleration(p, x, u, stance);
+      const auto mujoco_acceleration = [&](bool pinned) {
+        Mujoco mj(p, o);
+        mj.set_state(q, qd);
+        for (int leg = 0; leg < 2; ++leg)
+          if (pinned && stance[leg]) mj.pin_foot(leg);
+        for (int m = 0; m < 4; ++m) mj.d->ctrl[mj.actuator_of[m]] = u[m];
+        mj_forward(mj.m, mj.d);
+        Eigen::VectorXd qacc(12);
+        for (int i = 0; i < 12; ++i) qacc[i] = mj.d->qacc[mj.dof_of[i]];
+        return Eigen::VectorXd(T * qacc);
+      };
+      worst = std::max(worst, per_entry_error(mujoco_acceleration(true), lqr, 1e-3));
+      // The check sees the pins: the same robot with its feet free is far off.
+      worst_free = std::min(worst_free, per_entry_error(mujoco_acceleration(false), lqr, 1e-3));
+    }
+    INFO("stance " << stance[0] << stance[1] << ": largest per-entry difference " << worst
+                   << ", with the feet free " << worst_free);
+    CHECK(worst < 0.01);
+    CHECK(worst_free > 0.1);
+  }
+}
+
 TEST_CASE("The LQR's feedback holds the plan's start, which its feed-forward alone does not",
           "[baleka][sim][lqr]") {
   const baleka::Parameters p;

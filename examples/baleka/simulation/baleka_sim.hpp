@@ -59,6 +59,9 @@ struct ModelOptions {
   /// 1 - d of it is soft (docs/simulation.md, "Choices of MuJoCo").
   double closure_impedance = 0.9999;
   double contact_impedance = 0.95;
+  /// An inactive connect of each sole to the world, for Mujoco::pin_foot() (the tests of the
+  /// feet held in stance); off in the simulation, where the floor's contact holds them.
+  bool foot_pins = false;
 };
 
 /// The MJCF text of the model (loadable by MuJoCo's own viewer).

@@ -262,6 +262,10 @@ std::string make_mjcf(const Parameters& p, const ModelOptions& o) {
   for (const char* n : {"A", "B"})
     x << "<connect name=\"closure" << n << "\" body1=\"LL" << n << "\" body2=\"LR" << n
       << "\" anchor=\"" << planar(-p.lower_left.length, 0) << "\"/>\n";
+  if (o.foot_pins)
+    for (const char* n : {"A", "B"})
+      x << "<connect name=\"pin" << n << "\" body1=\"sole" << n
+        << "\" anchor=\"0 0 0\" active=\"false\"/>\n";
   x << "</equality>\n<actuator>\n";
   for (const char* m : kMotorNames)
     x << "<motor name=\"" << m << "\" joint=\"" << m << "\" gear=\"1\" ctrllimited=\"true\" "
@@ -387,6 +391,18 @@ void Mujoco::get_state(Eigen::Ref<Eigen::VectorXd> q, Eigen::Ref<Eigen::VectorXd
     q[1] = d->xpos[3 * body_id + 2];
     qd[1] = p_.boom_radius_y * std::cos(pitch) * d->qvel[pitch_dof];
   }
+}
+
+void Mujoco::pin_foot(int leg) {
+  COLLO_CHECK(leg == 0 || leg == 1, "pin_foot(" << leg << ") (expected leg 0 or 1)");
+  const char* name = leg == 0 ? "pinA" : "pinB";
+  const int eq = mj_name2id(m, mjOBJ_EQUALITY, name);
+  COLLO_CHECK(eq >= 0, "pin_foot: the model has no " << name << " (ModelOptions::foot_pins)");
+  // A connect keeps body1's anchor at the world point eq_data[3..5]: the sole where it is now.
+  const int sole = m->eq_obj1id[eq];
+  for (int i = 0; i < 3; ++i) m->eq_data[mjNEQDATA * eq + 3 + i] = d->xpos[3 * sole + i];
+  m->eq_active[eq] = 1;
+  mj_forward(m, d);
 }
 
 double Mujoco::closure_error(int leg) const {

@@ -38,6 +38,9 @@ class Mujoco {
                  const Eigen::Ref<const Eigen::VectorXd>& qd);
   /// Collo's q and qd of the current state.
   void get_state(Eigen::Ref<Eigen::VectorXd> q, Eigen::Ref<Eigen::VectorXd> qd) const;
+  /// Holds foot 0 (A) or 1 (B) where it is: its sole's point connected to the world (a model
+  /// built with ModelOptions::foot_pins), and runs mj_forward.
+  void pin_foot(int leg);
   /// World distance between the two ankle points of leg 0 (A) or 1 (B) [m].
   double closure_error(int leg) const;
   /// World vertical and forward contact force on foot 0 (A) or 1 (B) [N].
