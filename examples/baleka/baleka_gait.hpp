@@ -10,6 +10,8 @@
 //   baleka::StagedResult r = baleka::solve_gait(o, baleka::ipopt_options());
 
 #include <algorithm>
+#include <cmath>
+#include <limits>
 #include <optional>
 #include <sstream>
 #include <string>
@@ -350,19 +352,88 @@ inline StagedResult solve_gait_by_friction_continuation(const GaitOptions& o,
   return r;
 }
 
+/// How many times looser than asked the touchdown limits' continuation starts.
+inline constexpr double kTouchdownLimitStart = 8;
+
+/// A gait with touchdown limits (TouchdownLimits), its contact order given and no guess, by
+/// continuation: first without the limits, then with them 8, 4, 2 times looser than asked and
+/// at last as asked, each solve warm-started from the last; a step that fails is taken again
+/// with the square root of its ratio, down to a ratio of 1.05. From the kinematic guess neither
+/// limit solved at 4.0 m/s (docs/baleka.md, "Touchdown"). Iterations and times are the whole
+/// continuation's; a failure's message says how far it came.
+inline StagedResult solve_gait_by_touchdown_continuation(const GaitOptions& o,
+                                                         const collo::IpoptOptions& ipopt,
+                                                         const collo::IpoptOptions* second_stage) {
+  const TouchdownLimits asked = o.problem.touchdown;
+  const auto loosened = [&](double factor) {
+    GaitOptions g = o;
+    g.problem.touchdown.max_foot_speed = asked.max_foot_speed * factor;
+    g.problem.touchdown.max_grf_rate = asked.max_grf_rate * factor;
+    return g;
+  };
+  GaitOptions free = o;
+  free.problem.touchdown = TouchdownLimits{};
+  int iterations = 0;
+  double seconds = 0, eval_seconds = 0;
+  const auto count = [&](const StagedResult& r) {
+    iterations += r.penalty.iterations + r.final.iterations;
+    seconds += r.penalty.solve_seconds + r.final.solve_seconds;
+    eval_seconds += r.penalty.eval_seconds + r.final.eval_seconds;
+  };
+  StagedResult solved = solve_gait(free, ipopt, nullptr, second_stage);
+  count(solved);
+  double reached = std::numeric_limits<double>::infinity(), ratio = 2, tried = 0;
+  StagedResult last = solved;
+  while (solved.final.success() && reached > 1.0) {
+    const double next = tried =
+        std::isinf(reached) ? kTouchdownLimitStart : std::max(1.0, reached / ratio);
+    last = solve_gait(loosened(next), ipopt, &solved.final, second_stage);
+    count(last);
+    if (last.final.success()) {
+      solved = last;
+      reached = next;
+    } else if (std::isinf(reached) || (ratio = std::sqrt(ratio)) < 1.05) {
+      break;
+    }
+  }
+  StagedResult r = reached <= 1.0 ? solved : last;
+  r.final.iterations = iterations - r.penalty.iterations;
+  r.final.solve_seconds = seconds - r.penalty.solve_seconds;
+  r.final.eval_seconds = eval_seconds - r.penalty.eval_seconds;
+  if (reached > 1.0) {
+    std::ostringstream m;
+    m << "the touchdown limits' continuation stopped at ";
+    if (std::isinf(reached))
+      m << "no limit";
+    else
+      m << reached << " times the limits asked";
+    if (!solved.final.success())
+      m << " (the gait without them ended " << solved.final.solver_status << ")";
+    else
+      m << " (the next step, " << tried << " times, ended " << last.final.solver_status << ")";
+    if (!r.final.message.empty()) m << "; " << r.final.message;
+    r.final.message = m.str();
+  }
+  return r;
+}
+
 }  // namespace detail
 
 /// The half gait's two-stage solve (5.1.5) from the default guess, or from `guess` if given.
 /// With both contact orders given there are no penalties (J_GP = 0), so one stage, with the
 /// adaptive barrier (collo's default); without, the complementarity's penalty stage first
-/// (Barrier::adaptive_filter). A gait with the motors' friction, its order given and no guess,
-/// is found by continuation in the friction (detail::solve_gait_by_friction_continuation).
+/// (Barrier::adaptive_filter). A gait with touchdown limits or the motors' friction, its order
+/// given and no guess, is found by continuation: the limits first
+/// (detail::solve_gait_by_touchdown_continuation), the friction within it
+/// (detail::solve_gait_by_friction_continuation).
 inline StagedResult solve_gait(const GaitOptions& o, const collo::IpoptOptions& ipopt,
                                const collo::Solution* guess,
                                const collo::IpoptOptions* second_stage) {
   o.check();
   const Model model = detail::gait_model(o);
   const bool order_given = o.problem.schedule_a && o.problem.schedule_b;
+  if (o.problem.touchdown.any() && order_given && !guess)
+    return detail::solve_gait_by_touchdown_continuation(o, ipopt, second_stage);
   if (o.parameters.plan_motor_friction && order_given && !guess &&
       (o.parameters.motor_coulomb_friction > 0 || o.parameters.motor_viscous_friction > 0))
     return detail::solve_gait_by_friction_continuation(o, ipopt, second_stage);

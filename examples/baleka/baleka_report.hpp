@@ -51,7 +51,8 @@ inline std::string stage_lines(const StagedResult& r) {
                   stage->solve_seconds, stage->eval_seconds);
     out += line;
     if (stage->message.rfind("homotopy", 0) == 0 ||
-        stage->message.rfind("the motors' friction", 0) == 0)
+        stage->message.rfind("the motors' friction", 0) == 0 ||
+        stage->message.rfind("the touchdown limits'", 0) == 0)
       out += "  " + stage->message + "\n";
   }
   return out;

@@ -109,6 +109,31 @@ TEST_CASE("Baleka gaits with the motors' friction come by continuation; a stop s
              Catch::StartsWith("the motors' friction continuation stopped at "));
 }
 
+TEST_CASE("Baleka gaits with touchdown limits come by continuation; a stop says where",
+          "[baleka][locomotion]") {
+  baleka::GaitOptions o = reduced_gait(1.5, 20);
+  const baleka::StagedResult free = baleka::solve_gait(o, baleka::ipopt_options());
+  REQUIRE(free.final.success());
+  const auto touchdown_speed = [&](const collo::Solution& s) {
+    return baleka::metrics_of(baleka::detail::gait_model(o), s).max_touchdown_speed;
+  };
+  o.problem.touchdown.max_foot_speed = 0.5;
+  REQUIRE(touchdown_speed(free.final) > 1.0);  // the limit binds
+  const baleka::StagedResult r = baleka::solve_gait(o, baleka::ipopt_options());
+  INFO(r.final.solver_status << " " << r.final.message);
+  REQUIRE(r.final.solver_status == "Solve_Succeeded");
+  check_gait(o, r.final);
+  CHECK(r.final.message.empty());
+  CHECK(r.final.iterations > free.final.iterations);
+  CHECK(touchdown_speed(r.final) <= 0.5 + 1e-6);
+  // 1 N/s cannot raise GRF_y to the robot's weight within a gait: the continuation says so.
+  o.problem.touchdown.max_grf_rate = 1;
+  const baleka::StagedResult stuck = baleka::solve_gait(o, baleka::ipopt_options(150));
+  INFO(stuck.final.message);
+  CHECK_FALSE(stuck.final.success());
+  CHECK_THAT(stuck.final.message, Catch::StartsWith("the touchdown limits' continuation stopped"));
+}
+
 TEST_CASE("Baleka 0.5 m/s half gait walks: a foot is always on the ground",
           "[baleka][locomotion]") {
   const baleka::GaitOptions o = reduced_gait(0.5, 20);
