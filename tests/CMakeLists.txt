@@ -377,6 +377,12 @@ if(TARGET baleka)
   collo_add_cli_test(NAME baleka-sweep-journal-fifo EXIT 2
     MATCH "--out: '.*sweep-fifo-journal/results.jsonl' is a FIFO \\(expected the regular file results.jsonl"
     COMMAND sh -c "rm -rf ${cli_fifo_journal} && mkdir ${cli_fifo_journal} && mkfifo ${cli_fifo_journal}/results.jsonl && exec ${bk} sweep --setups 1 --out ${cli_fifo_journal}")
+  # --overwrite on a directory that is not a sweep's: refused before anything is deleted (the
+  # first, refused run must leave sweep.csv; the second gives the message).
+  set(cli_foreign_sweep ${CMAKE_CURRENT_BINARY_DIR}/sweep-foreign-overwrite)
+  collo_add_cli_test(NAME baleka-sweep-overwrite-foreign EXIT 2
+    MATCH "holds no results.jsonl and files a sweep does not write .*nothing deleted"
+    COMMAND sh -c "rm -rf ${cli_foreign_sweep} && mkdir ${cli_foreign_sweep} && echo notes > ${cli_foreign_sweep}/notes.txt && echo table > ${cli_foreign_sweep}/sweep.csv && ! ${bk} sweep --setups 1 --overwrite --out ${cli_foreign_sweep} 2>/dev/null && test -f ${cli_foreign_sweep}/sweep.csv && exec ${bk} sweep --setups 1 --overwrite --out ${cli_foreign_sweep}")
   collo_add_cli_test(NAME baleka-check-only EXIT 0 MATCH "options checked:.--speed=1.5.--nodes=20"
     COMMAND ${bk} gait --speed 1.5 --nodes 20 --check-only)
   collo_add_cli_test(NAME baleka-check-only-still-refuses EXIT 2 MATCH "--speed is 9 m/s"

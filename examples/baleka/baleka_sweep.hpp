@@ -487,9 +487,26 @@ class ResultsLog {
     if (fs::exists(dir, ec)) {
       COLLO_CHECK(fs::is_directory(dir, ec),
                   "--out '" << dir << "' is a file (expected a directory for the sweep)");
-      if (overwrite)
+      // --overwrite deletes only what a sweep wrote, and only once the directory is known to be
+      // a sweep's (its results.jsonl, or nothing but a sweep's files): before, it deleted the
+      // files and then refused the directory, the rows lost.
+      if (overwrite) {
+        bool only_sweep_files = true;
+        for (const fs::directory_entry& e : fs::directory_iterator(dir, ec)) {
+          const std::string name = e.path().filename().string();
+          only_sweep_files =
+              only_sweep_files &&
+              (name == "results.jsonl" || name == "sweep.csv" || name == "sweep.json" ||
+               (name.size() > 4 && name.substr(name.size() - 4) == ".tmp"));
+        }
+        COLLO_CHECK(fs::exists(path_, ec) || only_sweep_files,
+                    "--out '" << dir
+                              << "' holds no results.jsonl and files a sweep does not write "
+                                 "(expected a sweep's directory for --overwrite); nothing "
+                                 "deleted");
         for (const char* f : {"results.jsonl", "sweep.csv", "sweep.json"})
           fs::remove(dir + "/" + f, ec);
+      }
       const bool has_log = fs::exists(path_, ec);
       // A FIFO or a device would block the read below or feed it garbage.
       const fs::file_type log_type = fs::status(path_, ec).type();
