@@ -357,8 +357,10 @@ inline PipelineResult run_pipeline(const PipelineOptions& options, std::ostream&
   j["transfer"] = stages_json(transfer.result);
   if (!transfer.ok()) {
     result.failure = "the Radau-2 gait ended with " + transfer.result.final.solver_status;
-    if (!transfer.result.final.message.empty())
-      result.failure += " (" + transfer.result.final.message + ")";
+    // A continuation (friction, touchdown limits) says how far it came.
+    const std::string& why = transfer.result.final.message;
+    if (why.find("continuation stopped") != std::string::npos)
+      result.failure += " (" + why.substr(0, why.find(';')) + ")";
     j["failure"] = result.failure;
     return result;
   }
