@@ -293,6 +293,23 @@ inline StagedResult solve_gait(const GaitOptions& o, const collo::IpoptOptions& 
 
 namespace detail {
 
+/// The iterations and times of a continuation's solves, reported as one solve's: added up,
+/// and written into the final stage of the result (less what its first stage reports).
+struct SolveTally {
+  int iterations = 0;
+  double seconds = 0, eval_seconds = 0;
+  void add(const StagedResult& r) {
+    iterations += r.penalty.iterations + r.final.iterations;
+    seconds += r.penalty.solve_seconds + r.final.solve_seconds;
+    eval_seconds += r.penalty.eval_seconds + r.final.eval_seconds;
+  }
+  void report_in(StagedResult& r) const {
+    r.final.iterations = iterations - r.penalty.iterations;
+    r.final.solve_seconds = seconds - r.penalty.solve_seconds;
+    r.final.eval_seconds = eval_seconds - r.penalty.eval_seconds;
+  }
+};
+
 /// The smallest step of the friction continuation, as a share of the motors' friction.
 inline constexpr double kSmallestFrictionStep = 1.0 / 32;
 
@@ -313,21 +330,15 @@ inline StagedResult solve_gait_by_friction_continuation(const GaitOptions& o,
     g.parameters.plan_motor_friction = scale > 0;
     return g;
   };
-  int iterations = 0;
-  double seconds = 0, eval_seconds = 0;
-  const auto count = [&](const StagedResult& r) {
-    iterations += r.penalty.iterations + r.final.iterations;
-    seconds += r.penalty.solve_seconds + r.final.solve_seconds;
-    eval_seconds += r.penalty.eval_seconds + r.final.eval_seconds;
-  };
+  SolveTally tally;
   StagedResult solved = solve_gait(at_scale(0.0), ipopt, nullptr, second_stage);
-  count(solved);
+  tally.add(solved);
   double reached = 0, step = 0.25, tried = 0;
   StagedResult last = solved;
   while (solved.final.success() && reached < 1.0) {
     const double next = tried = std::min(1.0, reached + step);
     last = solve_gait(at_scale(next), ipopt, &solved.final, second_stage);
-    count(last);
+    tally.add(last);
     if (last.final.success()) {
       solved = last;
       reached = next;
@@ -336,9 +347,7 @@ inline StagedResult solve_gait_by_friction_continuation(const GaitOptions& o,
     }
   }
   StagedResult r = reached >= 1.0 ? solved : last;
-  r.final.iterations = iterations - r.penalty.iterations;
-  r.final.solve_seconds = seconds - r.penalty.solve_seconds;
-  r.final.eval_seconds = eval_seconds - r.penalty.eval_seconds;
+  tally.report_in(r);
   if (reached < 1.0) {
     std::ostringstream m;
     m << "the motors' friction continuation stopped at " << reached << " of the friction";
@@ -373,22 +382,16 @@ inline StagedResult solve_gait_by_touchdown_continuation(const GaitOptions& o,
   };
   GaitOptions free = o;
   free.problem.touchdown = TouchdownLimits{};
-  int iterations = 0;
-  double seconds = 0, eval_seconds = 0;
-  const auto count = [&](const StagedResult& r) {
-    iterations += r.penalty.iterations + r.final.iterations;
-    seconds += r.penalty.solve_seconds + r.final.solve_seconds;
-    eval_seconds += r.penalty.eval_seconds + r.final.eval_seconds;
-  };
+  SolveTally tally;
   StagedResult solved = solve_gait(free, ipopt, nullptr, second_stage);
-  count(solved);
+  tally.add(solved);
   double reached = std::numeric_limits<double>::infinity(), ratio = 2, tried = 0;
   StagedResult last = solved;
   while (solved.final.success() && reached > 1.0) {
     const double next = tried =
         std::isinf(reached) ? kTouchdownLimitStart : std::max(1.0, reached / ratio);
     last = solve_gait(loosened(next), ipopt, &solved.final, second_stage);
-    count(last);
+    tally.add(last);
     if (last.final.success()) {
       solved = last;
       reached = next;
@@ -397,9 +400,7 @@ inline StagedResult solve_gait_by_touchdown_continuation(const GaitOptions& o,
     }
   }
   StagedResult r = reached <= 1.0 ? solved : last;
-  r.final.iterations = iterations - r.penalty.iterations;
-  r.final.solve_seconds = seconds - r.penalty.solve_seconds;
-  r.final.eval_seconds = eval_seconds - r.penalty.eval_seconds;
+  tally.report_in(r);
   if (reached > 1.0) {
     std::ostringstream m;
     m << "the touchdown limits' continuation stopped at ";

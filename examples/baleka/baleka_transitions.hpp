@@ -80,8 +80,14 @@ inline int max_acceleration_strides(int nodes) {
 
 inline void TransitionOptions::check(const std::string& which) const {
   const bool acceleration = which == "accel";
+  // A transition's contact order is always given (accelerate() and decelerate() set it), so a
+  // touchdown speed limit is checked as on a problem with one: before, the pipeline refused
+  // --touchdown-speed for every transition.
+  ProblemOptions with_order = problem;
+  for (auto* s : {&with_order.schedule_a, &with_order.schedule_b})
+    if (!*s && problem.nodes >= 0) *s = collo::contact::Schedule(problem.nodes + 1, false);
   // The acceleration needs a push-off node: 0.3 N >= 1.
-  check_problem_options(problem, "--" + which + "-nodes", "--" + which + "-duration",
+  check_problem_options(with_order, "--" + which + "-nodes", "--" + which + "-duration",
                         acceleration ? 4 : 2);
   if (acceleration)
     COLLO_CHECK(strides >= 0 && strides <= max_acceleration_strides(problem.nodes),

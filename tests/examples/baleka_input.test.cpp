@@ -141,6 +141,9 @@ TEST_CASE("Baleka pipeline options: refused before the output directory or any s
   namespace fs = std::filesystem;
   const baleka::PipelineOptions defaults;
   CHECK_NOTHROW(defaults.check());
+  // The transitions always have a contact order, so a touchdown speed limit is theirs to take
+  // (it was refused for them, and so for every pipeline).
+  CHECK_NOTHROW(pipeline_with([](auto& o) { o.touchdown.max_foot_speed = 1.5; }).check());
   CHECK_THROWS_MATCHES(pipeline_with([](auto& o) { o.speed = 0; }).check(), collo::Error,
                        MessageContains("--speed is 0 m/s (expected > 0"));
   CHECK_THROWS_MATCHES(pipeline_with([](auto& o) { o.search_nodes = 1; }).check(), collo::Error,

@@ -180,16 +180,22 @@ Eigen::Vector4d closures(const baleka::Kinematics& k, const Eigen::VectorXd& q) 
   return c;
 }
 
-Eigen::Matrix<double, 4, 12> closure_jacobian(const baleka::Kinematics& k,
-                                              const Eigen::VectorXd& q) {
-  Eigen::Matrix<double, 4, 12> J;
+/// d c / d q by central differences.
+template <class Constraints>
+Eigen::MatrixXd jacobian_by_differences(const Constraints& c, const Eigen::VectorXd& q) {
   constexpr double h = 1e-6;
-  for (int i = 0; i < 12; ++i) {
+  Eigen::MatrixXd J(c(q).size(), q.size());
+  for (int i = 0; i < q.size(); ++i) {
     Eigen::VectorXd a = q, b = q;
     a[i] += h, b[i] -= h;
-    J.col(i) = (closures(k, a) - closures(k, b)) / (2 * h);
+    J.col(i) = (c(a) - c(b)) / (2 * h);
   }
   return J;
+}
+
+Eigen::Matrix<double, 4, 12> closure_jacobian(const baleka::Kinematics& k,
+                                              const Eigen::VectorXd& q) {
+  return jacobian_by_differences([&](const Eigen::VectorXd& x) { return closures(k, x); }, q);
 }
 
 }  // namespace
@@ -443,14 +449,7 @@ TEST_CASE("The LQR's model holds the feet in stance as MuJoCo's pinned soles",
     for (int trial = 0; trial < 5; ++trial) {
       Eigen::VectorXd q = closed_pose(p, 0.5 + 0.2 * unit(rng), 0.45);
       q[6] = 0.003 * unit(rng), q[11] = 0.003 * unit(rng);
-      const int rows = static_cast<int>(held(q).size());
-      Eigen::MatrixXd J(rows, 12);
-      constexpr double h = 1e-6;
-      for (int i = 0; i < 12; ++i) {
-        Eigen::VectorXd a = q, b = q;
-        a[i] += h, b[i] -= h;
-        J.col(i) = (held(a) - held(b)) / (2 * h);
-      }
+      const Eigen::MatrixXd J = jacobian_by_differences(held, q);
       Eigen::VectorXd qd(12);
       for (int i = 0; i < 12; ++i) qd[i] = unit(rng);
       qd -= J.transpose() * (J * J.transpose()).ldlt().solve(J * qd);  // a motion they allow
