@@ -68,6 +68,13 @@ excluded=(
   # ASan in baleka_tests, their input checks in the cli:baleka-sweep-* tests; what they add is
   # process, MPI and file handling, and their 15 s task timeout is sized for Release.
   '^sweep:'
+  # 2,600 launches of the program under --check-only (issue 32's hostile-number table): over 300 s
+  # under ASan, 45 s in Release (test.sh runs it). The parser it drives runs sanitized in
+  # parsers:strict*, and every option's check in the cli: tests.
+  '^cli:hostile-numbers$'
+  # Six real solves to read their stdout as JSON (80 s under ASan): what it adds is where text
+  # goes; the solves run sanitized in baleka_tests.
+  '^cli:json-stdout$'
 )
 exclude="$(IFS='|'; echo "${excluded[*]}")"
 echo "+ ctest --test-dir ${build_dir} --output-on-failure -j2 --timeout 900 -E '${exclude}'"
