@@ -11,6 +11,8 @@
 #include <string>
 #include <system_error>
 
+#include "parse_text.hpp"
+
 namespace examples {
 
 /// The nearest existing directory at or above `path`'s parent (where a new path would be made).
@@ -46,20 +48,9 @@ inline const char* file_kind(std::filesystem::file_type type) {
 }
 
 /// `path` for a message: the first 80 characters of a longer one, and bytes outside printable
-/// ASCII as \xNN (parse_text.hpp's printable, inlined here to keep this header on its own).
+/// ASCII as \xNN (printable()).
 inline std::string path_text(const std::string& path) {
-  static constexpr char hex[] = "0123456789abcdef";
-  std::string out;
-  for (const char ch : path.substr(0, 80)) {
-    const auto c = static_cast<unsigned char>(ch);
-    if (c >= ' ' && c <= '~') {
-      out += ch;
-    } else {
-      out += "\\x";
-      out += hex[c >> 4];
-      out += hex[c & 15];
-    }
-  }
+  std::string out = printable(std::string_view(path).substr(0, 80));
   if (path.size() > 80) out += "... (" + std::to_string(path.size()) + " bytes)";
   return out;
 }

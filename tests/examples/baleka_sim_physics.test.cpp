@@ -172,6 +172,22 @@ double per_entry_error(const Eigen::MatrixXd& a, const Eigen::MatrixXd& b, doubl
   return worst;
 }
 
+/// The robot without its boom, as collo's planar model is compared with MuJoCo's.
+baleka::Parameters without_boom() {
+  baleka::Parameters p;
+  p.boom_mass = 0, p.boom_inertia = 0;
+  return p;
+}
+
+/// MuJoCo's planar variant in the air with frictionless motors: collo's model and constraints.
+baleka::sim::ModelOptions free_planar() {
+  baleka::sim::ModelOptions o;
+  o.variant = Variant::planar;
+  o.floor = false;
+  o.motor_friction = false;
+  return o;
+}
+
 /// The four closure constraints c(q) = ankle_right - ankle_left of legs A and B.
 Eigen::Vector4d closures(const baleka::Kinematics& k, const Eigen::VectorXd& q) {
   Eigen::Vector4d c;
@@ -372,12 +388,8 @@ TEST_CASE("The rig's mass matrix is collo's plus the boom's out-of-plane motion,
 TEST_CASE("The LQR's model accelerates as MuJoCo's closed five-bars", "[baleka][sim][lqr]") {
   // constrained_acceleration() is the model the gains come from: against MuJoCo's planar
   // variant with stiff closures, no floor, no motor friction, torques on the hips.
-  baleka::Parameters p;
-  p.boom_mass = 0, p.boom_inertia = 0;
-  baleka::sim::ModelOptions o;
-  o.variant = Variant::planar;
-  o.floor = false;
-  o.motor_friction = false;
+  const baleka::Parameters p = without_boom();
+  baleka::sim::ModelOptions o = free_planar();
   Mujoco mj(p, o);
   const Eigen::MatrixXd T = baleka::sim::relative_to_absolute();
   std::mt19937 rng(8);
@@ -420,12 +432,8 @@ TEST_CASE("The LQR's model holds the feet in stance as MuJoCo's pinned soles",
   // constrained_acceleration() with feet in stance holds each stance foot's point (the sole,
   // after its deflection D) where it is. MuJoCo's planar variant with that sole connected to the
   // world has the same constrained dynamics, entry by entry (the closures' 1 % bound, above).
-  baleka::Parameters p;
-  p.boom_mass = 0, p.boom_inertia = 0;
-  baleka::sim::ModelOptions o;
-  o.variant = Variant::planar;
-  o.floor = false;
-  o.motor_friction = false;
+  const baleka::Parameters p = without_boom();
+  baleka::sim::ModelOptions o = free_planar();
   o.foot_pins = true;
   const baleka::Model model(p);
   const baleka::Kinematics& k = model.kinematics();
