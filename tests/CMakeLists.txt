@@ -439,7 +439,7 @@ endif()
 # --- whole pipeline runs that must hold up (tests/reliability/pipeline_runs.py): SIGKILLed at
 # random moments (the output directory absent or complete), and repeated (bitwise the same).
 if(TARGET baleka AND EXISTS "${COLLO_VISUALS_PYTHON}")
-  foreach(group kill determinism)
+  foreach(group kill determinism lock)
     add_test(NAME reliability:${group}
       COMMAND ${COLLO_VISUALS_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/reliability/pipeline_runs.py
         ${group})
@@ -452,7 +452,7 @@ endif()
 # `local` makes the table that `mpi` (mpirun --oversubscribe -np 3) must reproduce.
 if(TARGET baleka AND EXISTS "${COLLO_VISUALS_PYTHON}")
   set(sweep_work "${CMAKE_CURRENT_BINARY_DIR}/sweep")
-  set(sweep_groups local resume)
+  set(sweep_groups local resume lock)
   if(BALEKA_MPIEXEC)
     list(APPEND sweep_groups mpi)
   else()

@@ -2,10 +2,13 @@
 // Outputs that are complete or absent: a file written under a temporary name and renamed, and a
 // directory staged and moved into place (or swapped for the old one) in one step.
 
+#include <signal.h>
+#include <sys/wait.h>
 #include <unistd.h>
 #include <catch2/catch.hpp>
 #include <collo/atomic_directory.hpp>
 #include <collo/atomic_file.hpp>
+#include <collo/directory_lock.hpp>
 #include <filesystem>
 #include <fstream>
 #include <iterator>
@@ -156,4 +159,82 @@ TEST_CASE("an AtomicDirectory refuses a path it must not replace", "[files]") {
   put(late / "theirs.csv", "theirs\n");
   CHECK_THROWS_WITH(dir.commit(), Catch::Contains("appeared during the run"));
   CHECK(slurp(late / "theirs.csv") == "theirs\n");
+}
+
+namespace {
+
+/// In a forked child: 0 if it can take the lock on `path`, 3 if refused with a message naming
+/// the holder's pid `holder` and the lock file, 4 refused otherwise.
+int child_lock_outcome(const std::string& path, pid_t holder) {
+  const pid_t pid = ::fork();
+  if (pid == 0) {
+    int code = 0;
+    try {
+      collo::PathLock lock(path, "--out");
+    } catch (const collo::Error& e) {
+      const std::string m = e.what();
+      const bool named = m.find("--out '" + path + "' is in use") != std::string::npos &&
+                         m.find("(pid " + std::to_string(holder) + ")") != std::string::npos &&
+                         m.find(path + ".lock") != std::string::npos;
+      code = named ? 3 : 4;
+    }
+    ::_exit(code);
+  }
+  int status = 0;
+  ::waitpid(pid, &status, 0);
+  return WIFEXITED(status) ? WEXITSTATUS(status) : 100 + WTERMSIG(status);
+}
+
+}  // namespace
+
+TEST_CASE("a PathLock refuses a second holder at once and names the first", "[files]") {
+  Scratch s;
+  const std::string path = (s.root / "run").string();
+  {
+    collo::PathLock lock(path, "--out");
+    CHECK(lock.lock_file() == path + ".lock");
+    CHECK(slurp(path + ".lock") == std::to_string(::getpid()) + "\n");
+    // Another process, and another open file in this one: both refused.
+    CHECK(child_lock_outcome(path, ::getpid()) == 3);
+    CHECK_THROWS_WITH(
+        collo::PathLock(path, "--out"),
+        Catch::Contains("is in use: another run (pid " + std::to_string(::getpid()) + ")"));
+    // An AtomicDirectory on the locked path is refused before it touches any staging.
+    fs::create_directories(path + ".partial/run");
+    put(path + ".partial/run/theirs.csv", "theirs\n");
+    CHECK_THROWS_WITH(collo::AtomicDirectory(path, false), Catch::Contains("is in use"));
+    CHECK(slurp(path + ".partial/run/theirs.csv") == "theirs\n");
+    fs::remove_all(path + ".partial");
+  }
+  // Released: the file is gone and the next one takes it.
+  CHECK_FALSE(fs::exists(path + ".lock"));
+  CHECK(child_lock_outcome(path, 0) == 0);
+}
+
+TEST_CASE("a PathLock of a killed process does not block the next run", "[files]") {
+  Scratch s;
+  const std::string path = (s.root / "run").string();
+  int ready[2];
+  REQUIRE(::pipe(ready) == 0);
+  const pid_t holder = ::fork();
+  if (holder == 0) {
+    collo::PathLock lock(path, "--out");
+    (void)!::write(ready[1], "x", 1);
+    ::pause();  // until SIGKILL
+    ::_exit(0);
+  }
+  char byte = 0;
+  REQUIRE(::read(ready[0], &byte, 1) == 1);
+  CHECK(child_lock_outcome(path, holder) == 3);  // held: refused, the holder's pid named
+  ::kill(holder, SIGKILL);
+  ::waitpid(holder, nullptr, 0);
+  ::close(ready[0]);
+  ::close(ready[1]);
+  // The killed run left its lock file, but the kernel dropped the lock with the process.
+  CHECK(fs::exists(path + ".lock"));
+  CHECK(child_lock_outcome(path, 0) == 0);
+  collo::AtomicDirectory dir(path, false);
+  put(dir.file("a.csv"), "a\n");
+  dir.commit();
+  CHECK(slurp(fs::path(path) / "a.csv") == "a\n");
 }

@@ -219,7 +219,8 @@ inline PipelineResult run_pipeline(const PipelineOptions& options, std::ostream&
                                           .wall_seconds = o.restart_timeout};
   const Selection rule = Selection::parse(o.selection);
   std::optional<collo::AtomicDirectory> out;
-  if (!o.out_dir.empty()) out.emplace(o.out_dir, o.overwrite, std::source_location::current());
+  if (!o.out_dir.empty())
+    out.emplace(o.out_dir, o.overwrite, std::source_location::current(), "--out");
 
   const auto start = std::chrono::steady_clock::now();
   const auto elapsed = [&] {

@@ -42,6 +42,7 @@
 #include "../common/strict_number.hpp"
 
 #include <collo/atomic_file.hpp>
+#include <collo/directory_lock.hpp>
 #include <collo/isolation/process_pool.hpp>
 
 #include "baleka_study.hpp"
@@ -227,13 +228,9 @@ inline json grid_identity(const SweepGrid& g) {
       {"tasks", tasks}, {"budgets", budgets_json(g.budgets)}, {"rotor_inertia", g.rotor_inertia}};
 }
 
-/// Reads a JSON task file into `g` (its keys replace the defaults; the command line's options,
-/// applied after, replace its keys). Unknown keys and wrong types are refused by name.
-inline void read_task_file(const std::string& path, SweepGrid& g) {
-  // A readable regular file: a FIFO would block the read forever, a device feed it garbage.
-  examples::check_input_file("--tasks", path);
-  std::ifstream in(path);
-  COLLO_CHECK(in.good(), "--tasks: cannot read '" << path << "' (expected a JSON task file)");
+/// A task file's text (`in`; `path` names it in messages) into `g`: read_task_file below, and
+/// the fuzz target fuzz/sweep_tasks.fuzz.cpp.
+inline void read_task_json(std::istream& in, const std::string& path, SweepGrid& g) {
   json j;
   try {
     j = json::parse(in);
@@ -317,6 +314,16 @@ inline void read_task_file(const std::string& path, SweepGrid& g) {
       g.budgets.order_cost = cost_of(b["order_cost"].get<std::string>(), "--tasks: order_cost");
     }
   }
+}
+
+/// Reads a JSON task file into `g` (its keys replace the defaults; the command line's options,
+/// applied after, replace its keys). Unknown keys and wrong types are refused by name.
+inline void read_task_file(const std::string& path, SweepGrid& g) {
+  // A readable regular file: a FIFO would block the read forever, a device feed it garbage.
+  examples::check_input_file("--tasks", path);
+  std::ifstream in(path);
+  COLLO_CHECK(in.good(), "--tasks: cannot read '" << path << "' (expected a JSON task file)");
+  read_task_json(in, path, g);
 }
 
 // ------------------------------------------------------------------ one row
@@ -473,15 +480,88 @@ inline void write_table(const std::string& dir, const json& identity,
 }
 
 // ------------------------------------------------------------------ the results file
+/// What a results file holds: the rows of its grid, the lines they came from (in the file's
+/// order, a repeated index's first row only), and whether its last line was torn (no newline
+/// after it: a kill during a write; dropped).
+struct Journal {
+  std::map<int, SweepRow> rows;
+  std::vector<std::string> kept;
+  bool torn = false;
+};
+
+/// Reads a results file (`in`; `path` names it in messages) written for `identity`: its first
+/// line must be {"sweep": identity}; a torn last line is dropped (the header's too, when it is
+/// whole but lacks its newline); any other line that is not a row of this grid is refused with
+/// its line number. ResultsLog, and the fuzz target fuzz/sweep_journal.fuzz.cpp.
+inline Journal read_journal(std::istream& in, const json& identity, const std::string& path) {
+  const int count = static_cast<int>(identity.at("tasks").size());
+  Journal journal;
+  std::string line;
+  std::getline(in, line);
+  // A header without its newline: whole (it parses) or not, nothing may be appended after it.
+  journal.torn = in.eof();
+  json head;
+  try {
+    head = json::parse(line);
+  } catch (const json::exception&) {
+  }
+  COLLO_CHECK(head.is_object() && head.contains("sweep") && head["sweep"].is_object() &&
+                  head["sweep"].contains("tasks") && head["sweep"]["tasks"].is_array(),
+              "'" << path
+                  << "' does not start with a sweep's grid (expected the first line "
+                     "{\"sweep\": ...} written by baleka sweep; --overwrite to start again)");
+  COLLO_CHECK(head["sweep"] == identity,
+              "'" << path << "' belongs to a different grid (its " << head["sweep"]["tasks"].size()
+                  << " tasks, budgets " << head["sweep"].value("budgets", json()).dump()
+                  << "; this sweep's " << count << " tasks, budgets " << identity["budgets"].dump()
+                  << "): expected the same options or task file to resume, or --overwrite to "
+                     "start again");
+  int line_number = 1;
+  while (!journal.torn && std::getline(in, line)) {
+    ++line_number;
+    if (in.eof()) {  // no newline after it: torn by a kill
+      journal.torn = true;
+      break;
+    }
+    // A whole line (with its newline) that is no row of this grid is not a kill's doing:
+    // refused with its number, the file left as it is (before, it and every row after it were
+    // dropped from the file).
+    const auto corrupt = [&](const std::string& why) {
+      throw collo::Error("'" + path + "' line " + std::to_string(line_number) +
+                         " is not a row of this sweep (" + examples::printable(why) +
+                         "): expected a row written by baleka sweep; repair or delete the line "
+                         "to resume the other rows, or --overwrite to start again");
+    };
+    try {
+      SweepRow r = row_of(json::parse(line));
+      COLLO_CHECK(
+          r.index >= 0 && r.index < count && task_json(r.task) == identity["tasks"][r.index],
+          "'" << path << "' has a row for task " << r.index
+              << " that is not this grid's (expected a file written by this sweep)");
+      if (!journal.rows.count(r.index)) {
+        journal.rows.emplace(r.index, std::move(r));
+        journal.kept.push_back(line);
+      }
+    } catch (const json::exception& e) {
+      corrupt(e.what());
+    } catch (const collo::Error& e) {
+      corrupt(e.what());
+    }
+  }
+  return journal;
+}
+
 /// OUT/results.jsonl: line 1 {"sweep": identity}, then one row_json per line in the order the
 /// tasks ended. Each append is written, flushed and fsynced before the next task's row, so a
 /// kill loses at most the rows of the tasks running then (they run again on resume).
 class ResultsLog {
  public:
-  /// Opens (or creates) the log in `dir`: the rows already there are read, a torn last line (a
-  /// kill during a write) is dropped, and a file of another grid is refused.
+  /// Opens (or creates) the log in `dir`, first locking it for the sweep's lifetime (`dir.lock`,
+  /// collo::PathLock: a second sweep on the same --out is refused at once): the rows already
+  /// there are read, a torn last line (a kill during a write) is dropped, and a file of another
+  /// grid is refused.
   ResultsLog(const std::string& dir, const json& identity, bool overwrite)
-      : path_(dir + "/results.jsonl") {
+      : lock_(dir, "--out"), path_(dir + "/results.jsonl") {
     namespace fs = std::filesystem;
     std::error_code ec;
     if (fs::exists(dir, ec)) {
@@ -524,65 +604,17 @@ class ResultsLog {
       COLLO_CHECK(!ec,
                   "--out: cannot create output directory '" << dir << "' (" << ec.message() << ")");
     }
-    const int count = static_cast<int>(identity.at("tasks").size());
-    std::vector<std::string> kept;
-    bool torn = false;
+    Journal journal;
     if (fs::exists(path_, ec)) {
       std::ifstream in(path_);
-      std::string line;
-      std::getline(in, line);
-      json head;
-      try {
-        head = json::parse(line);
-      } catch (const json::exception&) {
-      }
-      COLLO_CHECK(head.is_object() && head.contains("sweep") && head["sweep"].is_object() &&
-                      head["sweep"].contains("tasks") && head["sweep"]["tasks"].is_array(),
-                  "'" << path_
-                      << "' does not start with a sweep's grid (expected the first line "
-                         "{\"sweep\": ...} written by baleka sweep; --overwrite to start "
-                         "again)");
-      COLLO_CHECK(head["sweep"] == identity,
-                  "'" << path_ << "' belongs to a different grid (its "
-                      << head["sweep"]["tasks"].size() << " tasks, budgets "
-                      << head["sweep"].value("budgets", json()).dump() << "; this sweep's " << count
-                      << " tasks, budgets " << identity["budgets"].dump()
-                      << "): expected the same options or task file to resume, or --overwrite "
-                         "to start again");
-      int line_number = 1;
-      while (std::getline(in, line)) {
-        ++line_number;
-        if (in.eof()) {  // no newline after it: torn by a kill
-          torn = true;
-          break;
-        }
-        // A whole line (with its newline) that is no row of this grid is not a kill's doing:
-        // refused with its number, the file left as it is (before, it and every row after it
-        // were dropped from the file).
-        const auto corrupt = [&](const std::string& why) {
-          throw collo::Error("'" + path_ + "' line " + std::to_string(line_number) +
-                             " is not a row of this sweep (" + examples::printable(why) +
-                             "): expected a row written by baleka sweep; repair or delete the "
-                             "line to resume the other rows, or --overwrite to start again");
-        };
-        try {
-          SweepRow r = row_of(json::parse(line));
-          COLLO_CHECK(
-              r.index >= 0 && r.index < count && task_json(r.task) == identity["tasks"][r.index],
-              "'" << path_ << "' has a row for task " << r.index
-                  << " that is not this grid's (expected a file written by this sweep)");
-          if (!done_.count(r.index)) {
-            done_.emplace(r.index, std::move(r));
-            kept.push_back(line);
-          }
-        } catch (const json::exception& e) {
-          corrupt(e.what());
-        } catch (const collo::Error& e) {
-          corrupt(e.what());
-        }
-      }
-      resumed_ = done_.size();
+      journal = read_journal(in, identity, path_);
+      resumed_ = journal.rows.size();
     }
+    done_ = std::move(journal.rows);
+    const std::vector<std::string>& kept = journal.kept;
+    const bool torn = journal.torn;
+    // A torn tail is cut off before anything is appended (the file is rewritten whole, without
+    // it): an append after it would land on the same line and make it a corrupt line.
     if (torn || !fs::exists(path_, ec)) {
       collo::write_atomically(path_, [&](std::ostream& out) {
         out << json{{"sweep", identity}}.dump() << '\n';
@@ -628,6 +660,7 @@ class ResultsLog {
   const std::string& path() const { return path_; }
 
  private:
+  collo::PathLock lock_;  ///< first: taken before the directory is read or changed
   std::string path_;
   std::map<int, SweepRow> done_;
   std::size_t resumed_ = 0;

@@ -14,18 +14,21 @@
 // With `overwrite`, an existing directory is swapped for the new one in one step
 // (renameat2 RENAME_EXCHANGE on Linux): a kill at any moment leaves the old one or the new one.
 //
-// WARNINGS
-// 1. One run per path at a time: a second run to the same path removes the first's staging.
-// 2. Complete after a process kill, not after a power loss (nothing is fsync'ed).
+// One run per path at a time: the constructor takes an exclusive lock on the path
+// (collo::PathLock, `<path>.lock` beside it, held until the destructor) before it touches any
+// staging, so a second run to the same path is refused at once instead of removing the first's
+// staging. Complete after a process kill, not after a power loss (nothing is fsync'ed).
 
 #include <cerrno>
 #include <cstdio>
 #include <cstring>
 #include <filesystem>
+#include <optional>
 #include <source_location>
 #include <string>
 #include <system_error>
 
+#include "collo/directory_lock.hpp"
 #include "collo/error.hpp"
 
 #if defined(__linux__)
@@ -38,10 +41,12 @@ namespace collo {
 /// so that a run's outputs are complete or absent after a kill (see the opening comment).
 class AtomicDirectory {
  public:
-  /// Refuses an existing `path` unless `overwrite`; creates the parent directories and a fresh
-  /// staging directory (removing one a killed run left).
+  /// Refuses an existing `path` unless `overwrite`, and a path another run holds (its lock,
+  /// named `option` in the message); creates the parent directories and a fresh staging
+  /// directory (removing one a killed run left).
   AtomicDirectory(std::string path, bool overwrite,
-                  std::source_location where = std::source_location::current())
+                  std::source_location where = std::source_location::current(),
+                  const std::string& option = "output directory")
       : overwrite_(overwrite), where_(where) {
     namespace fs = std::filesystem;
     COLLO_CHECK_AT(where, !path.empty(), "output directory is empty (expected a path)");
@@ -53,6 +58,8 @@ class AtomicDirectory {
                                            "replace it)");
     COLLO_CHECK_AT(where, !fs::exists(path_) || fs::is_directory(path_),
                    "output directory '" << path_ << "' is a file (expected a directory)");
+    // Before any staging is touched: a second run must not remove the first's.
+    lock_.emplace(path_, option, where);
     const fs::path target = fs::absolute(path_);
     std::error_code ec;
     fs::create_directories(target.parent_path(), ec);
@@ -124,6 +131,7 @@ class AtomicDirectory {
   bool overwrite_ = false;
   bool committed_ = false;
   std::source_location where_;
+  std::optional<PathLock> lock_;  ///< released last, after the destructor's cleanup
 };
 
 }  // namespace collo

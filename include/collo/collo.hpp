@@ -30,6 +30,7 @@
 #include "collo/costs/integral.hpp"
 #include "collo/costs/sum.hpp"
 #include "collo/costs/terminal.hpp"
+#include "collo/directory_lock.hpp"
 #include "collo/error.hpp"
 #include "collo/integrators/integrator.hpp"
 #include "collo/integrators/radau_iia.hpp"

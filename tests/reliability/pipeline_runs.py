@@ -9,6 +9,10 @@
   python3 pipeline_runs.py determinism  the same command and seed, run twice and with 1 and 2
                                         restarts at once: commands.csv byte for byte, and every
                                         objective in summary.json, identical.
+  python3 pipeline_runs.py lock         a second run on the --out of a running one (with and
+                                        without --overwrite) is refused at once, naming --out,
+                                        the path and the first run's pid; the first completes
+                                        whole; then a run on a lock a killed run left works.
 
 BALEKA names the program. KILL_SEED changes the kill moments (default 17: reproducible).
 """
@@ -236,8 +240,69 @@ def test_determinism(work):
     print(f"3 runs: commands.csv ({len(commands)} bytes) and {len(objs)} objectives identical")
 
 
+def wait_for(path, process, what, limit=120):
+    deadline = time.monotonic() + limit
+    while not os.path.exists(path):
+        if process.poll() is not None:
+            fail(f"{what} ended (exit {process.returncode}) before {path} appeared")
+        if time.monotonic() > deadline:
+            fail(f"{path} did not appear within {limit} s")
+        time.sleep(0.02)
+
+
+def check_whole(directory, what):
+    summary = read_summary(directory)
+    with open(os.path.join(directory, "commands.csv"), encoding="utf-8") as f:
+        rows = sum(1 for _ in f) - 1
+    if rows != summary["stitched"]["commands"]:
+        fail(f"{what}: commands.csv has {rows} rows (summary.json says "
+             f"{summary['stitched']['commands']})")
+
+
+def test_lock(work):
+    args = SMALL + ["--no-simulate", "--no-animation"]
+    out = os.path.join(work, "run")
+    first = subprocess.Popen([BALEKA] + args + ["--out", out], stdout=subprocess.PIPE,
+                             stderr=subprocess.STDOUT, text=True)
+    wait_for(out + ".lock", first, "the first run")
+    for extra in ([], ["--overwrite"]):
+        start = time.monotonic()
+        p = subprocess.run([BALEKA] + args + extra + ["--out", out], stdout=subprocess.PIPE,
+                           stderr=subprocess.PIPE, text=True, timeout=60)
+        seconds = time.monotonic() - start
+        expected = f"--out '{out}' is in use: another run (pid {first.pid}) holds '{out}.lock'"
+        if p.returncode != 2 or expected not in p.stderr:
+            fail(f"the second run {extra} exited {p.returncode} (expected 2 with \"{expected}\"):"
+                 f"\n{p.stderr[-2000:]}")
+        if seconds > 10:
+            fail(f"the second run took {seconds:.1f} s to refuse (expected at once)")
+        print(f"second run {' '.join(extra) or '(new path)'}: refused in {seconds:.2f} s: "
+              f"{p.stderr.strip().splitlines()[-1]}")
+    text, _ = first.communicate(timeout=600)
+    if first.returncode != 0:
+        fail(f"the first run exited {first.returncode}:\n{text[-3000:]}")
+    check_whole(out, "the first run")
+    for left in (out + ".lock", out + ".partial"):
+        if os.path.exists(left):
+            fail(f"the first run left {left}")
+    print("the first run completed whole; no lock or staging left")
+    # A killed run's lock file does not block the next run (the kernel dropped the lock).
+    again = os.path.join(work, "again")
+    killed = subprocess.Popen([BALEKA] + args + ["--out", again], stdout=subprocess.DEVNULL,
+                              stderr=subprocess.DEVNULL)
+    wait_for(again + ".lock", killed, "the run to kill")
+    killed.send_signal(signal.SIGKILL)
+    killed.wait()
+    if not os.path.exists(again + ".lock"):
+        fail("the killed run left no lock file (nothing tested)")
+    run(args, again)
+    check_whole(again, "the run after a kill")
+    print("a run on the lock file a killed run left completed")
+
+
 def main():
-    if len(sys.argv) != 2 or sys.argv[1] not in ("kill", "determinism"):
+    groups = {"kill": test_kill, "determinism": test_determinism, "lock": test_lock}
+    if len(sys.argv) != 2 or sys.argv[1] not in groups:
         print(__doc__, file=sys.stderr)
         return 2
     if not BALEKA or not os.access(BALEKA, os.X_OK):
@@ -245,7 +310,7 @@ def main():
         return 2
     work = tempfile.mkdtemp(prefix=f"collo-{sys.argv[1]}-")
     try:
-        (test_kill if sys.argv[1] == "kill" else test_determinism)(work)
+        groups[sys.argv[1]](work)
     finally:
         shutil.rmtree(work, ignore_errors=True)
     return 0

@@ -17,6 +17,9 @@
                                  that of an uninterrupted run; a different grid on that
                                  directory is refused (exit 2) and the file is left as it was;
                                  so is a corrupt line inside the file (with its line number).
+  python3 sweep_runs.py lock     a second sweep on the --out of a running one is refused at once
+                                 (exit 2, --out, the path and the first's pid named, the
+                                 directory untouched); the first completes its whole table.
 
 BALEKA names the program, MPIEXEC mpirun (mpi only), SWEEP_WORK a directory shared by the
 groups (`local` writes its table there, `mpi` compares with it).
@@ -201,6 +204,24 @@ def test_resume():
     check(sorted(indices) == list(range(7)), f"results.jsonl rows {indices} (expected each of "
           "0..6 once)")
     same_table(reference, out)
+    check(open(log).read().endswith("\n"), "the resumed results.jsonl does not end with a newline")
+    # A header whose newline was lost (the only line): before, the first append landed on the
+    # header's line, the sweep exited 0 and the next resume refused the file. One task (setup 0).
+    single = [a for a in GRID]
+    single[single.index("0,1,2,3")] = "0"
+    one = fresh("resume-header-torn")
+    run([BALEKA] + single + ["--out", one], False)
+    header = results_lines(one)[0]
+    with open(os.path.join(one, "results.jsonl"), "w") as f:
+        f.write(header)
+    run([BALEKA] + single + ["--out", one], False)
+    text = open(os.path.join(one, "results.jsonl")).read()
+    lines = text.split("\n")
+    check(text.endswith("\n") and len(lines) == 3 and lines[0] == header,
+          f"the resumed file is not the header and one row, each on its line: {text[:300]!r}")
+    check(json.loads(lines[1])["index"] == 0, "the resumed file's row is not task 0's")
+    again = run([BALEKA] + single + ["--out", one], False)
+    check("1 of 1 tasks already have a row" in again, "the repaired file did not resume")
     # A different grid on this directory: refused before any work, the file untouched.
     other = [("0,1,2" if a == "0,1" else a) for a in GRID]  # seeds 0, 1, 2
     text = run([BALEKA] + other + ["--out", out], False, expect=2)
@@ -224,12 +245,45 @@ def test_resume():
         check([l for l in results_lines(corrupt) if l] == lines, f"{name}: the file was changed")
 
 
+def test_lock():
+    out = fresh("lock")
+    first = subprocess.Popen([BALEKA] + GRID + ["--parallel", "1", "--out", out],
+                             stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True,
+                             env=environment(False))
+    log = os.path.join(out, "results.jsonl")
+    deadline = time.monotonic() + 120
+    while not (os.path.exists(out + ".lock") and os.path.exists(log)):
+        check(first.poll() is None, "the first sweep ended before the second could start")
+        check(time.monotonic() < deadline, "the first sweep made no lock or results.jsonl")
+        time.sleep(0.02)
+    for extra in ([], ["--overwrite"]):
+        start = time.monotonic()
+        p = subprocess.run([BALEKA] + GRID + extra + ["--out", out], stdout=subprocess.PIPE,
+                           stderr=subprocess.PIPE, text=True, timeout=60, env=environment(False))
+        seconds = time.monotonic() - start
+        expected = f"--out '{out}' is in use: another run (pid {first.pid}) holds '{out}.lock'"
+        check(p.returncode == 2 and expected in p.stderr,
+              f"the second sweep {extra} exited {p.returncode} (expected 2 with {expected!r}): "
+              f"{p.stderr[-2000:]}")
+        check(seconds < 10, f"the second sweep took {seconds:.1f} s to refuse")
+        print(f"second sweep {' '.join(extra)}: refused in {seconds:.2f} s")
+    text, _ = first.communicate(timeout=300)
+    print(text[-2000:])
+    check(first.returncode == 0, f"the first sweep exited {first.returncode}")
+    rows = sorted(int(r["index"]) for r in table(out))
+    check(rows == list(range(7)), f"the first sweep's table has rows {rows} (expected 0..6)")
+    lines = [l for l in results_lines(out) if l]
+    check(sorted(json.loads(l)["index"] for l in lines[1:]) == list(range(7)),
+          "results.jsonl does not hold each row once")
+    check(not os.path.exists(out + ".lock"), "the first sweep left its lock file")
+
+
 if __name__ == "__main__":
     check(BALEKA and os.path.exists(BALEKA), "BALEKA must name the baleka program")
     check(WORK, "SWEEP_WORK must name a working directory")
     os.makedirs(WORK, exist_ok=True)
     group = sys.argv[1] if len(sys.argv) > 1 else ""
-    tests = {"local": test_local, "mpi": test_mpi, "resume": test_resume}
+    tests = {"local": test_local, "mpi": test_mpi, "resume": test_resume, "lock": test_lock}
     check(group in tests, f"group '{group}' (expected one of {', '.join(tests)})")
     if group == "mpi":
         check(MPIEXEC and os.path.exists(MPIEXEC), "MPIEXEC must name mpirun")
