@@ -78,7 +78,7 @@ if(TARGET collo::ipopt)
   collo_add_test(NAME solvers SOURCES solvers/double_integrator.test.cpp solvers/coupling.test.cpp
     solvers/isolated.test.cpp solvers/process_pool.test.cpp solvers/numerical_faults.test.cpp
     transcription/variables.test.cpp
-    contact/penalty.test.cpp
+    contact/penalty.test.cpp solvers/ipopt_registry.test.cpp
     LIBRARIES collo::ipopt)
   collo_add_test(NAME examples SOURCES examples/cartpole.test.cpp examples/cartpendulum.test.cpp
     examples/formulations.test.cpp
@@ -403,6 +403,26 @@ if(TARGET baleka)
   collo_add_cli_test(NAME baleka-gait-ipopt2-under-search EXIT 2
     MATCH "--ipopt2 with --schedule search: .* would be ignored"
     COMMAND ${bk} gait --ipopt2 tol=1e-6)
+  # --ipopt / --ipopt2 against Ipopt's registered options, before any solve (issue 32: each
+  # reached the solver and ended as Invalid_Option, exit 1).
+  collo_add_cli_test(NAME baleka-gait-ipopt-unknown-name EXIT 2
+    MATCH "--ipopt 'max_itr=5': Ipopt 3.11.9 has no option 'max_itr' .*close names: max_iter"
+    COMMAND ${bk} gait --ipopt max_itr=5)
+  collo_add_cli_test(NAME baleka-gait-ipopt-integer-as-number EXIT 2
+    MATCH "--ipopt 'max_iter=1.5': max_iter is an integer option, given the number 1.5"
+    COMMAND ${bk} gait --ipopt max_iter=1.5)
+  collo_add_cli_test(NAME baleka-gait-ipopt-out-of-range EXIT 2
+    MATCH "--ipopt 'tol=-1': tol is -1, out of Ipopt's range \\(expected tol > 0\\)"
+    COMMAND ${bk} gait --ipopt tol=-1)
+  collo_add_cli_test(NAME baleka-gait-ipopt-bad-string EXIT 2
+    MATCH "--ipopt2 'mu_strategy=fast': mu_strategy is a string option.*monotone, adaptive"
+    COMMAND ${bk} gait --schedule dissertation --ipopt2 mu_strategy=fast)
+  collo_add_cli_test(NAME baleka-gait-ipopt-missing-solver EXIT 2
+    MATCH "--ipopt2 'linear_solver=ma57': Ipopt does not start with it \\(Selected linear solver MA57 not available"
+    COMMAND ${bk} gait --schedule none --ipopt2 linear_solver=ma57)
+  collo_add_cli_test(NAME baleka-gait-ipopt-accepted EXIT 0
+    MATCH "options checked:.*--ipopt=tol=1"
+    COMMAND ${bk} gait --ipopt tol=1 --ipopt mu_strategy=monotone --check-only)
   set(sweep_float_budget "${CMAKE_CURRENT_BINARY_DIR}/sweep-float-budget.json")
   file(WRITE "${sweep_float_budget}" "{\"budgets\": {\"max_iter\": 2.7}}\n")
   collo_add_cli_test(NAME baleka-sweep-task-file-truncation EXIT 2 NO_FILE ${sweep_out}

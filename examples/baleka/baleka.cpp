@@ -32,7 +32,7 @@
 #include <sstream>
 
 #include "../common/example_cli.hpp"
-#include "../common/ipopt_settings.hpp"
+#include "../common/ipopt_registered.hpp"
 #include "baleka_pipeline.hpp"
 #include "baleka_study.hpp"
 #include "baleka_sweep.hpp"
@@ -315,9 +315,9 @@ int run_gait(GaitCommand& g, const Common& c) {
   }
   gait.check();
   collo::IpoptOptions ipopt = baleka::ipopt_options(g.max_iter, g.print_level);
-  examples::apply_ipopt_settings(ipopt, g.ipopt, "--ipopt");
+  examples::apply_checked_ipopt_settings(ipopt, g.ipopt, "--ipopt");
   collo::IpoptOptions ipopt2 = ipopt;
-  examples::apply_ipopt_settings(ipopt2, g.ipopt2, "--ipopt2");
+  examples::apply_checked_ipopt_settings(ipopt2, g.ipopt2, "--ipopt2");
   if (g.schedule == "search") {
     const baleka::SearchOptions search{.speed = gait.speed,
                                        .radau_nodes = gait.problem.nodes,

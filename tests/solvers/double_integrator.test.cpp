@@ -136,6 +136,7 @@ TEST_CASE("an unknown Ipopt option is reported, not ignored", "[solvers][ipopt][
   CHECK(s.status == collo::SolveStatus::invalid_problem);
   CHECK(s.solver_status == "Invalid_Option");
   CHECK_THAT(s.message, Catch::Contains("no_such_option"));
+  CHECK_THAT(s.message, Catch::Contains("has no option 'no_such_option'"));  // why, in words
 }
 
 TEST_CASE("MUMPS's working space changes the cost of a factorisation, not the solve",
@@ -186,6 +187,7 @@ TEST_CASE("MUMPS's scaling and ordering change the cost of a solve, not its opti
   const collo::Solution c = collo::solve(problem, out_of_range);
   CHECK_FALSE(c.success());
   CHECK(c.solver_status == "Invalid_Option");
+  CHECK_THAT(c.message, Catch::Contains("mumps_scaling is 78, out of Ipopt's range"));
 }
 
 TEST_CASE("warm start from a solution converges at once", "[solvers][ipopt][warmstart]") {

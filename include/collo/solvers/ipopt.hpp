@@ -24,6 +24,7 @@
 #include "collo/nlp/sparse_nlp.hpp"
 #include "collo/solution.hpp"
 #include "collo/solvers/ipopt_options.hpp"
+#include "collo/solvers/ipopt_registry.hpp"
 #include "collo/solvers/solve.hpp"
 
 namespace collo {
@@ -270,11 +271,16 @@ inline NlpResult solve_nlp(nlp::SparseNlp& nlp, const IpoptOptions& options) {
       accepted = app->Options()->SetIntegerValue(name, value);
     else
       accepted = app->Options()->SetNumericValue(name, value);
-    if (!accepted) {
+    if (!accepted && ok) {
       ok = false;
       result.solver_status = "Invalid_Option";
       result.status = SolveStatus::invalid_problem;
       result.message = "Ipopt rejected option '" + name + "'";
+      try {  // why, in words (collo/solvers/ipopt_registry.hpp)
+        (void)check_ipopt_setting(name, IpoptValue::of(value), "option '" + name + "'");
+      } catch (const Error& e) {
+        result.message = std::string("Ipopt rejected ") + e.what();
+      }
     }
   };
   set_option("print_level", options.print_level);
