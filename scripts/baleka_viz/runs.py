@@ -348,6 +348,10 @@ class Run:
                     plan = os.path.join(d, plan)
             if not plan:
                 plan = os.path.dirname(d)
+            elif os.path.isfile(plan):
+                # `baleka simulate` names the plan file it read (DIR/stitched.csv): its run is
+                # the directory that holds it.
+                plan = os.path.dirname(os.path.abspath(plan))
             self.path = os.path.abspath(plan)
             if not os.path.isdir(self.path) or not any(
                     os.path.isfile(os.path.join(self.path, f)) for f in plan_files):

@@ -65,10 +65,11 @@ def copy_fixture(tmp):
     return d
 
 
-def make_sim(run_dir, sim_dir, duration=None, rate=1000.0):
+def make_sim(run_dir, sim_dir, duration=None, rate=1000.0, plan_entry="file"):
     """A synthetic simulation of the plan: stitched.csv resampled at `rate` and perturbed (the
     format docs/visuals.md asks of sim.csv). With `duration`, the plan's motion is repeated (x_b
-    shifted) to that length."""
+    shifted) to that length. sim_summary.json's "plan" names the plan file, as `baleka simulate`
+    writes it (plan_entry "file"), or its directory ("directory")."""
     import numpy as np
     st = read_csv(os.path.join(run_dir, "stitched.csv"))
     names = [h for h in st if h not in ("t", "phase")]
@@ -94,7 +95,8 @@ def make_sim(run_dir, sim_dir, duration=None, rate=1000.0):
         data = np.column_stack([grid] + cols + grf)
         np.savetxt(f, data, delimiter=",", fmt="%.7g")
     with open(os.path.join(sim_dir, "sim_summary.json"), "w") as f:
-        json.dump({"plan": os.path.relpath(run_dir, sim_dir), "duration": float(end)}, f)
+        plan = run_dir if plan_entry == "directory" else os.path.join(run_dir, "stitched.csv")
+        json.dump({"plan": os.path.abspath(plan), "duration": float(end)}, f)
     return sim_dir
 
 
@@ -194,6 +196,11 @@ class Plots(unittest.TestCase):
         with open(os.path.join(sim, "plots", "plan_vs_sim.svg")) as f:
             self.assertIn("simulation", f.read())
         self.assertTrue(os.path.isfile(os.path.join(sim, "animation.html")))
+        # A summary whose "plan" is the run's directory is read the same way.
+        sim_d = make_sim(run, os.path.join(run, "sim_d"), plan_entry="directory")
+        rc, out, err = run_script(sim_d, "--only", "plan_vs_sim", "--no-animation")
+        self.assertEqual(rc, 0, err)
+        self.assertTrue(os.path.isfile(os.path.join(sim_d, "plots", "plan_vs_sim.svg")))
         # The same with --sim on the plan's directory.
         rc, out, err = run_script(run, "--sim", sim, "--out", os.path.join(self.tmp, "p2"))
         self.assertEqual(rc, 0, err)
