@@ -73,7 +73,7 @@ target_include_directories(parsers PRIVATE ${PROJECT_SOURCE_DIR}/examples/baleka
 if(TARGET collo::ipopt)
   collo_add_test(NAME baleka_tests SOURCES examples/baleka.test.cpp
     examples/baleka_locomotion.test.cpp examples/baleka_nlp.test.cpp
-    examples/baleka_input.test.cpp
+    examples/baleka_input.test.cpp examples/baleka_junctions.test.cpp
     LIBRARIES baleka_problem collo::ipopt)
   collo_add_test(NAME solvers SOURCES solvers/double_integrator.test.cpp solvers/coupling.test.cpp
     solvers/isolated.test.cpp solvers/process_pool.test.cpp solvers/numerical_faults.test.cpp
@@ -423,6 +423,19 @@ if(TARGET baleka)
   collo_add_cli_test(NAME baleka-gait-ipopt-accepted EXIT 0
     MATCH "options checked:.*--ipopt=tol=1"
     COMMAND ${bk} gait --ipopt tol=1 --ipopt mu_strategy=monotone --check-only)
+  # Bounded resources (examples/common/resource_limits.hpp, issue 32). Under ulimit -v, a gait
+  # spun in OpenBLAS's allocator retry loop at 100 % CPU with no message: now it ends at once.
+  collo_add_cli_test(NAME baleka-gait-ulimit-v EXIT 1 TIMEOUT 30
+    MATCH "address-space limit .* is 195 MiB.*OpenBLAS would retry its allocation forever.*expected a limit of at least"
+    COMMAND sh -c "ulimit -v 200000 && exec ${bk} gait --nodes 20")
+  collo_add_cli_test(NAME baleka-gait-memory-limit EXIT 1 TIMEOUT 30
+    MATCH "address-space limit .* is 150 MiB.*OpenBLAS"
+    COMMAND ${bk} gait --nodes 20 --memory-limit 150)
+  # Past --time-limit: exit 1 naming the limit, no directory and no staging left.
+  set(cli_timed_out ${CMAKE_CURRENT_BINARY_DIR}/pipeline-timed-out)
+  collo_add_cli_test(NAME baleka-pipeline-time-limit EXIT 1 TIMEOUT 60
+    MATCH "--time-limit 2 s passed: the run was stopped \\(SIGKILL\\) after 2[.][0-9] s. its outputs are complete or absent \\(its staging removed: .*pipeline-timed-out.partial\\)"
+    COMMAND sh -c "rm -rf ${cli_timed_out} ${cli_timed_out}.partial ${cli_timed_out}.lock; ${bk} pipeline --speed 1.5 --no-search --nodes 20 --accel-nodes 20 --decel-nodes 20 --cycles 1 --no-plots --no-simulate --no-animation --out ${cli_timed_out} --time-limit 2; rc=$?; if test -e ${cli_timed_out} || test -e ${cli_timed_out}.partial || test -e ${cli_timed_out}.lock; then echo 'left behind' >&2; exit 99; fi; exit $rc")
   set(sweep_float_budget "${CMAKE_CURRENT_BINARY_DIR}/sweep-float-budget.json")
   file(WRITE "${sweep_float_budget}" "{\"budgets\": {\"max_iter\": 2.7}}\n")
   collo_add_cli_test(NAME baleka-sweep-task-file-truncation EXIT 2 NO_FILE ${sweep_out}
@@ -436,6 +449,19 @@ if(TARGET cartpole)
     COMMAND $<TARGET_FILE:cartpole> --out /dev/null --check-only)
   collo_add_cli_test(NAME cartpole-octal-nodes EXIT 2 MATCH "--nodes: '010' has a leading zero"
     COMMAND $<TARGET_FILE:cartpole> --nodes 010)
+  collo_add_cli_test(NAME cartpole-time-limit EXIT 1 TIMEOUT 30
+    MATCH "--time-limit 1 s passed: the run was stopped"
+    COMMAND $<TARGET_FILE:cartpole> --nodes 5000 --time-limit 1)
+  # Limits that leave room change nothing: the solve and its CSV, exit 0.
+  set(cli_limited_csv ${CMAKE_CURRENT_BINARY_DIR}/cartpole-limited.csv)
+  collo_add_cli_test(NAME cartpole-limits-with-room EXIT 0 TIMEOUT 30
+    MATCH "Solve_Succeeded.*trajectory +.*cartpole-limited.csv"
+    COMMAND sh -c "rm -f ${cli_limited_csv} && ulimit -v 400000 && $<TARGET_FILE:cartpole> --time-limit 60 --memory-limit 300 --out ${cli_limited_csv} && test -s ${cli_limited_csv}")
+  if(TARGET cartpendulum)
+    collo_add_cli_test(NAME cartpendulum-time-limit EXIT 1 TIMEOUT 30
+      MATCH "--time-limit 1 s passed: the run was stopped"
+      COMMAND $<TARGET_FILE:cartpendulum> --links 3 --nodes 1000 --time-limit 1)
+  endif()
 endif()
 
 # --- plots and animation of a run (scripts/baleka_plots.py): Debian's Python with matplotlib,

@@ -920,6 +920,7 @@ int main(int argc, char** argv) {
   for (CLI::App* sub : app.get_subcommands([](CLI::App*) { return true; })) {
     add_rotor_option(sub, common.rotor_inertia);
     examples::add_check_only_flag(*sub, common.check_only);
+    examples::add_resource_options(*sub);  // --time-limit, --memory-limit
     // The sweep's tasks and the simulation do not take it (the simulation's motors always have
     // their friction unless --no-motor-friction).
     const std::string& name = sub->get_name();

@@ -21,6 +21,7 @@
 
 #include "file_checks.hpp"
 #include "parse_text.hpp"
+#include "resource_limits.hpp"
 #include "strict_number.hpp"
 
 #ifdef COLLO_HAS_IPOPT
@@ -166,6 +167,7 @@ inline void add_common_options(CLI::App& app, CommonOptions& o) {
   add_max_iter_option(app, o.max_iterations);
   add_print_level_option(app, o.print_level);
   add_check_only_flag(app, o.check_only);
+  add_resource_options(app);
 }
 
 /// The common options' checks that need more than one value or the file system, before any
@@ -309,6 +311,8 @@ int guarded_main(Body body) noexcept {
     return fail(kExitSolverFailed,
                 "out of memory (std::bad_alloc): the run needs more memory "
                 "than it could get (a memory limit, ulimit -v?)");
+  } catch (const ResourceError& e) {  // a memory or time limit: said as it is
+    return fail(kExitSolverFailed, e.what());
   } catch (const std::invalid_argument& e) {
     return fail(kExitBadInput, e.what());
   } catch (const std::out_of_range& e) {
@@ -322,8 +326,22 @@ int guarded_main(Body body) noexcept {
   }
 }
 
+/// The values given to the options that name a run's outputs (--out, --write-model), in `app`
+/// and its subcommands.
+inline std::vector<std::string> output_paths(const CLI::App& app) {
+  std::vector<std::string> paths;
+  for (const CLI::Option* option : app.get_options())
+    if ((option->check_name("--out") || option->check_name("--write-model")) &&
+        option->count() > 0 && !option->results().empty())
+      paths.push_back(option->results().front());
+  for (const CLI::App* sub : app.get_subcommands())
+    for (std::string& p : output_paths(*sub)) paths.push_back(std::move(p));
+  return paths;
+}
+
 /// Parses the command line and runs `body`, both inside guarded_main: --help exits 0, a bad
-/// command line 2 with CLI11's message.
+/// command line 2 with CLI11's message. Between the two, the resource limits given
+/// (--time-limit, --memory-limit: resource_limits.hpp).
 template <class Body>
 int parse_and_run(CLI::App& app, int argc, char** argv, Body body) noexcept {
   return guarded_main([&]() -> int {
@@ -332,6 +350,7 @@ int parse_and_run(CLI::App& app, int argc, char** argv, Body body) noexcept {
     } catch (const CLI::ParseError& e) {
       return app.exit(e) == 0 ? kExitSolved : kExitBadInput;
     }
+    apply_resource_limits(output_paths(app));
     return body();
   });
 }

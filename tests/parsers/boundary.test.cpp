@@ -70,6 +70,9 @@ TEST_CASE("guarded_main: every exception type is one line and exit 2 or 1", "[pa
                                    std::make_error_code(std::errc::io_error))),
        1, "'/tmp/x'"},
       {"bad_alloc", throws(std::bad_alloc()), 1, "out of memory (std::bad_alloc)"},
+      // A machine's limit (resource_limits.hpp): its own words, not "internal error".
+      {"ResourceError", throws(examples::ResourceError("the address-space limit is 195 MiB")), 1,
+       "error: the address-space limit is 195 MiB\n"},
       {"invalid_argument", throws(std::invalid_argument("stoi")), 2, "error: stoi"},
       {"out_of_range", throws(std::out_of_range("vector::at")), 2, "error: vector::at"},
       {"runtime_error", throws(std::runtime_error("boom")), 1, "internal error: boom"},
