@@ -4,7 +4,7 @@
 # Any crash, sanitizer report or escaped exception fails the script and prints the input.
 #   COLLO_JOBS          parallel build jobs (default 2)
 #   COLLO_FUZZ_DIR      build directory (default build-fuzz)
-#   COLLO_FUZZ_SECONDS  seconds per target (default 10)
+#   COLLO_FUZZ_SECONDS  seconds per target (default 5: 7 targets, the phase under 90 s with its build)
 #   COLLO_FUZZ_TARGETS  targets to run (default: all of fuzz/*.fuzz.cpp)
 # docs/reliability.md, "Fuzzed parsers".
 set -euo pipefail
@@ -12,7 +12,7 @@ cd "$(dirname "${BASH_SOURCE[0]}")/.."
 
 jobs="${COLLO_JOBS:-2}"
 build_dir="${COLLO_FUZZ_DIR:-build-fuzz}"
-seconds="${COLLO_FUZZ_SECONDS:-10}"
+seconds="${COLLO_FUZZ_SECONDS:-5}"
 # clang 14 (Debian 12's default clang) cannot compile std::source_location from libstdc++ 12
 # (it lacks __builtin_source_location, clang >= 15 has it): clang 16 is Debian 12's newest.
 cxx="${COLLO_FUZZ_CXX:-clang++-16}"
