@@ -75,6 +75,10 @@ excluded=(
   # Six real solves to read their stdout as JSON (80 s under ASan): what it adds is where text
   # goes; the solves run sanitized in baleka_tests.
   '^cli:json-stdout$'
+  # Runs under an address-space limit (ulimit -v, --memory-limit; docs/reliability.md, "Bounded
+  # resources"): AddressSanitizer maps terabytes of shadow memory at its start, and its
+  # documentation says it does not support ulimit -v, so these can only run unsanitized.
+  '^cli:(baleka-gait-ulimit-v|baleka-gait-memory-limit|cartpole-limits-with-room)$'
 )
 exclude="$(IFS='|'; echo "${excluded[*]}")"
 echo "+ ctest --test-dir ${build_dir} --output-on-failure -j2 --timeout 900 -E '${exclude}'"
