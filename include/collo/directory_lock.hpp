@@ -48,6 +48,10 @@ class PathLock {
     std::error_code ec;
     const std::filesystem::path parent = std::filesystem::absolute(lock_path_).parent_path();
     std::filesystem::create_directories(parent, ec);
+    COLLO_CHECK_AT(where, !ec && std::filesystem::is_directory(parent),
+                   option << " '" << path << "': cannot create output directory '"
+                          << parent.string() << "' for its lock file ("
+                          << (ec ? ec.message() : "not a directory") << ")");
     // A holder removes the file as it finishes: a lock taken on a file that was removed (or
     // replaced) meanwhile is on the wrong file, so it is taken again on the one at the path.
     for (int attempt = 0; attempt < 100; ++attempt) {
