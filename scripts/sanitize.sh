@@ -78,7 +78,7 @@ excluded=(
   # Runs under an address-space limit (ulimit -v, --memory-limit; docs/reliability.md, "Bounded
   # resources"): AddressSanitizer maps terabytes of shadow memory at its start, and its
   # documentation says it does not support ulimit -v, so these can only run unsanitized.
-  '^cli:(baleka-gait-ulimit-v|baleka-gait-memory-limit|cartpole-limits-with-room)$'
+  '^cli:(baleka-gait-ulimit-v|baleka-gait-memory-limit|cartpole-limits-with-room|cartpole-memory-limit-.*)$'
 )
 exclude="$(IFS='|'; echo "${excluded[*]}")"
 echo "+ ctest --test-dir ${build_dir} --output-on-failure -j2 --timeout 900 -E '${exclude}'"

@@ -314,6 +314,10 @@ if(TARGET baleka)
     MATCH "--decel-duration is -1 s \\(expected TT > 0" COMMAND ${bk} decelerate --decel-duration -1)
   collo_add_cli_test(NAME baleka-decelerate-huge-nodes EXIT 2 MATCH "--decel-nodes is 100000"
     COMMAND ${bk} decelerate --decel-nodes 100000)
+  collo_add_cli_test(NAME baleka-decel-relaxation-above-one EXIT 2
+    MATCH "--decel-relaxation is 2 \\(expected 0 .. 1" COMMAND ${bk} decelerate --decel-relaxation 2)
+  collo_add_cli_test(NAME baleka-match-floor-negative EXIT 2
+    MATCH "--match-floor is -0.1 \\(expected 0 .. 1" COMMAND ${bk} pipeline --match-floor -0.1)
   collo_add_cli_test(NAME baleka-feasibility-iter-zero EXIT 2 MATCH "--feasibility-iter"
     COMMAND ${bk} stitch --feasibility-iter 0)
   collo_add_cli_test(NAME baleka-topspeed-start-too-high EXIT 2
@@ -452,6 +456,13 @@ if(TARGET cartpole)
   collo_add_cli_test(NAME cartpole-time-limit EXIT 1 TIMEOUT 30
     MATCH "--time-limit 1 s passed: the run was stopped"
     COMMAND $<TARGET_FILE:cartpole> --nodes 5000 --time-limit 1)
+  # A limit that passes the start's check and runs out in the solve: said, exit 1, no hang.
+  collo_add_cli_test(NAME cartpole-memory-limit-in-solve EXIT 1 TIMEOUT 60
+    MATCH "the solver ended with Insufficient_Memory.*note: this run had an address-space limit of 260 MiB"
+    COMMAND $<TARGET_FILE:cartpole> --nodes 10000 --memory-limit 260)
+  collo_add_cli_test(NAME cartpole-memory-limit-bad-alloc EXIT 1 TIMEOUT 60
+    MATCH "out of memory \\(std::bad_alloc\\)"
+    COMMAND $<TARGET_FILE:cartpole> --nodes 10000 --memory-limit 230)
   # Limits that leave room change nothing: the solve and its CSV, exit 0.
   set(cli_limited_csv ${CMAKE_CURRENT_BINARY_DIR}/cartpole-limited.csv)
   collo_add_cli_test(NAME cartpole-limits-with-room EXIT 0 TIMEOUT 30

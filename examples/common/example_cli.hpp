@@ -351,7 +351,9 @@ int parse_and_run(CLI::App& app, int argc, char** argv, Body body) noexcept {
       return app.exit(e) == 0 ? kExitSolved : kExitBadInput;
     }
     apply_resource_limits(output_paths(app));
-    return body();
+    const int code = body();
+    if (code == kExitSolverFailed) note_memory_limit();
+    return code;
   });
 }
 

@@ -237,6 +237,21 @@ inline void supervise(double seconds) {
 
 }  // namespace detail
 
+/// After a run that ended as a solver's failure (exit 1): under an address-space limit, says on
+/// stderr that the failure may be memory. A solve short of memory does not always say so: a Baleka
+/// gait at N = 100 under 230 MiB ended as Restoration_Failed (a factorisation MUMPS could not
+/// make), where the cart-pole says Insufficient_Memory or std::bad_alloc.
+inline void note_memory_limit() {
+#if defined(__unix__)
+  rlimit as{};
+  if (::getrlimit(RLIMIT_AS, &as) != 0 || as.rlim_cur == RLIM_INFINITY) return;
+  std::fprintf(stderr,
+               "note: this run had an address-space limit of %.0f MiB (--memory-limit or ulimit "
+               "-v): a solve that failed under it may have been short of memory\n",
+               static_cast<double>(as.rlim_cur) / (1 << 20));
+#endif
+}
+
 /// Applies the limits given (call after the command line is parsed, before any work): the
 /// address space first, then OpenBLAS's buffer under any such limit, then the supervising
 /// parent for --time-limit. `outputs` are the paths the run writes (their staging is removed
