@@ -27,6 +27,8 @@ TEST_CASE("collo.hpp alone provides every Eigen-only public header", "[umbrella]
   CHECK_THROWS_AS(collo::AtomicDirectory("", false), collo::Error);
   CHECK_THROWS_AS(collo::write_atomically("/nonexistent-collo-dir/f", [](std::ostream&) {}),
                   collo::Error);
+  // directory_lock.hpp
+  CHECK_THROWS_AS(collo::PathLock(""), collo::Error);
   // contact/complementarity.hpp
   const collo::contact::Options contact_options;
   CHECK(contact_options.friction > 0);
