@@ -390,6 +390,8 @@ struct LocomotionCommand {
          run_duration = 0;
   int run_cycles = 0;
   int feasibility_iter = baleka::TransitionOptions{}.feasibility_max_iterations;
+  double match_floor = baleka::TransitionOptions{}.floor;
+  bool free_deflections = false;
   bool no_search = false, no_simulate = false;
   std::string replay_controller = "pd";
   CLI::App* sub = nullptr;
@@ -436,6 +438,22 @@ void add_locomotion(CLI::App& app, LocomotionCommand& l, Common& c) {
   sub->add_option("--decel-foot-spread", pipe.deceleration.final_foot_spread,
                   "the feet at least this far apart at the deceleration's end [m] (7.1's stop "
                   "with the legs apart; 0: no bound, 5.3.3)")
+      ->capture_default_str();
+  sub->add_option("--accel-relaxation", pipe.acceleration.relaxation,
+                  "relative slack of the acceleration's final state against the gait's start "
+                  "(5.3.2: 0.1; 0: within --match-floor)")
+      ->capture_default_str();
+  sub->add_option("--decel-relaxation", pipe.deceleration.relaxation,
+                  "relative slack of the deceleration's initial state against the gait's end "
+                  "(5.3.3: 0.1; 0: within --match-floor); the stitched plan jumps by up to this "
+                  "share at the junction")
+      ->capture_default_str();
+  sub->add_flag("--decel-free-deflections", l.free_deflections,
+                "leave the soles' deflections and their rates free at the deceleration's start "
+                "(eq. 32; the plan may then start with an impulse the robot cannot give)");
+  sub->add_option("--match-floor", l.match_floor,
+                  "absolute slack of both junctions' state match for states near zero [m, rad, "
+                  "m/s, rad/s]")
       ->capture_default_str();
   CLI::Option* distance =
       sub->add_option("--distance", l.run_distance,
@@ -506,6 +524,8 @@ int run_locomotion(LocomotionCommand& l, const Common& c) {
   pipe.parameters = c.parameters();
   pipe.acceleration.feasibility_max_iterations = l.feasibility_iter;
   pipe.deceleration.feasibility_max_iterations = l.feasibility_iter;
+  pipe.acceleration.floor = pipe.deceleration.floor = l.match_floor;
+  pipe.deceleration.match_deflections = !l.free_deflections;
   if (l.name != "pipeline") {
     pipe.search = false;
     pipe.seeds = 0;

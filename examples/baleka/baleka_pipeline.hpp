@@ -473,8 +473,10 @@ inline PipelineResult run_pipeline(const PipelineOptions& options, std::ostream&
   if (o.stitch && o.acceleration_phase && o.deceleration_phase) {
     // 4. Stitch and export.
     const int cycles = cycles_for(o.run_length, acc.final, g, dec.final);
-    const collo::Trajectory stitched = stitch_locomotion(
-        acc.final, g, cycles, dec.final, o.acceleration.relaxation, o.acceleration.floor);
+    const collo::Trajectory stitched =
+        stitch_locomotion(acc.final, g, cycles, dec.final,
+                          std::max(o.acceleration.relaxation, o.deceleration.relaxation),
+                          std::max(o.acceleration.floor, o.deceleration.floor));
     const collo::Trajectory commands = controller_commands(stitched, o.rate_hz);
     say("stitched: acceleration + " + std::to_string(cycles) + " cycles + deceleration (" +
         o.run_length.describe() + " asked), " + std::to_string(stitched.final_time()) + " s, x_b " +

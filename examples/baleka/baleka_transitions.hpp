@@ -15,25 +15,39 @@
 
 namespace baleka {
 
-/// The states a stitch (eq. 32) leaves out of its match: x_b, the deflections and their rates.
-inline std::vector<int> unmatched_states() {
+/// The states a stitch (eq. 32) leaves out of its match: x_b, the deflections and their rates;
+/// x_b alone when `deflections` are matched.
+inline std::vector<int> unmatched_states(bool deflections = false) {
   constexpr int nq = Model::nq;
+  if (deflections) return {XB};
   return {XB, kLegA.deflection, kLegB.deflection, nq + kLegA.deflection, nq + kLegB.deflection};
 }
 
 /// Final (or initial) state bounds that hold `target` within a relative `relaxation` (10 % in
-/// 5.3.2), with at least `floor` of slack, except the unmatched states (left to the problem).
+/// 5.3.2), with at least `floor` of slack, except the unmatched states: x_b and the rates free,
+/// the deflections within the soles' +-`max_deflection` (these bounds replace the problem's own
+/// at that point, so an unmatched deflection must keep its physical range).
 inline std::pair<Eigen::VectorXd, Eigen::VectorXd> relaxed_match(const Eigen::VectorXd& target,
-                                                                 double relaxation, double floor) {
+                                                                 double relaxation, double floor,
+                                                                 bool match_deflections,
+                                                                 double max_deflection) {
   const double inf = std::numeric_limits<double>::infinity();
   Eigen::VectorXd lo = Eigen::VectorXd::Constant(target.size(), -inf);
   Eigen::VectorXd hi = Eigen::VectorXd::Constant(target.size(), inf);
-  const std::vector<int> skip = unmatched_states();
+  for (const LegIndex& leg : {kLegA, kLegB}) {
+    lo[leg.deflection] = -max_deflection;
+    hi[leg.deflection] = max_deflection;
+  }
+  const std::vector<int> skip = unmatched_states(match_deflections);
   for (int i = 0; i < target.size(); ++i) {
     if (std::find(skip.begin(), skip.end(), i) != skip.end()) continue;
     const double slack = std::max(floor, relaxation * std::abs(target[i]));
     lo[i] = target[i] - slack;
     hi[i] = target[i] + slack;
+  }
+  for (const LegIndex& leg : {kLegA, kLegB}) {
+    lo[leg.deflection] = std::max(lo[leg.deflection], -max_deflection);
+    hi[leg.deflection] = std::min(hi[leg.deflection], max_deflection);
   }
   return {lo, hi};
 }
@@ -42,8 +56,15 @@ struct TransitionOptions {
   /// N, TT and the touchdown limits; Radau-2 by default. Both feet's contact orders and the cost
   /// are the transition's (accelerate, decelerate).
   ProblemOptions problem{.nodes = 50, .duration = 0.6};
-  double relaxation = 0.1;  ///< relative state match (5.3.2: 10 %)
-  double floor = 0.02;      ///< absolute slack for states near zero
+  /// Relative slack of the state match at the junction with the gait. 5.3.2 allows 10 %; the
+  /// stitched plan then jumps by up to that share where the transition meets the gait, which
+  /// the robot cannot follow (docs/baleka.md, "The junctions"). 0: matched to within `floor`.
+  double relaxation = 0;
+  double floor = 0.005;  ///< absolute slack of the match [m, rad, m/s, rad/s]
+  /// Deceleration only: match the soles' deflections and their rates too. Eq. 32 leaves them
+  /// free, and then the 4.0 m/s deceleration started with a sole deflecting at 819 m/s, a kick
+  /// from nowhere that the plan rode and the robot could not.
+  bool match_deflections = true;
   double knee_max_deg = 160;
   /// Acceleration only: single-leg stances (A, B, A, ...; the last is B's) between the push-off
   /// and the end, for gaits too fast to reach in one push. 0: push, flight, land.
@@ -104,9 +125,13 @@ inline void TransitionOptions::check(const std::string& which) const {
               "--decel-foot-spread is " << final_foot_spread << " m (expected 0 .. "
                                         << kMaxFootSpread
                                         << " m, the legs' reach, and only for a deceleration)");
-  COLLO_CHECK(
-      std::isfinite(relaxation) && relaxation >= 0 && std::isfinite(floor) && floor >= 0,
-      which << " relaxation " << relaxation << ", floor " << floor << " (expected finite, >= 0)");
+  COLLO_CHECK(std::isfinite(relaxation) && relaxation >= 0 && relaxation <= 1,
+              "--" << which << "-relaxation is " << relaxation
+                   << " (expected 0 .. 1: the share of each state the junction may differ by)");
+  COLLO_CHECK(std::isfinite(floor) && floor >= 0 && floor <= 1,
+              "--match-floor is " << floor
+                                  << " (expected 0 .. 1: the junction's absolute slack for states "
+                                     "near zero)");
   const double knee_min_deg = parameters.knee_min * 180 / std::numbers::pi;
   COLLO_CHECK(std::isfinite(knee_max_deg) && knee_max_deg > knee_min_deg && knee_max_deg <= 180,
               which << " knee maximum is " << knee_max_deg << " deg (expected above "
@@ -318,8 +343,8 @@ inline std::array<collo::contact::Schedule, 2> acceleration_order(int nodes, int
   return acceleration_order(nodes, strides, GaitEntry{a_starts_in_contact, b_starts_in_contact});
 }
 
-/// Acceleration (5.3.2): from standby to the gait's initial state (10 % relaxation, x_b and
-/// deflections free), Radau-2, with acceleration_order()'s contact order.
+/// Acceleration (5.3.2): from standby to the gait's initial state (within `relaxation` and
+/// `floor`, x_b and deflections free), Radau-2, with acceleration_order()'s contact order.
 inline StagedResult accelerate(const Eigen::VectorXd& gait_start, const GaitEntry& entry,
                                const TransitionOptions& t, const collo::IpoptOptions& ipopt) {
   t.check("accel");
@@ -330,7 +355,8 @@ inline StagedResult accelerate(const Eigen::VectorXd& gait_start, const GaitEntr
   po.schedule_a = order[0];
   po.schedule_b = order[1];
   const Eigen::VectorXd x0 = standby_state(model);
-  const auto [lo, hi] = relaxed_match(gait_start, t.relaxation, t.floor);
+  const auto [lo, hi] =
+      relaxed_match(gait_start, t.relaxation, t.floor, false, t.parameters.max_deflection);
   Eigen::VectorXd end = gait_start;
   end[XB] = std::max(0.05, gait_start[Model::nq + XB] * t.problem.duration * 0.5);
   const collo::contact::Schedule* schedules[2] = {&*po.schedule_a, &*po.schedule_b};
@@ -354,10 +380,11 @@ inline StagedResult accelerate(const Eigen::VectorXd& gait_start, bool a_starts_
   return accelerate(gait_start, GaitEntry{a_starts_in_contact, b_starts_in_contact}, t, ipopt);
 }
 
-/// Deceleration (5.3.3): from the gait's final state (10 % relaxation, x_b and deflections
-/// free; x_b starts at 0) to rest, every velocity zero over the last 20 % of the nodes except
-/// the body's forward speed, which may not be negative. Contact order: a foot on the ground at
-/// the gait's end stays down, one in flight lands at 30 % of the nodes.
+/// Deceleration (5.3.3): from the gait's final state (within `relaxation` and `floor`, x_b
+/// free and starting at 0, the deflections matched unless `match_deflections` is off) to rest,
+/// every velocity zero over the last 20 % of the nodes except the body's forward speed, which may
+/// not be negative. Contact order: a foot on the ground at the gait's end stays down, one in flight
+/// lands at 30 % of the nodes.
 inline StagedResult decelerate(const Eigen::VectorXd& gait_end, bool a_ends_in_contact,
                                bool b_ends_in_contact, const TransitionOptions& t,
                                const collo::IpoptOptions& ipopt) {
@@ -372,7 +399,8 @@ inline StagedResult decelerate(const Eigen::VectorXd& gait_end, bool a_ends_in_c
   }
   Eigen::VectorXd start = gait_end;
   start[XB] = 0.0;
-  auto [lo, hi] = relaxed_match(start, t.relaxation, t.floor);
+  auto [lo, hi] =
+      relaxed_match(start, t.relaxation, t.floor, t.match_deflections, t.parameters.max_deflection);
   lo[XB] = hi[XB] = 0.0;
   const Eigen::VectorXd rest = standby_state(model);
   Eigen::VectorXd end = rest;

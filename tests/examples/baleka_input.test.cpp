@@ -120,7 +120,12 @@ TEST_CASE("Baleka transition options: refused before the transition is built",
       transition_with([](auto& t) { t.feasibility_max_iterations = 0; }).check("decel"),
       collo::Error, MessageContains("--feasibility-iter is 0"));
   CHECK_THROWS_MATCHES(transition_with([](auto& t) { t.relaxation = kNaN; }).check("accel"),
-                       collo::Error, MessageContains("accel relaxation nan"));
+                       collo::Error, MessageContains("--accel-relaxation is nan (expected 0 .. 1"));
+  CHECK_THROWS_MATCHES(transition_with([](auto& t) { t.relaxation = 1.5; }).check("decel"),
+                       collo::Error, MessageContains("--decel-relaxation is 1.5 (expected 0 .. 1"));
+  CHECK_THROWS_MATCHES(transition_with([](auto& t) { t.floor = -0.01; }).check("decel"),
+                       collo::Error, MessageContains("--match-floor is -0.01 (expected 0 .. 1"));
+  CHECK_NOTHROW(transition_with([](auto& t) { t.relaxation = t.floor = 0; }).check("decel"));
   CHECK_THROWS_MATCHES(transition_with([](auto& t) { t.knee_max_deg = 190; }).check("accel"),
                        collo::Error, MessageContains("accel knee maximum is 190 deg"));
   // accelerate() and decelerate() check first.

@@ -181,8 +181,14 @@ TEST_CASE("Baleka 4.0 m/s: acceleration with two strides and deceleration solve 
   // From rest to within 10 % of the gait's speed.
   const int end = static_cast<int>(acc.final.t.size()) - 1;
   CHECK(acc.final.x(end, nq + baleka::XB) >= 0.9 * g.x(0, nq + baleka::XB) - 0.02 - 1e-6);
+  // 5.3.3's junction (10 %, the soles free): this reduced gait ends in a flight that a matched
+  // stop cannot continue for 30 % of its nodes (Infeasible_Problem_Detected at 0.5 and 1.0 s);
+  // the pipeline's N = 50 stops from the searched 4.0 m/s gait do (docs/baleka.md).
   baleka::TransitionOptions d;
   d.problem.nodes = 25;
+  d.relaxation = 0.1;
+  d.floor = 0.02;
+  d.match_deflections = false;
   const baleka::StagedResult dec = baleka::decelerate(
       baleka::swap_legs(g.x.bottomRows(1).transpose()), (*o.problem.schedule_b)[N],
       (*o.problem.schedule_a)[N], d, baleka::ipopt_options());
