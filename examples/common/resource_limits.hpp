@@ -88,7 +88,7 @@ inline void add_resource_options(CLI::App& app) {
   app.add_option("--memory-limit", l.memory_limit_mb,
                  "limit the run's address space to this many MiB (RLIMIT_AS; exit 1 with a "
                  "message when it is not enough)")
-      ->check(number_range(16, 1e8));
+      ->check(number_range(16, 999999));  // up to about 1 TiB
 }
 
 namespace detail {
