@@ -58,7 +58,10 @@ inline collo::Trajectory stitch_locomotion(const collo::Solution& acceleration,
       shift, phases.back().final_state());
   phases.push_back(std::move(last));
   collo::StitchOptions options;
-  options.tolerance = floor;
+  // Ipopt relaxes every bound by bound_relax_factor (1e-8) while it solves, so a transition
+  // whose state sits on the match's bound may pass it by that much (5e-3 + 2e-8 at 4.0 m/s).
+  constexpr double kSolverSlack = 1e-6;
+  options.tolerance = floor + kSolverSlack;
   options.relative_tolerance = relaxation;
   options.skip_states = unmatched_states();
   return collo::stitch(phases, options);

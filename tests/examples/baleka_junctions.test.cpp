@@ -78,6 +78,16 @@ TEST_CASE("Baleka junctions: the transitions meet the 1.5 m/s gait without a jum
   CHECK(stitched.final_time() ==
         Approx(acc.final.final_time() + 2 * g.final_time() + dec.final.final_time()));
 
+  // A state on the match's bound passes it by Ipopt's bound relaxation (1e-8): accepted; by
+  // more than the solver's slack: refused, with the junction named.
+  collo::Solution on_bound = acc.final;
+  const int last = static_cast<int>(on_bound.t.size()) - 1;
+  on_bound.x(last, kNq + baleka::XB) = g.x(0, kNq + baleka::XB) + t.floor + 2e-8;
+  CHECK_NOTHROW(baleka::stitch_locomotion(on_bound, g, 1, dec.final, t.relaxation, t.floor));
+  on_bound.x(last, kNq + baleka::XB) = g.x(0, kNq + baleka::XB) + t.floor + 1e-4;
+  CHECK_THROWS_WITH(baleka::stitch_locomotion(on_bound, g, 1, dec.final, t.relaxation, t.floor),
+                    Catch::Contains("junction 1 ('acceleration' -> 'gait 1a')"));
+
   // 5.3.2's 10 % is still there on request, and then the junctions may jump (by up to 10 % of
   // the body's height, 3.5 cm at 0.35 m): the check refuses such a plan at 5 mm.
   baleka::TransitionOptions loose = d;
