@@ -424,6 +424,14 @@ void add_locomotion(CLI::App& app, LocomotionCommand& l, Common& c) {
                         return std::to_string(r.acceleration_strides) +
                                (r.acceleration_strides == 0 ? " (one push)" : "");
                       }));
+  sub->add_option("--accel-grf-rate", pipe.acceleration.problem.touchdown.max_grf_rate,
+                  "largest rate of change of GRF_y in the acceleration [N/s]; default " +
+                      by_class([](const baleka::ClassRules& r) {
+                        return std::isfinite(r.acceleration_grf_rate)
+                                   ? examples::number_text(r.acceleration_grf_rate) + " N/s"
+                                   : std::string("no limit");
+                      }))
+      ->check(examples::positive());
   sub->add_option("--feasibility-iter", l.feasibility_iter,
                   "iteration limit of each transition's first stage (a feasible point; J_T then "
                   "starts from where it stopped)")
@@ -545,6 +553,8 @@ int run_locomotion(LocomotionCommand& l, const Common& c) {
   if (l.sub->count("--accel-duration") == 0)
     pipe.acceleration.problem.duration = setup.problem.duration;
   if (l.sub->count("--accel-strides") == 0) pipe.acceleration.strides = setup.strides;
+  if (l.sub->count("--accel-grf-rate") == 0)
+    pipe.acceleration.problem.touchdown.max_grf_rate = setup.problem.touchdown.max_grf_rate;
   if (l.sub->count("--decel-duration") == 0)
     pipe.deceleration.problem.duration = baleka::deceleration_setup(pipe.speed).problem.duration;
   // The replay in MuJoCo and the pictures go into the output directory before it is moved into

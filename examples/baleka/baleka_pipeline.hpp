@@ -124,7 +124,9 @@ struct PipelineOptions {
   std::string out_dir;        ///< empty: write nothing
   bool overwrite = false;     ///< replace an existing output directory
   Parameters parameters;      ///< the robot, for every solve (knee limits per stage)
-  TouchdownLimits touchdown;  ///< for the gaits and transitions (off by default)
+  /// For the gaits and transitions (off by default); a transition keeps its own limits where
+  /// they are tighter (the 4.0 m/s acceleration's GRF rate, acceleration_setup()).
+  TouchdownLimits touchdown;
 
   /// Every option checked before any work (run_pipeline() calls it first), with the `baleka
   /// pipeline` option's name in the message (docs/input-checks.md).
@@ -180,7 +182,7 @@ inline void PipelineOptions::check() const {
   // The transitions as run_pipeline() runs them: with the pipeline's robot and touchdown limits.
   for (auto [t, which] : {std::pair{acceleration, "accel"}, std::pair{deceleration, "decel"}}) {
     t.parameters = parameters;
-    t.problem.touchdown = touchdown;
+    t.problem.touchdown = t.problem.touchdown.tightened(touchdown);
     t.check(which);
   }
   Selection::parse(selection);
@@ -213,7 +215,7 @@ inline PipelineResult run_pipeline(const PipelineOptions& options, std::ostream&
   PipelineOptions o = options;
   for (TransitionOptions* t : {&o.acceleration, &o.deceleration}) {
     t->parameters = o.parameters;
-    t->problem.touchdown = o.touchdown;
+    t->problem.touchdown = t->problem.touchdown.tightened(o.touchdown);
   }
   const collo::IsolationOptions isolation{.parallel = o.parallel,
                                           .wall_seconds = o.restart_timeout};

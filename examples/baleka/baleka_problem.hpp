@@ -36,6 +36,11 @@ struct TouchdownLimits {
   double max_grf_rate = std::numeric_limits<double>::infinity();
 
   bool any() const { return std::isfinite(max_foot_speed) || std::isfinite(max_grf_rate); }
+  /// Each limit the tighter of this one's and `other`'s.
+  TouchdownLimits tightened(const TouchdownLimits& other) const {
+    return {std::min(max_foot_speed, other.max_foot_speed),
+            std::min(max_grf_rate, other.max_grf_rate)};
+  }
   void check() const {
     COLLO_CHECK(max_foot_speed > 0 && max_grf_rate > 0,
                 "touchdown limits: foot speed " << max_foot_speed << " m/s, GRF rate "

@@ -10,6 +10,7 @@
 #include <array>
 #include <cmath>
 #include <collo/contact/complementarity.hpp>
+#include <limits>
 #include <string>
 #include <vector>
 
@@ -77,14 +78,23 @@ struct ClassRules {
   /// asks for 8 m/s^2, and replayed in MuJoCo a knee reaches its limit 0.2 s into it, where
   /// with 1.0 s the robot stops upright (docs/simulation.md, "4.0 m/s").
   double deceleration_duration;
+  /// The acceleration's largest GRF_y rate [N/s] (TouchdownLimits::max_grf_rate; infinite: no
+  /// limit). Unlimited, the 4.0 m/s acceleration landed its first stride with 880 N and 489 N
+  /// forward at one collocation point, 0.45 m/s gained in 8 ms that MuJoCo's feet do not give,
+  /// and the replay fell 0.47 m/s behind there; 2e4 N/s (880 N over 44 ms) keeps the landing
+  /// where the robot can follow it (docs/simulation.md, "The 4.0 m/s acceleration").
+  double acceleration_grf_rate;
 };
 
 inline const ClassRules& rules_of(SpeedClass c) {
+  constexpr double unlimited = std::numeric_limits<double>::infinity();
   static const ClassRules walk{
-      0.7, 0.25, {{0.4, 150}, {0.6, 160}, {0.7, 145}, {1.0, 145}, {1.4, 150}}, 0.6, 0, 0.5};
+      0.7, 0.25,     {{0.4, 150}, {0.6, 160}, {0.7, 145}, {1.0, 145}, {1.4, 150}}, 0.6, 0,
+      0.5, unlimited};
   static const ClassRules run{
-      0.7, 0.27, {{0.3, 145}, {0.6, 150}, {1.0, 160}, {1.2, 150}, {1.5, 160}}, 0.6, 0, 0.5};
-  static const ClassRules fast_run{0.4, 0.25, {{0.4, 160}, {0.6, 160}}, 1.0, 2, 1.0};
+      0.7, 0.27,     {{0.3, 145}, {0.6, 150}, {1.0, 160}, {1.2, 150}, {1.5, 160}}, 0.6, 0,
+      0.5, unlimited};
+  static const ClassRules fast_run{0.4, 0.25, {{0.4, 160}, {0.6, 160}}, 1.0, 2, 1.0, 2e4};
   return c == SpeedClass::walk ? walk : c == SpeedClass::run ? run : fast_run;
 }
 

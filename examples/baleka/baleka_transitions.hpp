@@ -253,12 +253,14 @@ StagedResult solve_transition(MakeProblem make, const collo::Solution& guess,
 }
 }  // namespace detail
 
-/// The acceleration's TT and strides by speed class (rules_of(), baleka_speed_class.hpp).
+/// The acceleration's TT, strides and GRF rate limit by speed class (rules_of(),
+/// baleka_speed_class.hpp).
 inline TransitionOptions acceleration_setup(double speed) {
   const ClassRules& rules = rules_of(speed_class(speed));
   TransitionOptions t;
   t.problem.duration = rules.acceleration_duration;
   t.strides = rules.acceleration_strides;
+  t.problem.touchdown.max_grf_rate = rules.acceleration_grf_rate;
   return t;
 }
 

@@ -298,6 +298,14 @@ TEST_CASE("Baleka speed classes: algorithms 1-3's thresholds drive every class d
   CHECK(baleka::table4_setups(below).size() == 5);
   CHECK(baleka::table4_setups(at).size() == 2);
   CHECK(baleka::acceleration_setup(below).strides == 0);
+  CHECK(std::isinf(baleka::acceleration_setup(below).problem.touchdown.max_grf_rate));
+  CHECK(baleka::acceleration_setup(at).problem.touchdown.max_grf_rate == 2e4);
+  // The pipeline's own limits tighten a transition's, never loosen them.
+  const baleka::TouchdownLimits fast = baleka::acceleration_setup(at).problem.touchdown;
+  CHECK(fast.tightened({.max_grf_rate = 5e4}).max_grf_rate == 2e4);
+  CHECK(fast.tightened({.max_grf_rate = 1e4}).max_grf_rate == 1e4);
+  CHECK(fast.tightened({.max_foot_speed = 1.5}).max_foot_speed == 1.5);
+  CHECK(fast.tightened({}).max_grf_rate == 2e4);
   CHECK(baleka::acceleration_setup(at).strides == 2);
   CHECK(baleka::deceleration_setup(below).problem.duration == 0.5);
   CHECK(baleka::deceleration_setup(at).problem.duration == 1.0);
