@@ -1000,6 +1000,11 @@ int main(int argc, char** argv) {
         simulate.check();
         return checked(common);
       }
+      // The output directory is this run's until it ends (its files and the pictures): a
+      // second simulate on the same --out is refused at once, as a pipeline's is.
+      simulate.check();
+      std::optional<collo::PathLock> lock;
+      if (!simulate.commands.empty()) lock.emplace(simulate.out, "--out");
       baleka::sim::run_simulate(simulate, parameters, std::cout);
       if (!simulate.out.empty())
         baleka::write_visuals(simulate.out, parameters, common.visuals, std::cout);

@@ -286,6 +286,28 @@ def test_lock(work):
         if os.path.exists(left):
             fail(f"the first run left {left}")
     print("the first run completed whole; no lock or staging left")
+    # `simulate --out DIR` holds DIR the same way (30 s of hold after the commands keep it busy).
+    sim = os.path.join(work, "sim")
+    sim_args = ["simulate", "--commands", os.path.join(out, "commands.csv"), "--hold", "30",
+                "--no-plots", "--no-animation", "--out", sim]
+    first_sim = subprocess.Popen([BALEKA] + sim_args, stdout=subprocess.PIPE,
+                                 stderr=subprocess.STDOUT, text=True)
+    wait_for(sim + ".lock", first_sim, "the first simulate")
+    p = subprocess.run([BALEKA] + sim_args, stdout=subprocess.PIPE, stderr=subprocess.PIPE,
+                       text=True, timeout=60)
+    expected = f"--out '{sim}' is in use: another run (pid {first_sim.pid}) holds '{sim}.lock'"
+    if p.returncode != 2 or expected not in p.stderr:
+        fail(f"the second simulate exited {p.returncode} (expected 2 with \"{expected}\"):"
+             f"\n{p.stderr[-2000:]}")
+    text, _ = first_sim.communicate(timeout=600)
+    if first_sim.returncode != 0:
+        fail(f"the first simulate exited {first_sim.returncode}:\n{text[-3000:]}")
+    for name in ("sim.csv", "sim_summary.json"):
+        if not os.path.isfile(os.path.join(sim, name)):
+            fail(f"the first simulate did not write {name}")
+    if os.path.exists(sim + ".lock"):
+        fail(f"the first simulate left {sim}.lock")
+    print("a second simulate on the same --out was refused; the first completed")
     # A killed run's lock file does not block the next run (the kernel dropped the lock).
     again = os.path.join(work, "again")
     killed = subprocess.Popen([BALEKA] + args + ["--out", again], stdout=subprocess.DEVNULL,
