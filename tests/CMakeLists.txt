@@ -316,6 +316,9 @@ if(TARGET baleka)
     COMMAND ${bk} decelerate --decel-nodes 100000)
   collo_add_cli_test(NAME baleka-decel-relaxation-above-one EXIT 2
     MATCH "--decel-relaxation is 2 \\(expected 0 .. 1" COMMAND ${bk} decelerate --decel-relaxation 2)
+  collo_add_cli_test(NAME baleka-accel-torque-headroom-at-limit EXIT 2
+    MATCH "--accel-torque-headroom is 30 N m \\(expected 0 .. 30 N m"
+    COMMAND ${bk} accelerate --accel-torque-headroom 30)
   collo_add_cli_test(NAME baleka-match-floor-negative EXIT 2
     MATCH "--match-floor is -0.1 \\(expected 0 .. 1" COMMAND ${bk} pipeline --match-floor -0.1)
   collo_add_cli_test(NAME baleka-feasibility-iter-zero EXIT 2 MATCH "--feasibility-iter"

@@ -424,12 +424,25 @@ void add_locomotion(CLI::App& app, LocomotionCommand& l, Common& c) {
                         return std::to_string(r.acceleration_strides) +
                                (r.acceleration_strides == 0 ? " (one push)" : "");
                       }));
+  const auto rate_text = [](double rate) {
+    return std::isfinite(rate) ? examples::number_text(rate) + " N/s" : std::string("no limit");
+  };
   sub->add_option("--accel-grf-rate", pipe.acceleration.problem.touchdown.max_grf_rate,
                   "largest rate of change of GRF_y in the acceleration [N/s]; default " +
+                      by_class([&](const baleka::ClassRules& r) {
+                        return rate_text(r.acceleration_grf_rate);
+                      }))
+      ->check(examples::positive());
+  sub->add_option("--accel-torque-headroom", pipe.acceleration.torque_headroom,
+                  "the acceleration's |T| within 30 N m less this [N m] (room for the PD); "
+                  "default " +
                       by_class([](const baleka::ClassRules& r) {
-                        return std::isfinite(r.acceleration_grf_rate)
-                                   ? examples::number_text(r.acceleration_grf_rate) + " N/s"
-                                   : std::string("no limit");
+                        return examples::number_text(r.acceleration_torque_headroom) + " N m";
+                      }));
+  sub->add_option("--decel-grf-rate", pipe.deceleration.problem.touchdown.max_grf_rate,
+                  "largest rate of change of GRF_y in the deceleration [N/s]; default " +
+                      by_class([&](const baleka::ClassRules& r) {
+                        return rate_text(r.deceleration_grf_rate);
                       }))
       ->check(examples::positive());
   sub->add_option("--feasibility-iter", l.feasibility_iter,
@@ -555,8 +568,13 @@ int run_locomotion(LocomotionCommand& l, const Common& c) {
   if (l.sub->count("--accel-strides") == 0) pipe.acceleration.strides = setup.strides;
   if (l.sub->count("--accel-grf-rate") == 0)
     pipe.acceleration.problem.touchdown.max_grf_rate = setup.problem.touchdown.max_grf_rate;
+  if (l.sub->count("--accel-torque-headroom") == 0)
+    pipe.acceleration.torque_headroom = setup.torque_headroom;
   if (l.sub->count("--decel-duration") == 0)
     pipe.deceleration.problem.duration = baleka::deceleration_setup(pipe.speed).problem.duration;
+  if (l.sub->count("--decel-grf-rate") == 0)
+    pipe.deceleration.problem.touchdown.max_grf_rate =
+        baleka::deceleration_setup(pipe.speed).problem.touchdown.max_grf_rate;
   // The replay in MuJoCo and the pictures go into the output directory before it is moved into
   // place, so that a run killed at any moment leaves all of it or none (docs/reliability.md).
   std::string simulation_failure;

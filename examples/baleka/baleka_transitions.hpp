@@ -65,6 +65,9 @@ struct TransitionOptions {
   /// free, and then the 4.0 m/s deceleration started with a sole deflecting at 819 m/s, a kick
   /// from nowhere that the plan rode and the robot could not.
   bool match_deflections = true;
+  /// |T| within 30 N m less this in the transition [N m]; the larger of it and
+  /// parameters.plan_torque_headroom counts.
+  double torque_headroom = 0;
   double knee_max_deg = 160;
   /// Acceleration only: single-leg stances (A, B, A, ...; the last is B's) between the push-off
   /// and the end, for gaits too fast to reach in one push. 0: push, flight, land.
@@ -128,6 +131,10 @@ inline void TransitionOptions::check(const std::string& which) const {
   COLLO_CHECK(std::isfinite(relaxation) && relaxation >= 0 && relaxation <= 1,
               "--" << which << "-relaxation is " << relaxation
                    << " (expected 0 .. 1: the share of each state the junction may differ by)");
+  COLLO_CHECK(std::isfinite(torque_headroom) && torque_headroom >= 0 &&
+                  torque_headroom < parameters.torque_limit,
+              "--" << which << "-torque-headroom is " << torque_headroom << " N m (expected 0 .. "
+                   << parameters.torque_limit << " N m, below the torque limit)");
   COLLO_CHECK(std::isfinite(floor) && floor >= 0 && floor <= 1,
               "--match-floor is " << floor
                                   << " (expected 0 .. 1: the junction's absolute slack for states "
@@ -146,7 +153,9 @@ inline Eigen::VectorXd standby_state(const Model& model) {
 
 namespace detail {
 inline Model transition_model(const TransitionOptions& t) {
-  return model_with_knee_max(t.parameters, t.knee_max_deg);
+  Parameters p = t.parameters;
+  p.plan_torque_headroom = std::max(p.plan_torque_headroom, t.torque_headroom);
+  return model_with_knee_max(p, t.knee_max_deg);
 }
 
 /// The transition's problem options, with (yet empty) contact orders for both feet.
@@ -261,13 +270,16 @@ inline TransitionOptions acceleration_setup(double speed) {
   t.problem.duration = rules.acceleration_duration;
   t.strides = rules.acceleration_strides;
   t.problem.touchdown.max_grf_rate = rules.acceleration_grf_rate;
+  t.torque_headroom = rules.acceleration_torque_headroom;
   return t;
 }
 
-/// The deceleration's TT by speed class (rules_of()).
+/// The deceleration's TT and GRF rate limit by speed class (rules_of()).
 inline TransitionOptions deceleration_setup(double speed) {
+  const ClassRules& rules = rules_of(speed_class(speed));
   TransitionOptions t;
-  t.problem.duration = rules_of(speed_class(speed)).deceleration_duration;
+  t.problem.duration = rules.deceleration_duration;
+  t.problem.touchdown.max_grf_rate = rules.deceleration_grf_rate;
   return t;
 }
 

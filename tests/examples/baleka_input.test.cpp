@@ -126,6 +126,9 @@ TEST_CASE("Baleka transition options: refused before the transition is built",
   CHECK_THROWS_MATCHES(transition_with([](auto& t) { t.floor = -0.01; }).check("decel"),
                        collo::Error, MessageContains("--match-floor is -0.01 (expected 0 .. 1"));
   CHECK_NOTHROW(transition_with([](auto& t) { t.relaxation = t.floor = 0; }).check("decel"));
+  CHECK_THROWS_MATCHES(transition_with([](auto& t) { t.torque_headroom = 30; }).check("accel"),
+                       collo::Error,
+                       MessageContains("--accel-torque-headroom is 30 N m (expected 0 .. 30 N m"));
   CHECK_THROWS_MATCHES(transition_with([](auto& t) { t.knee_max_deg = 190; }).check("accel"),
                        collo::Error, MessageContains("accel knee maximum is 190 deg"));
   // accelerate() and decelerate() check first.

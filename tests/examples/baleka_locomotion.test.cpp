@@ -178,6 +178,8 @@ TEST_CASE("Baleka 4.0 m/s: acceleration with two strides and deceleration solve 
                          (*o.problem.schedule_b)[1], t, baleka::ipopt_options());
   INFO("acceleration: " << acc.final.solver_status << " " << acc.final.worst_violation);
   REQUIRE(acc.final.solver_status == "Solve_Succeeded");
+  // The fast class's torque headroom: the acceleration's torques within 30 - 3 N m.
+  CHECK(acc.final.u.cwiseAbs().maxCoeff() <= 30 - t.torque_headroom + 1e-6);
   // From rest to within 10 % of the gait's speed.
   const int end = static_cast<int>(acc.final.t.size()) - 1;
   CHECK(acc.final.x(end, nq + baleka::XB) >= 0.9 * g.x(0, nq + baleka::XB) - 0.02 - 1e-6);
@@ -300,6 +302,10 @@ TEST_CASE("Baleka speed classes: algorithms 1-3's thresholds drive every class d
   CHECK(baleka::acceleration_setup(below).strides == 0);
   CHECK(std::isinf(baleka::acceleration_setup(below).problem.touchdown.max_grf_rate));
   CHECK(baleka::acceleration_setup(at).problem.touchdown.max_grf_rate == 2e4);
+  CHECK(baleka::acceleration_setup(below).torque_headroom == 0);
+  CHECK(baleka::acceleration_setup(at).torque_headroom == 3);
+  CHECK(std::isinf(baleka::deceleration_setup(below).problem.touchdown.max_grf_rate));
+  CHECK(baleka::deceleration_setup(at).problem.touchdown.max_grf_rate == 2e4);
   // The pipeline's own limits tighten a transition's, never loosen them.
   const baleka::TouchdownLimits fast = baleka::acceleration_setup(at).problem.touchdown;
   CHECK(fast.tightened({.max_grf_rate = 5e4}).max_grf_rate == 2e4);
