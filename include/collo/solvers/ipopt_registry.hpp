@@ -113,8 +113,10 @@ inline std::string ipopt_range(const Ipopt::RegisteredOption& o, bool integer) {
   const std::string upper =
       !o.HasUpper() ? ""
                     : (integer ? std::to_string(o.UpperInteger()) : number_text(o.UpperNumber()));
-  const bool lower_strict = !integer && o.LowerStrict();
-  const bool upper_strict = !integer && o.UpperStrict();
+  // Ipopt sets a side's strictness only with its bound: read unbounded, it is uninitialised
+  // (UBSan: "load of value 190, which is not a valid value for type 'bool'").
+  const bool lower_strict = !integer && o.HasLower() && o.LowerStrict();
+  const bool upper_strict = !integer && o.HasUpper() && o.UpperStrict();
   if (o.HasLower() && o.HasUpper())
     return lower + (lower_strict ? " < " : " <= ") + name + (upper_strict ? " < " : " <= ") + upper;
   if (o.HasLower()) return name + (lower_strict ? " > " : " >= ") + lower;
