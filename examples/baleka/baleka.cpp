@@ -570,11 +570,11 @@ int run_locomotion(LocomotionCommand& l, const Common& c) {
     pipe.acceleration.problem.touchdown.max_grf_rate = setup.problem.touchdown.max_grf_rate;
   if (l.sub->count("--accel-torque-headroom") == 0)
     pipe.acceleration.torque_headroom = setup.torque_headroom;
+  const baleka::TransitionOptions stop = baleka::deceleration_setup(pipe.speed);
   if (l.sub->count("--decel-duration") == 0)
-    pipe.deceleration.problem.duration = baleka::deceleration_setup(pipe.speed).problem.duration;
+    pipe.deceleration.problem.duration = stop.problem.duration;
   if (l.sub->count("--decel-grf-rate") == 0)
-    pipe.deceleration.problem.touchdown.max_grf_rate =
-        baleka::deceleration_setup(pipe.speed).problem.touchdown.max_grf_rate;
+    pipe.deceleration.problem.touchdown.max_grf_rate = stop.problem.touchdown.max_grf_rate;
   // The replay in MuJoCo and the pictures go into the output directory before it is moved into
   // place, so that a run killed at any moment leaves all of it or none (docs/reliability.md).
   std::string simulation_failure;

@@ -83,40 +83,33 @@ struct ClassRules {
   /// forward at one collocation point, 0.45 m/s gained in 8 ms that MuJoCo's feet do not give,
   /// and the replay fell 0.47 m/s behind there; 2e4 N/s (880 N over 44 ms) keeps the landing
   /// where the robot can follow it (docs/simulation.md, "The 4.0 m/s stop and start").
-  double acceleration_grf_rate;
+  double acceleration_grf_rate = std::numeric_limits<double>::infinity();
   /// The acceleration's torque headroom [N m] (TransitionOptions::torque_headroom): the plan's
   /// |T| within 30 N m less this, so that the PD has room above the feed-forward where the
   /// 4.0 m/s acceleration rides the torque limit and the friction cone at once. 2 N m left the
   /// replay at 96.9 % of the plan, 3 N m at 97.2 %; with 4 N m it does not solve
   /// (docs/simulation.md, "The 4.0 m/s stop and start").
-  double acceleration_torque_headroom;
+  double acceleration_torque_headroom = 0;
   /// The deceleration's largest GRF_y rate [N/s]: the 4.0 m/s stop's touchdown, unlimited,
   /// left the replay 0.033 m below the plan; with 2e4 N/s, 0.011 m.
-  double deceleration_grf_rate;
+  double deceleration_grf_rate = std::numeric_limits<double>::infinity();
 };
 
 inline const ClassRules& rules_of(SpeedClass c) {
-  constexpr double unlimited = std::numeric_limits<double>::infinity();
   static const ClassRules walk{
       .duration = 0.7,
       .min_body_height = 0.25,
       .search = {{0.4, 150}, {0.6, 160}, {0.7, 145}, {1.0, 145}, {1.4, 150}},
       .acceleration_duration = 0.6,
       .acceleration_strides = 0,
-      .deceleration_duration = 0.5,
-      .acceleration_grf_rate = unlimited,
-      .acceleration_torque_headroom = 0,
-      .deceleration_grf_rate = unlimited};
+      .deceleration_duration = 0.5};
   static const ClassRules run{
       .duration = 0.7,
       .min_body_height = 0.27,
       .search = {{0.3, 145}, {0.6, 150}, {1.0, 160}, {1.2, 150}, {1.5, 160}},
       .acceleration_duration = 0.6,
       .acceleration_strides = 0,
-      .deceleration_duration = 0.5,
-      .acceleration_grf_rate = unlimited,
-      .acceleration_torque_headroom = 0,
-      .deceleration_grf_rate = unlimited};
+      .deceleration_duration = 0.5};
   static const ClassRules fast_run{.duration = 0.4,
                                    .min_body_height = 0.25,
                                    .search = {{0.4, 160}, {0.6, 160}},

@@ -34,10 +34,6 @@ inline std::pair<Eigen::VectorXd, Eigen::VectorXd> relaxed_match(const Eigen::Ve
   const double inf = std::numeric_limits<double>::infinity();
   Eigen::VectorXd lo = Eigen::VectorXd::Constant(target.size(), -inf);
   Eigen::VectorXd hi = Eigen::VectorXd::Constant(target.size(), inf);
-  for (const LegIndex& leg : {kLegA, kLegB}) {
-    lo[leg.deflection] = -max_deflection;
-    hi[leg.deflection] = max_deflection;
-  }
   const std::vector<int> skip = unmatched_states(match_deflections);
   for (int i = 0; i < target.size(); ++i) {
     if (std::find(skip.begin(), skip.end(), i) != skip.end()) continue;
@@ -45,7 +41,7 @@ inline std::pair<Eigen::VectorXd, Eigen::VectorXd> relaxed_match(const Eigen::Ve
     lo[i] = target[i] - slack;
     hi[i] = target[i] + slack;
   }
-  for (const LegIndex& leg : {kLegA, kLegB}) {
+  for (const LegIndex& leg : {kLegA, kLegB}) {  // matched or not, within the soles' range
     lo[leg.deflection] = std::max(lo[leg.deflection], -max_deflection);
     hi[leg.deflection] = std::min(hi[leg.deflection], max_deflection);
   }
