@@ -43,8 +43,8 @@ void register_eval(int K, int N) {
       "baleka", "radau" + std::to_string(K), N, K,
       [K, N] {
         const baleka::GaitOptions o = gait_options(collo::radau_iia(K), N);
-        return baleka::make_gait(baleka::detail::gait_model(o), o, baleka::Cost::penalty_and_torque)
-            .transcribe();
+        return collo::transcribe_nlp(
+            baleka::make_gait(baleka::detail::gait_model(o), o, baleka::Cost::penalty_and_torque));
       },
       false);
 }

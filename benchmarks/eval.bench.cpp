@@ -23,7 +23,9 @@ void register_cartpendulum() {
     for (int N : {50, 200})
       collo_bench::register_eval(
           "cartpendulum" + std::to_string(n), "radau" + std::to_string(K), N, K,
-          [K, N] { return cartpendulum::make_swing_up<n>(collo::radau_iia(K), N).transcribe(); },
+          [K, N] {
+            return collo::transcribe_nlp(cartpendulum::make_swing_up<n>(collo::radau_iia(K), N));
+          },
           true);
 }
 
@@ -32,7 +34,8 @@ const bool registered = [] {
     for (int N : {50, 100, 200, 400})
       collo_bench::register_eval(
           "cartpole", "radau" + std::to_string(K), N, K,
-          [K, N] { return cartpole::make_swing_up(collo::radau_iia(K), N).transcribe(); }, true);
+          [K, N] { return collo::transcribe_nlp(cartpole::make_swing_up(collo::radau_iia(K), N)); },
+          true);
   register_cartpendulum<1>();
   register_cartpendulum<2>();
   register_cartpendulum<3>();

@@ -59,7 +59,7 @@ collo_add_test(NAME nlp SOURCES nlp/component.test.cpp nlp/ad_block_set.test.cpp
   nlp/sparse_nlp.test.cpp)
 collo_add_test(NAME transcription SOURCES transcription/derivatives.test.cpp
   transcription/bad_input.test.cpp transcription/differential.test.cpp
-  transcription/forward_dynamics.test.cpp
+  transcription/forward_dynamics.test.cpp transcription/grid.test.cpp
   LIBRARIES cartpole_problem cartpendulum_problem)
 collo_add_test(NAME contact SOURCES contact/complementarity.test.cpp)
 collo_add_test(NAME control SOURCES control/lqr.test.cpp)

@@ -149,10 +149,10 @@ TEST_CASE("the problem reports the caller's line", "[errors]") {
   CHECK_ERROR_HERE(problem.bound(u(0), 1.0, 0.0));
   CHECK_ERROR_HERE(problem.bound(q(0), 0.0, 1.0));  // a first-order policy has no q
   CHECK_ERROR_HERE(problem.fix_final(u(0), 1.0));
-  CHECK_ERROR_HERE(problem.link(u(0), 0, u(0), 1));
+  CHECK_ERROR_HERE(collo::link(problem, u(0), 0, u(0), 1));
   CHECK_ERROR_HERE((void)problem.variable(u(0), 0));
-  CHECK_ERROR_HERE(problem.add_average_rate(x(7), 1.0));
-  CHECK_ERROR_HERE(problem.add_linear_constraint({0}, {1.0}, 1.0, 0.0));
+  CHECK_ERROR_HERE(collo::add_average_rate(problem, x(7), 1.0));
+  CHECK_ERROR_HERE(collo::add_linear_constraint(problem, {0}, {1.0}, 1.0, 0.0));
   CHECK_ERROR_HERE(problem.add_path_constraint(
       collo::reads(x(0), x(0)), [](const auto& a, const auto& b) { return a * b; }, 0.0, 1.0));
   CHECK_ERROR_HERE(problem.set_guess(three));

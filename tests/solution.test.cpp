@@ -79,7 +79,7 @@ TEST_CASE("decode keeps the solver's status and reports the worst violation", "[
   // x = (0.5, 0) and u = 0 everywhere satisfies the dynamics; x0 = 0.5 is 0.5 above the fixed
   // initial value 0 and 0.3 above the state bound 0.2 elsewhere: the worst is the initial value.
   Eigen::VectorXd z = Eigen::VectorXd::Zero(nlp.variables());
-  for (int k = 0; k < problem.layout().points(); ++k) z[problem.layout().state(k, 0)] = 0.5;
+  for (int k = 0; k < problem.grid().points(); ++k) z[problem.variable(collo::var::x(0), k)] = 0.5;
   collo::NlpResult r;
   r.status = collo::SolveStatus::infeasible;
   r.solver = "hand";
@@ -95,7 +95,7 @@ TEST_CASE("decode keeps the solver's status and reports the worst violation", "[
   CHECK(s.objective == 1.25);
   CHECK(s.constraint_violation == Approx(0.5).epsilon(1e-14));
   CHECK(collo::constraint_violation(nlp, z) == Approx(0.5).epsilon(1e-14));
-  const std::string initial = "variable " + std::to_string(problem.layout().state(0, 0));
+  const std::string initial = "variable " + std::to_string(problem.variable(collo::var::x(0), 0));
   CHECK(s.worst_violation == initial + ": 0.5, 0.5 above its upper bound 0");
   CHECK(s.intervals == 3);
   CHECK(s.stages == 2);
@@ -108,7 +108,7 @@ TEST_CASE("decode keeps the solver's status and reports the worst violation", "[
   Problem with_path = problem;
   with_path.add_path_constraint(
       collo::reads(collo::var::u(0)), [](const auto& u) { return u; }, -2.0, -1.0);
-  collo::nlp::SparseNlp path_nlp = with_path.transcribe();
+  collo::nlp::SparseNlp path_nlp = collo::transcribe_nlp(with_path);
   CHECK(collo::constraint_violation(path_nlp, z) == Approx(1.0).epsilon(1e-14));
   const std::string worst = collo::describe_worst_violation(path_nlp, z);
   CHECK_THAT(worst, Contains("path constraint"));
@@ -134,7 +134,7 @@ TEST_CASE("write_csv writes every column of a second-order solution, and it read
   collo::NlpResult r;
   r.status = collo::SolveStatus::success;
   r.primal = Eigen::VectorXd::LinSpaced(nlp.variables(), 0.1, 0.1 * nlp.variables());
-  r.primal[problem.layout().state(2, 0)] = 1.0 / 3.0;  // needs every digit to read back
+  r.primal[problem.variable(collo::var::x(0), 2)] = 1.0 / 3.0;  // needs every digit to read back
   const collo::Solution s = transcription.decode(r);
 
   const std::filesystem::path dir = std::filesystem::temp_directory_path() / "collo-solution-test";

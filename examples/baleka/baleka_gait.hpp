@@ -212,7 +212,7 @@ inline collo::Solution kinematic_guess(const Model& model, const GaitOptions& o)
       },
       schedules);
   for (int grf : {GRF_A, GRF_B})
-    g.stage.col(stage_column(collo::var::f(grf))) *= support_scale(sa, sb);
+    for (int i = 0; i < g.t.size(); ++i) g.at(collo::var::f(grf), i) *= support_scale(sa, sb);
   return g;
 }
 
@@ -231,16 +231,16 @@ inline Problem make_gait(const Model& model, const GaitOptions& o, Cost cost,
   using namespace collo::var;
   const double inf = std::numeric_limits<double>::infinity();
 
-  problem.add_average_rate(q(XB), o.speed);
-  problem.add_periodicity(leg_swap_periodicity(o.periodic_body));
+  collo::add_average_rate(problem, q(XB), o.speed);
+  collo::add_periodicity(problem, leg_swap_periodicity(o.periodic_body));
   // Eq. 36: T_A[n = i] = T_B[N - i - 1] and T_B[n = i] = T_A[N - i - 1], i = 1..5, kept to
   // i < N - i - 1 so that no pair links a node with itself.
   const int N = o.problem.nodes;
   for (int i = 1; i <= o.transition_nodes && i < N - i - 1; ++i) {
-    problem.link(u(T_ULA), i, u(T_ULB), N - i - 1);
-    problem.link(u(T_URA), i, u(T_URB), N - i - 1);
-    problem.link(u(T_ULB), i, u(T_ULA), N - i - 1);
-    problem.link(u(T_URB), i, u(T_URA), N - i - 1);
+    collo::link(problem, u(T_ULA), i, u(T_ULB), N - i - 1);
+    collo::link(problem, u(T_URA), i, u(T_URB), N - i - 1);
+    collo::link(problem, u(T_ULB), i, u(T_ULA), N - i - 1);
+    collo::link(problem, u(T_URB), i, u(T_URA), N - i - 1);
   }
 
   // Initial conditions at n = 1 (5.3.1): x_b = 0, feet x <= 0.05 m; the deflections and foot

@@ -88,18 +88,16 @@ collo::Solution guess_from_paths(const Model& model, double T, const Body& body,
                                  const collo::contact::Schedule* schedules[2]) {
   const Kinematics& k = model.kinematics();
   const Parameters& p = model.parameters();
-  constexpr int nq = Model::nq, M = kGuessSamples;
+  using collo::var::q, collo::var::qd, collo::var::qdd;
+  constexpr int M = kGuessSamples;
   const int N = static_cast<int>(schedules[0]->size()) - 1;
-  collo::Solution g;
-  g.t = Eigen::VectorXd::LinSpaced(M + 1, 0.0, T);
-  g.x = Eigen::MatrixXd::Zero(M + 1, 2 * nq);
-  g.stage = Eigen::MatrixXd::Zero(M + 1, Problem::nw);
+  collo::Solution g = collo::trajectory_guess<Problem>(Eigen::VectorXd::LinSpaced(M + 1, 0.0, T));
   const LegIndex legs[2] = {kLegA, kLegB};
   for (int i = 0; i <= M; ++i) {
     const double s = static_cast<double>(i) / M;
     const Eigen::Vector2d b = body(s);
-    g.x(i, XB) = b.x();
-    g.x(i, YB) = b.y();
+    g.at(q(XB), i) = b.x();
+    g.at(q(YB), i) = b.y();
     const int node = std::clamp(static_cast<int>(std::ceil(s * N)), 1, N);
     int in_contact = 0;
     for (int l = 0; l < 2; ++l) {
@@ -107,25 +105,27 @@ collo::Solution guess_from_paths(const Model& model, double T, const Body& body,
       const double r = rel.norm();
       rel *= std::clamp(r, 0.18, 0.42) / std::max(r, 1e-9);
       const LegAngles a = reachable_leg_angles(k, rel);
-      g.x(i, legs[l].ul) = a.ul;
-      g.x(i, legs[l].ll) = a.ll;
-      g.x(i, legs[l].ur) = a.ur;
-      g.x(i, legs[l].lr) = a.lr;
+      g.at(q(legs[l].ul), i) = a.ul;
+      g.at(q(legs[l].ll), i) = a.ll;
+      g.at(q(legs[l].ur), i) = a.ur;
+      g.at(q(legs[l].lr), i) = a.lr;
       in_contact += (*schedules[l])[node] ? 1 : 0;
     }
     for (int l = 0; l < 2; ++l)
       if ((*schedules[l])[node])
-        g.stage(i, stage_column(collo::var::f(l == 0 ? GRF_A : GRF_B))) =
-            p.total_mass() * p.gravity / in_contact;
+        g.at(collo::var::f(l == 0 ? GRF_A : GRF_B), i) = p.total_mass() * p.gravity / in_contact;
   }
   const double dt = T / M;
+  // The rates and accelerations by central differences (one-sided at the ends).
   for (int i = 0; i <= M; ++i) {
     const int lo = std::max(0, i - 1), hi = std::min(M, i + 1);
-    g.x.row(i).tail(nq) = (g.x.row(hi).head(nq) - g.x.row(lo).head(nq)) / ((hi - lo) * dt);
+    for (int j = 0; j < Model::nq; ++j)
+      g.at(qd(j), i) = (g.value(q(j), hi) - g.value(q(j), lo)) / ((hi - lo) * dt);
   }
   for (int i = 0; i <= M; ++i) {
     const int lo = std::max(0, i - 1), hi = std::min(M, i + 1);
-    g.stage.row(i).head(nq) = (g.x.row(hi).tail(nq) - g.x.row(lo).tail(nq)) / ((hi - lo) * dt);
+    for (int j = 0; j < Model::nq; ++j)
+      g.at(qdd(j), i) = (g.value(qd(j), hi) - g.value(qd(j), lo)) / ((hi - lo) * dt);
   }
   return g;
 }

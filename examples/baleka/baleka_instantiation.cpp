@@ -5,3 +5,4 @@
 #include "baleka_problem.hpp"
 
 template class collo::OptimalControlProblem<baleka::Policy, baleka::SlacksA, baleka::SlacksB>;
+template class collo::Transcription<baleka::Problem>;

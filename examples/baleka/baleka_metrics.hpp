@@ -207,7 +207,7 @@ inline std::string schedule_string(const collo::contact::Schedule& s) {
 }
 
 inline Metrics metrics_of(const Model& model, const collo::Solution& s) {
-  COLLO_CHECK(s.t.size() >= 2 && s.x.cols() == 2 * Model::nq,
+  COLLO_CHECK(s.t.size() >= 2 && s.x.cols() == Problem::nx,
               "metrics need a Baleka II solution (got " << s.x.cols() << " states)");
   const Parameters& p = model.parameters();
   const Kinematics& k = model.kinematics();
@@ -217,10 +217,10 @@ inline Metrics metrics_of(const Model& model, const collo::Solution& s) {
   m.final_time = s.final_time();
   const Eigen::MatrixXd f = s.forces(), a = s.auxiliary();
   constexpr double gp_max = 1e-6;
-  m.min_speed = m.max_speed = s.x(0, Model::nq + XB);
+  m.min_speed = m.max_speed = s.value(collo::var::qd(XB), 0);
   for (int i = 0; i < s.t.size(); ++i) {
-    m.min_speed = std::min(m.min_speed, s.x(i, Model::nq + XB));
-    m.max_speed = std::max(m.max_speed, s.x(i, Model::nq + XB));
+    m.min_speed = std::min(m.min_speed, s.value(collo::var::qd(XB), i));
+    m.max_speed = std::max(m.max_speed, s.value(collo::var::qd(XB), i));
     for (const LegIndex& leg : {kLegA, kLegB}) {
       const double knees[2] = {k.knee_left_angle(s.x(i, leg.ul), s.x(i, leg.ll)),
                                k.knee_right_angle(s.x(i, leg.ur), s.x(i, leg.lr))};
@@ -238,8 +238,7 @@ inline Metrics metrics_of(const Model& model, const collo::Solution& s) {
     m.torque_cost += h * s.u.row(kn).squaredNorm() / (p.gravity * p.total_mass());
     for (int point = kn - K + 1; point <= kn; ++point)
       for (const auto& slacks : {SlacksA::all(), SlacksB::all()})
-        for (int j = 2; j < 6; ++j)
-          m.penalty_cost += 1e3 * gp_max * s.stage(point, stage_column(slacks[j]));
+        for (int j = 2; j < 6; ++j) m.penalty_cost += 1e3 * gp_max * s.value(slacks[j], point);
   }
   const collo::contact::Schedule ca = contact_of(model, s, 0), cb = contact_of(model, s, 1);
   for (int n = 1; n <= N; ++n) m.flight = m.flight || (!ca[n] && !cb[n]);
@@ -290,8 +289,8 @@ inline Impact impact_of(const Model& model, const collo::Solution& s) {
   const double height = feet(before, 1), down = -speed(before, 0);
   im.touchdown_time = s.t[before] + (down > 0 ? height / down : 0.0);
   im.impact_seconds = s.t[after] - s.t[before];
-  im.body_speed_before = s.x(before, Model::nq + YB);
-  im.body_speed_after = s.x(after, Model::nq + YB);
+  im.body_speed_before = s.value(collo::var::qd(YB), before);
+  im.body_speed_after = s.value(collo::var::qd(YB), after);
   return im;
 }
 

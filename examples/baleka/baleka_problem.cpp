@@ -139,7 +139,7 @@ Problem make_problem(const Model& model, const ProblemOptions& o) {
   // then counts every torque. With a torque per collocation point, the points inside an interval
   // would be free of cost, and the solver uses them (an impulse at the first collocation point
   // and no torque at the nodes), which also leaves Ipopt crawling on a singular reduced Hessian.
-  problem.piecewise_constant_controls();
+  collo::piecewise_constant_controls(problem);
   if (o.cost == Cost::penalty_and_torque) {
     const double scale = 1.0 / (p.gravity * p.total_mass());
     problem.add_cost(collo::IntegralCost(

@@ -73,9 +73,6 @@ struct ProblemOptions {
   collo::Formulation formulation = collo::Formulation::lifted;
 };
 
-/// The column of a stage variable (a control, force or slack) in a Solution's `stage`.
-inline int stage_column(const collo::Variable& v) { return Problem::position(v) - 2 * Model::nq; }
-
 /// Contact points of the two feet, for collo::contact.
 inline auto foot_a(const Model& m) {
   return m.foot_contact<0, kLegA.ur, kLegA.lr, kLegA.deflection>(GRF_A);
@@ -95,3 +92,4 @@ Problem make_problem(const Model& model, const ProblemOptions& o);
 // derivatives, about 30 s of compile time each (docs/benchmarks.md, "Build and test time").
 extern template class collo::OptimalControlProblem<baleka::Policy, baleka::SlacksA,
                                                    baleka::SlacksB>;
+extern template class collo::Transcription<baleka::Problem>;

@@ -132,7 +132,8 @@ inline void write_solution_csv(const std::string& path, const Model& model,
   std::vector<std::string> columns{"t", "node"};
   const std::vector<std::string> names = state_names();
   columns.insert(columns.end(), names.begin(), names.end());
-  for (int i = 0; i < Model::nq; ++i) columns.push_back("d" + names[Model::nq + i]);
+  for (int i = 0; i < Model::nq; ++i)
+    columns.push_back("d" + names[Problem::position(collo::var::qd(i))]);
   for (const std::string& c : torque_names()) columns.push_back(c);
   for (const char* c : forces) columns.emplace_back(c);
   for (const char* foot : {"A", "B"})

@@ -15,8 +15,8 @@ namespace baleka {
 /// four torques.
 inline collo::PhaseTransform leg_swap_transform() {
   collo::PhaseTransform t;
-  t.permutation.resize(2 * Model::nq);
-  for (int i = 0; i < 2 * Model::nq; ++i) t.permutation[i] = i;
+  t.permutation.resize(Problem::nx);
+  for (int i = 0; i < Problem::nx; ++i) t.permutation[i] = i;
   const int a[5] = {kLegA.ul, kLegA.ll, kLegA.ur, kLegA.lr, kLegA.deflection};
   const int b[5] = {kLegB.ul, kLegB.ll, kLegB.ur, kLegB.lr, kLegB.deflection};
   for (int j = 0; j < 5; ++j)
@@ -80,7 +80,7 @@ inline collo::Trajectory controller_commands(const collo::Trajectory& stitched, 
   out.u = fine.u;
   for (int m = 0; m < 4; ++m) {
     out.x.col(2 * m) = fine.x.col(motors[m]);
-    out.x.col(2 * m + 1) = fine.x.col(Model::nq + motors[m]);
+    out.x.col(2 * m + 1) = fine.x.col(Problem::position(collo::var::qd(motors[m])));
     out.state_names.push_back(std::string("pos_") + names[m]);
     out.state_names.push_back(std::string("vel_") + names[m]);
   }

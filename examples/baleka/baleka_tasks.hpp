@@ -76,7 +76,8 @@ inline Problem make_task(const Model& model, Task task, ProblemOptions options) 
     const Kinematics k = model.kinematics();
     using namespace collo::var;
     const double inf = std::numeric_limits<double>::infinity();
-    problem.add_final_constraint(
+    collo::add_final_constraint(
+        problem,
         collo::reads(q(XB), q(YB), q(kLegA.ur), q(kLegA.lr), q(kLegA.deflection), q(kLegB.ur),
                      q(kLegB.lr), q(kLegB.deflection)),
         [k](const auto& xb, const auto& yb, const auto& ur_a, const auto& lr_a, const auto& d_a,

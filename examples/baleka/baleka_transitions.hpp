@@ -368,7 +368,8 @@ inline StagedResult accelerate(const Eigen::VectorXd& gait_start, const GaitEntr
   const auto [lo, hi] =
       relaxed_match(gait_start, t.relaxation, t.floor, false, t.parameters.max_deflection);
   Eigen::VectorXd end = gait_start;
-  end[XB] = std::max(0.05, gait_start[Model::nq + XB] * t.problem.duration * 0.5);
+  end[XB] =
+      std::max(0.05, gait_start[Problem::position(collo::var::qd(XB))] * t.problem.duration * 0.5);
   const collo::contact::Schedule* schedules[2] = {&*po.schedule_a, &*po.schedule_b};
   const collo::Solution guess =
       detail::transition_guess(model, t.problem.duration, x0, end, schedules);

@@ -6,3 +6,4 @@
 #include "cartpendulum_model.hpp"
 
 template class collo::OptimalControlProblem<cartpendulum::System<3>>;
+template class collo::Transcription<collo::OptimalControlProblem<cartpendulum::System<3>>>;

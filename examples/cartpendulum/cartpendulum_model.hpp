@@ -146,5 +146,8 @@ Problem<n> make_swing_up(const collo::ButcherTableau& tableau, int intervals,
 // its tests, the benchmarks) skips the chain's derivatives, 20-90 s of compile time each
 // (docs/benchmarks.md, "Build and test time").
 extern template class collo::OptimalControlProblem<cartpendulum::System<1>>;
+extern template class collo::Transcription<collo::OptimalControlProblem<cartpendulum::System<1>>>;
 extern template class collo::OptimalControlProblem<cartpendulum::System<2>>;
+extern template class collo::Transcription<collo::OptimalControlProblem<cartpendulum::System<2>>>;
 extern template class collo::OptimalControlProblem<cartpendulum::System<3>>;
+extern template class collo::Transcription<collo::OptimalControlProblem<cartpendulum::System<3>>>;

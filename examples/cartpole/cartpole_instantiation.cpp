@@ -5,3 +5,4 @@
 #include "cartpole_model.hpp"
 
 template class collo::OptimalControlProblem<cartpole::CartPole>;
+template class collo::Transcription<collo::OptimalControlProblem<cartpole::CartPole>>;

@@ -63,3 +63,4 @@ inline collo::OptimalControlProblem<CartPole> make_swing_up(
 // The problem type is instantiated once, in cartpole_instantiation.cpp (library cartpole_problem):
 // every other translation unit that includes this header skips the model's derivatives.
 extern template class collo::OptimalControlProblem<cartpole::CartPole>;
+extern template class collo::Transcription<collo::OptimalControlProblem<cartpole::CartPole>>;

@@ -58,7 +58,7 @@ int main() {
   collo::OptimalControlProblem tracking(Tracker{}, collo::RadauIIA<3>{},
                                         collo::Mesh::fixed(20, period));
   tracking.fix_initial(x(1), 0.0);  // the clock starts at 0
-  tracking.add_periodicity({{x(0), x(0)}});
+  collo::add_periodicity(tracking, {{x(0), x(0)}});
   tracking.add_cost(collo::IntegralCost(reads(x(0), x(1), u(0)),
                                         [](const auto& xv, const auto& t, const auto& uv) {
                                           using std::sin;

@@ -44,8 +44,8 @@ Problem make_detour(double from_x, double to_x, double centre_x = 0.0) {
 // A guess that bends the straight line by `height` at mid-course: y = height sin(pi t / T).
 Eigen::VectorXd detour_guess(const Problem& problem, double from_x, double to_x, double height) {
   using collo::var::x;
-  Eigen::VectorXd z = Eigen::VectorXd::Zero(problem.layout().variables());
-  const Eigen::VectorXd t = problem.times_of(z);
+  Eigen::VectorXd z = Eigen::VectorXd::Zero(problem.grid().nlp_variables());
+  const Eigen::VectorXd t = problem.grid().times(z.data());
   const double T = t[t.size() - 1];
   for (int k = 0; k < t.size(); ++k) {
     z[problem.variable(x(0), k)] = from_x + (to_x - from_x) * t[k] / T;

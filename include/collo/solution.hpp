@@ -18,7 +18,6 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
-#include <functional>
 #include <limits>
 #include <source_location>
 #include <sstream>
@@ -121,6 +120,32 @@ inline std::string describe_worst_violation(const nlp::SparseNlp& nlp, const Eig
   return out.str();
 }
 
+/// Where each handle's values are among a solution's columns [x, stage]: plain data (the
+/// transcription that decoded the solution fills it), so it crosses a pipe with the solution.
+struct PointMap {
+  std::vector<std::vector<int>> parts;          ///< by Part (x .. a): the column of index i
+  std::vector<std::string> block_names;         ///< the blocks' names (VariableBlock::name)
+  std::vector<std::vector<int>> block_columns;  ///< by block: the column of entry i
+  /// False for a solution no transcription decoded.
+  bool empty() const { return parts.empty(); }
+  /// The column of v in [x, stage]; an error names v if this solution has no such variable.
+  int column(const Variable& v) const {
+    COLLO_CHECK(!empty(), "this solution was not decoded by a transcription, so it cannot read "
+                              << v.describe());
+    const std::vector<int>* columns = nullptr;
+    if (v.part == Part::block) {
+      for (std::size_t b = 0; b < block_names.size(); ++b)
+        if (v.block_name && block_names[b] == v.block_name) columns = &block_columns[b];
+    } else if (static_cast<std::size_t>(v.part) < parts.size()) {
+      columns = &parts[static_cast<std::size_t>(v.part)];
+    }
+    COLLO_CHECK(columns != nullptr && v.index >= 0 && v.index < static_cast<int>(columns->size()) &&
+                    (*columns)[v.index] >= 0,
+                "this solution has no variable " << v.describe());
+    return (*columns)[v.index];
+  }
+};
+
 /// The result of collo::solve: the status, counts and timings, and every trajectory on the
 /// collocation grid (see the opening comment).
 struct Solution {
@@ -154,8 +179,8 @@ struct Solution {
   Eigen::MatrixXd u;       ///< controls, row 0 repeats row 1
   std::vector<int> node;   ///< dissertation node number of each point
   Eigen::VectorXd primal;  ///< the raw NLP vector, for warm starts
-  /// The position of a handle in [x, w] (set by the transcription that decoded this solution).
-  std::function<int(const Variable&)> position_of;
+  /// Where each handle's values are in [x, stage] (set by the transcription that decoded it).
+  PointMap point_map;
 
   /// True only for a solve that converged to the requested tolerance.
   bool success() const { return status == SolveStatus::success; }
@@ -164,25 +189,51 @@ struct Solution {
 
   /// One variable at every point, by handle (var::u(0), var::f(GRF_A), var::in<Block>(i)).
   Eigen::VectorXd values(const Variable& v) const {
-    COLLO_CHECK(
-        position_of != nullptr,
-        "this solution was not decoded by a transcription, so it cannot read " << v.describe());
-    const int e = position_of(v);
+    const int e = point_map.column(v);
     return e < x.cols() ? Eigen::VectorXd(x.col(e)) : Eigen::VectorXd(stage.col(e - x.cols()));
+  }
+  /// Every variable of a part (count of them), one column each, by handle.
+  Eigen::MatrixXd part(Part which, int count) const {
+    Eigen::MatrixXd out(x.rows(), count);
+    for (int i = 0; i < count; ++i) out.col(i) = values(Variable{which, i});
+    return out;
+  }
+  /// One variable at point k, by handle.
+  double value(const Variable& v, int k) const {
+    const int e = point_map.column(v);
+    return e < x.cols() ? x(k, e) : stage(k, e - x.cols());
+  }
+  /// One variable at point k, by handle, to write (a guess built by handle: trajectory_guess()).
+  double& at(const Variable& v, int k) {
+    const int e = point_map.column(v);
+    return e < x.cols() ? x(k, e) : stage(k, e - x.cols());
   }
 
   /// Second-order parts (empty for a first-order policy).
-  Eigen::MatrixXd q() const { return x.leftCols(nq); }
+  Eigen::MatrixXd q() const { return part(Part::q, nq); }
   /// The rates qd, one row per point (second-order policies).
-  Eigen::MatrixXd qd() const { return x.middleCols(nq, nq); }
+  Eigen::MatrixXd qd() const { return part(Part::qd, nq); }
   /// The accelerations qdd, one row per point; row 0 repeats row 1.
-  Eigen::MatrixXd qdd() const {
-    return nq ? Eigen::MatrixXd(stage.leftCols(nq)) : Eigen::MatrixXd();
-  }
+  Eigen::MatrixXd qdd() const { return part(Part::qdd, nq); }
   /// The forces f, one row per point; row 0 repeats row 1.
-  Eigen::MatrixXd forces() const { return stage.middleCols(nq + nu, nf); }
-  /// The auxiliary variables a, one row per point; row 0 repeats row 1.
-  Eigen::MatrixXd auxiliary() const { return stage.middleCols(nq + nu + nf, na); }
+  Eigen::MatrixXd forces() const { return part(Part::f, nf); }
+  /// The auxiliary variables, one row per point (row 0 repeats row 1): the policy's a, then
+  /// every block's entries (na of them, all that follows the forces in a stage row).
+  Eigen::MatrixXd auxiliary() const {
+    std::vector<int> columns;
+    if (na > 0) {
+      COLLO_CHECK(!point_map.empty(),
+                  "this solution was not decoded by a transcription, so it cannot read a[0]");
+      columns = point_map.parts[static_cast<int>(Part::a)];
+      for (const std::vector<int>& block : point_map.block_columns)
+        columns.insert(columns.end(), block.begin(), block.end());
+    }
+    Eigen::MatrixXd out(x.rows(), na);
+    for (int i = 0; i < na && i < static_cast<int>(columns.size()); ++i)
+      out.col(i) = columns[i] < x.cols() ? Eigen::VectorXd(x.col(columns[i]))
+                                         : Eigen::VectorXd(stage.col(columns[i] - x.cols()));
+    return out;
+  }
 
   /// Writes t, node, x, u (and qdd, f for second-order policies) with a header row. Column names
   /// default to x0.., u0..; pass state_names/control_names to name them. Atomic.

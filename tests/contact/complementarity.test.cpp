@@ -88,7 +88,7 @@ TEST_CASE("complementarity rows: their own Hessian equals AD and finite differen
   options.max_penalty = 0.3;  // large enough that the penalty terms show in the differences
   Problem structured = make_problem(K);
   collo::contact::add_complementarity(structured, options, foot());
-  auto nlp = structured.transcribe();
+  auto nlp = collo::transcribe_nlp(structured);
   collo_test::check_derivatives(nlp, 41u + K);
 
   Problem ad = make_problem(K);
@@ -99,7 +99,7 @@ TEST_CASE("complementarity rows: their own Hessian equals AD and finite differen
                          collo::Vector<double, 7>::Constant(-inf),
                          collo::Vector<double, 7>::Constant(inf));
   double scale = 0;
-  auto ad_nlp = ad.transcribe();
+  auto ad_nlp = collo::transcribe_nlp(ad);
   CHECK(largest_difference(nlp, ad_nlp, 5u + K, scale) < 1e-12 * (1 + scale));
   CHECK(scale > 0.1);
 }
@@ -112,7 +112,7 @@ TEST_CASE("stance rows: their own Hessian equals AD and finite differences",
   const collo::contact::Schedule stance_throughout{false, true, true, true, true};
   Problem structured = make_problem(K);
   collo::contact::add_scheduled_contact(structured, options, foot(), stance_throughout);
-  auto nlp = structured.transcribe();
+  auto nlp = collo::transcribe_nlp(structured);
   collo_test::check_derivatives(nlp, 43u + K);
 
   Problem ad = make_problem(K);
@@ -124,7 +124,7 @@ TEST_CASE("stance rows: their own Hessian equals AD and finite differences",
   ad.add_path_constraint(collo::reads(q(0), q(1), qd(0), qd(1), f(0), f(1), f(2)), ad_only(rows),
                          collo::Vector<double, 3>(0, 0, 0), collo::Vector<double, 3>(0, 0, inf));
   double scale = 0;
-  auto ad_nlp = ad.transcribe();
+  auto ad_nlp = collo::transcribe_nlp(ad);
   CHECK(largest_difference(nlp, ad_nlp, 7u + K, scale) < 1e-12 * (1 + scale));
   CHECK(scale > 0.1);
 }

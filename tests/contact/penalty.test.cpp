@@ -90,7 +90,7 @@ TEST_CASE("penalty ground: derivatives match finite differences",
   Problem problem = sliding(1.0, 0.1, 4, {});
   problem.guess_linear(Eigen::Vector4d(0.1, 0.002, 0.8, -0.3),
                        Eigen::Vector4d(0.3, -0.004, 0.5, 0.2));
-  collo_test::check_derivatives(problem.transcribe(), 7u);
+  collo_test::check_derivatives(collo::transcribe_nlp(problem), 7u);
 }
 
 TEST_CASE("penalty ground: bad options are refused by name", "[contact][penalty][errors]") {

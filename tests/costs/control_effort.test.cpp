@@ -26,7 +26,7 @@ template <class Problem>
 Eigen::VectorXd with_controls(const Problem& problem, const collo::nlp::SparseNlp& nlp,
                               const Eigen::VectorXd& u) {
   Eigen::VectorXd z = nlp.initial_guess();
-  for (int k = 1; k < problem.layout().points(); ++k)
+  for (int k = 1; k < problem.grid().points(); ++k)
     for (int i = 0; i < u.size(); ++i) z[problem.variable(collo::var::u(i), k)] = u[i];
   return z;
 }
@@ -38,16 +38,16 @@ TEST_CASE("ControlEffort of a constant control on a fixed mesh is w u^2 T", "[co
   collo::OptimalControlProblem<DoubleIntegrator> problem(DoubleIntegrator{}, collo::RadauIIA<3>{},
                                                          collo::Mesh::fixed(4, 2.0));
   problem.add_cost(collo::ControlEffort(0.5));
-  collo::nlp::SparseNlp nlp = problem.transcribe();
+  collo::nlp::SparseNlp nlp = collo::transcribe_nlp(problem);
   const Eigen::VectorXd z = with_controls(problem, nlp, Eigen::VectorXd::Constant(1, 3.0));
   CHECK(nlp.objective(z.data()) == Approx(9.0).epsilon(1e-13));
 
   // d/du at one collocation point (interval n, stage j) is 2 w u h b_j = 2 * 0.5 * 3 * 0.5 b_j.
   Eigen::VectorXd grad(nlp.variables());
   nlp.gradient(z.data(), grad.data());
-  const Eigen::VectorXd& b = problem.tableau().b;
+  const Eigen::VectorXd& b = problem.grid().tableau().b;
   for (int j = 1; j <= 3; ++j) {
-    const int k = problem.layout().point(2, j);
+    const int k = problem.grid().point(2, j);
     CHECK(grad[problem.variable(collo::var::u(0), k)] == Approx(1.5 * b[j - 1]).epsilon(1e-13));
   }
   // The states do not enter the cost.
@@ -59,15 +59,15 @@ TEST_CASE("ControlEffort on a variable mesh is w u^2 hm sum h[n]", "[costs]") {
   collo::OptimalControlProblem<DoubleIntegrator> problem(DoubleIntegrator{}, collo::RadauIIA<2>{},
                                                          collo::Mesh::variable(2, 1.0, 0.5, 1.2));
   problem.add_cost(collo::ControlEffort(1.0));
-  collo::nlp::SparseNlp nlp = problem.transcribe();
+  collo::nlp::SparseNlp nlp = collo::transcribe_nlp(problem);
   Eigen::VectorXd z = with_controls(problem, nlp, Eigen::VectorXd::Constant(1, 2.0));
-  z[problem.layout().time(0)] = 0.6;
-  z[problem.layout().time(1)] = 1.2;
+  z[problem.grid().step(0).variable] = 0.6;
+  z[problem.grid().step(1).variable] = 1.2;
   CHECK(nlp.objective(z.data()) == Approx(3.6).epsilon(1e-13));
   // d/dh[1] = w u^2 hm = 4 * 0.5.
   Eigen::VectorXd grad(nlp.variables());
   nlp.gradient(z.data(), grad.data());
-  CHECK(grad[problem.layout().time(1)] == Approx(2.0).epsilon(1e-13));
+  CHECK(grad[problem.grid().step(1).variable] == Approx(2.0).epsilon(1e-13));
 }
 
 TEST_CASE("ControlEffort weights each control by its own weight", "[costs]") {
@@ -76,7 +76,7 @@ TEST_CASE("ControlEffort weights each control by its own weight", "[costs]") {
     collo::OptimalControlProblem<TwoControls> problem(TwoControls{}, collo::RadauIIA<1>{},
                                                       collo::Mesh::fixed(5, 3.0));
     problem.add_cost(effort);
-    collo::nlp::SparseNlp nlp = problem.transcribe();
+    collo::nlp::SparseNlp nlp = collo::transcribe_nlp(problem);
     const Eigen::VectorXd z = with_controls(problem, nlp, Eigen::Vector2d(1.0, 2.0));
     return nlp.objective(z.data());
   };

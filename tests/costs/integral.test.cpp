@@ -13,8 +13,8 @@ namespace {
 /// The guess with state 0 at every point equal to the point's time.
 Eigen::VectorXd time_as_state(const Problem& problem, const collo::nlp::SparseNlp& nlp) {
   Eigen::VectorXd z = nlp.initial_guess();
-  const Eigen::VectorXd t = problem.times_of(z);
-  for (int k = 0; k < problem.layout().points(); ++k) z[problem.layout().state(k, 0)] = t[k];
+  const Eigen::VectorXd t = problem.grid().times(z.data());
+  for (int k = 0; k < problem.grid().points(); ++k) z[problem.variable(collo::var::x(0), k)] = t[k];
   return z;
 }
 }  // namespace
@@ -24,7 +24,7 @@ TEST_CASE("IntegralCost of t and t^2 over [0, T] is T^2 / 2 and T^3 / 3", "[cost
   const auto integral_of = [](auto integrand) {
     Problem problem(DoubleIntegrator{}, collo::RadauIIA<2>{}, collo::Mesh::fixed(3, 3.0));
     problem.add_cost(collo::IntegralCost(collo::reads(collo::var::x(0)), integrand));
-    collo::nlp::SparseNlp nlp = problem.transcribe();
+    collo::nlp::SparseNlp nlp = collo::transcribe_nlp(problem);
     const Eigen::VectorXd z = time_as_state(problem, nlp);
     return nlp.objective(z.data());
   };
@@ -38,14 +38,15 @@ TEST_CASE("IntegralCost on a variable mesh integrates over the steps' horizon", 
   Problem problem(DoubleIntegrator{}, collo::RadauIIA<3>{}, collo::Mesh::variable(2, 2.0));
   problem.add_cost(
       collo::IntegralCost(collo::reads(collo::var::x(0)), [](const auto& x0) { return x0; }));
-  collo::nlp::SparseNlp nlp = problem.transcribe();
+  collo::nlp::SparseNlp nlp = collo::transcribe_nlp(problem);
   Eigen::VectorXd z = nlp.initial_guess();
-  z[problem.layout().time(0)] = 0.5;
-  z[problem.layout().time(1)] = 1.1;
+  z[problem.grid().step(0).variable] = 0.5;
+  z[problem.grid().step(1).variable] = 1.1;
   z = [&] {
     Eigen::VectorXd w = z;
-    const Eigen::VectorXd t = problem.times_of(w);
-    for (int k = 0; k < problem.layout().points(); ++k) w[problem.layout().state(k, 0)] = t[k];
+    const Eigen::VectorXd t = problem.grid().times(w.data());
+    for (int k = 0; k < problem.grid().points(); ++k)
+      w[problem.variable(collo::var::x(0), k)] = t[k];
     return w;
   }();
   CHECK(nlp.objective(z.data()) == Approx(1.28).epsilon(1e-13));
@@ -53,5 +54,5 @@ TEST_CASE("IntegralCost on a variable mesh integrates over the steps' horizon", 
   // the mean of t over interval 0 times hm: 0.25.
   Eigen::VectorXd grad(nlp.variables());
   nlp.gradient(z.data(), grad.data());
-  CHECK(grad[problem.layout().time(0)] == Approx(0.25).epsilon(1e-13));
+  CHECK(grad[problem.grid().step(0).variable] == Approx(0.25).epsilon(1e-13));
 }

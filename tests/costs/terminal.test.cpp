@@ -14,11 +14,12 @@ TEST_CASE("TerminalCost is phi(x_N) with its gradient and Hessian at x_N", "[cos
   // Hessian [[2 x1, 2 x0], [2 x0, 0]] = [[-2, 4], [4, 0]].
   problem.add_cost(
       collo::TerminalCost([](const auto& x) { return x[0] * x[0] * x[1] + 3 * x[1]; }));
-  collo::nlp::SparseNlp nlp = problem.transcribe();
+  collo::nlp::SparseNlp nlp = collo::transcribe_nlp(problem);
   Eigen::VectorXd z = nlp.initial_guess();
   z.setConstant(5.0);  // every other point: must not count
-  const int last = problem.layout().points() - 1;
-  const int x0 = problem.layout().state(last, 0), x1 = problem.layout().state(last, 1);
+  const int last = problem.grid().points() - 1;
+  const int x0 = problem.variable(collo::var::x(0), last),
+            x1 = problem.variable(collo::var::x(1), last);
   z[x0] = 2.0;
   z[x1] = -1.0;
   CHECK(nlp.objective(z.data()) == Approx(-7.0).epsilon(1e-14));

@@ -620,25 +620,23 @@ TEST_CASE("Baleka touchdown metrics on a stance computed by hand", "[baleka][met
   // Backward Euler, N = 10 steps of 4 ms: each point holds its force over its step. Foot A lands
   // at point 4 with 800 N, then 200 N for two steps; the body (and so the foot) falls at 2 m/s.
   const baleka::Model m;
-  collo::Solution s;
+  collo::Solution s =
+      collo::trajectory_guess<baleka::Problem>(Eigen::VectorXd::LinSpaced(11, 0.0, 0.04));
   s.intervals = 10;
   s.stages = 1;
   s.nq = nq;
   s.nu = Model::nu;
   s.nf = Model::nf;
   s.na = baleka::Problem::Layout::na;
-  s.t = Eigen::VectorXd::LinSpaced(11, 0.0, 0.04);
   const Eigen::VectorXd rest = baleka::rest_state(m.kinematics(), 0.0, 0.5, 0.0, 0.2);
   s.x = rest.transpose().replicate(11, 1);
-  s.x.col(nq + baleka::YB).setConstant(-2.0);
+  for (int k = 0; k <= 10; ++k) s.at(collo::var::qd(baleka::YB), k) = -2.0;
   s.u = Eigen::MatrixXd::Zero(11, Model::nu);
   s.node.assign(11, 0);
   for (int k = 1; k <= 10; ++k) s.node[k] = k;
-  s.stage = Eigen::MatrixXd::Zero(11, baleka::Problem::nw);
-  const int grf_a = nq + Model::nu + baleka::GRF_A;
-  s.stage(4, grf_a) = 800;
-  s.stage(5, grf_a) = 200;
-  s.stage(6, grf_a) = 200;
+  s.at(collo::var::f(baleka::GRF_A), 4) = 800;
+  s.at(collo::var::f(baleka::GRF_A), 5) = 200;
+  s.at(collo::var::f(baleka::GRF_A), 6) = 200;
   const std::vector<baleka::Stance> stances = baleka::stances_of(m, s);
   REQUIRE(stances.size() == 1);
   const baleka::Stance& st = stances[0];
@@ -660,8 +658,8 @@ TEST_CASE("Baleka touchdown metrics on a stance computed by hand", "[baleka][met
   collo::Solution r = s;
   r.intervals = 5;
   r.stages = 2;
-  r.stage.col(grf_a).setZero();
-  r.stage(3, grf_a) = r.stage(4, grf_a) = 100;  // interval 2: [8, 16] ms
+  for (int k = 0; k <= 10; ++k) r.at(collo::var::f(baleka::GRF_A), k) = k == 3 || k == 4 ? 100 : 0;
+  // (points 3 and 4: interval 2, [8, 16] ms)
   const baleka::Stance rs = baleka::stances_of(m, r)[0];
   CHECK(rs.impulse == Approx(100 * 0.008));
   CHECK(rs.start == Approx(0.008));

@@ -203,7 +203,7 @@ TEST_CASE("Baleka NLP with scheduled contact and touchdown limits matches finite
   o.problem.touchdown.max_grf_rate = 4e4;
   const baleka::Model model = baleka::detail::gait_model(o);
   const baleka::Problem problem = baleka::make_gait(model, o, baleka::Cost::penalty_and_torque);
-  check_against_differences(problem.transcribe());
+  check_against_differences(collo::transcribe_nlp(problem));
 }
 
 TEST_CASE("Baleka NLP with complementarity contact matches finite differences",
@@ -211,7 +211,7 @@ TEST_CASE("Baleka NLP with complementarity contact matches finite differences",
   const baleka::GaitOptions o = small_gait();  // no contact order: eqs. 23-26 and J_GP
   const baleka::Model model = baleka::detail::gait_model(o);
   const baleka::Problem problem = baleka::make_gait(model, o, baleka::Cost::penalty);
-  check_against_differences(problem.transcribe());
+  check_against_differences(collo::transcribe_nlp(problem));
 }
 
 TEST_CASE("Baleka NLP in the forward-dynamics form matches finite differences",
@@ -235,5 +235,5 @@ TEST_CASE("Baleka NLP in the forward-dynamics form matches finite differences",
   // as it is far from the exact one: the differences' error, not the derivatives'. (Against
   // HessianJet through forward_dynamics, exact on one Baleka point, they agree to 1e-8.) An entry
   // wrong by 1 % still fails, and the patterns are checked as strictly as the lifted form's.
-  check_against_differences(problem.transcribe(), 3e-3, 3e-3);
+  check_against_differences(collo::transcribe_nlp(problem), 3e-3, 3e-3);
 }

@@ -146,5 +146,5 @@ TEST_CASE("cart-pendulum n = 2 NLP derivatives match finite differences",
   const int K = GENERATE(2, 3);
   CAPTURE(K);
   const auto problem = cartpendulum::make_swing_up<2>(collo::radau_iia(K), 3);
-  collo_test::check_derivatives(problem.transcribe(), 41u + K);
+  collo_test::check_derivatives(collo::transcribe_nlp(problem), 41u + K);
 }

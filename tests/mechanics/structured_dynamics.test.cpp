@@ -33,7 +33,7 @@ collo::nlp::SparseNlp make_nlp(int K) {
                                                collo::Mesh::variable(3, 1.0));
   problem.guess_linear(Eigen::VectorXd::LinSpaced(6, 0.1, 0.6),
                        Eigen::VectorXd::LinSpaced(6, -0.4, 0.9));
-  return problem.transcribe();
+  return collo::transcribe_nlp(problem);
 }
 
 Eigen::MatrixXd dense_jacobian(collo::nlp::SparseNlp& nlp, const Eigen::VectorXd& x) {

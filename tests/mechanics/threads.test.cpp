@@ -63,7 +63,7 @@ TEST_CASE("two NLPs of one problem evaluated from two threads give the serial re
 
   std::mt19937 rng(5);
   std::uniform_real_distribution<double> unit(-1, 1);
-  collo::nlp::SparseNlp reference = problem.transcribe();
+  collo::nlp::SparseNlp reference = collo::transcribe_nlp(problem);
   // Two points per thread, so each NLP's caches are invalidated at every other call.
   std::vector<Eigen::VectorXd> points(4);
   for (auto& x : points) {
@@ -75,7 +75,7 @@ TEST_CASE("two NLPs of one problem evaluated from two threads give the serial re
 
   std::vector<Results> serial;
   for (const auto& x : points) {
-    auto nlp = problem.transcribe();
+    auto nlp = collo::transcribe_nlp(problem);
     serial.push_back(evaluate(nlp, x, lambda));
   }
   REQUIRE_FALSE(serial[0] == serial[1]);  // the points differ, and so do the results
@@ -83,8 +83,8 @@ TEST_CASE("two NLPs of one problem evaluated from two threads give the serial re
   constexpr int kRounds = 300;
   int mismatches[2] = {0, 0};
   std::vector<collo::nlp::SparseNlp> nlps;
-  nlps.push_back(problem.transcribe());
-  nlps.push_back(problem.transcribe());
+  nlps.push_back(collo::transcribe_nlp(problem));
+  nlps.push_back(collo::transcribe_nlp(problem));
   std::vector<std::thread> threads;
   for (int t = 0; t < 2; ++t)
     threads.emplace_back([&, t] {

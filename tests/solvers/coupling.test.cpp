@@ -45,8 +45,8 @@ TEST_CASE("periodicity with a swap exchanges the two states", "[solvers][couplin
   collo::OptimalControlProblem problem(TwoIntegrators{}, collo::radau_iia(2),
                                        collo::Mesh::fixed(10, T));
   problem.fix_initial_state(Eigen::Vector2d(0, 1));
-  problem.add_periodicity(
-      {{collo::var::x(0), collo::var::x(1)}, {collo::var::x(1), collo::var::x(0)}});
+  collo::add_periodicity(
+      problem, {{collo::var::x(0), collo::var::x(1)}, {collo::var::x(1), collo::var::x(0)}});
   problem.add_cost(collo::ControlEffort(1.0));
   const collo::Solution s = collo::solve(problem, tight());
   REQUIRE(s.success());
@@ -67,7 +67,7 @@ TEST_CASE("average rate holds over a free horizon", "[solvers][coupling][analyti
   collo::OptimalControlProblem problem(OneIntegrator{}, collo::radau_iia(2),
                                        collo::Mesh::variable(8, T, 0.5, 1.2));
   problem.fix_initial_state(Eigen::VectorXd::Zero(1));
-  problem.add_average_rate(collo::var::x(0), v);
+  collo::add_average_rate(problem, collo::var::x(0), v);
   problem.add_cost(collo::ControlEffort(1.0));
   const collo::Solution s = collo::solve(problem, tight());
   REQUIRE(s.success());
@@ -94,7 +94,7 @@ TEST_CASE("a stage link equates a control at two nodes", "[solvers][coupling]") 
   const collo::Solution unlinked = collo::solve(free_problem, tight());
   REQUIRE(unlinked.success());
   auto linked_problem = make();
-  linked_problem.link(collo::var::u(0), 1, collo::var::u(0), N);
+  collo::link(linked_problem, collo::var::u(0), 1, collo::var::u(0), N);
   const collo::Solution linked = collo::solve(linked_problem, tight());
   REQUIRE(linked.success());
   const int K = 2;
@@ -116,7 +116,7 @@ TEST_CASE("piecewise-constant controls: one value per interval", "[solvers][coup
                                        collo::Mesh::fixed(2, T));
   problem.fix_initial_state(Eigen::Vector2d(0, 0));
   problem.fix_final_state(Eigen::Vector2d(1, 0));
-  problem.piecewise_constant_controls();
+  collo::piecewise_constant_controls(problem);
   problem.add_cost(collo::ControlEffort(1.0));
   const collo::Solution s = collo::solve(problem, tight());
   REQUIRE(s.success());
@@ -138,28 +138,28 @@ TEST_CASE("coupling constraints refuse bad input by name", "[solvers][coupling][
     return std::string("no error");
   };
   CHECK_THAT(message([&] {
-               problem.add_periodicity({{x(0), x(2)}});
+               collo::add_periodicity(problem, {{x(0), x(2)}});
              }),
              Catch::Contains("x[2] is out of range"));
-  CHECK_THAT(message([&] { problem.add_average_rate(x(-1), 1.0); }),
+  CHECK_THAT(message([&] { collo::add_average_rate(problem, x(-1), 1.0); }),
              Catch::Contains("x[-1] is out of range"));
-  CHECK_THAT(message([&] { problem.add_average_rate(u(0), 1.0); }),
+  CHECK_THAT(message([&] { collo::add_average_rate(problem, u(0), 1.0); }),
              Catch::Contains("average rate: u[0] is not a state"));
-  CHECK_THAT(message([&] { problem.link(u(0), 0, u(0), 1); }),
+  CHECK_THAT(message([&] { collo::link(problem, u(0), 0, u(0), 1); }),
              Catch::Contains("node 0 is out of range"));
-  CHECK_THAT(message([&] { problem.link(u(9), 1, u(0), 2); }),
+  CHECK_THAT(message([&] { collo::link(problem, u(9), 1, u(0), 2); }),
              Catch::Contains("u[9] is out of range"));
-  CHECK_THAT(message([&] { problem.link(x(0), 1, u(0), 2); }),
+  CHECK_THAT(message([&] { collo::link(problem, x(0), 1, u(0), 2); }),
              Catch::Contains("link: x[0] is a state"));
   CHECK_THAT(message([&] {
-               problem.add_linear_constraint({0, 0}, {1.0, 1.0}, 0, 0);
+               collo::add_linear_constraint(problem, {0, 0}, {1.0, 1.0}, 0, 0);
              }),
              Catch::Contains("twice"));
   CHECK_THAT(message([&] {
-               problem.add_linear_constraint({0}, {1.0, 1.0}, 0, 0);
+               collo::add_linear_constraint(problem, {0}, {1.0, 1.0}, 0, 0);
              }),
              Catch::Contains("1 variables and 2 coefficients"));
-  CHECK_THAT(message([&] { problem.add_linear_constraint({0}, {1.0}, 1, 0); }),
+  CHECK_THAT(message([&] { collo::add_linear_constraint(problem, {0}, {1.0}, 1, 0); }),
              Catch::Contains("expected lower <= upper"));
   CHECK_THAT(message([&] { (void)problem.variable(u(0), 0); }),
              Catch::Contains("point 0 has no stage variables"));

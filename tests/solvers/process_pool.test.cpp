@@ -110,10 +110,10 @@ TEST_CASE("run_isolated's answers are those of ordinary solves, bit for bit",
     CHECK(there.t == here.t);
     CHECK(there.node == here.node);
     CHECK(there.evaluations.hessian_calls == here.evaluations.hessian_calls);
-    // The layout does not cross the pipe; restore_layout gives it back.
-    CHECK_THROWS_WITH(there.values(collo::var::u(0)), Contains("not decoded"));
-    collo::restore_layout<collo::OptimalControlProblem<collo_test::DoubleIntegrator>>(there);
+    // The point map crosses the pipe as data: handles read the same values on both sides.
     CHECK(there.values(collo::var::u(0)) == here.values(collo::var::u(0)));
+    CHECK(there.values(collo::var::x(1)) == here.values(collo::var::x(1)));
+    CHECK_THROWS_WITH(there.values(collo::var::u(3)), Contains("no variable u[3]"));
   }
   CHECK(no_children_left());
 }

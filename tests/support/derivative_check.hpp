@@ -3,7 +3,7 @@
 // The NLP's gradient, constraint Jacobian and Hessian of the Lagrangian against central finite
 // differences, shared by every test that checks a transcription's derivatives.
 //
-//   collo_test::check_derivatives(problem.transcribe(), seed);
+//   collo_test::check_derivatives(collo::transcribe_nlp(problem), seed);
 //
 // The point is the NLP's initial guess perturbed by up to 0.3 per variable (kept inside the
 // bounds, fixed variables left fixed); the multipliers are random in [-1, 1].
@@ -97,7 +97,7 @@ inline void check_derivatives(collo::nlp::SparseNlp& nlp, unsigned seed) {
   CHECK(d.hessian.norm() > 0);
 }
 
-/// For a freshly transcribed NLP: check_derivatives(problem.transcribe(), seed).
+/// For a freshly transcribed NLP: check_derivatives(collo::transcribe_nlp(problem), seed).
 inline void check_derivatives(collo::nlp::SparseNlp&& nlp, unsigned seed) {
   check_derivatives(nlp, seed);
 }

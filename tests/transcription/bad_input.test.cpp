@@ -116,7 +116,7 @@ TEST_CASE("wrong vector sizes are refused with both sizes named", "[transcriptio
 
 TEST_CASE("NaN or Inf in the initial guess is refused", "[transcription][errors]") {
   auto problem = make_problem();
-  Eigen::VectorXd guess = Eigen::VectorXd::Zero(problem.layout().variables());
+  Eigen::VectorXd guess = Eigen::VectorXd::Zero(problem.grid().nlp_variables());
   guess[4] = kNaN;
   CHECK_THROWS_WITH(problem.set_guess(guess), Contains("entry 4 is nan"));
   guess[4] = kInf;
@@ -128,7 +128,8 @@ TEST_CASE("NaN or Inf in the initial guess is refused", "[transcription][errors]
 TEST_CASE("an unwritten policy output is reported by name", "[transcription][errors]") {
   collo::OptimalControlProblem<ForgetfulPolicy> problem(ForgetfulPolicy{}, collo::RadauIIA<1>{},
                                                         collo::Mesh::fixed(3, 1.0));
-  CHECK_THROWS_WITH(problem.transcribe(), Contains("dynamics xdot[2]") && Contains("unwritten"));
+  CHECK_THROWS_WITH(collo::transcribe_nlp(problem),
+                    Contains("dynamics xdot[2]") && Contains("unwritten"));
 }
 
 TEST_CASE("bad integrator names and stage counts are refused", "[integrators][errors]") {
@@ -212,11 +213,11 @@ TEST_CASE("final-time bounds that no horizon meets are refused", "[transcription
 TEST_CASE("a link, an average rate and a node range outside the mesh are refused",
           "[transcription][errors]") {
   auto problem = make_problem(5);
-  CHECK_THROWS_MATCHES(problem.link(collo::var::u(0), 0, collo::var::u(0), 3), collo::Error,
+  CHECK_THROWS_MATCHES(collo::link(problem, collo::var::u(0), 0, collo::var::u(0), 3), collo::Error,
                        collo_test::MessageContains("link: node 0 is out of range (expected 1..5)"));
-  CHECK_THROWS_MATCHES(problem.link(collo::var::u(0), 2, collo::var::u(0), 6), collo::Error,
+  CHECK_THROWS_MATCHES(collo::link(problem, collo::var::u(0), 2, collo::var::u(0), 6), collo::Error,
                        collo_test::MessageContains("link: node 6 is out of range"));
-  CHECK_THROWS_MATCHES(problem.add_average_rate(collo::var::x(0), kNaN), collo::Error,
+  CHECK_THROWS_MATCHES(collo::add_average_rate(problem, collo::var::x(0), kNaN), collo::Error,
                        collo_test::MessageContains("average rate is nan (expected finite)"));
   CHECK_THROWS_MATCHES(problem.bound(collo::var::x(0), 0.0, 1.0, collo::NodeRange::only(9)),
                        collo::Error, collo_test::MessageContains("node range [9, 9]"));

@@ -27,11 +27,11 @@ TEST_CASE("cart-pole NLP derivatives match finite differences", "[transcription]
   problem.add_path_constraint<1>(
       [](const auto& p, auto& g) { g[0] = p.x[0] * sin(p.x[1]) + p.u[0] * p.u[0]; },
       Eigen::Matrix<double, 1, 1>(-5), Eigen::Matrix<double, 1, 1>(5));
-  problem.add_boundary_constraint<1>(
-      [](const auto& x0, const auto& xN, auto& g) { g[0] = x0[0] * xN[1] + cos(xN[0]); },
+  collo::add_boundary_constraint<1>(
+      problem, [](const auto& x0, const auto& xN, auto& g) { g[0] = x0[0] * xN[1] + cos(xN[0]); },
       Eigen::Matrix<double, 1, 1>(-10), Eigen::Matrix<double, 1, 1>(10));
   problem.guess_linear(Eigen::Vector4d(0.1, 0.2, 0.3, 0.4), Eigen::Vector4d(1, 3, -0.5, 0.2));
-  collo_test::check_derivatives(problem.transcribe(), 17u * K + kind);
+  collo_test::check_derivatives(collo::transcribe_nlp(problem), 17u * K + kind);
 }
 
 TEST_CASE("second-order NLP derivatives match finite differences", "[transcription][derivatives]") {
@@ -51,7 +51,7 @@ TEST_CASE("second-order NLP derivatives match finite differences", "[transcripti
       },
       Eigen::Vector2d(-1, -1), Eigen::Vector2d(1, 1));
   problem.guess_linear(Eigen::Vector4d(0.1, -0.2, 0.3, 0.4), Eigen::Vector4d(0.5, 0.7, -0.5, 0.2));
-  collo_test::check_derivatives(problem.transcribe(), 31u * K + kind);
+  collo_test::check_derivatives(collo::transcribe_nlp(problem), 31u * K + kind);
 }
 
 namespace {
@@ -80,7 +80,7 @@ TEST_CASE("a path constraint's own weighted Hessian replaces the AD one",
   problem.add_path_constraint(collo::reads(collo::var::x(0), collo::var::x(1)),
                               CountedProduct{&calls}, -5.0, 5.0);
   problem.guess_linear(Eigen::Vector2d(0.1, 0.2), Eigen::Vector2d(1, 3));
-  auto nlp = problem.transcribe();
+  auto nlp = collo::transcribe_nlp(problem);
   collo_test::check_derivatives(nlp, 3u);
   CHECK(calls > 0);
 }
@@ -91,7 +91,7 @@ TEST_CASE("transcription sizes follow the layout", "[transcription][layout]") {
   collo::OptimalControlProblem<cartpole::CartPole> problem(
       cartpole::CartPole{}, collo::radau_iia(K), collo::Mesh::variable(N, 2.0),
       collo::Formulation::lifted);
-  auto nlp = problem.transcribe();
+  auto nlp = collo::transcribe_nlp(problem);
   // The lifted form: x at N*K+1 points, [xdot, u] at N*K points, N step variables.
   CHECK(nlp.variables() == 4 * (N * K + 1) + 5 * N * K + N);
   // defects (4 per collocation point) + dynamics (4 per collocation point)

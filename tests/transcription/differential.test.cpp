@@ -38,7 +38,7 @@ TEST_CASE("differential cart-pole NLP derivatives match finite differences",
       [](const auto& p, auto& g) { g[0] = p.x[0] * sin(p.x[1]) + p.u[0] * p.u[0]; },
       Eigen::Matrix<double, 1, 1>(-5), Eigen::Matrix<double, 1, 1>(5));
   problem.guess_linear(Eigen::Vector4d(0.1, 0.2, 0.3, 0.4), Eigen::Vector4d(1, 3, -0.5, 0.2));
-  collo_test::check_derivatives(problem.transcribe(), 23u * K + kind);
+  collo_test::check_derivatives(collo::transcribe_nlp(problem), 23u * K + kind);
 }
 
 TEST_CASE("the differential form holds no xdot variables and no dynamics rows",
@@ -48,7 +48,7 @@ TEST_CASE("the differential form holds no xdot variables and no dynamics rows",
   CAPTURE(K);
   CartPoleProblem problem = differential_cartpole(K, collo::Mesh::variable(N, 2.0));
   CHECK(problem.formulation() == collo::Formulation::differential);
-  auto nlp = problem.transcribe();
+  auto nlp = collo::transcribe_nlp(problem);
   // x at N*K+1 points, u at N*K points, N step variables.
   CHECK(nlp.variables() == 4 * (N * K + 1) + 1 * N * K + N);
   // the defects only: 4 per collocation point
@@ -57,7 +57,7 @@ TEST_CASE("the differential form holds no xdot variables and no dynamics rows",
   CartPoleProblem lifted(cartpole::CartPole{}, collo::radau_iia(K), collo::Mesh::variable(N, 2.0),
                          collo::Formulation::lifted);
   CHECK(lifted.formulation() == collo::Formulation::lifted);
-  CHECK(lifted.transcribe().variables() == nlp.variables() + 4 * N * K);
+  CHECK(collo::transcribe_nlp(lifted).variables() == nlp.variables() + 4 * N * K);
 }
 
 TEST_CASE("the differential defects are x_p - x_0 - h sum_j A_pj f(x_j, u_j)",
@@ -65,11 +65,11 @@ TEST_CASE("the differential defects are x_p - x_0 - h sum_j A_pj f(x_j, u_j)",
   const int K = 2, N = 3;
   const double T = 1.5;
   CartPoleProblem problem = differential_cartpole(K, collo::Mesh::fixed(N, T));
-  const collo::VariableLayout& layout = problem.layout();
+  const collo::VariableLayout layout = collo::transcribe(problem).layout();
   Eigen::VectorXd z(layout.variables());
   for (int i = 0; i < z.size(); ++i) z[i] = std::sin(1.0 + 0.7 * i);
   problem.set_guess(z);
-  auto nlp = problem.transcribe();
+  auto nlp = collo::transcribe_nlp(problem);
   Eigen::VectorXd g(nlp.constraints());
   nlp.constraint_values(z.data(), g.data());
   const collo::ButcherTableau tableau = collo::radau_iia(K);

@@ -134,7 +134,7 @@ TEST_CASE("forward-dynamics NLP derivatives match finite differences",
   problem.add_path_constraint<1>(
       [](const auto& p, auto& g) { g[0] = p.q[0] * sin(p.qd[1]) + p.u[0] * p.f[0]; },
       Eigen::Matrix<double, 1, 1>(-5), Eigen::Matrix<double, 1, 1>(5));
-  collo_test::check_derivatives(problem.transcribe(), 31u * K + kind);
+  collo_test::check_derivatives(collo::transcribe_nlp(problem), 31u * K + kind);
 }
 
 TEST_CASE("forward-dynamics derivatives of a Lagrangian chain match finite differences",
@@ -146,7 +146,7 @@ TEST_CASE("forward-dynamics derivatives of a Lagrangian chain match finite diffe
   problem.add_cost(collo::ControlEffort(1.0));
   problem.guess_linear(cartpendulum::hanging<2>(0.0) + Eigen::VectorXd::Constant(6, 0.3),
                        cartpendulum::upright<2>(1.0));
-  collo_test::check_derivatives(problem.transcribe(), 7u + kind);
+  collo_test::check_derivatives(collo::transcribe_nlp(problem), 7u + kind);
 }
 
 TEST_CASE("the forward-dynamics form holds no qdd variables and no residual rows",
@@ -159,13 +159,13 @@ TEST_CASE("the forward-dynamics form holds no qdd variables and no residual rows
   const ArmProblem lifted =
       arm_problem(K, collo::Mesh::variable(N, 1.5), collo::Formulation::lifted);
   CHECK(differential.formulation() == collo::Formulation::differential);
-  const auto nlp = differential.transcribe();
+  const auto nlp = collo::transcribe_nlp(differential);
   // x = [q, qd] at N K + 1 points, u and f at N K points, N step variables.
   CHECK(nlp.variables() == 4 * (N * K + 1) + 2 * N * K + N);
-  CHECK(lifted.transcribe().variables() == nlp.variables() + 2 * N * K);
+  CHECK(collo::transcribe_nlp(lifted).variables() == nlp.variables() + 2 * N * K);
   // The defects (4 per collocation point), one integral cost has no rows.
   CHECK(nlp.constraints() == 4 * N * K);
-  CHECK(lifted.transcribe().constraints() == nlp.constraints() + 2 * N * K);
+  CHECK(collo::transcribe_nlp(lifted).constraints() == nlp.constraints() + 2 * N * K);
 }
 
 TEST_CASE("the forward-dynamics defects are q_p - q_0 - h sum A qd and qd_p - qd_0 - h sum A qdd",
@@ -174,11 +174,11 @@ TEST_CASE("the forward-dynamics defects are q_p - q_0 - h sum A qd and qd_p - qd
   const double T = 1.2;
   ArmProblem problem(collo_test::ForcedArm{}, collo::radau_iia(K), collo::Mesh::fixed(N, T),
                      collo::Formulation::differential);
-  const collo::VariableLayout& layout = problem.layout();
+  const collo::VariableLayout layout = collo::transcribe(problem).layout();
   Eigen::VectorXd z(layout.variables());
   for (int i = 0; i < z.size(); ++i) z[i] = std::sin(1.0 + 0.7 * i);
   problem.set_guess(z);
-  auto nlp = problem.transcribe();
+  auto nlp = collo::transcribe_nlp(problem);
   Eigen::VectorXd g(nlp.constraints());
   nlp.constraint_values(z.data(), g.data());
   const collo::ButcherTableau tableau = collo::radau_iia(K);
@@ -215,8 +215,8 @@ TEST_CASE("the forward-dynamics Jacobian leaves out what qdd cannot depend on",
   const int K = 2, N = 3;
   ChainProblem<2> problem(cartpendulum::System<2>{}, collo::radau_iia(K),
                           collo::Mesh::fixed(N, 2.0), collo::Formulation::differential);
-  auto nlp = problem.transcribe();
-  const collo::VariableLayout& layout = problem.layout();
+  auto nlp = collo::transcribe_nlp(problem);
+  const collo::VariableLayout layout = collo::transcribe(problem).layout();
   const auto& pattern = nlp.jacobian_pattern();
   for (int n = 0; n < N; ++n)
     for (int p = 1; p <= K; ++p)
@@ -253,8 +253,9 @@ TEST_CASE("qdd handles are refused in the forward-dynamics form, and name the li
   CHECK_THROWS_MATCHES(problem.add_cost(collo::IntegralCost(collo::reads(qdd(1)),
                                                             [](const auto& a) { return a * a; })),
                        collo::Error, names_lifted);
-  CHECK_THROWS_MATCHES(problem.bound_accelerations(Eigen::Vector2d(-1, -1), Eigen::Vector2d(1, 1)),
-                       collo::Error, names_lifted);
+  CHECK_THROWS_MATCHES(
+      collo::bound_accelerations(problem, Eigen::Vector2d(-1, -1), Eigen::Vector2d(1, 1)),
+      collo::Error, names_lifted);
   // The lifted form holds them.
   ArmProblem lifted = arm_problem(2, collo::Mesh::fixed(4, 1.0), collo::Formulation::lifted);
   CHECK_NOTHROW(lifted.bound(qdd(1), -1.0, 1.0));
@@ -269,13 +270,14 @@ TEST_CASE("force bounds land on the forces in the forward-dynamics form",
   // bound_forces writes the f entries of every collocation point, which sit nq earlier in the
   // NLP vector than in the lifted form.
   ArmProblem problem = arm_problem(2, collo::Mesh::fixed(3, 1.0), collo::Formulation::differential);
-  problem.bound_forces(collo::Vector<double, 1>(-0.25), collo::Vector<double, 1>(0.5));
+  collo::bound_forces(problem, collo::Vector<double, 1>(-0.25), collo::Vector<double, 1>(0.5));
   problem.bound_controls(collo::Vector<double, 1>(-2.0), collo::Vector<double, 1>(3.0));
-  for (int k = 1; k < problem.layout().points(); ++k) {
+  const collo::nlp::SparseNlp nlp = collo::transcribe_nlp(problem);
+  for (int k = 1; k < problem.grid().points(); ++k) {
     const int f = problem.variable(collo::var::f(0), k), u = problem.variable(collo::var::u(0), k);
-    CHECK(problem.variable_lower()[f] == -0.25);
-    CHECK(problem.variable_upper()[f] == 0.5);
-    CHECK(problem.variable_lower()[u] == -2.0);
-    CHECK(problem.variable_upper()[u] == 3.0);
+    CHECK(nlp.variable_lower()[f] == -0.25);
+    CHECK(nlp.variable_upper()[f] == 0.5);
+    CHECK(nlp.variable_lower()[u] == -2.0);
+    CHECK(nlp.variable_upper()[u] == 3.0);
   }
 }

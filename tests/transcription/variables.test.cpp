@@ -112,7 +112,7 @@ TEST_CASE("links and fixes by handle", "[transcription][variables][solvers]") {
   problem.fix_final(x(0), 1.0);
   problem.add_cost(collo::ControlEffort(1.0));
   problem.fix(u(0), 3.0, collo::NodeRange::only(1));
-  problem.link(u(0), 6, u(0), 1);
+  collo::link(problem, u(0), 6, u(0), 1);
   const collo::Solution s = collo::solve(problem, collo::IpoptOptions{});
   REQUIRE(s.success());
   CHECK(s.values(u(0))[1] == Approx(3.0).margin(1e-9));

@@ -330,7 +330,7 @@ void add_scheduled_contact(Problem& problem, const Options& options, const Conta
                            const Schedule& in_contact,
                            std::source_location where = std::source_location::current()) {
   detail::check_declares_block<Problem, Contact>();
-  const int N = problem.intervals();
+  const int N = problem.grid().intervals();
   COLLO_CHECK_AT(where, static_cast<int>(in_contact.size()) == N + 1,
                  "contact schedule has " << in_contact.size() << " entries (expected N + 1 = "
                                          << N + 1 << ", entry 0 unused)");

@@ -10,7 +10,7 @@
 
 #include "collo/error.hpp"
 #include "collo/nlp/linear.hpp"
-#include "collo/transcription/mesh.hpp"
+#include "collo/transcription/grid.hpp"
 
 namespace collo {
 
@@ -26,25 +26,11 @@ class FinalTime {
   /// Adds the cost to `problem` (called by OptimalControlProblem::add_cost).
   template <class Problem>
   void attach(Problem& problem) const {
-    const Mesh& mesh = problem.mesh();
-    std::vector<int> vars;
-    std::vector<double> coef;
-    double constant = 0;
-    for (int n = 0; n < problem.intervals(); ++n) {
-      const int tv = mesh.time_variable_of(n);
-      if (tv < 0) {
-        constant += weight_ * mesh.scale(n);
-      } else if (mesh.kind() == Mesh::Kind::variable) {
-        vars.push_back(problem.layout().time(tv));
-        coef.push_back(weight_ * mesh.scale(n));
-      }
-    }
-    if (mesh.kind() == Mesh::Kind::free_final_time) {
-      vars.push_back(problem.layout().time(0));
-      coef.push_back(weight_);
-    }
-    problem.add_component(std::make_shared<nlp::LinearCost>(vars, coef, constant),
-                          "final-time cost");
+    LinearForm T = problem.grid().final_time();
+    for (double& c : T.coefficients) c *= weight_;
+    problem.add_component(
+        std::make_shared<nlp::LinearCost>(T.variables, T.coefficients, weight_ * T.constant),
+        "final-time cost");
   }
 
  private:

@@ -17,6 +17,7 @@
 #include <utility>
 
 #include "collo/nlp/ad_block_set.hpp"
+#include "collo/transcription/grid.hpp"
 #include "collo/transcription/point_function.hpp"
 #include "collo/transcription/variables.hpp"
 
@@ -46,20 +47,19 @@ class IntegralCost {
     };
     using Set = nlp::AdBlockSet<W, 1, decltype(local)>;
     auto set = std::make_shared<Set>(Set::cost(local));
-    const auto& layout = problem.layout();
-    const auto& mesh = problem.mesh();
-    const auto& b = problem.tableau().b;
-    const int K = problem.stages();
-    for (int n = 0; n < problem.intervals(); ++n)
+    const Grid& grid = problem.grid();
+    const Eigen::VectorXd& b = grid.tableau().b;
+    const int K = grid.stages();
+    for (int n = 0; n < grid.intervals(); ++n)
       for (int j = 1; j <= K; ++j) {
         if (quadrature_ == Quadrature::node_points && j != K) continue;
         nlp::BlockInputs<W> in;
-        const std::array<int, N> at = problem.variables(reads_, layout.point(n, j), where_);
+        const std::array<int, N> at = problem.variable(reads_, grid.point(n, j), where_);
         for (std::size_t i = 0; i < N; ++i) in.variable[i] = at[i];
-        const int tv = mesh.time_variable_of(n);
-        in.variable[W - 1] = tv >= 0 ? layout.time(tv) : -1;
+        const Step h = grid.step(n);
+        in.variable[W - 1] = h.variable;
         in.constant[W - 1] = 1.0;
-        in.parameter = mesh.scale(n) * (quadrature_ == Quadrature::node_points ? 1.0 : b[j - 1]);
+        in.parameter = h.scale * (quadrature_ == Quadrature::node_points ? 1.0 : b[j - 1]);
         set->add(in);
       }
     problem.add_component(set, "integral cost");

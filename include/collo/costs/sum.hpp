@@ -47,11 +47,11 @@ class SumCost {
     constexpr int W = static_cast<int>(N);
     using Set = nlp::AdBlockSet<W, 1, decltype(local)>;
     auto set = std::make_shared<Set>(Set::cost(local));
-    const int K = problem.stages();
-    for (int k = 1; k < problem.layout().points(); ++k) {
+    const int K = problem.grid().stages();
+    for (int k = 1; k < problem.grid().points(); ++k) {
       if (ends_only_ && (k - 1) % K != K - 1) continue;
       nlp::BlockInputs<W> in;
-      const std::array<int, N> at = problem.variables(reads_, k, where_);
+      const std::array<int, N> at = problem.variable(reads_, k, where_);
       for (std::size_t i = 0; i < N; ++i) in.variable[i] = at[i];
       in.parameter = weight_;
       set->add(in);

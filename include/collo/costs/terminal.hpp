@@ -7,6 +7,7 @@
 #include <utility>
 
 #include "collo/nlp/ad_block_set.hpp"
+#include "collo/transcription/variables.hpp"
 
 namespace collo {
 
@@ -25,8 +26,8 @@ class TerminalCost {
     using Set = nlp::AdBlockSet<nx, 1, decltype(local)>;
     auto set = std::make_shared<Set>(Set::cost(local));
     nlp::BlockInputs<nx> in;
-    const int last = problem.layout().points() - 1;
-    for (int i = 0; i < nx; ++i) in.variable[i] = problem.layout().state(last, i);
+    const int last = problem.grid().last_point();
+    for (int i = 0; i < nx; ++i) in.variable[i] = problem.variable(var::x(i), last);
     set->add(in);
     problem.add_component(set, "terminal cost");
   }

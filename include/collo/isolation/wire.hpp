@@ -21,9 +21,7 @@
 //   };
 //
 // WARNINGS
-// 1. Solution::position_of (a function) is not sent: a Solution read back has none, so values()
-//    throws until it is set again, e.g. by collo::restore_layout<Problem>(s).
-// 2. A Reader that runs out of bytes throws collo::Error: a truncated message is reported, never
+// 1. A Reader that runs out of bytes throws collo::Error: a truncated message is reported, never
 //    read past.
 
 #include <Eigen/Core>
@@ -258,7 +256,7 @@ struct Codec<NlpResult> {
   ///@}
 };
 
-/// Every field but position_of (see WARNING 1).
+/// Every field, the point map included.
 template <>
 struct Codec<Solution> {
   /// Applies io to every field of s, in one order for writing and reading.
@@ -289,6 +287,9 @@ struct Codec<Solution> {
     io(s.u);
     io(s.node);
     io(s.primal);
+    io(s.point_map.parts);
+    io(s.point_map.block_names);
+    io(s.point_map.block_columns);
   }
   ///@{
   /// Writes (reads) the value.
@@ -297,18 +298,10 @@ struct Codec<Solution> {
   }
   static void read(Reader& r, Solution& s) {
     fields(s, [&](auto& v) { r.get(v); });
-    s.position_of = nullptr;
   }
   ///@}
 };
 
 }  // namespace wire
-
-/// Gives a Solution read back from a child (which has no position_of) the layout of Problem, so
-/// that values(handle) works again. Problem must be the type that was solved.
-template <class Problem>
-void restore_layout(Solution& s) {
-  s.position_of = [](const Variable& v) { return Problem::position(v); };
-}
 
 }  // namespace collo

@@ -188,7 +188,7 @@ class LagrangianSystem {
 };
 
 /// The dynamics rows of a LagrangianSystem, differentiated term by term: found by
-/// OptimalControlProblem::transcribe() through argument-dependent lookup
+/// the transcription (collo::transcribe) through argument-dependent lookup
 /// (transcription/dynamics_rows.hpp), so that transcription/ never includes mechanics/.
 template <class Model>
 std::unique_ptr<nlp::Component> dynamics_rows(const LagrangianSystem<Model>& system,

@@ -9,7 +9,7 @@
 //   2. then any of the evaluation functions, in any order, from one thread per component copy.
 // Evaluations never allocate. The derivatives are non-const: a component keeps its working data
 // (the motion a term's Jacobian and Hessian share at a point) in its own members, and each NLP
-// owns its copies (SparseNlp::add takes them; OptimalControlProblem::transcribe() clones), so two
+// owns its copies (SparseNlp::add takes them; collo::transcribe(problem) clones), so two
 // NLPs transcribed from one problem can be evaluated from two threads at once. Nothing in a const
 // evaluation is mutable.
 

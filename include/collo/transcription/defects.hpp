@@ -6,16 +6,16 @@
 //   x[n, p] - x[n, 0] - h_n * sum_j A_pj * d[n, j] = 0,   p = 1..K, every state component,
 //
 // where d[n, j] is the variable that holds the derivative of that component at point j
-// (PointLayout::derivative_of_state) and h_n = scale_n * v_n (Mesh). Continuity between intervals
-// is built into the layout (x[n, K] is x[n+1, 0]). The rows are bilinear in v_n and d, so their
-// Jacobian and Hessian are written here exactly rather than taken from AD.
+// (PointLayout::derivative_of_state) and h_n = scale_n * v_n (grid.hpp). Continuity between
+// intervals is built into the layout (x[n, K] is x[n+1, 0]). The rows are bilinear in v_n and d, so
+// their Jacobian and Hessian are written here exactly rather than taken from AD.
 
 #include <vector>
 
 #include "collo/integrators/butcher_tableau.hpp"
 #include "collo/nlp/component.hpp"
+#include "collo/transcription/grid.hpp"
 #include "collo/transcription/layout.hpp"
-#include "collo/transcription/mesh.hpp"
 
 namespace collo::detail {
 
@@ -23,18 +23,18 @@ class CollocationDefects final : public nlp::Component {
  public:
   /// derivative_variable(point, i) gives the NLP index of d/dt x_i at a collocation point.
   template <class DerivativeIndex>
-  CollocationDefects(const VariableLayout& layout, const ButcherTableau& tableau, const Mesh& mesh,
+  CollocationDefects(const VariableLayout& layout, const Grid& grid,
                      DerivativeIndex derivative_variable)
-      : stages_(layout.stages), A_(tableau.A) {
+      : stages_(layout.stages), A_(grid.tableau().A) {
     const int K = layout.stages, nx = layout.nx;
     rows_.reserve(static_cast<std::size_t>(layout.intervals) * K * nx);
     derivative_.reserve(rows_.capacity() * K);
     for (int n = 0; n < layout.intervals; ++n) {
-      const int tv = mesh.time_variable_of(n);
+      const Step h = grid.step(n);
       for (int p = 1; p <= K; ++p)
         for (int i = 0; i < nx; ++i) {
           rows_.push_back({layout.state(layout.point(n, p), i), layout.state(layout.point(n, 0), i),
-                           tv >= 0 ? layout.time(tv) : -1, mesh.scale(n), p - 1});
+                           h.variable, h.scale, p - 1});
           for (int j = 1; j <= K; ++j)
             derivative_.push_back(derivative_variable(layout.point(n, j), i));
         }

@@ -5,7 +5,7 @@
 //
 //   x[n, p] - x[n, 0] - h_n * sum_j A_pj * f(x[n, j], u[n, j]) = 0,   p = 1..K, every state,
 //
-// with h_n = scale_n * v_n (Mesh). Write z_j = (x[n, j], u[n, j]) for stage point j. The
+// with h_n = scale_n * v_n (grid.hpp). Write z_j = (x[n, j], u[n, j]) for stage point j. The
 // Jacobian of row (p, i) is 1 on x[n, p]_i, -1 on x[n, 0]_i, -h_n A_pj df_i/dz_j on z_j, and
 // -scale_n sum_j A_pj f_i(z_j) on v_n. The Hessian of sum_{p,i} lambda_{p,i} * defect_{p,i} is,
 // with mu_{j,i} = sum_p lambda_{p,i} A_pj,
@@ -28,8 +28,8 @@
 #include "collo/integrators/butcher_tableau.hpp"
 #include "collo/model/policy.hpp"
 #include "collo/nlp/component.hpp"
+#include "collo/transcription/grid.hpp"
 #include "collo/transcription/layout.hpp"
-#include "collo/transcription/mesh.hpp"
 
 namespace collo::detail {
 
@@ -42,17 +42,17 @@ class DifferentialDefects final : public nlp::Component {
  public:
   /// control_variable(point, i) gives the NLP index of u_i at a collocation point.
   template <class ControlIndex>
-  DifferentialDefects(P policy, const VariableLayout& layout, const ButcherTableau& tableau,
-                      const Mesh& mesh, ControlIndex control_variable)
-      : policy_(std::move(policy)), stages_(layout.stages), A_(tableau.A) {
+  DifferentialDefects(P policy, const VariableLayout& layout, const Grid& grid,
+                      ControlIndex control_variable)
+      : policy_(std::move(policy)), stages_(layout.stages), A_(grid.tableau().A) {
     const int K = layout.stages;
     intervals_.reserve(layout.intervals);
     stage_inputs_.reserve(static_cast<std::size_t>(layout.intervals) * K);
     for (int n = 0; n < layout.intervals; ++n) {
-      const int tv = mesh.time_variable_of(n);
+      const Step h = grid.step(n);
       Interval interval;
-      interval.time = tv >= 0 ? layout.time(tv) : -1;
-      interval.scale = mesh.scale(n);
+      interval.time = h.variable;
+      interval.scale = h.scale;
       for (int i = 0; i < nx; ++i) interval.start[i] = layout.state(layout.point(n, 0), i);
       intervals_.push_back(interval);
       for (int j = 1; j <= K; ++j) {

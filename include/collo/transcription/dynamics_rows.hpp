@@ -6,7 +6,7 @@
 //   dynamics_rows(const Policy&, const VariableLayout&) -> std::unique_ptr<nlp::Component>
 //
 // is found by argument-dependent lookup (declared in the policy's namespace, next to the policy,
-// as mechanics::LagrangianSystem does), OptimalControlProblem::transcribe() uses the component it
+// as mechanics::LagrangianSystem does), the transcription uses the component it
 // returns for the rows r = 0 of points 1..N K, one row per entry of r, starting at each point's
 // first row; otherwise it differentiates the policy's whole residual at each point with AD. The
 // component must give the same values as the policy's residual. It serves the lifted

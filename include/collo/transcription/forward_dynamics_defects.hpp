@@ -45,8 +45,8 @@
 #include "collo/model/forward_dynamics.hpp"
 #include "collo/model/policy.hpp"
 #include "collo/nlp/component.hpp"
+#include "collo/transcription/grid.hpp"
 #include "collo/transcription/layout.hpp"
-#include "collo/transcription/mesh.hpp"
 
 namespace collo::detail {
 
@@ -163,20 +163,20 @@ class ForwardDynamicsDefects final : public nlp::Component {
   /// input_variable(point, c) gives the NLP index of input c of z = (q, qd, u, f) at a
   /// collocation point; `residual` is the policy's residual rows on a one-point layout.
   template <class InputIndex>
-  ForwardDynamicsDefects(P policy, const VariableLayout& layout, const ButcherTableau& tableau,
-                         const Mesh& mesh, InputIndex input_variable, ResidualOracle residual)
+  ForwardDynamicsDefects(P policy, const VariableLayout& layout, const Grid& grid,
+                         InputIndex input_variable, ResidualOracle residual)
       : policy_(std::move(policy)),
         stages_(layout.stages),
-        A_(tableau.A),
+        A_(grid.tableau().A),
         residual_(std::move(residual)) {
     const int K = layout.stages;
     intervals_.reserve(layout.intervals);
     stage_inputs_.reserve(static_cast<std::size_t>(layout.intervals) * K);
     for (int n = 0; n < layout.intervals; ++n) {
-      const int tv = mesh.time_variable_of(n);
+      const Step h = grid.step(n);
       Interval interval;
-      interval.time = tv >= 0 ? layout.time(tv) : -1;
-      interval.scale = mesh.scale(n);
+      interval.time = h.variable;
+      interval.scale = h.scale;
       for (int i = 0; i < nx; ++i) interval.start[i] = layout.state(layout.point(n, 0), i);
       intervals_.push_back(interval);
       for (int j = 1; j <= K; ++j) {

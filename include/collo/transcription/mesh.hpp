@@ -9,7 +9,7 @@
 //   Mesh::free_final_time(N, T0, Tmin, Tmax) equal steps of T / N, T a decision variable
 //
 // In every kind the length of interval n is `scale[n] * v`, where v is a decision variable
-// (variable, free final time) or the constant 1 (fixed). The transcription relies on only that.
+// (variable, free final time) or the constant 1 (fixed). The grid (grid.hpp) relies on only that.
 // Tutorial: docs/tutorial.md, steps 1 and 2.
 
 #include <Eigen/Core>
@@ -20,8 +20,6 @@
 #include <vector>
 
 #include "collo/error.hpp"
-#include "collo/integrators/butcher_tableau.hpp"
-#include "collo/transcription/layout.hpp"
 
 namespace collo {
 
@@ -95,10 +93,6 @@ class Mesh {
   int time_variables() const {
     return kind_ == Kind::fixed ? 0 : kind_ == Kind::variable ? intervals() : 1;
   }
-  /// Which time variable interval n uses (-1 for none).
-  int time_variable_of(int n) const {
-    return kind_ == Kind::fixed ? -1 : kind_ == Kind::variable ? n : 0;
-  }
   /// Lower bound of the time variables (h_min, or the final time's minimum).
   double time_lower() const { return lower_; }
   /// Upper bound of the time variables (h_max, or the final time's maximum).
@@ -119,20 +113,5 @@ class Mesh {
   std::vector<double> scale_;
   double lower_, upper_, guess_;
 };
-
-/// The time of every point for an NLP vector z (its time variables give the steps).
-inline Eigen::VectorXd point_times(const VariableLayout& layout, const Mesh& mesh,
-                                   const ButcherTableau& tableau, const Eigen::VectorXd& z) {
-  Eigen::VectorXd t(layout.points());
-  t[0] = 0;
-  double start = 0;
-  for (int n = 0; n < layout.intervals; ++n) {
-    const int tv = mesh.time_variable_of(n);
-    const double h = mesh.scale(n) * (tv >= 0 ? z[layout.time(tv)] : 1.0);
-    for (int p = 1; p <= layout.stages; ++p) t[layout.point(n, p)] = start + tableau.c[p - 1] * h;
-    start += h;
-  }
-  return t;
-}
 
 }  // namespace collo

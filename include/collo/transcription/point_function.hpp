@@ -71,4 +71,29 @@ constexpr int rows_of() {
     return static_cast<int>(B::SizeAtCompileTime);
 }
 
+/// A function of a whole point's view (Layout::view), as an AD block calls it: z holds the point
+/// variables a constraint reads, in declaration order, and `slots` says where each part's entry
+/// is in z. It forwards g's own weighted_hessian, if g has one.
+template <class Layout, class G>
+struct WholePointFunction {
+  G g;
+  std::array<int, Layout::nx + Layout::nw> slots;
+  /// The slots of a function that reads the whole point.
+  static std::array<int, Layout::nx + Layout::nw> every_slot() {
+    std::array<int, Layout::nx + Layout::nw> all;
+    for (int i = 0; i < Layout::nx + Layout::nw; ++i) all[i] = i;
+    return all;
+  }
+  template <class Z, class Out>
+  void operator()(const Z& z, double, Out& out) const {
+    g(Layout::view(z.data(), slots.data()), out);
+  }
+  template <std::size_t W, std::size_t M, std::size_t P>
+  void weighted_hessian(const std::array<double, W>& z, double, const std::array<double, M>& w,
+                        std::array<double, P>& h) const requires requires(const G& f) {
+    f.weighted_hessian(z, w, h);
+  }
+  { g.weighted_hessian(z, w, h); }
+};
+
 }  // namespace collo::detail

@@ -20,7 +20,9 @@
 #include <limits>
 #include <source_location>
 
+#include "collo/constraints/linear.hpp"
 #include "collo/error.hpp"
+#include "collo/transcription/grid.hpp"
 #include "collo/transcription/node_range.hpp"
 #include "collo/transcription/variables.hpp"
 
@@ -35,30 +37,27 @@ void add_rate_limit(Problem& problem, Variable w, double max_rate,
                     std::source_location where = std::source_location::current()) {
   COLLO_CHECK_AT(where, std::isfinite(max_rate) && max_rate > 0,
                  "rate limit is " << max_rate << " (expected a finite value > 0)");
-  const auto& layout = problem.layout();
-  COLLO_CHECK_AT(where, problem.position(w, where) >= Problem::nx,
+  COLLO_CHECK_AT(where, Problem::position(w, where) >= Problem::nx,
                  "rate limit: " << w.describe() << " is a state (expected a stage variable)");
-  const auto& mesh = problem.mesh();
-  const auto& c = problem.tableau().c;
-  const int K = problem.stages();
-  const int last = std::min(nodes.last, problem.intervals());
-  for (int n = 0; n < problem.intervals(); ++n) {
+  const Grid& grid = problem.grid();
+  const int last = std::min(nodes.last, grid.intervals());
+  for (int n = 0; n < grid.intervals(); ++n) {
     if (n + 1 < nodes.first || n + 1 > last) continue;
-    for (int j = 1; j <= K; ++j) {
-      const int point = layout.point(n, j);
+    for (int j = 1; j <= grid.stages(); ++j) {
+      const int point = grid.point(n, j);
       if (point < 2) continue;
-      const double fraction = c[j - 1] - (j == 1 ? 0.0 : c[j - 2]);
+      const Step dt = grid.substep(n, j);
       const int now = problem.variable(w, point, where),
                 before = problem.variable(w, point - 1, where);
-      const int tv = mesh.time_variable_of(n);
-      const double dt = max_rate * mesh.scale(n) * fraction;  // times v, the time variable
-      if (tv < 0) {
-        problem.add_linear_constraint({now, before}, {1.0, -1.0}, -dt, dt, 0.0, where);
+      const double span = max_rate * dt.scale;  // times v, the time variable
+      if (dt.variable < 0) {
+        add_linear_constraint(problem, {now, before}, {1.0, -1.0}, -span, span, 0.0, where);
       } else {
         const double inf = std::numeric_limits<double>::infinity();
-        const int v = layout.time(tv);
-        problem.add_linear_constraint({now, before, v}, {1.0, -1.0, -dt}, -inf, 0.0, 0.0, where);
-        problem.add_linear_constraint({now, before, v}, {1.0, -1.0, dt}, 0.0, inf, 0.0, where);
+        add_linear_constraint(problem, {now, before, dt.variable}, {1.0, -1.0, -span}, -inf, 0.0,
+                              0.0, where);
+        add_linear_constraint(problem, {now, before, dt.variable}, {1.0, -1.0, span}, 0.0, inf, 0.0,
+                              where);
       }
     }
   }
