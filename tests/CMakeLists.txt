@@ -461,11 +461,11 @@ if(TARGET cartpole)
     COMMAND $<TARGET_FILE:cartpole> --nodes 5000 --time-limit 1)
   # A limit that passes the start's check and runs out in the solve: said, exit 1, no hang.
   collo_add_cli_test(NAME cartpole-memory-limit-in-solve EXIT 1 TIMEOUT 60
-    MATCH "the solver ended with Insufficient_Memory.*note: this run had an address-space limit of 300 MiB"
-    COMMAND $<TARGET_FILE:cartpole> --nodes 10000 --memory-limit 300)
+    MATCH "the solver ended with Insufficient_Memory.*note: this run had an address-space limit of 260 MiB"
+    COMMAND $<TARGET_FILE:cartpole> --nodes 10000 --memory-limit 260)
   collo_add_cli_test(NAME cartpole-memory-limit-bad-alloc EXIT 1 TIMEOUT 60
     MATCH "out of memory \\(std::bad_alloc\\)"
-    COMMAND $<TARGET_FILE:cartpole> --nodes 10000 --memory-limit 230)
+    COMMAND $<TARGET_FILE:cartpole> --nodes 10000 --integrator radau8 --memory-limit 230)
   # Limits that leave room change nothing: the solve and its CSV, exit 0.
   set(cli_limited_csv ${CMAKE_CURRENT_BINARY_DIR}/cartpole-limited.csv)
   collo_add_cli_test(NAME cartpole-limits-with-room EXIT 0 TIMEOUT 30

@@ -95,8 +95,10 @@ TEST_CASE("decode keeps the solver's status and reports the worst violation", "[
   CHECK(s.objective == 1.25);
   CHECK(s.constraint_violation == Approx(0.5).epsilon(1e-14));
   CHECK(collo::constraint_violation(nlp, z) == Approx(0.5).epsilon(1e-14));
-  const std::string initial = "variable " + std::to_string(problem.variable(collo::var::x(0), 0));
-  CHECK(s.worst_violation == initial + ": 0.5, 0.5 above its upper bound 0");
+  // After transcription a variable is named by its handle and its place, not its NLP index.
+  CHECK(s.worst_violation == "x[0] at node 0: 0.5, 0.5 above its upper bound 0");
+  CHECK(nlp.describe_variable(problem.variable(collo::var::u(0), 5)) == "u[0] at node 3, point 1");
+  CHECK(nlp.describe_variable(problem.variable(collo::var::x(1), 4)) == "x[1] at node 2, point 2");
   CHECK(s.intervals == 3);
   CHECK(s.stages == 2);
   REQUIRE(s.t.size() == 7);

@@ -274,8 +274,11 @@ StagedResult solve_two_stage(MakeProblem make, const TwoStage& s) {
     if (s.guess) penalty.set_guess(*s.guess);
     r.penalty = solve_stage(penalty, limited, s.isolated);
   }
+  // The primal point only: stage 2 adds J_T to the objective, so stage 1's multipliers belong to
+  // another problem (with them the 1.5 m/s acceleration's and deceleration's stage 2 took 186 and
+  // 338 iterations instead of 59 and 56; docs/benchmarks.md, "Dual warm starts").
   if (r.penalty.primal.size() > 0)
-    torque.set_guess(r.penalty);
+    torque.set_guess(r.penalty.primal);
   else if (s.guess)
     torque.set_guess(*s.guess);
   r.final = solve_stage(torque, second, s.isolated);

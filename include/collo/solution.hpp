@@ -72,9 +72,11 @@ struct NlpResult {
   std::string message;                      ///< extra detail on a failure (empty otherwise)
   int iterations = 0;                       ///< solver iterations
   double objective = std::numeric_limits<double>::quiet_NaN();  ///< the objective at `primal`
-  double solve_seconds = 0;                ///< wall time of the solver call [s]
-  Eigen::VectorXd primal;                  ///< the solver's final point, the whole NLP vector
-  Eigen::VectorXd constraint_multipliers;  ///< the constraint rows' multipliers at `primal`
+  double solve_seconds = 0;                 ///< wall time of the solver call [s]
+  Eigen::VectorXd primal;                   ///< the solver's final point, the whole NLP vector
+  Eigen::VectorXd constraint_multipliers;   ///< the constraint rows' multipliers at `primal`
+  Eigen::VectorXd bound_multipliers_lower;  ///< the lower bounds' multipliers z_L at `primal`
+  Eigen::VectorXd bound_multipliers_upper;  ///< the upper bounds' multipliers z_U at `primal`
 };
 
 /// Largest violation of the constraint rows and variable bounds at x (0 if feasible).
@@ -116,7 +118,7 @@ inline std::string describe_worst_violation(const nlp::SparseNlp& nlp, const Eig
              [&] { return nlp.describe_row(i); });
   for (int i = 0; i < x.size(); ++i)
     consider(x[i], nlp.variable_lower()[i], nlp.variable_upper()[i],
-             [&] { return "variable " + std::to_string(i); });
+             [&] { return nlp.describe_variable(i); });
   return out.str();
 }
 
@@ -179,6 +181,9 @@ struct Solution {
   Eigen::MatrixXd u;       ///< controls, row 0 repeats row 1
   std::vector<int> node;   ///< dissertation node number of each point
   Eigen::VectorXd primal;  ///< the raw NLP vector, for warm starts
+  /// The multipliers at `primal` (empty if the solver gives none), for dual warm starts: a
+  /// later problem's set_guess(solution) passes them on when its layout is the same.
+  nlp::Duals multipliers;
   /// Where each handle's values are in [x, stage] (set by the transcription that decoded it).
   PointMap point_map;
 

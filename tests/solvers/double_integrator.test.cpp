@@ -265,3 +265,43 @@ TEST_CASE("rate limit: the time-optimal double integrator with a slew-rate limit
   CHECK_THROWS_WITH(collo::add_rate_limit(effort, collo::var::x(0), 1.0),
                     Catch::Contains("x[0] is a state"));
 }
+
+TEST_CASE("a warm start from a solution passes its multipliers and Ipopt needs fewer iterations",
+          "[solvers][ipopt][warm_start]") {
+  using Problem = collo::OptimalControlProblem<collo_test::DoubleIntegrator>;
+  auto make = [](double max_force) {
+    Problem p(collo_test::DoubleIntegrator{}, collo::RadauIIA<3>{}, collo::Mesh::fixed(20, kT));
+    p.fix_initial_state(Eigen::Vector2d(0, 0));
+    p.fix_final_state(Eigen::Vector2d(1, 0));
+    p.bound(collo::var::u(0), -max_force, max_force);  // active near t = 0 and t = T
+    p.add_cost(collo::ControlEffort(1.0));
+    return p;
+  };
+  Problem first = make(1.2);
+  const collo::Solution s = collo::solve(first, collo::IpoptOptions{});
+  REQUIRE(s.success());
+  REQUIRE(s.multipliers.fit(s.variables, s.constraints));
+  // u <= 1.2 is active at the start (the unbounded optimum is 1.5 - 1.5 t there), so its
+  // multiplier is positive at the first point and the lower bound's is not.
+  const int u1 = first.variable(collo::var::u(0), 1);
+  CHECK(s.multipliers.upper[u1] > 1e-3);
+  CHECK(s.multipliers.lower[u1] < 1e-6);
+
+  // The same problem with a slightly looser bound, from s: with the multipliers, and with the
+  // primal point alone (a vector guess carries none).
+  Problem with_duals = make(1.25), primal_only = make(1.25);
+  with_duals.set_guess(s);
+  primal_only.set_guess(s.primal);
+  CHECK(collo::transcribe(with_duals).nlp().initial_duals().fit(s.variables, s.constraints));
+  CHECK(collo::transcribe(primal_only).nlp().initial_duals().constraints.size() == 0);
+  const collo::Solution warm = collo::solve(with_duals, collo::IpoptOptions{});
+  const collo::Solution cold = collo::solve(primal_only, collo::IpoptOptions{});
+  REQUIRE(warm.success());
+  REQUIRE(cold.success());
+  CHECK(warm.objective == Approx(cold.objective).epsilon(1e-7));
+  CHECK(warm.iterations < cold.iterations);
+  // Turned off, the same guess is a primal warm start again.
+  collo::IpoptOptions off;
+  off.warm_start_duals = false;
+  CHECK(collo::solve(with_duals, off).iterations == cold.iterations);
+}

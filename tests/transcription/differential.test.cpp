@@ -121,3 +121,26 @@ TEST_CASE("rate handles are refused in the differential form, and name the lifte
   CHECK_NOTHROW(problem.bound(collo::var::u(0), -1.0, 1.0));
   CHECK(problem.variable(collo::var::u(0), 3) != problem.variable(collo::var::x(3), 3));
 }
+
+TEST_CASE("the differential defects register only the entries f can make nonzero",
+          "[transcription][sparsity][differential]") {
+  // The double integrator's f = (v, u) is linear: no Hessian entries at all on a fixed mesh, and
+  // on a variable mesh only (h_n, v) and (h_n, u) at each stage point (the step times f).
+  // Row (p, i) of the defects reads x[n, 0]_i, x[n, p]_i and, per stage point j, the one input
+  // f_i depends on (v for the position row, u for the velocity row).
+  using Problem = collo::OptimalControlProblem<collo_test::DoubleIntegrator>;
+  const int K = GENERATE(1, 2, 3);
+  const int N = 5;
+  CAPTURE(K);
+  Problem fixed(collo_test::DoubleIntegrator{}, collo::radau_iia(K), collo::Mesh::fixed(N, 1.0));
+  const collo::nlp::SparseNlp a = collo::transcribe_nlp(fixed);
+  CHECK(a.hessian_pattern().size() == 0u);
+  // Per row: x[n, 0]_i, then K inputs, one of which (j = p) may be x[n, p]_i itself: the position
+  // row's input at j = p is v (not x_0), so it adds x[n, p]_0 beside it; the velocity row's is u.
+  CHECK(a.jacobian_pattern().size() == static_cast<std::size_t>(N * K * 2 * (1 + K + 1)));
+  Problem variable(collo_test::DoubleIntegrator{}, collo::radau_iia(K),
+                   collo::Mesh::variable(N, 1.0));
+  const collo::nlp::SparseNlp b = collo::transcribe_nlp(variable);
+  CHECK(b.hessian_pattern().size() == static_cast<std::size_t>(N * K * 2));
+  collo_test::check_derivatives(collo::transcribe_nlp(variable), 91u + K);
+}

@@ -241,6 +241,8 @@ struct Codec<NlpResult> {
     w.put(s.solve_seconds);
     w.put(s.primal);
     w.put(s.constraint_multipliers);
+    w.put(s.bound_multipliers_lower);
+    w.put(s.bound_multipliers_upper);
   }
   static void read(Reader& r, NlpResult& s) {
     r.get(s.status);
@@ -252,6 +254,8 @@ struct Codec<NlpResult> {
     r.get(s.solve_seconds);
     r.get(s.primal);
     r.get(s.constraint_multipliers);
+    r.get(s.bound_multipliers_lower);
+    r.get(s.bound_multipliers_upper);
   }
   ///@}
 };
@@ -287,6 +291,9 @@ struct Codec<Solution> {
     io(s.u);
     io(s.node);
     io(s.primal);
+    io(s.multipliers.constraints);
+    io(s.multipliers.lower);
+    io(s.multipliers.upper);
     io(s.point_map.parts);
     io(s.point_map.block_names);
     io(s.point_map.block_columns);

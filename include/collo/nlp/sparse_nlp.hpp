@@ -15,6 +15,7 @@
 #include <Eigen/Core>
 #include <algorithm>
 #include <chrono>
+#include <functional>
 #include <memory>
 #include <string>
 #include <vector>
@@ -42,6 +43,18 @@ struct EvaluationStats {
   }
 };
 
+/// Multipliers at a starting point: the constraint rows' (lambda) and the variable bounds'
+/// (z_L, z_U), each empty when unknown.
+struct Duals {
+  Eigen::VectorXd constraints;  ///< lambda, one per constraint row
+  Eigen::VectorXd lower;        ///< z_L, one per variable (>= 0)
+  Eigen::VectorXd upper;        ///< z_U, one per variable (>= 0)
+  /// True when all three are known for an NLP of n variables and m rows.
+  bool fit(int n, int m) const {
+    return constraints.size() == m && lower.size() == n && upper.size() == n;
+  }
+};
+
 /// The assembled NLP: variable bounds and guess, components (rows and cost terms) with their
 /// bounds, the sparsity of the Jacobian and of the Hessian of the Lagrangian, and callbacks that
 /// evaluate them (what a solver adapter calls), timed.
@@ -64,12 +77,15 @@ class SparseNlp {
   Eigen::VectorXd& variable_lower() { return lower_; }
   Eigen::VectorXd& variable_upper() { return upper_; }
   Eigen::VectorXd& initial_guess() { return guess_; }
+  Duals& initial_duals() { return duals_; }
   ///@}
   ///@{
   /// The variable bounds and the initial guess.
   const Eigen::VectorXd& variable_lower() const { return lower_; }
   const Eigen::VectorXd& variable_upper() const { return upper_; }
   const Eigen::VectorXd& initial_guess() const { return guess_; }
+  /// The multipliers that go with the initial guess, if a warm start brought them.
+  const Duals& initial_duals() const { return duals_; }
   ///@}
   ///@{
   /// The constraint rows' bounds (after finalize()).
@@ -91,6 +107,14 @@ class SparseNlp {
         return labels_[i] + ", row " + std::to_string(row - first_rows_[i]) + " of " +
                std::to_string(components_[i]->rows());
     return "row " + std::to_string(row);
+  }
+
+  /// How describe_variable() names variable i (the transcription gives "q[3] at node 12, point
+  /// 2"); without it, "variable i".
+  void set_variable_names(std::function<std::string(int)> names) { names_ = std::move(names); }
+  /// The name of variable i, for messages.
+  std::string describe_variable(int i) const {
+    return names_ ? names_(i) : "variable " + std::to_string(i);
   }
 
   /// Builds the row layout and the derivative patterns. Call once, after every add().
@@ -180,6 +204,8 @@ class SparseNlp {
   JacobianPattern jacobian_;
   HessianPattern hessian_;
   bool finalized_ = false;
+  std::function<std::string(int)> names_;
+  Duals duals_;
   mutable EvaluationStats stats_;
 };
 

@@ -105,7 +105,7 @@ inline SolveStatus ipopt_status(Ipopt::ApplicationReturnStatus s) {
 
 class IpoptAdapter final : public Ipopt::TNLP {
  public:
-  explicit IpoptAdapter(nlp::SparseNlp& nlp) : nlp_(nlp) {}
+  IpoptAdapter(nlp::SparseNlp& nlp, bool warm_duals) : nlp_(nlp), warm_duals_(warm_duals) {}
 
   bool get_nlp_info(Ipopt::Index& n, Ipopt::Index& m, Ipopt::Index& nnz_jac, Ipopt::Index& nnz_hess,
                     IndexStyleEnum& style) override {
@@ -124,11 +124,19 @@ class IpoptAdapter final : public Ipopt::TNLP {
     std::memcpy(gu, nlp_.constraint_upper().data(), sizeof(double) * m);
     return true;
   }
+  // Ipopt asks for multipliers only with warm_start_init_point = yes, which solve_nlp sets when
+  // the NLP brings them (a warm start from an earlier solution of the same layout).
   bool get_starting_point(Ipopt::Index n, bool init_x, Ipopt::Number* x, bool init_z,
-                          Ipopt::Number*, Ipopt::Number*, Ipopt::Index, bool init_lambda,
-                          Ipopt::Number*) override {
-    if (init_z || init_lambda) return false;  // collo warm-starts primal variables only
+                          Ipopt::Number* z_L, Ipopt::Number* z_U, Ipopt::Index m, bool init_lambda,
+                          Ipopt::Number* lambda) override {
+    const nlp::Duals& duals = nlp_.initial_duals();
+    if ((init_z || init_lambda) && !(warm_duals_ && duals.fit(n, m))) return false;
     if (init_x) std::memcpy(x, nlp_.initial_guess().data(), sizeof(double) * n);
+    if (init_z) {
+      std::memcpy(z_L, duals.lower.data(), sizeof(double) * n);
+      std::memcpy(z_U, duals.upper.data(), sizeof(double) * n);
+    }
+    if (init_lambda) std::memcpy(lambda, duals.constraints.data(), sizeof(double) * m);
     return true;
   }
   // Every evaluation is checked for NaN and Inf: one that has any returns false, which Ipopt
@@ -200,15 +208,17 @@ class IpoptAdapter final : public Ipopt::TNLP {
     return true;
   }
   void finalize_solution(Ipopt::SolverReturn, Ipopt::Index n, const Ipopt::Number* x,
-                         const Ipopt::Number*, const Ipopt::Number*, Ipopt::Index m,
+                         const Ipopt::Number* z_L, const Ipopt::Number* z_U, Ipopt::Index m,
                          const Ipopt::Number*, const Ipopt::Number* lambda, Ipopt::Number obj,
                          const Ipopt::IpoptData*, Ipopt::IpoptCalculatedQuantities*) override {
     primal = Eigen::Map<const Eigen::VectorXd>(x, n);
     multipliers = Eigen::Map<const Eigen::VectorXd>(lambda, m);
+    lower_multipliers = Eigen::Map<const Eigen::VectorXd>(z_L, n);
+    upper_multipliers = Eigen::Map<const Eigen::VectorXd>(z_U, n);
     objective = obj;
   }
 
-  Eigen::VectorXd primal, multipliers;
+  Eigen::VectorXd primal, multipliers, lower_multipliers, upper_multipliers;
   double objective = std::numeric_limits<double>::quiet_NaN();
   long invalid_evaluations = 0;  ///< evaluations that gave NaN or Inf
   std::string first_invalid;     ///< the first of them, in words
@@ -226,6 +236,7 @@ class IpoptAdapter final : public Ipopt::TNLP {
   }
 
   nlp::SparseNlp& nlp_;
+  bool warm_duals_ = false;
 };
 
 /// The message of a failed solve: non-finite evaluations, infeasibility, and the largest
@@ -301,6 +312,17 @@ inline NlpResult solve_nlp(nlp::SparseNlp& nlp, const IpoptOptions& options) {
   set_option("hessian_approximation",
              std::string(options.exact_hessian ? "exact" : "limited-memory"));
   if (options.print_level == 0) set_option("sb", std::string("yes"));  // no banner
+  const bool warm_duals =
+      options.warm_start_duals && nlp.initial_duals().fit(nlp.variables(), nlp.constraints());
+  if (warm_duals) {
+    set_option("warm_start_init_point", std::string("yes"));
+    set_option("warm_start_bound_push", options.warm_start_push);
+    set_option("warm_start_bound_frac", options.warm_start_push);
+    set_option("warm_start_slack_bound_push", options.warm_start_push);
+    set_option("warm_start_slack_bound_frac", options.warm_start_push);
+    set_option("warm_start_mult_bound_push", options.warm_start_push);
+    if (options.warm_start_mu_init > 0) set_option("mu_init", options.warm_start_mu_init);
+  }
   for (const auto& [k, v] : options.string_options) set_option(k, v);
   for (const auto& [k, v] : options.integer_options) set_option(k, v);
   for (const auto& [k, v] : options.numeric_options) set_option(k, v);
@@ -314,7 +336,7 @@ inline NlpResult solve_nlp(nlp::SparseNlp& nlp, const IpoptOptions& options) {
     result.message = "Ipopt failed to initialise";
     return result;
   }
-  Ipopt::SmartPtr<detail::IpoptAdapter> adapter = new detail::IpoptAdapter(nlp);
+  Ipopt::SmartPtr<detail::IpoptAdapter> adapter = new detail::IpoptAdapter(nlp, warm_duals);
   status = app->OptimizeTNLP(Ipopt::SmartPtr<Ipopt::TNLP>(GetRawPtr(adapter)));
   result.solve_seconds =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
@@ -323,6 +345,8 @@ inline NlpResult solve_nlp(nlp::SparseNlp& nlp, const IpoptOptions& options) {
   if (Ipopt::IsValid(app->Statistics())) result.iterations = app->Statistics()->IterationCount();
   result.primal = adapter->primal;
   result.constraint_multipliers = adapter->multipliers;
+  result.bound_multipliers_lower = adapter->lower_multipliers;
+  result.bound_multipliers_upper = adapter->upper_multipliers;
   result.objective = adapter->objective;
   result.message = detail::failure_message(nlp, status, *adapter);
   return result;

@@ -64,6 +64,23 @@ struct IpoptOptions {
   /// The bound multipliers' first values: "mu-based" (mu / slack, consistent with the barrier
   /// problem at the first iterate) rather than Ipopt's default "constant" (1).
   std::string bound_mult_init_method = "mu-based";
+  /// Whether a warm start from an earlier solution of the same layout (set_guess(solution))
+  /// passes its multipliers to Ipopt too (warm_start_init_point = yes), not the primal point
+  /// alone. On Baleka's contact-order homotopy (`baleka gait --schedule search`, five eps steps
+  /// each warm-started from the last) the four warm steps took 109, 156 and 87 iterations at
+  /// 0.5, 1.5 and 4.0 m/s from the primal point alone and 27, 24 and 14 with the multipliers
+  /// (docs/benchmarks.md, "Dual warm starts"). Ipopt only uses them where the earlier NLP had
+  /// the same variables and rows (the multipliers' sizes are checked).
+  bool warm_start_duals = true;
+  /// With warm_start_duals: how close to a bound Ipopt may start a variable, a slack or a bound
+  /// multiplier (its five warm_start_*_push/frac options). Ipopt's defaults (1e-3) move a point
+  /// that is already optimal well inside its bounds; at 1e-9 the first warm step of the same
+  /// homotopies took 52-55 iterations at 1.5 and 4.0 m/s (the iterate starts too close to the
+  /// complementarity products' bounds), at 1e-6 6-9, at 1e-4 9-14.
+  double warm_start_push = 1e-6;
+  /// With warm_start_duals: the first barrier parameter (0: Ipopt's mu_init, 0.1). With the
+  /// adaptive barrier it changed none of the homotopy steps above.
+  double warm_start_mu_init = 0;
   std::map<std::string, std::string> string_options;  ///< any other string option of Ipopt, by name
   std::map<std::string, int> integer_options;  ///< any other integer option of Ipopt, by name
   std::map<std::string, double>
@@ -89,6 +106,13 @@ struct IpoptOptions {
     COLLO_CHECK_AT(
         where, mumps_pivot_order >= 0 && mumps_pivot_order <= 7,
         "IpoptOptions::mumps_pivot_order is " << mumps_pivot_order << " (expected 0 .. 7)");
+    COLLO_CHECK_AT(where,
+                   std::isfinite(warm_start_push) && warm_start_push > 0 && warm_start_push < 0.5,
+                   "IpoptOptions::warm_start_push is " << warm_start_push
+                                                       << " (expected finite, > 0 and < 0.5)");
+    COLLO_CHECK_AT(where, std::isfinite(warm_start_mu_init) && warm_start_mu_init >= 0,
+                   "IpoptOptions::warm_start_mu_init is "
+                       << warm_start_mu_init << " (expected finite and >= 0; 0: Ipopt's own)");
     COLLO_CHECK_AT(where, !linear_solver.empty(),
                    "IpoptOptions::linear_solver is empty (expected a solver name, e.g. mumps)");
   }

@@ -17,6 +17,7 @@
 #include "collo/error.hpp"
 #include "collo/nlp/component.hpp"
 #include "collo/nlp/linear.hpp"
+#include "collo/nlp/sparse_nlp.hpp"
 #include "collo/solution.hpp"
 #include "collo/transcription/grid.hpp"
 #include "collo/transcription/node_range.hpp"
@@ -41,10 +42,36 @@ struct GuessRecord {
   /// problem; solution: an earlier solution's trajectories, interpolated onto this grid
   enum class Kind { none, linear, primal, solution };
   Kind kind = Kind::none;                   ///< which of the four
-  Eigen::VectorXd start, end;               ///< linear: the two states
+  Eigen::VectorXd start;                    ///< linear: the first state
+  Eigen::VectorXd end;                      ///< linear: the last state
   Eigen::VectorXd primal;                   ///< primal: the vector
   std::shared_ptr<const Solution> earlier;  ///< solution: the earlier solution
   std::size_t bounds_before = 0;            ///< how many bound records preceded the guess
+  nlp::Duals duals;  ///< primal from an earlier solution: its multipliers (used if the rows match)
+
+  /// Between two states.
+  static GuessRecord linear(Eigen::VectorXd x_start, Eigen::VectorXd x_end) {
+    GuessRecord g;
+    g.kind = Kind::linear;
+    g.start = std::move(x_start);
+    g.end = std::move(x_end);
+    return g;
+  }
+  /// An NLP vector, with the multipliers that go with it (if any).
+  static GuessRecord vector(Eigen::VectorXd z, nlp::Duals multipliers = {}) {
+    GuessRecord g;
+    g.kind = Kind::primal;
+    g.primal = std::move(z);
+    g.duals = std::move(multipliers);
+    return g;
+  }
+  /// An earlier solution's trajectories.
+  static GuessRecord trajectories(const Solution& solution) {
+    GuessRecord g;
+    g.kind = Kind::solution;
+    g.earlier = std::make_shared<const Solution>(solution);
+    return g;
+  }
 };
 
 /// Everything a problem describes beyond its policy, grid and formulation.

@@ -14,12 +14,15 @@
 //   on (v_n, z_j):  -scale_n sum_i mu_{j,i} grad f_i(z_j)   (free steps only)
 //
 // so f, its Jacobian and its Hessian are taken by forward-mode AD once per stage point (Jet for
-// the Jacobian, HessianJet for the Hessian), never once per row.
+// the Jacobian, HessianJet for the Hessian), never once per row. Only the entries f can make
+// nonzero are registered (nlp::local_pattern, found once on SparsityJet): df_i/dz_c where f_i
+// depends on z_c, the Hessian pairs of some f_i, and (v_n, z_c) where some f_i depends on z_c.
 
 #include <Eigen/Core>
 #include <algorithm>
 #include <array>
 #include <memory>
+#include <utility>
 #include <vector>
 
 #include "collo/ad/hessian_jet.hpp"
@@ -28,6 +31,7 @@
 #include "collo/integrators/butcher_tableau.hpp"
 #include "collo/model/policy.hpp"
 #include "collo/nlp/component.hpp"
+#include "collo/nlp/local_pattern.hpp"
 #include "collo/transcription/grid.hpp"
 #include "collo/transcription/layout.hpp"
 
@@ -65,6 +69,7 @@ class DifferentialDefects final : public nlp::Component {
     }
     value_.resize(K);
     jacobian_.resize(K);
+    find_structure();
   }
 
   std::unique_ptr<nlp::Component> clone() const override {
@@ -90,15 +95,15 @@ class DifferentialDefects final : public nlp::Component {
           const int row = row_of(n, p, i);
           jacobian.add(row, interval.start[i]);
           for (int j = 1; j <= stages_; ++j)
-            for (int c = 0; c < nz; ++c) jacobian.add(row, inputs(n, j)[c]);
+            for (int c : columns(i, j == p)) jacobian.add(row, inputs(n, j)[c]);
           if (interval.time >= 0) jacobian.add(row, interval.time);
         }
       for (int j = 1; j <= stages_; ++j) {
         const std::array<int, nz>& z = inputs(n, j);
-        for (int a = 0; a < nz; ++a)
-          for (int b = 0; b <= a; ++b) hessian_positions_.push_back(hessian.position(z[a], z[b]));
+        for (const auto& [a, b] : hessian_pairs_)
+          hessian_positions_.push_back(hessian.position(z[a], z[b]));
         if (interval.time >= 0)
-          for (int a = 0; a < nz; ++a)
+          for (int a : gradient_support_)
             hessian_positions_.push_back(hessian.position(interval.time, z[a]));
       }
     }
@@ -138,7 +143,7 @@ class DifferentialDefects final : public nlp::Component {
           *dst++ = -1.0;
           for (int j = 1; j <= stages_; ++j) {
             const double weight = -h * A_(p - 1, j - 1);
-            for (int c = 0; c < nz; ++c)
+            for (int c : columns(i, j == p))
               *dst++ = weight * jacobian_[j - 1](i, c) + (j == p && c == i ? 1.0 : 0.0);
           }
           if (interval.time >= 0) {
@@ -160,7 +165,8 @@ class DifferentialDefects final : public nlp::Component {
         Vector<double, nx> mu = Vector<double, nx>::Zero();
         for (int p = 1; p <= stages_; ++p)
           for (int i = 0; i < nx; ++i) mu[i] += lambda[row_of(n, p, i)] * A_(p - 1, j - 1);
-        const int entries = kPairs + (interval.time >= 0 ? nz : 0);
+        const int entries = static_cast<int>(hessian_pairs_.size()) +
+                            (interval.time >= 0 ? static_cast<int>(gradient_support_.size()) : 0);
         if (mu.isZero(0.0)) {
           pos += entries;
           continue;
@@ -170,10 +176,10 @@ class DifferentialDefects final : public nlp::Component {
         std::array<double, kPairs> block{};
         for (int i = 0; i < nx; ++i)
           for (int e = 0; e < kPairs; ++e) block[e] += mu[i] * f[i].h[e];
-        for (int a = 0; a < nz; ++a)
-          for (int b = 0; b <= a; ++b) hessian_values[*pos++] += -h * block[H::index(a, b)];
+        for (const auto& [a, b] : hessian_pairs_)
+          hessian_values[*pos++] += -h * block[H::index(a, b)];
         if (interval.time >= 0)
-          for (int a = 0; a < nz; ++a) {
+          for (int a : gradient_support_) {
             double cross = 0;
             for (int i = 0; i < nx; ++i) cross += mu[i] * f[i].g[a];
             hessian_values[*pos++] += -interval.scale * cross;
@@ -188,6 +194,39 @@ class DifferentialDefects final : public nlp::Component {
     int time;                   // v_n, or -1 for a fixed step
     double scale;
   };
+
+  // The entries f can make nonzero (see the opening comment); every entry if f needs values.
+  void find_structure() {
+    const auto f = [this](const auto& z, double, auto& out) {
+      using S = typename std::decay_t<decltype(z)>::Scalar;
+      const Vector<S, nx> state = z.template head<nx>();
+      const Vector<S, nu> control = z.template tail<nu>();
+      Vector<S, nx> xdot;
+      policy_.dynamics(state, control, xdot);
+      out = xdot;
+    };
+    const nlp::LocalPattern<nz, nx> pattern = nlp::local_pattern<nz, nx>(f, 0.0);
+    for (int i = 0; i < nx; ++i)
+      for (int self = 0; self < 2; ++self) {
+        // Row (p, i) of stage point j = p also holds x[n, p]_i itself (the defect's identity).
+        std::vector<int>& cols = columns_[i][self];
+        cols.clear();
+        for (int c = 0; c < nz; ++c)
+          if (pattern.jacobian[i][c] || (self == 1 && c == i)) cols.push_back(c);
+      }
+    hessian_pairs_.clear();
+    for (int a = 0; a < nz; ++a)
+      for (int b = 0; b <= a; ++b)
+        if (pattern.hessian[HessianJet<nz>::index(a, b)]) hessian_pairs_.push_back({a, b});
+    gradient_support_.clear();
+    for (int c = 0; c < nz; ++c)
+      for (int i = 0; i < nx; ++i)
+        if (pattern.jacobian[i][c]) {
+          gradient_support_.push_back(c);
+          break;
+        }
+  }
+  const std::vector<int>& columns(int i, bool own_stage) const { return columns_[i][own_stage]; }
 
   int row_of(int n, int p, int i) const { return first_row_ + (n * stages_ + p - 1) * nx + i; }
   const std::array<int, nz>& inputs(int n, int j) const {
@@ -224,6 +263,11 @@ class DifferentialDefects final : public nlp::Component {
   int first_row_ = 0;
   int jacobian_start_ = 0;
   std::vector<int> hessian_positions_;
+  // The exact structure (find_structure): df_i/dz columns without and with row i's own state,
+  // the Hessian pairs (a >= b) of some f_i, and the inputs some f_i depends on.
+  std::array<std::array<std::vector<int>, 2>, nx> columns_;
+  std::vector<std::pair<int, int>> hessian_pairs_;
+  std::vector<int> gradient_support_;
   // Working data of first_derivatives(): f and df/dz at the stage points of one interval.
   std::vector<Vector<double, nx>> value_;
   std::vector<Eigen::Matrix<double, nx, nz>> jacobian_;

@@ -14,14 +14,11 @@
 // by their offsets. Components that own variables (a contact model's slacks) declare them as
 // blocks, template arguments after the policy: OptimalControlProblem<Policy, Block...>.
 //
-// The problem is a description (description.hpp): it keeps the bounds, the guess and the
-// components as they were given, and holds nothing of NLP size. collo::transcribe(problem)
-// (transcription.hpp) lays out, encodes and builds the NLP once; every evaluation afterwards only
-// reads and writes its buffers. Couplings between points (linear rows, periodicity, links, average
-// rates, rate limits, boundary constraints) are free functions in collo/constraints/, as costs are
-// objects in collo/costs/. A component of one's own (a constraint or cost kind collo does not have)
-// is an nlp::Component given to add_component(); variable(handle, point) gives the NLP index of
-// each variable it reads, and grid() (grid.hpp) the steps and the horizon.
+// The problem is a description (description.hpp) and holds nothing of NLP size;
+// collo::transcribe(problem) (transcription.hpp) builds the NLP. Couplings between points are
+// free functions in collo/constraints/, costs objects in collo/costs/. A component of one's own is
+// an nlp::Component given to add_component(); variable(handle, point) gives the NLP index of each
+// variable it reads, and grid() (grid.hpp) the steps and the horizon.
 //
 // WARNINGS
 // 1. A later bound call on the same variables replaces the earlier one; it does not intersect.
@@ -305,33 +302,31 @@ class OptimalControlProblem {
     COLLO_CHECK_SIZE_AT(where, x_end.size(), nx, "initial-guess end state");
     detail::check_finite(x_start, "initial-guess start state", where);
     detail::check_finite(x_end, "initial-guess end state", where);
-    description_.guess = {GuessRecord::Kind::linear, x_start, x_end, {}, nullptr,
-                          description_.bounds.size()};
+    guess(GuessRecord::linear(x_start, x_end));
   }
   /// The whole NLP vector (for example Solution::primal of an earlier solve of this problem).
   void set_guess(const Eigen::VectorXd& primal,
                  std::source_location where = std::source_location::current()) {
     COLLO_CHECK_SIZE_AT(where, primal.size(), layout_.variables(), "initial guess");
     detail::check_finite(primal, "initial guess", where);
-    description_.guess = {GuessRecord::Kind::primal, {}, {}, primal, nullptr,
-                          description_.bounds.size()};
+    guess(GuessRecord::vector(primal));
   }
-  /// Warm start from an earlier solution: its NLP vector if the layout matches, otherwise its
-  /// trajectories interpolated linearly in normalised time onto this grid.
+  /// Warm start from an earlier solution: its NLP vector and multipliers if the layout matches,
+  /// otherwise its trajectories interpolated linearly in normalised time onto this grid.
   void set_guess(const Solution& earlier,
                  std::source_location where = std::source_location::current()) {
     if (earlier.primal.size() == layout_.variables() && earlier.intervals == grid_.intervals() &&
         earlier.stages == grid_.stages()) {
-      set_guess(earlier.primal, where);
+      COLLO_CHECK_SIZE_AT(where, earlier.primal.size(), layout_.variables(), "initial guess");
+      detail::check_finite(earlier.primal, "initial guess", where);
+      guess(GuessRecord::vector(earlier.primal, earlier.multipliers));
       return;
     }
     COLLO_CHECK_AT(
         where, earlier.x.cols() == nx && earlier.stage.cols() == nw && earlier.t.size() >= 2,
         "warm-start solution has " << earlier.x.cols() << " states and " << earlier.stage.cols()
                                    << " stage variables (expected " << nx << " and " << nw << ")");
-    description_.guess = {
-        GuessRecord::Kind::solution, {}, {}, {}, std::make_shared<const Solution>(earlier),
-        description_.bounds.size()};
+    guess(GuessRecord::trajectories(earlier));
   }
 
  private:
@@ -369,6 +364,10 @@ class OptimalControlProblem {
   }
 
   void record(const BoundRecord& r) { description_.bounds.push_back(r); }
+  void guess(GuessRecord g) {
+    g.bounds_before = description_.bounds.size();
+    description_.guess = std::move(g);
+  }
 
   void fix_at_point(int point, Variable state, double value, const std::source_location& where) {
     const int e = position(state, where);

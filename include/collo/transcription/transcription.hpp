@@ -16,10 +16,13 @@
 
 #include <algorithm>
 #include <cmath>
+#include <functional>
 #include <limits>
 #include <memory>
+#include <string>
 #include <type_traits>
 #include <utility>
+#include <vector>
 
 #include "collo/ad/vector.hpp"
 #include "collo/model/forward_dynamics.hpp"
@@ -85,6 +88,8 @@ class Transcription {
     s.nf = Layout::nf;
     s.na = Layout::na;
     s.primal = result.primal;
+    s.multipliers = {result.constraint_multipliers, result.bound_multipliers_lower,
+                     result.bound_multipliers_upper};
     if (result.primal.size() != layout_.variables()) return s;
     s.constraint_violation = constraint_violation(nlp_, result.primal);
     s.worst_violation = describe_worst_violation(nlp_, result.primal, 1e-6);
@@ -143,6 +148,7 @@ class Transcription {
   Eigen::VectorXd interpolated_guess(const Solution& earlier, const Eigen::VectorXd& lower,
                                      const Eigen::VectorXd& upper) const;
   void probe_policy(const Eigen::VectorXd& z) const;
+  std::function<std::string(int)> variable_names() const;
   void add_dynamics();
   void check_finite_at_guess() const;
 
@@ -198,13 +204,18 @@ Transcription<Problem>::Transcription(const Problem& problem)
     nlp_.variable_lower()[i] = std::max(lower[i], -nlp::SparseNlp::kInfinity);
     nlp_.variable_upper()[i] = std::min(upper[i], nlp::SparseNlp::kInfinity);
   }
+  nlp_.set_variable_names(variable_names());
   nlp_.initial_guess() = guess_of(problem);
+  const GuessRecord& guess = problem.description_.guess;
   probe_policy(nlp_.initial_guess());
   add_dynamics();
   const ProblemDescription& d = problem.description_;
   for (std::size_t i = 0; i < d.components.size(); ++i)
     nlp_.add(d.components[i]->clone(), d.labels[i]);
   nlp_.finalize();
+  if (guess.kind == GuessRecord::Kind::primal &&
+      guess.duals.fit(nlp_.variables(), nlp_.constraints()))
+    nlp_.initial_duals() = guess.duals;
   check_finite_at_guess();
 }
 
@@ -318,13 +329,44 @@ Eigen::VectorXd Transcription<Problem>::interpolated_guess(const Solution& earli
   return z;
 }
 
+// "q[3] at node 12, point 2" for an NLP index: the handle a user would write, and where.
+template <class Problem>
+std::function<std::string(int)> Transcription<Problem>::variable_names() const {
+  // One name per entry of a point vector [x, w]: the most specific handle that maps there.
+  const PointMap map = Problem::Handles::point_map();
+  std::vector<std::string> names(nx + nw);
+  for (Part part : {Part::q, Part::qd, Part::qdd, Part::u, Part::f, Part::a, Part::x, Part::rate})
+    for (std::size_t i = 0; i < map.parts[static_cast<int>(part)].size(); ++i) {
+      std::string& name = names[map.parts[static_cast<int>(part)][i]];
+      if (name.empty()) name = Variable{part, static_cast<int>(i)}.describe();
+    }
+  for (std::size_t b = 0; b < map.block_names.size(); ++b)
+    for (std::size_t i = 0; i < map.block_columns[b].size(); ++i)
+      names[map.block_columns[b][i]] = map.block_names[b] + "[" + std::to_string(i) + "]";
+  const VariableLayout layout = layout_;
+  const bool one_time_variable = grid_.mesh().kind() == Mesh::Kind::free_final_time;
+  return [names = std::move(names), layout, one_time_variable](int i) -> std::string {
+    if (i < 0 || i >= layout.variables()) return "variable " + std::to_string(i);
+    if (i >= layout.time(0))
+      return one_time_variable ? std::string("the final time T")
+                               : "the step variable h[" + std::to_string(i - layout.time(0)) +
+                                     "] (interval " + std::to_string(i - layout.time(0)) + ")";
+    if (i < layout.nx) return names[i] + " at node 0";
+    const int r = i - layout.nx, per_point = layout.nx + layout.nw;
+    const int k = r / per_point + 1, offset = r % per_point;
+    const int entry = offset < layout.nx ? offset : offset + layout.derived_rates;
+    return names[entry] + " at node " + std::to_string(layout.node_of(k)) + ", point " +
+           std::to_string((k - 1) % layout.stages + 1);
+  };
+}
+
 // Evaluates the policy once at the guess with NaN-filled outputs, so "forgot to write r[3]" or
 // a model that is not finite at the start is reported clearly rather than as a solver failure.
 template <class Problem>
 void Transcription<Problem>::probe_policy(const Eigen::VectorXd& z) const {
   for (int i = 0; i < layout_.variables(); ++i)
-    COLLO_CHECK(std::isfinite(z[i]),
-                "initial guess: entry " << i << " is " << z[i] << " (expected a finite value)");
+    COLLO_CHECK(std::isfinite(z[i]), "initial guess: " << nlp_.describe_variable(i) << " is "
+                                                       << z[i] << " (expected a finite value)");
   const int k = std::min(1, layout_.points() - 1);
   Vector<double, nx + nw> point;
   for (int i = 0; i < nx; ++i) point[i] = z[layout_.state(k, i)];
