@@ -339,25 +339,26 @@ int run_gait(GaitCommand& g, const Common& c) {
     const baleka::GaitOptions bwe = baleka::order_stage_setup(search, g.search_setup);
     collo::IpoptOptions search_ipopt = ipopt;
     search_ipopt.max_iter = std::min(ipopt.max_iter, baleka::kSearchMaxIterations);
-    const baleka::Candidate c = baleka::search_candidate("search", bwe, gait, search_ipopt, ipopt);
+    baleka::OrderThenGait found = baleka::solve_order_then_gait(bwe, gait, search_ipopt, ipopt);
+    const collo::Solution& order = found.result.penalty;
     std::fprintf(text,
                  "contact order stage: table 4's setup %d (TT %.2f s, knees <= %.0f deg), Backward "
                  "Euler N = %d, %s: %s, %d iterations, %.1f s\n",
                  g.search_setup, bwe.problem.duration, bwe.knee_max_deg, search.nodes,
-                 baleka::to_string(bwe.mpcc), c.result.penalty.solver_status.c_str(),
-                 c.result.penalty.iterations, c.result.penalty.solve_seconds);
-    if (c.ok()) {
-      gait = c.options;
-      r = c.result;
+                 baleka::to_string(bwe.mpcc), order.solver_status.c_str(), order.iterations,
+                 order.solve_seconds);
+    if (found.result.final.success()) {
+      gait = std::move(*found.gait);
+      r = std::move(found.result);
       std::fprintf(text, "contact order from the search:\n  foot A %s\n  foot B %s\n",
                    baleka::schedule_string(*gait.problem.schedule_a).c_str(),
                    baleka::schedule_string(*gait.problem.schedule_b).c_str());
     } else {
-      std::fprintf(
-          text, "%s; using algorithms 1-3's contact order\n",
-          c.result.penalty.success()
-              ? ("the gait with the found order ended with " + c.result.final.solver_status).c_str()
-              : ("the order stage ended with " + c.result.penalty.solver_status).c_str());
+      std::fprintf(text, "%s; using algorithms 1-3's contact order\n",
+                   order.success() ? ("the gait with the found order ended with " +
+                                      found.result.final.solver_status)
+                                         .c_str()
+                                   : ("the order stage ended with " + order.solver_status).c_str());
       baleka::use_dissertation_order(gait, baleka::speed_class(gait.speed));
       r = baleka::solve_gait(gait, ipopt, nullptr, &ipopt2);
     }

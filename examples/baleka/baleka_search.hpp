@@ -8,8 +8,8 @@
 #include <collo/multistart.hpp>
 #include <functional>
 
-#include "baleka_gait.hpp"
 #include "baleka_metrics.hpp"
+#include "baleka_order_then_gait.hpp"
 #include "baleka_report.hpp"
 
 namespace baleka {
@@ -42,78 +42,6 @@ inline Candidate run_candidate(std::string label, const GaitOptions& o,
   return candidate_of(std::move(label), o, solve_gait(o, ipopt, guess));
 }
 
-/// The Radau-2 gait `radau` with a contact order found by a search: the order (read off a
-/// solution on another mesh) on the gait's N without one-node flickers and consistent with the
-/// leg swap (make_leg_swap_consistent), and at n = 1 the conditions the order was found under,
-/// the BWE stage's (5.3.1: x_b, the flight feet's deflections zero, PF_x <= 0.05 m), without the
-/// generic rule's 3 cm clearance of a foot in flight there. That clearance is algorithm 2's for
-/// its swing foot in mid-stride; a searched order's foot in flight at n = 1 has often just
-/// lifted off or is about to land. With the two changes, 45 of 47 searched orders' gaits solve
-/// at 1.5 m/s (seeds 0-9), against 22 before (docs/baleka.md, "A searched order's start").
-inline GaitOptions with_searched_order(GaitOptions radau, const collo::contact::Schedule& a,
-                                       const collo::contact::Schedule& b) {
-  collo::contact::Schedule sa = without_flicker(transfer_schedule(a, radau.problem.nodes));
-  collo::contact::Schedule sb = without_flicker(transfer_schedule(b, radau.problem.nodes));
-  make_leg_swap_consistent(sa, sb);
-  radau.problem.schedule_a = std::move(sa);
-  radau.problem.schedule_b = std::move(sb);
-  radau.start.reset();
-  radau.clearances.clear();
-  radau.flight_clearance = 0.0;
-  return radau;
-}
-
-/// The Radau-2 gait of a search setup with the contact order its BWE stage found.
-inline GaitOptions transferred(const GaitOptions& o, GaitOptions radau,
-                               const collo::Solution& search) {
-  const Model model = detail::gait_model(o);
-  radau = with_searched_order(std::move(radau), contact_of(model, search, 0),
-                              contact_of(model, search, 1));
-  radau.isolated = o.isolated;
-  return radau;
-}
-
-/// The stage that finds a contact order: J_GP (or J_GP + J_T) without one (eqs. 23-26), by the
-/// options' MPCC strategy (the relaxation homotopy, or one penalty solve), from `guess` or the
-/// kinematic guess.
-inline collo::Solution solve_order_stage(const GaitOptions& o, const collo::IpoptOptions& ipopt,
-                                         const collo::Solution* guess = nullptr,
-                                         Cost cost = Cost::penalty) {
-  const Model model = detail::gait_model(o);
-  const collo::IpoptOptions adaptive = with_barrier(ipopt, Barrier::adaptive_filter);
-  if (o.mpcc == Mpcc::homotopy)
-    return solve_homotopy([&](double eps) { return make_gait(model, o, cost, eps); }, adaptive,
-                          o.homotopy, guess, o.isolated);
-  Problem p = make_gait(model, o, cost);
-  if (guess) p.set_guess(*guess);
-  return solve_stage(p, adaptive, o.isolated);
-}
-
-/// One search setup's two stages. Stage 1 (J_GP, Backward Euler with the setup's TT and knee
-/// limit) has no contact order: the complementarity of eqs. 23-26 finds one. Stage 2 (J_T) is the
-/// Radau-2 gait of algorithms 1-3's setup (`radau`) with that order transferred to its N, so the
-/// metrics that rank the setups are those of the gait that is used. Two second stages that keep
-/// the search's BWE mesh did not converge on the 1.5 m/s setups: with complementarity it crawled
-/// (Maximum_Iterations_Exceeded at 500 iterations), with the order as smooth constraints it ran
-/// 1000 iterations (150 s) without converging (docs/baleka.md).
-inline StagedResult solve_search_setup(const GaitOptions& o, const GaitOptions& radau,
-                                       const collo::IpoptOptions& search_ipopt,
-                                       const collo::IpoptOptions& ipopt,
-                                       const collo::Solution* guess = nullptr) {
-  StagedResult r;
-  r.penalty = solve_order_stage(o, search_ipopt, guess);
-  if (!r.penalty.success()) {
-    // No order to transfer: the Radau-2 gait is not run (reported as such, not as a copy of the
-    // BWE stage, whose time would then count twice).
-    r.final.status = r.penalty.status;
-    r.final.solver_status = "not_run";
-    r.final.message = "the BWE stage ended with " + r.penalty.solver_status;
-    return r;
-  }
-  r.final = solve_gait(transferred(o, radau, r.penalty), ipopt).final;
-  return r;
-}
-
 /// The Candidate of a search setup from its two stages: the Radau-2 gait's options (with the
 /// transferred order) when the BWE stage found one, and its metrics when it succeeded.
 inline Candidate search_candidate_of(std::string label, const GaitOptions& o,
@@ -130,7 +58,7 @@ inline Candidate search_candidate(std::string label, const GaitOptions& o, GaitO
                                   const collo::IpoptOptions& search_ipopt,
                                   const collo::IpoptOptions& ipopt) {
   return search_candidate_of(std::move(label), o, radau,
-                             solve_search_setup(o, radau, search_ipopt, ipopt));
+                             solve_order_then_gait(o, radau, search_ipopt, ipopt).result);
 }
 
 /// A Candidate for an isolated solve that gave no result (its process crashed, exited or ran
@@ -294,7 +222,7 @@ inline std::vector<Candidate> search_contact_order(const SearchOptions& s,
       count, 0, isolation,
       [&](int i, std::uint64_t) {
         const collo::Solution guess = seeded_guess(bwe[i], seeds[i], s.seed_jitter);
-        return solve_search_setup(bwe[i], radau[i], search_ipopt, ipopt, &guess);
+        return solve_order_then_gait(bwe[i], radau[i], search_ipopt, ipopt, &guess).result;
       },
       [&](const collo::IsolatedResult<StagedResult>& r) {
         const int i = r.index;

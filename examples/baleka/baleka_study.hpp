@@ -107,25 +107,27 @@ inline StudyOutcome run_study_task(const StudyTask& t, const StudyBudgets& b,
   collo::IpoptOptions ipopt = ipopt_options(b.max_iterations);
   GaitOptions gait = gait_setup(t.speed, b.gait_nodes);
   gait.parameters = parameters;
+  StagedResult g;
   if (t.setup == 0) {
     use_dissertation_order(gait, speed_class(t.speed));
     out.order.status = "skipped";
+    g = solve_gait(gait, ipopt);
   } else {
     const GaitOptions o = order_stage_options(t, b, parameters);
     collo::IpoptOptions search = ipopt;
     search.max_iter = b.order_max_iterations;
     const collo::Solution guess = seeded_guess(o, t.seed, b.seed_jitter);
-    const collo::Solution found = solve_order_stage(o, search, &guess, b.order_cost);
-    out.order = step_of(found);
-    if (!found.success()) {
-      out.message = "order stage: " + found.message;
+    OrderThenGait r = solve_order_then_gait(o, gait, search, ipopt, &guess, b.order_cost);
+    out.order = step_of(r.result.penalty);
+    if (!r.gait) {
+      out.message = "order stage: " + r.result.penalty.message;
       return out;
     }
-    gait = transferred(o, gait, found);
+    gait = std::move(*r.gait);
+    g.final = std::move(r.result.final);
   }
   out.order_a = schedule_string(*gait.problem.schedule_a);
   out.order_b = schedule_string(*gait.problem.schedule_b);
-  const StagedResult g = solve_gait(gait, ipopt);
   out.gait = step_of(g.final);
   if (!g.final.success()) {
     out.message = "gait: " + g.final.message;
