@@ -20,9 +20,13 @@ endif()
 if(COLLO_BUILD_EXAMPLES AND TARGET collo::ipopt)
   find_package(CLI11 CONFIG REQUIRED)
   find_package(nlohmann_json 3 CONFIG REQUIRED)
-  # The program's own file is an object library that does not depend on baleka_problem, so that
-  # a parallel build compiles it beside the library instead of after it.
-  add_library(baleka_cli OBJECT baleka.cpp)
+  # The program's own files are an object library that does not depend on baleka_problem, so
+  # that a parallel build compiles them beside the library instead of after it: the table of
+  # subcommands (baleka.cpp) and each subcommand in its own translation unit (cli/), so that an
+  # edit to one subcommand, or to a header only it includes, rebuilds that one.
+  add_library(baleka_cli OBJECT baleka.cpp cli/common.cpp cli/tasks.cpp cli/gait.cpp
+                                cli/locomotion.cpp cli/topspeed.cpp cli/sweep.cpp)
+  target_include_directories(baleka_cli PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
   target_link_libraries(baleka_cli PRIVATE collo::ipopt CLI11::CLI11 nlohmann_json::nlohmann_json)
   target_compile_options(baleka_cli PRIVATE ${COLLO_WARNING_FLAGS})
   # Where the program finds scripts/baleka_plots.py (plots and animation of every run).
@@ -89,6 +93,7 @@ else()
   message(STATUS "CLI11 or nlohmann_json not found: baleka simulate is not built")
 endif()
 if(TARGET baleka AND TARGET baleka_sim)
+  target_sources(baleka_cli PRIVATE cli/simulate.cpp)
   target_link_libraries(baleka_cli PRIVATE baleka_sim)
   target_link_libraries(baleka PRIVATE baleka_sim)
 endif()

@@ -15,8 +15,11 @@
 
 #include <cstdlib>
 #include <deque>
+#include <functional>
+#include <iostream>
 #include <memory>
 
+#include "../common/example_cli.hpp"
 #include "baleka_sweep.hpp"
 
 namespace baleka::sweep {
@@ -99,6 +102,54 @@ inline void work(int rank, const std::string& exe, double timeout) {
     }
     reply = row_json(task.row()).dump();
   }
+}
+
+/// `baleka sweep` under a launcher, from MPI_Init to MPI_Finalize: rank 0 opens the results log
+/// (`open_log`; a collo::Error there is bad input on every rank) and runs `coordinate` on it with
+/// the rank count (its exit code is the sweep's), the other ranks work until stopped. An
+/// exception on any rank aborts them all.
+inline int run_on_mpi(const std::function<std::unique_ptr<ResultsLog>()>& open_log,
+                      const std::function<int(ResultsLog& log, int ranks)>& coordinate,
+                      const std::string& exe, double timeout) {
+  using examples::kExitBadInput;
+  using examples::kExitSolved;
+  using examples::kExitSolverFailed;
+  MPI_Init(nullptr, nullptr);
+  int initialized = 0;
+  MPI_Initialized(&initialized);
+  if (!initialized) {  // examples/baleka/CMakeLists.txt: libmpi must come before MUMPS
+    std::cerr << "error: MPI_Init did not initialise Open MPI (another library's MPI_Init, "
+                 "e.g. sequential MUMPS's dummy, was bound first; expected libmpi linked "
+                 "before Ipopt)\n";
+    return kExitSolverFailed;
+  }
+  int rank = 0, ranks = 1;
+  MPI_Comm_rank(MPI_COMM_WORLD, &rank);
+  MPI_Comm_size(MPI_COMM_WORLD, &ranks);
+  int code = kExitSolved;
+  std::unique_ptr<ResultsLog> log;
+  if (rank == 0) {
+    try {
+      log = open_log();
+    } catch (const collo::Error& e) {
+      std::cerr << "error: " << e.what() << '\n';
+      code = kExitBadInput;
+    }
+  }
+  MPI_Bcast(&code, 1, MPI_INT, 0, MPI_COMM_WORLD);
+  if (code == kExitSolved) {
+    try {
+      if (rank == 0)
+        code = coordinate(*log, ranks);
+      else
+        work(rank, exe, timeout);
+    } catch (const std::exception& e) {
+      std::cerr << "error: rank " << rank << ": " << e.what() << '\n';
+      MPI_Abort(MPI_COMM_WORLD, kExitSolverFailed);
+    }
+  }
+  MPI_Finalize();
+  return code;
 }
 
 }  // namespace baleka::sweep
