@@ -54,7 +54,8 @@ inline void coordinate(int ranks, const std::string& exe, const std::vector<int>
     if (!mine && !queue.empty()) {
       const int index = queue.front();
       queue.pop_front();
-      mine = std::make_unique<SpawnedTask>(exe, index, tasks[index], grid, timeout, "rank 0");
+      mine = std::make_unique<SpawnedTask>(exe, task_spec(index, tasks[index], grid), timeout,
+                                           "rank 0");
     }
     if (mine && mine->step(ranks > 1 ? 20 : 1000)) {
       done(mine->row());
@@ -92,12 +93,7 @@ inline void work(int rank, const std::string& exe, double timeout) {
     MPI_Probe(0, MPI_ANY_TAG, MPI_COMM_WORLD, &st);
     const std::string text = receive_text(st);
     if (st.MPI_TAG == kTagStop) return;
-    const json spec = json::parse(text);
-    const int index = spec.at("index").get<int>();
-    SweepGrid grid;  // what the spec carries: the budgets and the rotor inertia
-    grid.budgets = budgets_of(spec.at("budgets"));
-    grid.rotor_inertia = spec.at("rotor_inertia").get<std::string>();
-    SpawnedTask task(exe, index, task_of(spec.at("task")), grid, timeout, worker);
+    SpawnedTask task(exe, json::parse(text), timeout, worker);
     while (!task.step(1000)) {
     }
     reply = row_json(task.row()).dump();

@@ -3,7 +3,7 @@
 """`baleka sweep` runs (docs/sweep.md) on a small, quick grid: 7 tasks of about 1 s each.
 
   python3 sweep_runs.py local    the grid on this machine (2 at a time) with three failing tasks
-                                 (the BALEKA_SWEEP_TEST_FAULT hook: one aborts, one throws, one
+                                 (the hidden --test-faults option: one aborts, one throws, one
                                  hangs past --task-timeout): each is recorded with its cause and
                                  the others solve; the table is complete; run again, the
                                  sweep resumes everything and rewrites the same table.
@@ -42,7 +42,7 @@ WORK = os.environ.get("SWEEP_WORK", "")
 GRID = ["sweep", "--speeds", "1.5", "--setups", "0,1,2,3", "--seeds", "0,1", "--nodes", "10",
         "--gait-nodes", "10", "--order-max-iter", "30", "--homotopy-step-iter", "10",
         "--max-iter", "40", "--no-acceleration"]
-FAULTS = {"BALEKA_SWEEP_TEST_FAULT": "2:crash,4:throw,6:hang"}
+FAULTS = ["--test-faults", "2:crash,4:throw,6:hang"]
 TIMEOUT = ["--task-timeout", "15"]  # the hanging task's end; the real ones take about 1 s
 # Columns that differ between runs by design.
 VARYING = {"worker", "wall_seconds", "cpu_seconds", "order_seconds", "gait_seconds", "acceleration_seconds"}
@@ -58,21 +58,18 @@ def check(condition, message):
         fail(message)
 
 
-def environment(faults):
+def environment():
     env = dict(os.environ)
-    env.pop("BALEKA_SWEEP_TEST_FAULT", None)
-    if faults:
-        env.update(FAULTS)
     # CI runs as root; Open MPI's mpirun refuses root without these.
     env["OMPI_ALLOW_RUN_AS_ROOT"] = "1"
     env["OMPI_ALLOW_RUN_AS_ROOT_CONFIRM"] = "1"
     return env
 
 
-def run(command, faults, expect=0, timeout=300):
+def run(command, expect=0, timeout=300):
     start = time.monotonic()
     p = subprocess.run(command, stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True,
-                       timeout=timeout, env=environment(faults))
+                       timeout=timeout, env=environment())
     print(f"$ {' '.join(command)}  ({time.monotonic() - start:.1f} s, exit {p.returncode})")
     print(p.stdout[-4000:])
     check(p.returncode == expect, f"exit {p.returncode} (expected {expect})")
@@ -80,10 +77,10 @@ def run(command, faults, expect=0, timeout=300):
 
 
 def sweep(out, extra=(), faults=False, ranks=0, expect=0):
-    command = [BALEKA] + GRID + list(extra) + ["--out", out]
+    command = [BALEKA] + GRID + list(extra) + (FAULTS if faults else []) + ["--out", out]
     if ranks:
         command = [MPIEXEC, "--oversubscribe", "-np", str(ranks)] + command
-    return run(command, faults, expect)
+    return run(command, expect)
 
 
 def table(out):
@@ -177,7 +174,7 @@ def test_resume():
     out = fresh("resume")
     command = [BALEKA] + GRID + ["--parallel", "1", "--out", out]
     p = subprocess.Popen(command, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL,
-                         env=environment(False))
+                         env=environment())
     log = os.path.join(out, "results.jsonl")
     deadline = time.monotonic() + 120
     while time.monotonic() < deadline:
@@ -210,21 +207,21 @@ def test_resume():
     single = [a for a in GRID]
     single[single.index("0,1,2,3")] = "0"
     one = fresh("resume-header-torn")
-    run([BALEKA] + single + ["--out", one], False)
+    run([BALEKA] + single + ["--out", one])
     header = results_lines(one)[0]
     with open(os.path.join(one, "results.jsonl"), "w") as f:
         f.write(header)
-    run([BALEKA] + single + ["--out", one], False)
+    run([BALEKA] + single + ["--out", one])
     text = open(os.path.join(one, "results.jsonl")).read()
     lines = text.split("\n")
     check(text.endswith("\n") and len(lines) == 3 and lines[0] == header,
           f"the resumed file is not the header and one row, each on its line: {text[:300]!r}")
     check(json.loads(lines[1])["index"] == 0, "the resumed file's row is not task 0's")
-    again = run([BALEKA] + single + ["--out", one], False)
+    again = run([BALEKA] + single + ["--out", one])
     check("1 of 1 tasks already have a row" in again, "the repaired file did not resume")
     # A different grid on this directory: refused before any work, the file untouched.
     other = [("0,1,2" if a == "0,1" else a) for a in GRID]  # seeds 0, 1, 2
-    text = run([BALEKA] + other + ["--out", out], False, expect=2)
+    text = run([BALEKA] + other + ["--out", out], expect=2)
     check("belongs to a different grid" in text, "a different grid was not refused by name")
     check([l for l in results_lines(out) if l] == final, "the refused run changed the file")
     # A corrupt line inside the file (a whole line, not a torn last one): refused with its line
@@ -239,7 +236,7 @@ def test_resume():
         lines = final[:2] + [line] + final[3:]
         with open(os.path.join(corrupt, "results.jsonl"), "w") as f:
             f.write("\n".join(lines) + "\n")
-        text = run([BALEKA] + GRID + ["--out", corrupt], False, expect=2)
+        text = run([BALEKA] + GRID + ["--out", corrupt], expect=2)
         check("results.jsonl' line 3 is not a row of this sweep" in text,
               f"{name}: not refused with its line number")
         check([l for l in results_lines(corrupt) if l] == lines, f"{name}: the file was changed")
@@ -249,7 +246,7 @@ def test_lock():
     out = fresh("lock")
     first = subprocess.Popen([BALEKA] + GRID + ["--parallel", "1", "--out", out],
                              stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True,
-                             env=environment(False))
+                             env=environment())
     log = os.path.join(out, "results.jsonl")
     deadline = time.monotonic() + 120
     while not (os.path.exists(out + ".lock") and os.path.exists(log)):
@@ -259,7 +256,7 @@ def test_lock():
     for extra in ([], ["--overwrite"]):
         start = time.monotonic()
         p = subprocess.run([BALEKA] + GRID + extra + ["--out", out], stdout=subprocess.PIPE,
-                           stderr=subprocess.PIPE, text=True, timeout=60, env=environment(False))
+                           stderr=subprocess.PIPE, text=True, timeout=60, env=environment())
         seconds = time.monotonic() - start
         expected = f"--out '{out}' is in use: another run (pid {first.pid}) holds '{out}.lock'"
         check(p.returncode == 2 and expected in p.stderr,

@@ -31,6 +31,7 @@ using examples::kExitSolverFailed;
 struct SweepCommand {
   baleka::sweep::SweepGrid grid;  ///< the options' values (applied over --tasks' when given)
   std::string tasks_file, out;
+  std::string test_faults;  ///< --test-faults (hidden: the sweep tests' failing tasks)
   bool overwrite = false;
   int parallel = std::max(1, static_cast<int>(std::thread::hardware_concurrency()));
   double timeout = std::numeric_limits<double>::infinity();
@@ -113,6 +114,10 @@ CLI::App* add_sweep(CLI::App& app, const std::string& name, const std::string& d
                   "timed_out, the sweep goes on (default: none)")
       ->check(examples::positive_finite());
   examples::add_json_flag(*sub, c.json, "print a JSON summary as one line at the end");
+  sub->add_option("--test-faults", s.test_faults,
+                  "tasks whose process fails on purpose: index:crash (SIGABRT), index:throw or "
+                  "index:hang, comma-separated (tests/sweep/sweep_runs.py)")
+      ->group("");  // hidden: for the tests only
   return sub;
 }
 
@@ -138,6 +143,7 @@ baleka::sweep::SweepGrid sweep_grid(const SweepCommand& s, const Common& c) {
   if (given("--no-acceleration")) g.budgets.acceleration = false;
   if (given("--order-cost")) g.budgets.order_cost = o.budgets.order_cost;
   if (given("--rotor-inertia") || s.tasks_file.empty()) g.rotor_inertia = c.rotor_inertia;
+  g.test_faults = baleka::sweep::parse_test_faults(s.test_faults);
   g.check();
   return g;
 }
@@ -207,11 +213,11 @@ int run_sweep(const SweepCommand& s, const Common& c) {
         [&](baleka::sweep::ResultsLog& log, int ranks) {
           std::fprintf(text, "sweep: %zu tasks on %d MPI ranks (one task per rank at a time)\n",
                        tasks.size(), ranks);
-          baleka::sweep::coordinate(ranks, baleka::sweep::self_executable(c.argv0), pending_of(log),
-                                    tasks, grid, s.timeout, record(log));
+          baleka::sweep::coordinate(ranks, collo::own_executable(c.argv0), pending_of(log), tasks,
+                                    grid, s.timeout, record(log));
           return finish_sweep(s.out, identity, log, tasks.size(), c);
         },
-        baleka::sweep::self_executable(c.argv0), s.timeout);
+        collo::own_executable(c.argv0), s.timeout);
 #else
   COLLO_CHECK(!baleka::sweep::launched_by_mpi(),
               "this baleka was built without MPI, so under mpirun or srun every rank would run "
