@@ -20,7 +20,7 @@
 //   ./build/benchmarks/bench_baleka --benchmark_filter='^eval/'
 //   ./build/benchmarks/bench_baleka --benchmark_filter='^baleka_gait/radau2/N:50/ipopt$'
 
-#include "../examples/baleka/baleka_gait.hpp"
+#include "../examples/baleka/recipes/baleka_gait.hpp"
 #include "bench_support.hpp"
 
 namespace {

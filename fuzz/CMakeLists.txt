@@ -17,9 +17,11 @@ set(COLLO_FUZZ_TARGETS ipopt_setting selection integrator_name commands_csv plan
 if(NOT TARGET collo::ipopt)
   message(FATAL_ERROR "fuzz/sweep_readers.cpp needs Ipopt's headers (pkg-config 'ipopt')")
 endif()
+include(${PROJECT_SOURCE_DIR}/examples/baleka/folders.cmake)
 add_library(fuzz_sweep_readers STATIC sweep_readers.cpp)
 target_include_directories(fuzz_sweep_readers PRIVATE ${PROJECT_SOURCE_DIR}/examples
-                                                      ${PROJECT_SOURCE_DIR}/examples/baleka)
+                                                      ${PROJECT_SOURCE_DIR}/examples/baleka
+                                                      ${BALEKA_INCLUDE_DIRS})
 target_link_libraries(fuzz_sweep_readers PUBLIC collo::collo collo::ipopt)
 target_compile_options(fuzz_sweep_readers PRIVATE
   -fsanitize=fuzzer-no-link,address,undefined -fno-sanitize-recover=all
@@ -29,7 +31,8 @@ foreach(name IN LISTS COLLO_FUZZ_TARGETS)
   add_executable(fuzz_${name} ${name}.fuzz.cpp)
   # The parsers live beside the programs: examples/common, examples/baleka(/simulation).
   target_include_directories(fuzz_${name} PRIVATE ${PROJECT_SOURCE_DIR}/examples
-                                                  ${PROJECT_SOURCE_DIR}/examples/baleka)
+                                                  ${PROJECT_SOURCE_DIR}/examples/baleka
+                                                  ${BALEKA_INCLUDE_DIRS})
   target_link_libraries(fuzz_${name} PRIVATE collo::collo)
   if(name MATCHES "^sweep_")
     target_link_libraries(fuzz_${name} PRIVATE fuzz_sweep_readers)

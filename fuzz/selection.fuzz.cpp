@@ -1,6 +1,6 @@
 // SPDX-License-Identifier: MIT
-// baleka pipeline --select (examples/baleka/baleka_selection.hpp).
-#include <baleka/baleka_selection.hpp>
+// baleka pipeline --select (examples/baleka/report/baleka_selection.hpp).
+#include <baleka/report/baleka_selection.hpp>
 #include <cmath>
 
 #include "fuzz_support.hpp"

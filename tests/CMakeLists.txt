@@ -69,7 +69,9 @@ collo_add_test(NAME trajectory SOURCES trajectory/stitch.test.cpp trajectory/res
 # collo, no Ipopt or MuJoCo.
 collo_add_test(NAME parsers SOURCES parsers/parsers.test.cpp parsers/strict_number.test.cpp
   parsers/boundary.test.cpp)
-target_include_directories(parsers PRIVATE ${PROJECT_SOURCE_DIR}/examples/baleka)
+include(${PROJECT_SOURCE_DIR}/examples/baleka/folders.cmake)
+target_include_directories(parsers PRIVATE ${PROJECT_SOURCE_DIR}/examples/baleka
+                                           ${BALEKA_INCLUDE_DIRS})
 if(TARGET collo::ipopt)
   collo_add_test(NAME baleka_tests SOURCES examples/baleka.test.cpp
     examples/baleka_locomotion.test.cpp examples/baleka_nlp.test.cpp

@@ -1,9 +1,10 @@
 # The Baleka II problem, compiled once for the program, its tests and bench_baleka: the model's
-# dynamics and their derivatives (baleka_instantiation.cpp) and the section 5.1 problem
-# (baleka_problem.cpp). Each file that includes the headers would otherwise instantiate them
+# dynamics and their derivatives (robot/baleka_instantiation.cpp) and the section 5.1 problem
+# (problem/baleka_problem.cpp). Each file that includes the headers would otherwise instantiate them
 # again, about 40 s of compile time per translation unit (docs/benchmarks.md).
-add_library(baleka_problem STATIC baleka_instantiation.cpp baleka_problem.cpp)
-target_include_directories(baleka_problem PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+include(folders.cmake)
+add_library(baleka_problem STATIC robot/baleka_instantiation.cpp problem/baleka_problem.cpp)
+target_include_directories(baleka_problem PUBLIC ${CMAKE_CURRENT_SOURCE_DIR} ${BALEKA_INCLUDE_DIRS})
 target_link_libraries(baleka_problem PUBLIC collo::collo)
 target_compile_options(baleka_problem PRIVATE ${COLLO_WARNING_FLAGS})
 # These two files hold every derivative evaluation of the model, and GCC's inliner stops at its
@@ -22,11 +23,11 @@ if(COLLO_BUILD_EXAMPLES AND TARGET collo::ipopt)
   find_package(nlohmann_json 3 CONFIG REQUIRED)
   # The program's own files are an object library that does not depend on baleka_problem, so
   # that a parallel build compiles them beside the library instead of after it: the table of
-  # subcommands (baleka.cpp) and each subcommand in its own translation unit (cli/), so that an
+  # subcommands (cli/baleka.cpp) and each subcommand in its own translation unit (cli/), so that an
   # edit to one subcommand, or to a header only it includes, rebuilds that one.
-  add_library(baleka_cli OBJECT baleka.cpp cli/common.cpp cli/tasks.cpp cli/gait.cpp
+  add_library(baleka_cli OBJECT cli/baleka.cpp cli/common.cpp cli/tasks.cpp cli/gait.cpp
                                 cli/locomotion.cpp cli/topspeed.cpp cli/sweep.cpp)
-  target_include_directories(baleka_cli PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+  target_include_directories(baleka_cli PRIVATE ${CMAKE_CURRENT_SOURCE_DIR} ${BALEKA_INCLUDE_DIRS})
   target_link_libraries(baleka_cli PRIVATE collo::ipopt CLI11::CLI11 nlohmann_json::nlohmann_json)
   target_compile_options(baleka_cli PRIVATE ${COLLO_WARNING_FLAGS})
   # Where the program finds scripts/baleka_plots.py (plots and animation of every run).
@@ -81,7 +82,7 @@ if(TARGET mujoco::mujoco AND TARGET CLI11::CLI11 AND TARGET nlohmann_json::nlohm
     INTERFACE_INCLUDE_DIRECTORIES "${mujoco_existing_includes}")
   add_library(baleka_sim STATIC simulation/baleka_sim_model.cpp simulation/baleka_sim_replay.cpp
                                 simulation/baleka_sim_run.cpp simulation/baleka_sim_lqr.cpp)
-  target_include_directories(baleka_sim PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}
+  target_include_directories(baleka_sim PUBLIC ${CMAKE_CURRENT_SOURCE_DIR} ${BALEKA_INCLUDE_DIRS}
                                                ${CMAKE_CURRENT_SOURCE_DIR}/simulation)
   target_link_libraries(baleka_sim PUBLIC collo::collo mujoco::mujoco CLI11::CLI11
                                    PRIVATE nlohmann_json::nlohmann_json)

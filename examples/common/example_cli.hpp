@@ -80,7 +80,7 @@ inline void non_empty_paths(CLI::App& app, const std::vector<std::string>& names
 }
 
 // The options one at a time, for a program whose subcommands take some of them with their own
-// defaults (the value's) and help (examples/baleka/baleka.cpp).
+// defaults (the value's) and help (examples/baleka/cli/baleka.cpp).
 inline CLI::Option* add_integrator_option(
     CLI::App& app, std::string& integrator,
     const std::string& help = "bwe, or radauK for K = 1..20 (radau1 = bwe)") {

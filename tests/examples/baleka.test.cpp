@@ -5,9 +5,9 @@
 #include <catch2/catch.hpp>
 #include <random>
 
-#include "../../examples/baleka/baleka_forward_kinematics.hpp"
-#include "../../examples/baleka/baleka_metrics.hpp"
-#include "../../examples/baleka/baleka_tasks.hpp"
+#include "../../examples/baleka/recipes/baleka_tasks.hpp"
+#include "../../examples/baleka/report/baleka_metrics.hpp"
+#include "../../examples/baleka/robot/baleka_forward_kinematics.hpp"
 
 using Catch::Contains;
 

@@ -9,8 +9,8 @@
 #include <fstream>
 #include <limits>
 
-#include "../../examples/baleka/baleka_pipeline.hpp"
-#include "../../examples/baleka/baleka_topspeed.hpp"
+#include "../../examples/baleka/studies/baleka_pipeline.hpp"
+#include "../../examples/baleka/studies/baleka_topspeed.hpp"
 #include "../support/error_matchers.hpp"
 
 namespace {

@@ -7,7 +7,7 @@
 #include <catch2/catch.hpp>
 #include <cmath>
 
-#include "../../examples/baleka/baleka_pipeline.hpp"
+#include "../../examples/baleka/studies/baleka_pipeline.hpp"
 
 namespace {
 

@@ -15,7 +15,7 @@
 #include <random>
 #include <vector>
 
-#include "../../examples/baleka/baleka_gait.hpp"
+#include "../../examples/baleka/recipes/baleka_gait.hpp"
 
 namespace {
 

@@ -5,7 +5,7 @@
 #include <catch2/catch.hpp>
 #include <random>
 
-#include "../../examples/baleka/baleka_model.hpp"
+#include "../../examples/baleka/robot/baleka_model.hpp"
 #include "../../examples/baleka/simulation/baleka_sim_mujoco.hpp"
 
 namespace {

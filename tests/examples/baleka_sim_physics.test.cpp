@@ -12,7 +12,7 @@
 #include <numbers>
 #include <random>
 
-#include "../../examples/baleka/baleka_model.hpp"
+#include "../../examples/baleka/robot/baleka_model.hpp"
 #include "../../examples/baleka/simulation/baleka_sim_lqr.hpp"
 #include "../../examples/baleka/simulation/baleka_sim_mujoco.hpp"
 

@@ -9,7 +9,7 @@
 #include <sstream>
 #include "../support/error_matchers.hpp"
 
-#include "../../examples/baleka/baleka_pose.hpp"
+#include "../../examples/baleka/robot/baleka_pose.hpp"
 #include "../../examples/baleka/simulation/baleka_sim_cli.hpp"
 #include "../../examples/baleka/simulation/baleka_sim_mujoco.hpp"
 

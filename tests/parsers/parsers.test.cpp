@@ -9,7 +9,7 @@
 #include <sstream>
 #include <string>
 
-#include "../../examples/baleka/baleka_selection.hpp"
+#include "../../examples/baleka/report/baleka_selection.hpp"
 #include "../../examples/baleka/simulation/baleka_sim_csv.hpp"
 #include "../../examples/common/ipopt_settings.hpp"
 #include "../../examples/common/parse_text.hpp"

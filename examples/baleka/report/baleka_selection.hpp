@@ -12,7 +12,7 @@
 #include <utility>
 #include <vector>
 
-#include "../common/parse_text.hpp"
+#include "../../common/parse_text.hpp"
 
 namespace baleka {
 

@@ -15,7 +15,7 @@
 
 #include <collo/atomic_file.hpp>
 
-#include "../common/csv_table.hpp"
+#include "../../common/csv_table.hpp"
 #include "baleka_sweep_grid.hpp"
 
 namespace baleka::sweep {

@@ -11,8 +11,8 @@
 #include <string>
 #include <vector>
 
-#include "../common/file_checks.hpp"
-#include "../common/parse_text.hpp"
+#include "../../common/file_checks.hpp"
+#include "../../common/parse_text.hpp"
 #include "baleka_locomotion.hpp"
 
 namespace baleka {

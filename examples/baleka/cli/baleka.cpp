@@ -27,8 +27,8 @@
 #include <string>
 #include <vector>
 
-#include "../common/example_cli.hpp"
-#include "cli/command.hpp"
+#include "../../common/example_cli.hpp"
+#include "command.hpp"
 
 namespace {
 

@@ -15,9 +15,9 @@
 #include <type_traits>
 #include <vector>
 
-#include "../common/file_checks.hpp"
-#include "../common/parse_text.hpp"
-#include "../common/strict_number.hpp"
+#include "../../common/file_checks.hpp"
+#include "../../common/parse_text.hpp"
+#include "../../common/strict_number.hpp"
 #include "baleka_study.hpp"
 
 namespace baleka::sweep {

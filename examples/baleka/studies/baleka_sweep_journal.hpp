@@ -14,8 +14,8 @@
 #include <system_error>
 #include <vector>
 
-#include "../common/file_checks.hpp"
-#include "../common/journal_file.hpp"
+#include "../../common/file_checks.hpp"
+#include "../../common/journal_file.hpp"
 #include "baleka_sweep_rows.hpp"
 
 namespace baleka::sweep {

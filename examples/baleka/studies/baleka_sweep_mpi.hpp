@@ -19,7 +19,7 @@
 #include <iostream>
 #include <memory>
 
-#include "../common/example_cli.hpp"
+#include "../../common/example_cli.hpp"
 #include "baleka_sweep.hpp"
 
 namespace baleka::sweep {
