@@ -1,7 +1,7 @@
 // SPDX-License-Identifier: MIT
 // A sweep's results file, OUT/results.jsonl (read_journal in
-// examples/baleka/studies/baleka_sweep.hpp): what `baleka sweep` resumes from after a kill. The
-// properties: fuzz/sweep_readers.cpp.
+// examples/baleka/studies/baleka_sweep_journal.hpp): what `baleka sweep` resumes from after a kill.
+// The properties: fuzz/sweep_readers.cpp.
 #include "fuzz_support.hpp"
 #include "sweep_readers.hpp"
 

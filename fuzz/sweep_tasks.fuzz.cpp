@@ -1,7 +1,7 @@
 // SPDX-License-Identifier: MIT
 // A sweep's task file, `baleka sweep --tasks FILE` (read_task_json in
-// examples/baleka/studies/baleka_sweep.hpp), then the grid's checks and its tasks. The properties:
-// fuzz/sweep_readers.cpp.
+// examples/baleka/studies/baleka_sweep_grid.hpp), then the grid's checks and its tasks. The
+// properties: fuzz/sweep_readers.cpp.
 #include "fuzz_support.hpp"
 #include "sweep_readers.hpp"
 

@@ -28,6 +28,18 @@ namespace {
 using examples::kExitSolved;
 using examples::kExitSolverFailed;
 
+/// CLI11's help, without the blank line CLI11 adds after the last group it prints when a hidden
+/// group (--test-faults') follows it.
+class HiddenGroupFormatter : public CLI::Formatter {
+ public:
+  std::string make_help(const CLI::App* app, std::string name,
+                        CLI::AppFormatMode mode) const override {
+    std::string help = CLI::Formatter::make_help(app, std::move(name), mode);
+    if (help.size() >= 3 && help.compare(help.size() - 3, 3, "\n\n\n") == 0) help.pop_back();
+    return help;
+  }
+};
+
 struct SweepCommand {
   baleka::sweep::SweepGrid grid;  ///< the options' values (applied over --tasks' when given)
   std::string tasks_file, out;
@@ -41,6 +53,12 @@ struct SweepCommand {
 CLI::App* add_sweep(CLI::App& app, const std::string& name, const std::string& description,
                     SweepCommand& s, Common& c) {
   CLI::App* sub = s.sub = app.add_subcommand(name, description);
+  // Hidden: for the tests only.
+  sub->add_option("--test-faults", s.test_faults,
+                  "tasks whose process fails on purpose: index:crash (SIGABRT), index:throw or "
+                  "index:hang, comma-separated (tests/sweep/sweep_runs.py)")
+      ->group("");
+  sub->formatter(std::make_shared<HiddenGroupFormatter>());
   baleka::sweep::SweepGrid& g = s.grid;
   sub->add_option("--tasks", s.tasks_file,
                   "a JSON task file with the grid's axes and budgets (docs/sweep.md); options "
@@ -114,10 +132,6 @@ CLI::App* add_sweep(CLI::App& app, const std::string& name, const std::string& d
                   "timed_out, the sweep goes on (default: none)")
       ->check(examples::positive_finite());
   examples::add_json_flag(*sub, c.json, "print a JSON summary as one line at the end");
-  sub->add_option("--test-faults", s.test_faults,
-                  "tasks whose process fails on purpose: index:crash (SIGABRT), index:throw or "
-                  "index:hang, comma-separated (tests/sweep/sweep_runs.py)")
-      ->group("");  // hidden: for the tests only
   return sub;
 }
 
