@@ -56,7 +56,7 @@ collo_add_test(NAME costs SOURCES costs/control_effort.test.cpp costs/final_time
   costs/terminal.test.cpp costs/integral.test.cpp)
 collo_add_test(NAME integrators SOURCES integrators/radau_iia.test.cpp)
 collo_add_test(NAME nlp SOURCES nlp/component.test.cpp nlp/ad_block_set.test.cpp
-  nlp/sparse_nlp.test.cpp)
+  nlp/sparse_nlp.test.cpp nlp/local_functions.test.cpp)
 collo_add_test(NAME transcription SOURCES transcription/derivatives.test.cpp
   transcription/bad_input.test.cpp transcription/differential.test.cpp
   transcription/forward_dynamics.test.cpp transcription/grid.test.cpp

@@ -285,7 +285,9 @@ TEST_CASE("the local-function checker accepts correct pieces", "[nlp]") {
   const auto ad = collo_test::check_local_function<3, 2>(Smooth{}, z, 1.5, {0.4, -1.3});
   const auto own = collo_test::check_local_function<3, 2>(SmoothWithPieces{{}, &calls, &calls}, z,
                                                           1.5, {0.4, -1.3});
-  CHECK(calls == 2);
+  // Each piece once against AD, then through the engine: the Jacobian, the Hessian, and both for
+  // the weighted gradient with the Hessian.
+  CHECK(calls == 6);
   CHECK(own.jacobian == ad.jacobian);
   CHECK(own.hessian == ad.hessian);
   CHECK(ad.largest_hessian > 0.1);

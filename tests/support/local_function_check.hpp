@@ -5,11 +5,14 @@
 //
 //   const auto r = collo_test::check_local_function<W, M>(f, z, p, w);
 //
-//   * the AD Jacobian (Jet<double, W> through f) against central differences of f on doubles;
-//   * the AD Hessian of sum_m w_m f_m (HessianJet<W> through f) against central differences of
-//     the AD gradient of sum_m w_m f_m;
+//   * the engine's AD Jacobian (nlp/local_derivatives.hpp) against central differences of f on
+//     doubles;
+//   * the engine's AD Hessian of sum_m w_m f_m against central differences of the AD gradient of
+//     sum_m w_m f_m;
 //   * f.jacobian, if f has one, against the AD Jacobian;
 //   * f.weighted_hessian, if f has one, against the AD Hessian;
+//   * the engine's local_jacobian, local_weighted_hessian and local_weighted_gradient_and_hessian
+//     return those pieces;
 //   * for a function with a Cache: each piece with a fresh cache equals, bitwise, the same piece
 //     with a cache shared by calls at z, at another point and at z again, in either order.
 //
@@ -18,6 +21,7 @@
 #include <catch2/catch.hpp>
 #include <collo/ad/hessian_jet.hpp>
 #include <collo/ad/jet.hpp>
+#include <collo/nlp/local_derivatives.hpp>
 #include <collo/nlp/local_function.hpp>
 #include <collo/nlp/local_pattern.hpp>
 
@@ -38,28 +42,16 @@ namespace detail {
 
 template <int W, int M, class F>
 std::array<double, M * W> ad_jacobian(const F& f, const std::array<double, W>& z, double p) {
-  using J = collo::Jet<double, W>;
-  collo::Vector<J, W> zj;
-  for (int c = 0; c < W; ++c) zj[c] = J(z[c], c);
-  collo::Vector<J, M> out;
-  f(zj, p, out);
   std::array<double, M * W> d;
-  for (int m = 0; m < M; ++m)
-    for (int c = 0; c < W; ++c) d[m * W + c] = out[m].v[c];
+  collo::nlp::ad_jacobian<W, M>(f, z, p, d);
   return d;
 }
 
 template <int W, int M, class F>
 std::array<double, W*(W + 1) / 2> ad_hessian(const F& f, const std::array<double, W>& z, double p,
                                              const std::array<double, M>& w) {
-  using H = collo::HessianJet<W>;
-  collo::Vector<H, W> zh;
-  for (int c = 0; c < W; ++c) zh[c] = H(z[c], c);
-  collo::Vector<H, M> out;
-  f(zh, p, out);
-  std::array<double, W*(W + 1) / 2> h{};
-  for (int i = 0; i < H::kPairs; ++i)
-    for (int m = 0; m < M; ++m) h[i] += w[m] * out[m].h[i];
+  std::array<double, W*(W + 1) / 2> h;
+  collo::nlp::ad_weighted_hessian<W, M>(f, z, p, w, nullptr, h);
   return h;
 }
 
@@ -148,16 +140,42 @@ LocalPieces<W, M> check_local_function(const F& f, const std::array<double, W>& 
     }
     if constexpr (collo::nlp::HasWeightedHessian<F, W, M>) {
       collo::nlp::analytic_weighted_hessian<W, M>(f, other, p, w, h, shared);
-      CHECK(h != pieces.hessian);
+      Cache fresh{};
+      std::array<double, W*(W + 1) / 2> at_other;
+      collo::nlp::analytic_weighted_hessian<W, M>(f, other, p, w, at_other, fresh);
+      CHECK(h == at_other);
       collo::nlp::analytic_weighted_hessian<W, M>(f, z, p, w, h, shared);
       CHECK(h == pieces.hessian);
     }
     if constexpr (collo::nlp::HasJacobian<F, W, M>) {
       collo::nlp::analytic_jacobian<W, M>(f, other, p, j, shared);
-      CHECK(j != pieces.jacobian);
+      Cache fresh{};
+      std::array<double, M * W> at_other;
+      collo::nlp::analytic_jacobian<W, M>(f, other, p, at_other, fresh);
+      CHECK(j == at_other);
       collo::nlp::analytic_jacobian<W, M>(f, z, p, j, shared);
       CHECK(j == pieces.jacobian);
     }
+  }
+  // The engine's dispatch (nlp/local_derivatives.hpp) returns these pieces.
+  {
+    Cache fresh{};
+    std::array<double, M * W> j;
+    std::array<double, W*(W + 1) / 2> h;
+    std::array<double, W> g;
+    collo::nlp::local_jacobian<W, M>(f, z, p, j, fresh);
+    CHECK(j == pieces.jacobian);
+    collo::nlp::local_weighted_hessian<W, M>(f, z, p, w, h, fresh);
+    CHECK(h == pieces.hessian);
+    collo::nlp::local_weighted_gradient_and_hessian<W, M>(f, z, p, w, g, h, fresh);
+    CHECK(h == pieces.hessian);
+    double worst = 0;
+    for (int c = 0; c < W; ++c) {
+      double expected = 0;
+      for (int m = 0; m < M; ++m) expected += w[m] * jacobian[m * W + c];
+      worst = std::max(worst, detail::relative(g[c], expected));
+    }
+    CHECK(worst < 1e-12);
   }
   for (double v : pieces.jacobian)
     pieces.largest_jacobian = std::max(pieces.largest_jacobian, std::abs(v));

@@ -63,7 +63,7 @@ struct CountedProduct {
   T operator()(const T& x0, const T& x1) const {
     return x0 * x0 * x1;
   }
-  void weighted_hessian(const std::array<double, 2>& z, const std::array<double, 1>& w,
+  void weighted_hessian(const std::array<double, 2>& z, double, const std::array<double, 1>& w,
                         std::array<double, 3>& h) const {
     ++*calls;
     h = {w[0] * 2 * z[1], w[0] * 2 * z[0], 0.0};  // (0, 0), (1, 0), (1, 1)

@@ -134,13 +134,13 @@ TEST_CASE("the differential defects register only the entries f can make nonzero
   CAPTURE(K);
   Problem fixed(collo_test::DoubleIntegrator{}, collo::radau_iia(K), collo::Mesh::fixed(N, 1.0));
   const collo::nlp::SparseNlp a = collo::transcribe_nlp(fixed);
-  CHECK(a.hessian_pattern().size() == 0u);
+  CHECK(a.hessian_pattern().size() == 0);
   // Per row: x[n, 0]_i, then K inputs, one of which (j = p) may be x[n, p]_i itself: the position
   // row's input at j = p is v (not x_0), so it adds x[n, p]_0 beside it; the velocity row's is u.
-  CHECK(a.jacobian_pattern().size() == static_cast<std::size_t>(N * K * 2 * (1 + K + 1)));
+  CHECK(a.jacobian_pattern().size() == N * K * 2 * (1 + K + 1));
   Problem variable(collo_test::DoubleIntegrator{}, collo::radau_iia(K),
                    collo::Mesh::variable(N, 1.0));
   const collo::nlp::SparseNlp b = collo::transcribe_nlp(variable);
-  CHECK(b.hessian_pattern().size() == static_cast<std::size_t>(N * K * 2));
+  CHECK(b.hessian_pattern().size() == N * K * 2);
   collo_test::check_derivatives(collo::transcribe_nlp(variable), 91u + K);
 }

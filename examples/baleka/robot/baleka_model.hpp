@@ -13,6 +13,7 @@
 // x-), GRF_B (y, x+, x-)]. The contact model's own variables (slip speeds and penalties) are not
 // the model's: they are blocks the problem declares (baleka_problem.hpp).
 
+#include <collo/ad/seeding.hpp>
 #include <collo/contact/complementarity.hpp>
 #include <collo/mechanics/lagrangian_system.hpp>
 #include <numbers>
@@ -86,13 +87,9 @@ struct Kinematics {
   template <class Q, class QD>
   auto foot_vertical_speed(const LegIndex& leg, const Q& q, const QD& qd) const {
     using S = std::decay_t<decltype(q[0] + qd[0])>;
-    using J = collo::Jet<S, 1>;
     const int index[5] = {XB, YB, leg.ur, leg.lr, leg.deflection};
-    J c[5];
-    for (int i = 0; i < 5; ++i) {
-      c[i] = J(q[index[i]]);
-      c[i].v[0] = qd[index[i]];
-    }
+    const auto c = collo::seed_along<S, 5>([&](int i) { return q[index[i]]; },
+                                           [&](int i) { return qd[index[i]]; });
     return foot(c[0], c[1], c[2], c[3], c[4])[1].v[0];
   }
   /// Knee angles [rad]: 0 folded back onto the upper link, pi straight (singular).

@@ -35,6 +35,7 @@
 #include <Eigen/Core>
 
 #include "collo/ad/jet.hpp"
+#include "collo/ad/seeding.hpp"
 
 namespace collo {
 
@@ -67,26 +68,6 @@ template <class Derived>
 inline constexpr bool is_fixed_size_arithmetic_vector_v =
     (Derived::SizeAtCompileTime != Eigen::Dynamic) &&
     bool(Derived::IsVectorAtCompileTime) && std::is_arithmetic_v<typename Derived::Scalar>;
-
-// x with every component seeded as an independent variable: x_k -> Jet(x_k, k).
-template <int N, class Derived>
-Eigen::Matrix<Jet<double, N>, N, 1> seed_first_order(const Eigen::MatrixBase<Derived>& x) {
-  Eigen::Matrix<Jet<double, N>, N, 1> seeded;
-  for (int k = 0; k < N; ++k) {
-    seeded(k) = Jet<double, N>(static_cast<double>(x(k)), k);
-  }
-  return seeded;
-}
-
-// Both nesting levels seeded: x_k -> Jet(Jet(x_k, k), k).
-template <int N, class Derived>
-Eigen::Matrix<Jet<Jet<double, N>, N>, N, 1> seed_second_order(const Eigen::MatrixBase<Derived>& x) {
-  Eigen::Matrix<Jet<Jet<double, N>, N>, N, 1> seeded;
-  for (int k = 0; k < N; ++k) {
-    seeded(k) = Jet<Jet<double, N>, N>(Jet<double, N>(static_cast<double>(x(k)), k), k);
-  }
-  return seeded;
-}
 
 // Converts the return value of a scalar-valued f to the Jet type S: S itself, anything
 // convertible to S, or a 1x1 Eigen expression.
@@ -122,7 +103,8 @@ auto gradient(F&& f, const Eigen::MatrixBase<Derived>& x) {
   if constexpr (detail::is_fixed_size_arithmetic_vector_v<Derived>) {
     constexpr int N = Derived::SizeAtCompileTime;
     using J = Jet<double, N>;
-    const Eigen::Matrix<J, N, 1> seeded = detail::seed_first_order<N>(x);
+    const Eigen::Matrix<J, N, 1> seeded =
+        seed_variables<J, N>([&](int k) { return static_cast<double>(x(k)); });
     const J fx = detail::to_scalar<J>(f(seeded));
     GradientResult<N> result;
     result.value = fx.a;
@@ -144,7 +126,8 @@ auto jacobian(F&& f, const Eigen::MatrixBase<Derived>& x) {
   if constexpr (detail::is_fixed_size_arithmetic_vector_v<Derived>) {
     constexpr int N = Derived::SizeAtCompileTime;
     using J = Jet<double, N>;
-    const Eigen::Matrix<J, N, 1> seeded = detail::seed_first_order<N>(x);
+    const Eigen::Matrix<J, N, 1> seeded =
+        seed_variables<J, N>([&](int k) { return static_cast<double>(x(k)); });
     using R = std::decay_t<decltype(f(seeded))>;
     static_assert(std::is_base_of_v<Eigen::EigenBase<R>, R>,
                   "collo::jacobian: f must return an Eigen column vector; use "
@@ -179,7 +162,7 @@ auto hessian(F&& f, const Eigen::MatrixBase<Derived>& x) {
   if constexpr (detail::is_fixed_size_arithmetic_vector_v<Derived>) {
     constexpr int N = Derived::SizeAtCompileTime;
     using J2 = Jet<Jet<double, N>, N>;
-    const Eigen::Matrix<J2, N, 1> seeded = detail::seed_second_order<N>(x);
+    const Eigen::Matrix<J2, N, 1> seeded = seed_nested<N>(x);
     const J2 fx = detail::to_scalar<J2>(f(seeded));
     HessianResult<N> result;
     result.value = fx.a.a;

@@ -51,6 +51,20 @@ void add_final_constraint(Problem& problem, const Reads<N>& reads, G g, const B&
   problem.add_component(set, "final constraint", where);
 }
 
+namespace detail {
+/// A boundary constraint as a local function of [x_0, x_N]: b(x_0, x_N, out).
+template <int nx, class Bf>
+struct BoundaryFunction {
+  Bf b;  ///< the user's boundary function
+  template <class Z, class Out>
+  void operator()(const Z& z, double, Out& out) const {
+    using T = ScalarOf<Z>;
+    const Vector<T, nx> x0 = z.template head<nx>(), xN = z.template tail<nx>();
+    b(x0, xN, out);
+  }
+};
+}  // namespace detail
+
 /// lower <= b(x_0, x_N) <= upper; b is called as b(const Vector<T, nx>& x0, xN, Vector<T, M>&).
 template <int M, class Problem, class Bf>
 void add_boundary_constraint(Problem& problem, Bf b, const Vector<double, M>& lower,
@@ -58,12 +72,8 @@ void add_boundary_constraint(Problem& problem, Bf b, const Vector<double, M>& lo
                              std::source_location where = std::source_location::current()) {
   constexpr int nx = Problem::nx;
   detail::check_bounds(lower, upper, M, "boundary constraint bounds", where);
-  auto local = [b = std::move(b)](const auto& z, double, auto& out) {
-    using T = detail::ScalarOf<decltype(z)>;
-    const Vector<T, nx> x0 = z.template head<nx>(), xN = z.template tail<nx>();
-    b(x0, xN, out);
-  };
-  auto set = std::make_shared<nlp::AdBlockSet<2 * nx, M, decltype(local)>>(local, lower, upper);
+  using F = detail::BoundaryFunction<nx, Bf>;
+  auto set = std::make_shared<nlp::AdBlockSet<2 * nx, M, F>>(F{std::move(b)}, lower, upper);
   nlp::BlockInputs<2 * nx> in;
   const int last = problem.grid().last_point();
   for (int i = 0; i < nx; ++i) {

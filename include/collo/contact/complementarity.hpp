@@ -46,7 +46,7 @@
 
 #include "collo/ad/hessian_jet.hpp"
 #include "collo/ad/jet.hpp"
-#include "collo/ad/seeded.hpp"
+#include "collo/ad/seeding.hpp"
 #include "collo/ad/vector.hpp"
 #include "collo/contact/point_label.hpp"
 #include "collo/costs/sum.hpp"
@@ -136,13 +136,9 @@ namespace detail {
 template <class Contact, class Z, class T>
 void kinematics(const Contact& c, const Z& z, T& px, T& py, T& vx) {
   constexpr int m = Contact::m;
-  using J = Jet<T, 1>;
-  Vector<J, m> q;
-  for (int i = 0; i < m; ++i) {
-    q[i] = J(z[i]);
-    q[i].v[0] = z[m + i];
-  }
-  Vector<J, 2> p;
+  const Vector<Jet<T, 1>, m> q =
+      seed_along<T, m>([&](int i) { return z[i]; }, [&](int i) { return z[m + i]; });
+  Vector<Jet<T, 1>, 2> p;
   c.position(q, p);
   px = p[0].a;
   py = p[1].a;
@@ -158,7 +154,7 @@ Vector<Jet<HessianJet<Contact::m>, 1>, 2> position_along_velocity(const Contact&
                                                                   const std::array<double, W>& z) {
   constexpr int m = Contact::m;
   Vector<Jet<HessianJet<m>, 1>, 2> p;
-  c.position(seeded_along<m>(z, z.data() + m), p);
+  c.position(seed_hessian_along<m>(z, z.data() + m), p);
   return p;
 }
 
@@ -175,12 +171,27 @@ void add_position_velocity_hessian(const PJ& p, double wy, double wx, std::array
     for (int j = 0; j < m; ++j) h[at(m + i, j)] += wx * p[0].a.hessian(i, j);
 }
 
+/// Where each read of complementarity_reads() sits in a contact row's inputs z, for a point of
+/// m coordinates: [q, qd, GRF_y, GRF_x+, GRF_x-, V+, V-, GP_contact, GP_friction, GP_slip+,
+/// GP_slip-]. StanceRows read the prefix up to GRF_x-.
+template <int m>
+struct ContactInput {
+  static constexpr int q = 0, qd = m;  ///< the first of the point's coordinates and rates
+  static constexpr int grf_y = 2 * m, grf_x_pos = grf_y + 1, grf_x_neg = grf_y + 2;  ///< forces
+  static constexpr int slip_pos = grf_y + 3, slip_neg = grf_y + 4;                   ///< V+, V-
+  static constexpr int gp_contact = grf_y + 5, gp_friction = grf_y + 6;  ///< eq. 26's slacks
+  static constexpr int gp_slip_pos = grf_y + 7, gp_slip_neg = grf_y + 8;
+  static constexpr int complementarity_count = grf_y + 9;  ///< ComplementarityRows' width
+  static constexpr int stance_count = grf_y + 3;           ///< StanceRows' width
+};
+
 /// The rows of eqs. 24-26 and the ground for one contact point, over the reads of
-/// complementarity_reads(): [q, qd, GRF_y, GRF_x+, GRF_x-, V+, V-, GP...].
+/// complementarity_reads() (ContactInput).
 template <class Contact>
 struct ComplementarityRows {
   static constexpr int m = Contact::m;
-  static constexpr int W = 2 * m + 9, M = 7;
+  using In = ContactInput<m>;
+  static constexpr int W = In::complementarity_count, M = 7;
   Contact c;
   double mu, gp_max;
 
@@ -188,30 +199,30 @@ struct ComplementarityRows {
   auto operator()(const T&... values) const {
     const std::array z{values...};
     using S = typename decltype(z)::value_type;
-    constexpr int fy_at = 2 * m;
     S px, py, vx;
     kinematics(c, z, px, py, vx);
-    const S &fy = z[fy_at], &fp = z[fy_at + 1], &fn = z[fy_at + 2];
-    const S &vp = z[fy_at + 3], &vn = z[fy_at + 4];
+    const S &fy = z[In::grf_y], &fp = z[In::grf_x_pos], &fn = z[In::grf_x_neg];
+    const S &vp = z[In::slip_pos], &vn = z[In::slip_neg];
     const S cone = mu * fy - fp - fn;
     Vector<S, M> g;
-    g[0] = vx - (vp - vn);                            // (24)
-    g[1] = cone;                                      // (25) >= 0
-    g[2] = py * fy - gp_max * z[fy_at + 5];           // (26) <= 0
-    g[3] = (vp + vn) * cone - gp_max * z[fy_at + 6];  // (26) <= 0
-    g[4] = vp * fp - gp_max * z[fy_at + 7];           // (26) <= 0
-    g[5] = vn * fn - gp_max * z[fy_at + 8];           // (26) <= 0
-    g[6] = py;                                        // above ground
+    g[0] = vx - (vp - vn);                                  // (24)
+    g[1] = cone;                                            // (25) >= 0
+    g[2] = py * fy - gp_max * z[In::gp_contact];            // (26) <= 0
+    g[3] = (vp + vn) * cone - gp_max * z[In::gp_friction];  // (26) <= 0
+    g[4] = vp * fp - gp_max * z[In::gp_slip_pos];           // (26) <= 0
+    g[5] = vn * fn - gp_max * z[In::gp_slip_neg];           // (26) <= 0
+    g[6] = py;                                              // above ground
     return g;
   }
 
   /// The Hessian of sum_r w_r g_r with HessianJet<m> in q instead of HessianJet<2m + 9>: the
   /// forces, slip speeds and penalties enter at most bilinearly.
-  void weighted_hessian(const std::array<double, W>& z, const std::array<double, M>& w,
+  void weighted_hessian(const std::array<double, W>& z, double, const std::array<double, M>& w,
                         std::array<double, W*(W + 1) / 2>& h) const {
     h.fill(0.0);
     const auto p = position_along_velocity(c, z);
-    constexpr int fy = 2 * m, fp = fy + 1, fn = fy + 2, vp = fy + 3, vn = fy + 4;
+    constexpr int fy = In::grf_y, fp = In::grf_x_pos, fn = In::grf_x_neg;
+    constexpr int vp = In::slip_pos, vn = In::slip_neg;
     constexpr auto at = HessianJet<W>::index;
     add_position_velocity_hessian<m>(p, w[2] * z[fy] + w[6], w[0], h);
     for (int j = 0; j < m; ++j) h[at(fy, j)] += w[2] * p[1].a.g[j];  // PF_y GRF_y
@@ -231,7 +242,8 @@ struct ComplementarityRows {
 template <class Contact>
 struct StanceRows {
   static constexpr int m = Contact::m;
-  static constexpr int W = 2 * m + 3, M = 3;
+  using In = ContactInput<m>;
+  static constexpr int W = In::stance_count, M = 3;
   Contact c;
   double mu;
 
@@ -244,12 +256,12 @@ struct StanceRows {
     Vector<S, M> g;
     g[0] = py;
     g[1] = vx;
-    g[2] = mu * z[2 * m] - z[2 * m + 1] - z[2 * m + 2];
+    g[2] = mu * z[In::grf_y] - z[In::grf_x_pos] - z[In::grf_x_neg];
     return g;
   }
 
   /// The Hessian of sum_r w_r g_r with HessianJet<m> in q instead of HessianJet<2m + 3>.
-  void weighted_hessian(const std::array<double, W>& z, const std::array<double, M>& w,
+  void weighted_hessian(const std::array<double, W>& z, double, const std::array<double, M>& w,
                         std::array<double, W*(W + 1) / 2>& h) const {
     h.fill(0.0);
     add_position_velocity_hessian<m>(position_along_velocity(c, z), w[0], w[1], h);

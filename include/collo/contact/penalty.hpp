@@ -27,6 +27,7 @@
 #include <utility>
 
 #include "collo/ad/jet.hpp"
+#include "collo/ad/seeding.hpp"
 #include "collo/contact/point_label.hpp"
 #include "collo/error.hpp"
 #include "collo/model/policy.hpp"
@@ -84,9 +85,17 @@ namespace detail {
 
 /// The rows d - eps ln(1 + exp(-PF_y/eps)) = 0, GRF_y - k d - c d' = 0 and
 /// GRF_x + mu GRF_y tanh(V_x / v_slip) = 0 over [q, qd, d, GRF_y, GRF_x].
+/// Where each read sits in PenaltyRows' inputs z, for a point of m coordinates.
+template <int m>
+struct PenaltyInput {
+  static constexpr int q = 0, qd = m;  ///< the first of the point's coordinates and rates
+  static constexpr int depth = 2 * m, grf_y = 2 * m + 1, grf_x = 2 * m + 2;  ///< d, GRF_y, GRF_x
+};
+
 template <class Contact>
 struct PenaltyRows {
   static constexpr int m = Contact::m;
+  using In = PenaltyInput<m>;
   Contact c;
   PenaltyOptions o;
 
@@ -97,17 +106,13 @@ struct PenaltyRows {
     using std::tanh;
     const std::array z{values...};
     using S = typename decltype(z)::value_type;
-    using J = Jet<S, 1>;
-    Vector<J, m> q;
-    for (int i = 0; i < m; ++i) {
-      q[i] = J(z[i]);
-      q[i].v[0] = z[m + i];
-    }
-    Vector<J, 2> p;
+    const Vector<Jet<S, 1>, m> q =
+        seed_along<S, m>([&](int i) { return z[i]; }, [&](int i) { return z[m + i]; });
+    Vector<Jet<S, 1>, 2> p;
     c.position(q, p);  // .a the position, .v[0] the velocity
-    const S& depth = z[2 * m];
-    const S& grf_y = z[2 * m + 1];
-    const S& grf_x = z[2 * m + 2];
+    const S& depth = z[In::depth];
+    const S& grf_y = z[In::grf_y];
+    const S& grf_x = z[In::grf_x];
     // softplus(b) = ln(1 + e^b) and its derivative, the logistic function, written so that
     // neither overflows far from the ground.
     const S below = -p[1].a / o.smoothing;
@@ -142,14 +147,15 @@ void add_penalty_contact(Problem& problem, const PenaltyOptions& options, const 
                      << options.stiffness << ", " << options.slip_speed << ", " << options.smoothing
                      << ", " << options.damping << ", " << options.friction << ")");
   constexpr auto coords = Contact::coordinates();
+  using In = detail::PenaltyInput<Contact::m>;
   std::array<Variable, 2 * Contact::m + 3> read{};
   for (int i = 0; i < Contact::m; ++i) {
-    read[i] = var::q(coords[i]);
-    read[Contact::m + i] = var::qd(coords[i]);
+    read[In::q + i] = var::q(coords[i]);
+    read[In::qd + i] = var::qd(coords[i]);
   }
-  read[2 * Contact::m] = Contact::Block::depth();
-  read[2 * Contact::m + 1] = var::f(c.force.grf_y);
-  read[2 * Contact::m + 2] = var::f(c.force.grf_x);
+  read[In::depth] = Contact::Block::depth();
+  read[In::grf_y] = var::f(c.force.grf_y);
+  read[In::grf_x] = var::f(c.force.grf_x);
   problem.bound(Contact::Block::depth(), 0.0, std::numeric_limits<double>::infinity(), nodes,
                 where);
   problem.add_path_constraint(reads(read), detail::PenaltyRows<Contact>{c, options},

@@ -28,6 +28,19 @@ enum class Quadrature {
   node_points,  ///< sum_n h_n L(n, K): interval ends only (the dissertation's eqs. 29-30)
 };
 
+namespace detail {
+/// One quadrature point's share of an IntegralCost as a local function of [reads..., v_n]:
+/// p * v_n * L(reads...), p = scale_n * b_j (the step's scale times the quadrature weight).
+template <std::size_t N, class L>
+struct IntegralCostTerm {
+  L integrand;  ///< the user's integrand
+  template <class Z, class Out>
+  void operator()(const Z& z, double weight, Out& out) const {
+    out[0] = weight * z[N] * call_with_reads<N>(integrand, z);
+  }
+};
+}  // namespace detail
+
 /// The integral of L(reads...) over the horizon (see the opening comment).
 template <std::size_t N, class L>
 requires detail::CallableWithReads<L, N>
@@ -42,11 +55,8 @@ class IntegralCost {
   template <class Problem>
   void attach(Problem& problem) const {
     constexpr int W = static_cast<int>(N) + 1;  // the reads and the step variable
-    auto local = [L_ = integrand_](const auto& z, double weight, auto& out) {
-      out[0] = weight * z[W - 1] * detail::call_with_reads<N>(L_, z);
-    };
-    using Set = nlp::AdBlockSet<W, 1, decltype(local)>;
-    auto set = std::make_shared<Set>(Set::cost(local));
+    using Set = nlp::AdBlockSet<W, 1, detail::IntegralCostTerm<N, L>>;
+    auto set = std::make_shared<Set>(Set::cost(detail::IntegralCostTerm<N, L>{integrand_}));
     const Grid& grid = problem.grid();
     const Eigen::VectorXd& b = grid.tableau().b;
     const int K = grid.stages();

@@ -21,6 +21,19 @@
 
 namespace collo {
 
+namespace detail {
+/// One point's share of a SumCost as a local function of its reads: p * term(reads...), p the
+/// weight.
+template <std::size_t N, class L>
+struct SumCostTerm {
+  L term;  ///< the user's term
+  template <class Z, class Out>
+  void operator()(const Z& z, double weight, Out& out) const {
+    out[0] = weight * call_with_reads<N>(term, z);
+  }
+};
+}  // namespace detail
+
 /// weight * the sum over points of term(reads...) (see the opening comment).
 template <std::size_t N, class L>
 requires detail::CallableWithReads<L, N>
@@ -41,12 +54,9 @@ class SumCost {
   /// Adds the cost to `problem` (called by OptimalControlProblem::add_cost).
   template <class Problem>
   void attach(Problem& problem) const {
-    auto local = [L_ = term_](const auto& z, double w, auto& out) {
-      out[0] = w * detail::call_with_reads<N>(L_, z);
-    };
     constexpr int W = static_cast<int>(N);
-    using Set = nlp::AdBlockSet<W, 1, decltype(local)>;
-    auto set = std::make_shared<Set>(Set::cost(local));
+    using Set = nlp::AdBlockSet<W, 1, detail::SumCostTerm<N, L>>;
+    auto set = std::make_shared<Set>(Set::cost(detail::SumCostTerm<N, L>{term_}));
     const int K = problem.grid().stages();
     for (int k = 1; k < problem.grid().points(); ++k) {
       if (ends_only_ && (k - 1) % K != K - 1) continue;

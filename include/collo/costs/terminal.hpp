@@ -11,6 +11,18 @@
 
 namespace collo {
 
+namespace detail {
+/// A TerminalCost as a local function of the final state: phi(x_N).
+template <class Phi>
+struct TerminalCostTerm {
+  Phi phi;  ///< the user's terminal cost
+  template <class Z, class Out>
+  void operator()(const Z& z, double, Out& out) const {
+    out[0] = phi(z);
+  }
+};
+}  // namespace detail
+
 /// phi(x_N), a cost on the final state (see the opening comment).
 template <class Phi>
 class TerminalCost {
@@ -22,9 +34,8 @@ class TerminalCost {
   template <class Problem>
   void attach(Problem& problem) const {
     constexpr int nx = Problem::nx;
-    auto local = [phi = phi_](const auto& z, double, auto& out) { out[0] = phi(z); };
-    using Set = nlp::AdBlockSet<nx, 1, decltype(local)>;
-    auto set = std::make_shared<Set>(Set::cost(local));
+    using Set = nlp::AdBlockSet<nx, 1, detail::TerminalCostTerm<Phi>>;
+    auto set = std::make_shared<Set>(Set::cost(detail::TerminalCostTerm<Phi>{phi_}));
     nlp::BlockInputs<nx> in;
     const int last = problem.grid().last_point();
     for (int i = 0; i < nx; ++i) in.variable[i] = problem.variable(var::x(i), last);

@@ -31,6 +31,7 @@
 #include <tuple>
 #include <utility>
 
+#include "collo/ad/seeding.hpp"
 #include "collo/mechanics/structured_dynamics.hpp"
 #include "collo/mechanics/terms.hpp"
 #include "collo/model/policy.hpp"
@@ -96,11 +97,10 @@ class LagrangianSystem {
   /// M(q) = dr/dqdd (symmetric positive definite for a well-posed model).
   Eigen::Matrix<double, nq, nq> mass_matrix(const Vector<double, nq>& q) const {
     using J = Jet<double, nq>;
+    // q as constants, qd = 0, and qdd the variables: dr/dqdd at qdd = 0 is M(q).
     Vector<J, nz> z = Vector<J, nz>::Zero();
-    for (int i = 0; i < nq; ++i) {
-      z[i] = J(q[i]);
-      z[2 * nq + i] = J(0.0, i);
-    }
+    for (int i = 0; i < nq; ++i) z[i] = J(q[i]);
+    z.template segment<nq>(2 * nq) = seed_variables<J, nq>([](int) { return 0.0; });
     Vector<J, nq> r;
     residual_of_point(z, r);
     Eigen::Matrix<double, nq, nq> M;
@@ -149,13 +149,9 @@ class LagrangianSystem {
                            const Vector<double, nq>& qd) {
     if constexpr (requires { term.pose; }) {
       constexpr auto c = Term::coordinates();
-      using J = Jet<double, 1>;
-      Vector<J, Term::m> qj;
-      for (int i = 0; i < Term::m; ++i) {
-        qj[i] = J(q[c[i]]);
-        qj[i].v[0] = qd[c[i]];
-      }
-      Pose<J> p;
+      const auto qj = seed_along<double, Term::m>([&](int i) { return q[c[i]]; },
+                                                  [&](int i) { return qd[c[i]]; });
+      Pose<Jet<double, 1>> p;
       term.pose(qj, p);
       const double vx = p.position[0].v[0], vy = p.position[1].v[0], w = p.angle.v[0];
       return 0.5 * term.mass * (vx * vx + vy * vy) + 0.5 * term.inertia * w * w;

@@ -4,11 +4,12 @@
 // term by term with the width of each term's own variables. mechanics::dynamics_rows() hands it to
 // the transcription (transcription/dynamics_rows.hpp), which knows nothing of terms.
 //
-// Every term is a local function (nlp/local_function.hpp): a term that reads W variables costs
-// Jet<double, W> for its Jacobian and HessianJet<W> for its share of the Hessian unless it brings
-// its own jacobian() and weighted_hessian(); the whole point (for Baleka II about 50 variables) is
-// never the width. The residual of a point is the sum of its terms' contributions, so the
-// Jacobian and the Hessian are sums too, scattered into positions fixed once in structure().
+// Every term is a local function (nlp/local_function.hpp), differentiated by the one derivative
+// engine (nlp/local_derivatives.hpp): a term that reads W variables costs Jet<double, W> for its
+// Jacobian and HessianJet<W> for its share of the Hessian unless it brings its own jacobian() and
+// weighted_hessian(); the whole point (for Baleka II about 50 variables) is never the width. The
+// residual of a point is the sum of its terms' contributions, so the Jacobian and the Hessian are
+// sums too, scattered into positions fixed once in structure().
 //
 // A term with a Cache (mechanics::Body: its motion, the pose, rate and acceleration with their
 // q-derivatives) shares it between the Jacobian and the Hessian: Ipopt evaluates both at each
@@ -30,10 +31,10 @@
 #include <vector>
 
 #include "collo/ad/hessian_jet.hpp"
-#include "collo/ad/jet.hpp"
 #include "collo/ad/vector.hpp"
 #include "collo/mechanics/terms.hpp"
 #include "collo/nlp/component.hpp"
+#include "collo/nlp/local_derivatives.hpp"
 #include "collo/nlp/local_function.hpp"
 #include "collo/nlp/local_pattern.hpp"
 #include "collo/transcription/layout.hpp"
@@ -96,14 +97,8 @@ class StructuredDynamics final : public nlp::Component {
       if constexpr (nlp::HasCache<Term>) cache.assign(layout_.points(), nlp::CacheOf<Term>{});
       // The same at every point: a term's structure does not depend on where it is.
       const auto pattern = nlp::local_pattern<W, M>(term, 0.0);
-      std::vector<int>& entries = jacobian_entries_.emplace_back();
-      for (int r = 0; r < M; ++r)
-        for (int c = 0; c < W; ++c)
-          if (pattern.jacobian[r][c]) entries.push_back(r * W + c);
-      std::vector<int>& pairs = hessian_pairs_.emplace_back();
-      if (Term::nonlinear)
-        for (int i = 0; i < nlp::LocalPattern<W, M>::kPairs; ++i)
-          if (pattern.hessian[i]) pairs.push_back(i);
+      jacobian_entries_.push_back(pattern.jacobian_entries());
+      hessian_pairs_.push_back(Term::nonlinear ? pattern.hessian_pairs() : std::vector<int>{});
     });
     for (int k = 1; k < layout_.points(); ++k) {
       std::map<std::pair<int, int>, int> local;
@@ -122,7 +117,7 @@ class StructuredDynamics final : public nlp::Component {
           jacobian_positions_.push_back(it->second);
         }
         for (int pair : hessian_pairs_[t]) {
-          const auto [a, b] = unpack_pair(pair);
+          const auto [a, b] = nlp::LocalPattern<W, Term::rows>::unpack(pair);
           hessian_positions_.push_back(
               hessian.position(variable(k, point_index<nq, nu>(inputs[a])),
                                variable(k, point_index<nq, nu>(inputs[b]))));
@@ -153,21 +148,9 @@ class StructuredDynamics final : public nlp::Component {
         using Term = std::decay_t<decltype(term)>;
         constexpr int W = Term::inputs, M = Term::rows;
         constexpr auto inputs = Term::input_map();
-        if constexpr (nlp::HasJacobian<Term, W, M>) {
-          std::array<double, W> z;
-          for (int c = 0; c < W; ++c) z[c] = x[variable(k, point_index<nq, nu>(inputs[c]))];
-          std::array<double, M * W> d;
-          nlp::analytic_jacobian<W, M>(term, z, 0.0, d, cache_at(cache, k));
-          for (int e : entries) values[*pos++] += d[e];
-        } else {
-          // In an else branch, so that a term with its own jacobian() never instantiates this.
-          using J = Jet<double, W>;
-          Vector<J, W> z;
-          for (int c = 0; c < W; ++c) z[c] = J(x[variable(k, point_index<nq, nu>(inputs[c]))], c);
-          Vector<J, M> out;
-          term(z, 0.0, out);
-          for (int e : entries) values[*pos++] += out[e / W].v[e % W];
-        }
+        std::array<double, M * W> d;
+        nlp::local_jacobian<W, M>(term, inputs_at(x, k, inputs), 0.0, d, cache_at(cache, k));
+        for (int e : entries) values[*pos++] += d[e];
       });
     }
   }
@@ -193,36 +176,22 @@ class StructuredDynamics final : public nlp::Component {
           pos += pairs.size();
           return;
         }
-        if constexpr (nlp::HasWeightedHessian<Term, W, M>) {
-          std::array<double, W> z;
-          for (int c = 0; c < W; ++c) z[c] = x[variable(k, point_index<nq, nu>(inputs[c]))];
-          std::array<double, kPairs> h;
-          nlp::analytic_weighted_hessian<W, M>(term, z, 0.0, weight, h, cache_at(cache, k));
-          for (int i : pairs) hessian_values[*pos++] += h[i];
-        } else {
-          // The full-width fallback, in an else branch so that it is not instantiated for a term
-          // with its own weighted_hessian() (for Baleka II, a fifth of its compile time).
-          using H = HessianJet<W>;
-          Vector<H, W> z;
-          for (int c = 0; c < W; ++c) z[c] = H(x[variable(k, point_index<nq, nu>(inputs[c]))], c);
-          Vector<H, M> out;
-          term(z, 0.0, out);
-          for (int i : pairs) {
-            double h = 0;
-            for (int r = 0; r < M; ++r) h += weight[r] * out[r].h[i];
-            hessian_values[*pos++] += h;
-          }
-        }
+        std::array<double, kPairs> h;
+        nlp::local_weighted_hessian<W, M>(term, inputs_at(x, k, inputs), 0.0, weight, h,
+                                          cache_at(cache, k));
+        for (int i : pairs) hessian_values[*pos++] += h[i];
       });
     }
   }
 
  private:
-  // (i, j), i >= j, of packed pair index(i, j) = i (i + 1) / 2 + j.
-  static std::pair<int, int> unpack_pair(int pair) {
-    int i = 0;
-    while ((i + 1) * (i + 2) / 2 <= pair) ++i;
-    return {i, pair - i * (i + 1) / 2};
+  // A term's inputs at point k, from its input map.
+  template <class Input, std::size_t W>
+  std::array<double, W> inputs_at(const double* x, int k,
+                                  const std::array<Input, W>& inputs) const {
+    std::array<double, W> z;
+    for (std::size_t c = 0; c < W; ++c) z[c] = x[variable(k, point_index<nq, nu>(inputs[c]))];
+    return z;
   }
   int row_of(int point, int coordinate) const { return first_row_ + (point - 1) * nq + coordinate; }
   // z = [q, qd, qdd, u, f] is the prefix [x, w] of the point's variables.

@@ -42,7 +42,7 @@
 
 #include "collo/ad/hessian_jet.hpp"
 #include "collo/ad/jet.hpp"
-#include "collo/ad/seeded.hpp"
+#include "collo/ad/seeding.hpp"
 #include "collo/ad/vector.hpp"
 #include "collo/nlp/local_function.hpp"
 
@@ -158,18 +158,9 @@ struct Body {
   /// acceleration, .v[0].a (= .a.v[0]) its rate.
   template <class S, class Z, class Seed>
   Pose<Jet<Jet<S, 1>, 1>> pose_along_motion(const Z& z, Seed q_seed) const {
-    using J1 = Jet<S, 1>;
-    using J2 = Jet<J1, 1>;
-    Vector<J2, m> qt;
-    for (int i = 0; i < m; ++i) {
-      J1 inner(q_seed(i));
-      inner.v[0] = S(z[m + i]);
-      J2 outer(inner);
-      outer.v[0] = J1(S(z[m + i]));
-      outer.v[0].v[0] = S(z[2 * m + i]);
-      qt[i] = outer;
-    }
-    Pose<J2> pt;
+    const auto qt = seed_along_twice<S, m>(
+        q_seed, [&](int i) { return z[m + i]; }, [&](int i) { return z[2 * m + i]; });
+    Pose<Jet<Jet<S, 1>, 1>> pt;
     pose(qt, pt);
     return pt;
   }
@@ -180,8 +171,7 @@ struct Body {
     const Vector<S, m> q = detail::segment<S, m>(z, 0);
     // Jacobians of position and angle with respect to the body's coordinates.
     using JQ = Jet<S, m>;
-    Vector<JQ, m> qj;
-    for (int i = 0; i < m; ++i) qj[i] = JQ(q[i], i);
+    const Vector<JQ, m> qj = seed_variables<JQ, m>([&](int i) { return q[i]; });
     Pose<JQ> pj;
     pose(qj, pj);
     // Accelerations: second derivative along q + qd t + qdd t^2 / 2 (nested dual in t).
@@ -260,7 +250,7 @@ void Body<PoseFn, I...>::weighted_hessian_of(const std::array<double, inputs>& z
   using H = HessianJet<m>;
   using HW = Jet<H, 1>;
   Pose<HW> pw;
-  pose(seeded_along<m>(z, w), pw);
+  pose(seed_hessian_along<m>(z, w), pw);
 
   hessian.fill(0.0);
   constexpr auto packed = HessianJet<inputs>::index;
@@ -467,8 +457,7 @@ void PointForce<PointFn, FX, FY, I...>::jacobian(
   // r_i = -s sum_k (dp_k/dq_i) f_k: dr_i/dq_j = -s sum_k f_k d2p_k/dq_i dq_j, dr_i/df_k =
   // -s dp_k/dq_i.
   using H = HessianJet<m>;
-  Vector<H, m> qh;
-  for (int i = 0; i < m; ++i) qh[i] = H(z[i], i);
+  const Vector<H, m> qh = seed_variables<H, m>([&](int i) { return z[i]; });
   Vector<H, 2> p;
   point(qh, p);
   const std::array<double, 2> f{FX >= 0 ? double(z[force_slot[0]]) : 0.0,
@@ -490,7 +479,7 @@ void PointForce<PointFn, FX, FY, I...>::weighted_hessian(
   // -s sum_k f_k (D_w p_k)'', its f_k q block -s (D_w p_k)', its f f block zero.
   using H = HessianJet<m>;
   Vector<Jet<H, 1>, 2> p;
-  point(seeded_along<m>(z, w), p);
+  point(seed_hessian_along<m>(z, w), p);
   hessian.fill(0.0);
   constexpr auto packed = HessianJet<inputs>::index;
   for (int k = 0; k < 2; ++k) {

@@ -1,13 +1,11 @@
 // SPDX-License-Identifier: MIT
 #pragma once
-// A family of identical local functions (nlp/local_function.hpp), differentiated by forward-mode
-// AD unless the function brings its own pieces.
+// A family of identical local functions (nlp/local_function.hpp), differentiated by the one
+// derivative engine (nlp/local_derivatives.hpp): the function's own pieces where it has them,
+// forward-mode AD where it does not.
 //
 // Each instance reads W variables (some of which may be constants) and produces M outputs with
-// f(z, parameter, out). The Jacobian is f.jacobian if f has one, else AD over Jet<double, W>; the
-// Hessian of the weighted outputs is f.weighted_hessian if f has one, else AD over HessianJet<W>
-// (value, gradient and packed Hessian in one flat number). A function that knows its structure
-// (inputs that enter linearly, say) computes them with narrower duals. Because W is the width of
+// f(z, parameter, out). Because W is the width of
 // one instance (one collocation point), not of the whole NLP, the duals stay small; the global
 // arrays are filled by scatter positions that are computed once in structure(). Only the entries
 // that can be nonzero are registered: structure() finds them once per distinct parameter by
@@ -23,9 +21,9 @@
 #include <vector>
 
 #include "collo/ad/hessian_jet.hpp"
-#include "collo/ad/jet.hpp"
 #include "collo/ad/vector.hpp"
 #include "collo/nlp/component.hpp"
+#include "collo/nlp/local_derivatives.hpp"
 #include "collo/nlp/local_function.hpp"
 #include "collo/nlp/local_pattern.hpp"
 
@@ -40,7 +38,7 @@ struct BlockInputs {
 };
 
 /// A family of instances of one local function F (W inputs, M outputs), constraint rows or
-/// cost terms, differentiated with Jets unless F brings its own derivatives
+/// cost terms, differentiated by nlp/local_derivatives.hpp (F's own pieces, else AD)
 /// (nlp/local_function.hpp).
 template <int W, int M, class F>
 class AdBlockSet final : public Component {
@@ -144,13 +142,10 @@ class AdBlockSet final : public Component {
   }
 
   void values(const double* x, double* g) const override {
-    Vector<double, M> out;
     for (int k = 0; k < instances(); ++k) {
       const Instance& in = instances_[k];
-      Vector<double, W> z;
-      for (int s = 0; s < W; ++s)
-        z[s] = in.inputs.variable[s] >= 0 ? x[in.inputs.variable[s]] : in.inputs.constant[s];
-      function_(z, in.inputs.parameter, out);
+      const Vector<double, M> out =
+          local_values<W, M>(function_, inputs_of(in, x), in.inputs.parameter);
       if (cost_)
         *g += out[0];
       else
@@ -159,18 +154,26 @@ class AdBlockSet final : public Component {
   }
 
   void first_derivatives(const double* x, double* values) override {
-    if constexpr (HasJacobian<F, W, M>)
-      analytic_first_derivatives(x, values);
-    else
-      ad_first_derivatives(x, values);
+    std::array<double, M * W> jacobian;
+    for (int k = 0; k < instances(); ++k) {
+      const Instance& in = instances_[k];
+      local_jacobian<W, M>(function_, inputs_of(in, x), in.inputs.parameter, jacobian, cache(k));
+      scatter(in, values, [&](int entry) { return jacobian[entry]; });
+    }
   }
 
   void add_hessian(const double* x, double sigma, const double* lambda,
                    double* hessian_values) override {
-    if constexpr (HasWeightedHessian<F, W, M>)
-      add_structured_hessian(x, sigma, lambda, hessian_values);
-    else
-      add_ad_hessian(x, sigma, lambda, hessian_values);
+    std::array<double, M> weight;
+    std::array<double, kPairs> packed;
+    for (int k = 0; k < instances(); ++k) {
+      const Instance& in = instances_[k];
+      if (!weights(k, sigma, lambda, weight)) continue;
+      local_weighted_hessian<W, M>(function_, inputs_of(in, x), in.inputs.parameter, weight, packed,
+                                   cache(k));
+      for (int e = in.hessian_start; e < in.hessian_end; ++e)
+        hessian_values[hessian_positions_[e]] += packed[hessian_pairs_[e]];
+    }
   }
 
   /// The local function.
@@ -211,28 +214,6 @@ class AdBlockSet final : public Component {
       return caches_;
   }
 
-  void analytic_first_derivatives(const double* x, double* values) {
-    std::array<double, M * W> jacobian;
-    for (int k = 0; k < instances(); ++k) {
-      const Instance& in = instances_[k];
-      analytic_jacobian<W, M>(function_, inputs_of(in, x), in.inputs.parameter, jacobian, cache(k));
-      scatter(in, values, [&](int entry) { return jacobian[entry]; });
-    }
-  }
-
-  void ad_first_derivatives(const double* x, double* values) const {
-    using J = Jet<double, W>;
-    Vector<J, W> z;
-    Vector<J, M> out;
-    for (int k = 0; k < instances(); ++k) {
-      const Instance& in = instances_[k];
-      for (int s = 0; s < W; ++s)
-        z[s] = J(in.inputs.variable[s] >= 0 ? x[in.inputs.variable[s]] : in.inputs.constant[s], s);
-      function_(z, in.inputs.parameter, out);
-      scatter(in, values, [&](int entry) { return out[entry / W].v[entry % W]; });
-    }
-  }
-
   // A cost adds its gradient entries into grad[variable]; a constraint writes its Jacobian
   // entries at their consecutive positions from jacobian_start.
   template <class Entry>
@@ -254,45 +235,6 @@ class AdBlockSet final : public Component {
       any = any || weight[m] != 0.0;
     }
     return any;
-  }
-
-  void add_structured_hessian(const double* x, double sigma, const double* lambda,
-                              double* hessian_values) {
-    std::array<double, W> z;
-    std::array<double, M> weight;
-    std::array<double, kPairs> packed;
-    for (int k = 0; k < instances(); ++k) {
-      const Instance& in = instances_[k];
-      if (!weights(k, sigma, lambda, weight)) continue;
-      for (int s = 0; s < W; ++s)
-        z[s] = in.inputs.variable[s] >= 0 ? x[in.inputs.variable[s]] : in.inputs.constant[s];
-      analytic_weighted_hessian<W, M>(function_, z, in.inputs.parameter, weight, packed, cache(k));
-      for (int e = in.hessian_start; e < in.hessian_end; ++e)
-        hessian_values[hessian_positions_[e]] += packed[hessian_pairs_[e]];
-    }
-  }
-
-  void add_ad_hessian(const double* x, double sigma, const double* lambda,
-                      double* hessian_values) const {
-    using H = HessianJet<W>;
-    Vector<H, W> z;
-    Vector<H, M> out;
-    for (int k = 0; k < instances(); ++k) {
-      const Instance& in = instances_[k];
-      std::array<double, M> weight;
-      if (!weights(k, sigma, lambda, weight)) continue;
-      for (int s = 0; s < W; ++s) {
-        const double value =
-            in.inputs.variable[s] >= 0 ? x[in.inputs.variable[s]] : in.inputs.constant[s];
-        z[s] = H(value, s);
-      }
-      function_(z, in.inputs.parameter, out);
-      for (int e = in.hessian_start; e < in.hessian_end; ++e) {
-        double h = 0.0;
-        for (int m = 0; m < M; ++m) h += weight[m] * out[m].h[hessian_pairs_[e]];
-        hessian_values[hessian_positions_[e]] += h;
-      }
-    }
   }
 
   F function_;

@@ -17,7 +17,7 @@
 //                                   the Hessian of sum_m w_m out_m, packed as HessianJet<W> packs
 //                                   it (HessianJet<W>::index(i, j), i >= j)
 //
-// Its callers (nlp::AdBlockSet; mechanics' dynamics rows, term by term) use a piece when it is
+// Its callers differentiate it through nlp/local_derivatives.hpp, which uses a piece when it is
 // there and AD of f otherwise, so a piece must equal its AD counterpart: check every piece of a
 // function with collo_test::check_local_function (tests/support/local_function_check.hpp).
 //
@@ -89,27 +89,6 @@ concept HasWeightedHessian =
     (!HasCache<F> &&
      requires(const F& f, const std::array<double, W>& z, double p, const std::array<double, M>& w,
               std::array<double, W*(W + 1) / 2>& H) { f.weighted_hessian(z, p, w, H); });
-
-/// Calls f's own Jacobian, with the instance's cache if f has one.
-template <int W, int M, class F>
-void analytic_jacobian(const F& f, const std::array<double, W>& z, double p,
-                       std::array<double, M * W>& J, CacheOf<F>& cache) {
-  if constexpr (HasCache<F>)
-    f.jacobian(z, p, J, cache);
-  else
-    f.jacobian(z, p, J);
-}
-
-/// Calls f's own weighted Hessian, with the instance's cache if f has one.
-template <int W, int M, class F>
-void analytic_weighted_hessian(const F& f, const std::array<double, W>& z, double p,
-                               const std::array<double, M>& w, std::array<double, W*(W + 1) / 2>& H,
-                               CacheOf<F>& cache) {
-  if constexpr (HasCache<F>)
-    f.weighted_hessian(z, p, w, H, cache);
-  else
-    f.weighted_hessian(z, p, w, H);
-}
 
 /// A value computed from W inputs, kept with them: at(z, compute) returns the kept value if z is
 /// bitwise what it was computed at, else compute() (kept for the next call).

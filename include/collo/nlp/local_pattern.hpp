@@ -13,6 +13,8 @@
 
 #include <array>
 #include <bitset>
+#include <utility>
+#include <vector>
 
 #include "collo/ad/sparsity_jet.hpp"
 #include "collo/ad/vector.hpp"
@@ -31,6 +33,28 @@ struct LocalPattern {
   /// True if found from the function's operations, false if the function needs values (the
   /// pattern is then dense).
   bool structural = false;
+
+  /// The Jacobian entries m * W + c that can be nonzero, ascending.
+  std::vector<int> jacobian_entries() const {
+    std::vector<int> entries;
+    for (int m = 0; m < M; ++m)
+      for (int c = 0; c < W; ++c)
+        if (jacobian[m][c]) entries.push_back(m * W + c);
+    return entries;
+  }
+  /// The packed Hessian pairs that can be nonzero, ascending.
+  std::vector<int> hessian_pairs() const {
+    std::vector<int> pairs;
+    for (int e = 0; e < kPairs; ++e)
+      if (hessian[e]) pairs.push_back(e);
+    return pairs;
+  }
+  /// (i, j), i >= j, of the packed pair index(i, j) = i (i + 1) / 2 + j.
+  static std::pair<int, int> unpack(int pair) {
+    int i = 0;
+    while ((i + 1) * (i + 2) / 2 <= pair) ++i;
+    return {i, pair - i * (i + 1) / 2};
+  }
 
   /// Every entry (a function whose structure cannot be found).
   static LocalPattern dense() {

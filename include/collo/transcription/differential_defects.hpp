@@ -13,8 +13,9 @@
 //   on (z_j, z_j):  -h_n sum_i mu_{j,i} Hess f_i(z_j)      (one small block per stage point)
 //   on (v_n, z_j):  -scale_n sum_i mu_{j,i} grad f_i(z_j)   (free steps only)
 //
-// so f, its Jacobian and its Hessian are taken by forward-mode AD once per stage point (Jet for
-// the Jacobian, HessianJet for the Hessian), never once per row. Only the entries f can make
+// so f, its Jacobian and its Hessian are taken once per stage point, never once per row, by the
+// one derivative engine (nlp/local_derivatives.hpp): f as a local function of z_j
+// (FirstOrderRates), differentiated by AD. Only the entries f can make
 // nonzero are registered (nlp::local_pattern, found once on SparsityJet): df_i/dz_c where f_i
 // depends on z_c, the Hessian pairs of some f_i, and (v_n, z_c) where some f_i depends on z_c.
 
@@ -25,17 +26,31 @@
 #include <utility>
 #include <vector>
 
-#include "collo/ad/hessian_jet.hpp"
-#include "collo/ad/jet.hpp"
 #include "collo/ad/vector.hpp"
 #include "collo/integrators/butcher_tableau.hpp"
 #include "collo/model/policy.hpp"
 #include "collo/nlp/component.hpp"
+#include "collo/nlp/local_derivatives.hpp"
 #include "collo/nlp/local_pattern.hpp"
 #include "collo/transcription/grid.hpp"
 #include "collo/transcription/layout.hpp"
 
 namespace collo::detail {
+
+/// A first-order policy's rates as a local function (nlp/local_function.hpp) of one stage point's
+/// z = [x, u]: out = f(x, u).
+template <FirstOrderPolicy P>
+struct FirstOrderRates {
+  static constexpr int nx = P::nx, nu = P::nu;
+  P policy;
+  template <class Z, class Out>
+  void operator()(const Z& z, double, Out& out) const {
+    using S = typename Z::Scalar;
+    const Vector<S, nx> state = z.template head<nx>();
+    const Vector<S, nu> control = z.template tail<nu>();
+    policy.dynamics(state, control, out);
+  }
+};
 
 template <FirstOrderPolicy P>
 class DifferentialDefects final : public nlp::Component {
@@ -48,7 +63,7 @@ class DifferentialDefects final : public nlp::Component {
   template <class ControlIndex>
   DifferentialDefects(P policy, const VariableLayout& layout, const Grid& grid,
                       ControlIndex control_variable)
-      : policy_(std::move(policy)), stages_(layout.stages), A_(grid.tableau().A) {
+      : rates_{std::move(policy)}, stages_(layout.stages), A_(grid.tableau().A) {
     const int K = layout.stages;
     intervals_.reserve(layout.intervals);
     stage_inputs_.reserve(static_cast<std::size_t>(layout.intervals) * K);
@@ -100,8 +115,10 @@ class DifferentialDefects final : public nlp::Component {
         }
       for (int j = 1; j <= stages_; ++j) {
         const std::array<int, nz>& z = inputs(n, j);
-        for (const auto& [a, b] : hessian_pairs_)
+        for (int pair : hessian_pairs_) {
+          const auto [a, b] = nlp::LocalPattern<nz, nx>::unpack(pair);
           hessian_positions_.push_back(hessian.position(z[a], z[b]));
+        }
         if (interval.time >= 0)
           for (int a : gradient_support_)
             hessian_positions_.push_back(hessian.position(interval.time, z[a]));
@@ -116,8 +133,8 @@ class DifferentialDefects final : public nlp::Component {
       for (int p = 1; p <= stages_; ++p)
         for (int i = 0; i < nx; ++i) g[row_of(n, p, i)] = x[inputs(n, p)[i]] - x[interval.start[i]];
       for (int j = 1; j <= stages_; ++j) {
-        Vector<double, nx> f;
-        evaluate(inputs(n, j), x, f);
+        const Vector<double, nx> f =
+            nlp::local_values<nz, nx>(rates_, stage_values(inputs(n, j), x), 0.0);
         for (int p = 1; p <= stages_; ++p)
           for (int i = 0; i < nx; ++i) g[row_of(n, p, i)] -= h * A_(p - 1, j - 1) * f[i];
       }
@@ -125,18 +142,14 @@ class DifferentialDefects final : public nlp::Component {
   }
 
   void first_derivatives(const double* x, double* values) override {
-    using J = Jet<double, nz>;
     double* dst = values + jacobian_start_;
     for (int n = 0; n < static_cast<int>(intervals_.size()); ++n) {
       const Interval& interval = intervals_[n];
       const double h = step(interval, x);
       for (int j = 1; j <= stages_; ++j) {
-        Vector<J, nx> f;
-        evaluate(inputs(n, j), x, f);
-        for (int i = 0; i < nx; ++i) {
-          value_[j - 1][i] = f[i].a;
-          jacobian_[j - 1].row(i) = f[i].v.transpose();
-        }
+        const std::array<double, nz> z = stage_values(inputs(n, j), x);
+        nlp::local_jacobian<nz, nx>(rates_, z, 0.0, jacobian_[j - 1], no_cache_);
+        if (interval.time >= 0) value_[j - 1] = nlp::local_values<nz, nx>(rates_, z, 0.0);
       }
       for (int p = 1; p <= stages_; ++p)
         for (int i = 0; i < nx; ++i) {
@@ -144,7 +157,7 @@ class DifferentialDefects final : public nlp::Component {
           for (int j = 1; j <= stages_; ++j) {
             const double weight = -h * A_(p - 1, j - 1);
             for (int c : columns(i, j == p))
-              *dst++ = weight * jacobian_[j - 1](i, c) + (j == p && c == i ? 1.0 : 0.0);
+              *dst++ = weight * jacobian_[j - 1][i * nz + c] + (j == p && c == i ? 1.0 : 0.0);
           }
           if (interval.time >= 0) {
             double quadrature = 0;
@@ -156,34 +169,31 @@ class DifferentialDefects final : public nlp::Component {
   }
 
   void add_hessian(const double* x, double, const double* lambda, double* hessian_values) override {
-    using H = HessianJet<nz>;
     const int* pos = hessian_positions_.data();
+    std::array<double, kPairs> block;
+    std::array<double, nz> gradient;
     for (int n = 0; n < static_cast<int>(intervals_.size()); ++n) {
       const Interval& interval = intervals_[n];
       const double h = step(interval, x);
       for (int j = 1; j <= stages_; ++j) {
-        Vector<double, nx> mu = Vector<double, nx>::Zero();
+        std::array<double, nx> mu{};
         for (int p = 1; p <= stages_; ++p)
           for (int i = 0; i < nx; ++i) mu[i] += lambda[row_of(n, p, i)] * A_(p - 1, j - 1);
         const int entries = static_cast<int>(hessian_pairs_.size()) +
                             (interval.time >= 0 ? static_cast<int>(gradient_support_.size()) : 0);
-        if (mu.isZero(0.0)) {
+        if (std::all_of(mu.begin(), mu.end(), [](double m) { return m == 0.0; })) {
           pos += entries;
           continue;
         }
-        Vector<H, nx> f;
-        evaluate(inputs(n, j), x, f);
-        std::array<double, kPairs> block{};
-        for (int i = 0; i < nx; ++i)
-          for (int e = 0; e < kPairs; ++e) block[e] += mu[i] * f[i].h[e];
-        for (const auto& [a, b] : hessian_pairs_)
-          hessian_values[*pos++] += -h * block[H::index(a, b)];
+        const std::array<double, nz> z = stage_values(inputs(n, j), x);
         if (interval.time >= 0)
-          for (int a : gradient_support_) {
-            double cross = 0;
-            for (int i = 0; i < nx; ++i) cross += mu[i] * f[i].g[a];
-            hessian_values[*pos++] += -interval.scale * cross;
-          }
+          nlp::local_weighted_gradient_and_hessian<nz, nx>(rates_, z, 0.0, mu, gradient, block,
+                                                           no_cache_);
+        else
+          nlp::local_weighted_hessian<nz, nx>(rates_, z, 0.0, mu, block, no_cache_);
+        for (int pair : hessian_pairs_) hessian_values[*pos++] += -h * block[pair];
+        if (interval.time >= 0)
+          for (int a : gradient_support_) hessian_values[*pos++] += -interval.scale * gradient[a];
       }
     }
   }
@@ -197,15 +207,7 @@ class DifferentialDefects final : public nlp::Component {
 
   // The entries f can make nonzero (see the opening comment); every entry if f needs values.
   void find_structure() {
-    const auto f = [this](const auto& z, double, auto& out) {
-      using S = typename std::decay_t<decltype(z)>::Scalar;
-      const Vector<S, nx> state = z.template head<nx>();
-      const Vector<S, nu> control = z.template tail<nu>();
-      Vector<S, nx> xdot;
-      policy_.dynamics(state, control, xdot);
-      out = xdot;
-    };
-    const nlp::LocalPattern<nz, nx> pattern = nlp::local_pattern<nz, nx>(f, 0.0);
+    const nlp::LocalPattern<nz, nx> pattern = nlp::local_pattern<nz, nx>(rates_, 0.0);
     for (int i = 0; i < nx; ++i)
       for (int self = 0; self < 2; ++self) {
         // Row (p, i) of stage point j = p also holds x[n, p]_i itself (the defect's identity).
@@ -214,10 +216,7 @@ class DifferentialDefects final : public nlp::Component {
         for (int c = 0; c < nz; ++c)
           if (pattern.jacobian[i][c] || (self == 1 && c == i)) cols.push_back(c);
       }
-    hessian_pairs_.clear();
-    for (int a = 0; a < nz; ++a)
-      for (int b = 0; b <= a; ++b)
-        if (pattern.hessian[HessianJet<nz>::index(a, b)]) hessian_pairs_.push_back({a, b});
+    hessian_pairs_ = pattern.hessian_pairs();
     gradient_support_.clear();
     for (int c = 0; c < nz; ++c)
       for (int i = 0; i < nx; ++i)
@@ -236,26 +235,15 @@ class DifferentialDefects final : public nlp::Component {
     return interval.time >= 0 ? interval.scale * x[interval.time] : interval.scale;
   }
 
-  // f at stage inputs z, in scalar S (double, or a dual seeded on the nz inputs).
-  template <class S>
-  void evaluate(const std::array<int, nz>& z, const double* x, Vector<S, nx>& f) const {
-    Vector<S, nx> state;
-    Vector<S, nu> control;
-    for (int c = 0; c < nz; ++c) {
-      S value;
-      if constexpr (std::is_same_v<S, double>)
-        value = x[z[c]];
-      else
-        value = S(x[z[c]], c);
-      if (c < nx)
-        state[c] = value;
-      else
-        control[c - nx] = value;
-    }
-    policy_.dynamics(state, control, f);
+  // The values of a stage point's inputs.
+  static std::array<double, nz> stage_values(const std::array<int, nz>& z, const double* x) {
+    std::array<double, nz> values;
+    for (int c = 0; c < nz; ++c) values[c] = x[z[c]];
+    return values;
   }
 
-  P policy_;
+  FirstOrderRates<P> rates_;
+  nlp::NoCache no_cache_;
   int stages_;
   Eigen::MatrixXd A_;
   std::vector<Interval> intervals_;
@@ -264,13 +252,13 @@ class DifferentialDefects final : public nlp::Component {
   int jacobian_start_ = 0;
   std::vector<int> hessian_positions_;
   // The exact structure (find_structure): df_i/dz columns without and with row i's own state,
-  // the Hessian pairs (a >= b) of some f_i, and the inputs some f_i depends on.
+  // the packed Hessian pairs of some f_i, and the inputs some f_i depends on.
   std::array<std::array<std::vector<int>, 2>, nx> columns_;
-  std::vector<std::pair<int, int>> hessian_pairs_;
+  std::vector<int> hessian_pairs_;
   std::vector<int> gradient_support_;
   // Working data of first_derivatives(): f and df/dz at the stage points of one interval.
   std::vector<Vector<double, nx>> value_;
-  std::vector<Eigen::Matrix<double, nx, nz>> jacobian_;
+  std::vector<std::array<double, nx * nz>> jacobian_;
 };
 
 }  // namespace collo::detail

@@ -6,8 +6,9 @@
 // exactly those N variables. The block hands it z, their values in that order; PointFunction
 // calls the user's g(z[0], ..., z[N-1]) and stores what g returns: a scalar for one row, or
 // anything indexable with M entries (Vector<T, M>, std::array<T, M>) for M rows. A g that knows
-// its structure may also provide g.weighted_hessian(z, w, h) (see nlp/ad_block_set.hpp); it is
-// forwarded, and must equal the AD Hessian.
+// its structure may also provide the pieces of a local function, with their one signature
+// (nlp/local_function.hpp): g.jacobian(z, p, J) and g.weighted_hessian(z, p, w, h), z its reads in
+// order and p unused (0). They are forwarded, and must equal their AD counterparts.
 // Tutorial: docs/tutorial.md, step 5.
 
 #include <array>
@@ -55,11 +56,17 @@ struct PointFunction {
     store_rows(call_with_reads<N>(g, z), out, M);
   }
   template <std::size_t W, std::size_t R, std::size_t P>
-  void weighted_hessian(const std::array<double, W>& z, double, const std::array<double, R>& w,
+  void weighted_hessian(const std::array<double, W>& z, double p, const std::array<double, R>& w,
                         std::array<double, P>& h) const requires requires(const G& f) {
-    f.weighted_hessian(z, w, h);
+    f.weighted_hessian(z, p, w, h);
   }
-  { g.weighted_hessian(z, w, h); }
+  { g.weighted_hessian(z, p, w, h); }
+  template <std::size_t W, std::size_t J>
+  void jacobian(const std::array<double, W>& z, double p, std::array<double, J>& d) const requires
+      requires(const G& f) {
+    f.jacobian(z, p, d);
+  }
+  { g.jacobian(z, p, d); }
 };
 
 /// The number of rows bounds of type B stand for: 1 for a scalar, the size of a fixed vector.
@@ -89,11 +96,17 @@ struct WholePointFunction {
     g(Layout::view(z.data(), slots.data()), out);
   }
   template <std::size_t W, std::size_t M, std::size_t P>
-  void weighted_hessian(const std::array<double, W>& z, double, const std::array<double, M>& w,
+  void weighted_hessian(const std::array<double, W>& z, double p, const std::array<double, M>& w,
                         std::array<double, P>& h) const requires requires(const G& f) {
-    f.weighted_hessian(z, w, h);
+    f.weighted_hessian(z, p, w, h);
   }
-  { g.weighted_hessian(z, w, h); }
+  { g.weighted_hessian(z, p, w, h); }
+  template <std::size_t W, std::size_t J>
+  void jacobian(const std::array<double, W>& z, double p, std::array<double, J>& d) const requires
+      requires(const G& f) {
+    f.jacobian(z, p, d);
+  }
+  { g.jacobian(z, p, d); }
 };
 
 }  // namespace collo::detail

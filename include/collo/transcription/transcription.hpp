@@ -39,6 +39,19 @@
 
 namespace collo {
 
+namespace detail {
+/// A policy's dynamics rows at one point as a local function of the point's variables (less the
+/// auxiliary ones), as the layout evaluates them: the AD fallback of the lifted form.
+template <class Layout, class Policy>
+struct ResidualFunction {
+  Policy policy;  ///< the dynamics policy
+  template <class Z, class Out>
+  void operator()(const Z& z, double, Out& out) const {
+    Layout::template residual<ScalarOf<Z>>(policy, z, out);
+  }
+};
+}  // namespace detail
+
 /// One NLP's working data for a problem: its layout, the transcribed NLP and its guess, and
 /// decode() from a solver's answer to a Solution.
 template <class Problem>
@@ -156,14 +169,11 @@ class Transcription {
   // whole-point fallback (the width of every point variable) for a termwise policy.
   template <class P = Policy>
   std::unique_ptr<nlp::Component> dynamics_component(const VariableLayout& layout) const {
-    auto local = [policy = policy_](const auto& z, double, auto& out) {
-      using T = detail::ScalarOf<decltype(z)>;
-      Layout::template residual<T>(policy, z, out);
-    };
     // The residual never reads the auxiliary variables: leave them out of its width.
     constexpr int W = nx + nw - Layout::na;
-    using Set = nlp::AdBlockSet<W, Layout::nr, decltype(local)>;
-    auto set = std::make_unique<Set>(local, Vector<double, Layout::nr>::Zero(),
+    using Set = nlp::AdBlockSet<W, Layout::nr, detail::ResidualFunction<Layout, Policy>>;
+    auto set = std::make_unique<Set>(detail::ResidualFunction<Layout, Policy>{policy_},
+                                     Vector<double, Layout::nr>::Zero(),
                                      Vector<double, Layout::nr>::Zero());
     for (int k = 1; k < layout.points(); ++k) {
       nlp::BlockInputs<static_cast<int>(W)> in;
