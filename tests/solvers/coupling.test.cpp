@@ -151,10 +151,19 @@ TEST_CASE("coupling constraints refuse bad input by name", "[solvers][coupling][
              Catch::Contains("u[9] is out of range"));
   CHECK_THAT(message([&] { collo::link(problem, x(0), 1, u(0), 2); }),
              Catch::Contains("link: x[0] is a state"));
+  // A variable named twice is named by handle and place, not by its NLP index alone.
   CHECK_THAT(message([&] {
                collo::add_linear_constraint(problem, {0, 0}, {1.0, 1.0}, 0, 0);
              }),
-             Catch::Contains("twice"));
+             Catch::Contains("linear constraint names x[0] at node 0 twice"));
+  const int u_at_point_3 = problem.variable(u(0), 3);
+  CHECK_THAT(
+      message([&] {
+        collo::add_linear_constraint(problem, {u_at_point_3, u_at_point_3}, {1.0, 1.0}, 0, 0);
+      }),
+      Catch::Contains("linear constraint names u[0] at node 2, point 1 twice"));
+  CHECK(collo::describe_variable(problem, problem.variable(x(1), 8)) == "x[1] at node 4, point 2");
+  CHECK(collo::describe_variable(problem, -1) == "variable -1");
   CHECK_THAT(message([&] {
                collo::add_linear_constraint(problem, {0}, {1.0, 1.0}, 0, 0);
              }),

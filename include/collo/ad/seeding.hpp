@@ -3,8 +3,10 @@
 // Seeding: how the inputs of a function become dual numbers. Every derivative collo takes by AD
 // starts here, so the conventions are written once:
 //
-//   seed_variables<D, W>(value)       D(value(i), i): W independent variables of the dual D
-//                                     (Jet<double, W> for a Jacobian, HessianJet<W> for a Hessian)
+//   seed_variables<D, W>(value[, first])
+//                                     D(value(i), first + i): W independent variables of the dual
+//                                     D (Jet<double, W> for a Jacobian, HessianJet<W> for a
+//                                     Hessian)
 //   seed_nested<N>(x)                 Jet<Jet<double, N>, N>: both levels seeded (collo::hessian)
 //   seed_along<T, m>(q, d)            q_i + t d_i as Jet<T, 1>: a function of these gives its
 //                                     value (.a) and its derivative along d (.v[0])
@@ -28,11 +30,12 @@
 
 namespace collo {
 
-/// W independent variables of the dual D: entry i is D(value(i), i).
+/// W independent variables of the dual D: entry i is D(value(i), first + i) (first > 0 seeds a
+/// later part of a function's inputs, for a function that takes them as several vectors).
 template <class D, int W, class Value>
-Vector<D, W> seed_variables(Value&& value) {
+Vector<D, W> seed_variables(Value&& value, int first = 0) {
   Vector<D, W> seeded;
-  for (int i = 0; i < W; ++i) seeded[i] = D(value(i), i);
+  for (int i = 0; i < W; ++i) seeded[i] = D(value(i), first + i);
   return seeded;
 }
 

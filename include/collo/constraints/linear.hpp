@@ -19,6 +19,7 @@
 #include "collo/error.hpp"
 #include "collo/nlp/linear.hpp"
 #include "collo/transcription/grid.hpp"
+#include "collo/transcription/variable_names.hpp"
 
 namespace collo {
 
@@ -47,7 +48,8 @@ void add_linear_constraint(Problem& problem, std::vector<int> variables,
   for (std::size_t i = 0; i < variables.size(); ++i)
     for (std::size_t j = i + 1; j < variables.size(); ++j)
       COLLO_CHECK_AT(where, variables[i] != variables[j],
-                     "linear constraint names NLP variable " << variables[i] << " twice");
+                     "linear constraint names " << describe_variable(problem, variables[i])
+                                                << " twice (NLP variable " << variables[i] << ")");
   if (final_time_coefficient != 0.0) {
     LinearForm row;
     row.variables = std::move(variables);

@@ -99,7 +99,7 @@ class LagrangianSystem {
     using J = Jet<double, nq>;
     // q as constants, qd = 0, and qdd the variables: dr/dqdd at qdd = 0 is M(q).
     Vector<J, nz> z = Vector<J, nz>::Zero();
-    for (int i = 0; i < nq; ++i) z[i] = J(q[i]);
+    z.template head<nq>() = q.template cast<J>();
     z.template segment<nq>(2 * nq) = seed_variables<J, nq>([](int) { return 0.0; });
     Vector<J, nq> r;
     residual_of_point(z, r);

@@ -195,7 +195,8 @@ auto Body<PoseFn, I...>::motion(const std::array<double, inputs>& z) const -> Mo
   // One evaluation of the pose along q + qd t + qdd t^2 / 2 over HessianJet<m> in q.
   using H = HessianJet<m>;
   using J2 = Jet<Jet<H, 1>, 1>;
-  const Pose<J2> pt = pose_along_motion<H>(z, [&](int i) { return H(z[i], i); });
+  const Vector<H, m> q = seed_variables<H, m>([&](int i) { return z[i]; });
+  const Pose<J2> pt = pose_along_motion<H>(z, [&](int i) { return q[i]; });
   Motion out;
   const std::array<const J2*, 3> parts{&pt.position[0], &pt.position[1], &pt.angle};
   for (int c = 0; c < 3; ++c) {
@@ -306,8 +307,7 @@ struct Potential {
   template <class Z, class S>
   void operator()(const Z& z, double, Vector<S, rows>& out) const {
     using JQ = Jet<S, m>;
-    Vector<JQ, m> qj;
-    for (int i = 0; i < m; ++i) qj[i] = JQ(z[i], i);
+    const Vector<JQ, m> qj = seed_variables<JQ, m>([&](int i) { return z[i]; });
     const JQ V = energy(qj);
     out = V.v;
   }
@@ -440,8 +440,7 @@ struct PointForce {
   template <class Z, class S>
   void operator()(const Z& z, double, Vector<S, rows>& out) const {
     using JQ = Jet<S, m>;
-    Vector<JQ, m> qj;
-    for (int i = 0; i < m; ++i) qj[i] = JQ(z[i], i);
+    const Vector<JQ, m> qj = seed_variables<JQ, m>([&](int i) { return z[i]; });
     Vector<JQ, 2> p;
     point(qj, p);
     const S fx = FX >= 0 ? S(z[force_slot[0]]) : S(0.0);

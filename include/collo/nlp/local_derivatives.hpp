@@ -49,14 +49,25 @@ void analytic_weighted_hessian(const F& f, const std::array<double, W>& z, doubl
     f.weighted_hessian(z, p, w, H);
 }
 
+/// f on its inputs z, every one a variable of the dual D. A function that takes its inputs as
+/// several vectors may seed them itself, in place, with f.seeded<D>(z, p, out) (collo's
+/// FirstOrderRates does: it saves copying the duals into the policy's x and u); else z is
+/// seeded as one vector.
+template <class D, int W, int M, class F>
+void evaluate_seeded(const F& f, const std::array<double, W>& z, double p, Vector<D, M>& out) {
+  if constexpr (requires { f.template seeded<D>(z, p, out); })
+    f.template seeded<D>(z, p, out);
+  else
+    f(seed_variables<D, W>([&](int c) { return z[c]; }), p, out);
+}
+
 /// The Jacobian of f by AD: every input a variable of Jet<double, W>.
 template <int W, int M, class F>
 void ad_jacobian(const F& f, const std::array<double, W>& z, double p,
                  std::array<double, M * W>& J) {
   using D = Jet<double, W>;
-  const Vector<D, W> seeded = seed_variables<D, W>([&](int c) { return z[c]; });
   Vector<D, M> out;
-  f(seeded, p, out);
+  evaluate_seeded<D, W, M>(f, z, p, out);
   for (int m = 0; m < M; ++m)
     for (int c = 0; c < W; ++c) J[m * W + c] = out[m].v[c];
 }
@@ -68,17 +79,19 @@ void ad_weighted_hessian(const F& f, const std::array<double, W>& z, double p,
                          const std::array<double, M>& w, std::array<double, W>* gradient,
                          std::array<double, W*(W + 1) / 2>& H) {
   using D = HessianJet<W>;
-  const Vector<D, W> seeded = seed_variables<D, W>([&](int c) { return z[c]; });
   Vector<D, M> out;
-  f(seeded, p, out);
-  H.fill(0.0);
-  if (gradient) gradient->fill(0.0);
-  for (int m = 0; m < M; ++m) {
-    if (w[m] == 0.0) continue;
-    for (int e = 0; e < D::kPairs; ++e) H[e] += w[m] * out[m].h[e];
-    if (gradient)
-      for (int c = 0; c < W; ++c) (*gradient)[c] += w[m] * out[m].g[c];
+  evaluate_seeded<D, W, M>(f, z, p, out);
+  for (int e = 0; e < D::kPairs; ++e) {
+    double h = 0.0;
+    for (int m = 0; m < M; ++m) h += w[m] * out[m].h[e];
+    H[e] = h;
   }
+  if (gradient)
+    for (int c = 0; c < W; ++c) {
+      double g = 0.0;
+      for (int m = 0; m < M; ++m) g += w[m] * out[m].g[c];
+      (*gradient)[c] = g;
+    }
 }
 
 /// d out / d z at z: f.jacobian if f has one, else AD.

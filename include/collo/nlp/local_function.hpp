@@ -21,6 +21,12 @@
 // there and AD of f otherwise, so a piece must equal its AD counterpart: check every piece of a
 // function with collo_test::check_local_function (tests/support/local_function_check.hpp).
 //
+// A function that takes its inputs as several vectors (the differential defects' rates take x
+// and u) may also seed them in place for the AD fallback, saving a copy of the duals:
+//
+//   f.seeded<D>(z, p, out)          z: std::array<double, W>; seeds with collo::seed_variables
+//                                   (ad/seeding.hpp), offsets included, and evaluates
+//
 // A function whose two pieces share work (a body's motion: pose, rate and acceleration with their
 // q-derivatives) declares a default-constructible
 //

@@ -50,6 +50,13 @@ struct FirstOrderRates {
     const Vector<S, nu> control = z.template tail<nu>();
     policy.dynamics(state, control, out);
   }
+  /// The same on inputs seeded in place as variables of D (nlp::evaluate_seeded).
+  template <class D, class Out>
+  void seeded(const std::array<double, nx + nu>& z, double, Out& out) const {
+    const Vector<D, nx> state = seed_variables<D, nx>([&](int i) { return z[i]; });
+    const Vector<D, nu> control = seed_variables<D, nu>([&](int i) { return z[nx + i]; }, nx);
+    policy.dynamics(state, control, out);
+  }
 };
 
 template <FirstOrderPolicy P>

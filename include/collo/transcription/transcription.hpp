@@ -36,6 +36,7 @@
 #include "collo/transcription/grid.hpp"
 #include "collo/transcription/layout.hpp"
 #include "collo/transcription/problem.hpp"
+#include "collo/transcription/variable_names.hpp"
 
 namespace collo {
 
@@ -339,35 +340,10 @@ Eigen::VectorXd Transcription<Problem>::interpolated_guess(const Solution& earli
   return z;
 }
 
-// "q[3] at node 12, point 2" for an NLP index: the handle a user would write, and where.
+// "q[3] at node 12, point 2" for an NLP index (variable_names.hpp).
 template <class Problem>
 std::function<std::string(int)> Transcription<Problem>::variable_names() const {
-  // One name per entry of a point vector [x, w]: the most specific handle that maps there.
-  const PointMap map = Problem::Handles::point_map();
-  std::vector<std::string> names(nx + nw);
-  for (Part part : {Part::q, Part::qd, Part::qdd, Part::u, Part::f, Part::a, Part::x, Part::rate})
-    for (std::size_t i = 0; i < map.parts[static_cast<int>(part)].size(); ++i) {
-      std::string& name = names[map.parts[static_cast<int>(part)][i]];
-      if (name.empty()) name = Variable{part, static_cast<int>(i)}.describe();
-    }
-  for (std::size_t b = 0; b < map.block_names.size(); ++b)
-    for (std::size_t i = 0; i < map.block_columns[b].size(); ++i)
-      names[map.block_columns[b][i]] = map.block_names[b] + "[" + std::to_string(i) + "]";
-  const VariableLayout layout = layout_;
-  const bool one_time_variable = grid_.mesh().kind() == Mesh::Kind::free_final_time;
-  return [names = std::move(names), layout, one_time_variable](int i) -> std::string {
-    if (i < 0 || i >= layout.variables()) return "variable " + std::to_string(i);
-    if (i >= layout.time(0))
-      return one_time_variable ? std::string("the final time T")
-                               : "the step variable h[" + std::to_string(i - layout.time(0)) +
-                                     "] (interval " + std::to_string(i - layout.time(0)) + ")";
-    if (i < layout.nx) return names[i] + " at node 0";
-    const int r = i - layout.nx, per_point = layout.nx + layout.nw;
-    const int k = r / per_point + 1, offset = r % per_point;
-    const int entry = offset < layout.nx ? offset : offset + layout.derived_rates;
-    return names[entry] + " at node " + std::to_string(layout.node_of(k)) + ", point " +
-           std::to_string((k - 1) % layout.stages + 1);
-  };
+  return detail::variable_names<Problem>(layout_, grid_);
 }
 
 // Evaluates the policy once at the guess with NaN-filled outputs, so "forgot to write r[3]" or
