@@ -12,6 +12,8 @@
 //                                     value (.a) and its derivative along d (.v[0])
 //   seed_along_twice<T, m>(q, d, a)   q_i + t d_i + t^2 a_i / 2 as Jet<Jet<T, 1>, 1>: .v[0].v[0] is
 //                                     the second derivative along the motion (an acceleration)
+//   seed_variables_along_twice<D, m>(q, d, a)
+//                                     the same with q_i the variable D(q(i), i), in place
 //   seed_hessian_along<m>(z, d)       q_i = z_i as the variables of HessianJet<m>, each moving
 //                                     along d_i: the value with its q-gradient and q-Hessian (.a)
 //                                     and the derivative along d with the same q-derivatives
@@ -74,6 +76,13 @@ Vector<Jet<Jet<T, 1>, 1>, m> seed_along_twice(Q&& q, D&& d, A&& a) {
     seeded[i] = outer;
   }
   return seeded;
+}
+
+/// The same motion with each q_i the variable D(q(i), i), built in place: a function of these
+/// gives its pose, rate and acceleration with their q-derivatives.
+template <class D, int m, class Q, class Dq, class A>
+Vector<Jet<Jet<D, 1>, 1>, m> seed_variables_along_twice(Q&& q, Dq&& d, A&& a) {
+  return seed_along_twice<D, m>([&](int i) { return D(q(i), i); }, d, a);
 }
 
 /// q_i = z_i as the variables of HessianJet<m>, each with a derivative d_i along a direction:

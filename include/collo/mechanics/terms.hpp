@@ -195,8 +195,11 @@ auto Body<PoseFn, I...>::motion(const std::array<double, inputs>& z) const -> Mo
   // One evaluation of the pose along q + qd t + qdd t^2 / 2 over HessianJet<m> in q.
   using H = HessianJet<m>;
   using J2 = Jet<Jet<H, 1>, 1>;
-  const Vector<H, m> q = seed_variables<H, m>([&](int i) { return z[i]; });
-  const Pose<J2> pt = pose_along_motion<H>(z, [&](int i) { return q[i]; });
+  const auto qt =
+      seed_variables_along_twice<H, m>([&](int i) { return z[i]; }, [&](int i) { return z[m + i]; },
+                                       [&](int i) { return z[2 * m + i]; });
+  Pose<J2> pt;
+  pose(qt, pt);
   Motion out;
   const std::array<const J2*, 3> parts{&pt.position[0], &pt.position[1], &pt.angle};
   for (int c = 0; c < 3; ++c) {
