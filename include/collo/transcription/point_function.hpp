@@ -47,14 +47,11 @@ decltype(auto) call_with_reads(const G& g, const Z& z) {
   (std::make_index_sequence<N>{});
 }
 
-/// g over N reads with M rows (a constraint), called as the AD block calls a local function.
-template <std::size_t N, int M, class G>
-struct PointFunction {
-  G g;
-  template <class Z, class Out>
-  void operator()(const Z& z, double, Out& out) const {
-    store_rows(call_with_reads<N>(g, z), out, M);
-  }
+/// A user's function g, with the pieces g brings (jacobian, weighted_hessian; the local-function
+/// signature) forwarded: the base of the two wrappers below.
+template <class G>
+struct ForwardsPieces {
+  G g;  ///< the user's function
   template <std::size_t W, std::size_t R, std::size_t P>
   void weighted_hessian(const std::array<double, W>& z, double p, const std::array<double, R>& w,
                         std::array<double, P>& h) const requires requires(const G& f) {
@@ -69,6 +66,15 @@ struct PointFunction {
   { g.jacobian(z, p, d); }
 };
 
+/// g over N reads with M rows (a constraint), called as the AD block calls a local function.
+template <std::size_t N, int M, class G>
+struct PointFunction : ForwardsPieces<G> {
+  template <class Z, class Out>
+  void operator()(const Z& z, double, Out& out) const {
+    store_rows(call_with_reads<N>(this->g, z), out, M);
+  }
+};
+
 /// The number of rows bounds of type B stand for: 1 for a scalar, the size of a fixed vector.
 template <class B>
 constexpr int rows_of() {
@@ -80,10 +86,9 @@ constexpr int rows_of() {
 
 /// A function of a whole point's view (Layout::view), as an AD block calls it: z holds the point
 /// variables a constraint reads, in declaration order, and `slots` says where each part's entry
-/// is in z. It forwards g's own weighted_hessian, if g has one.
+/// is in z. It forwards g's own pieces, if g has them.
 template <class Layout, class G>
-struct WholePointFunction {
-  G g;
+struct WholePointFunction : ForwardsPieces<G> {
   std::array<int, Layout::nx + Layout::nw> slots;
   /// The slots of a function that reads the whole point.
   static std::array<int, Layout::nx + Layout::nw> every_slot() {
@@ -93,20 +98,8 @@ struct WholePointFunction {
   }
   template <class Z, class Out>
   void operator()(const Z& z, double, Out& out) const {
-    g(Layout::view(z.data(), slots.data()), out);
+    this->g(Layout::view(z.data(), slots.data()), out);
   }
-  template <std::size_t W, std::size_t M, std::size_t P>
-  void weighted_hessian(const std::array<double, W>& z, double p, const std::array<double, M>& w,
-                        std::array<double, P>& h) const requires requires(const G& f) {
-    f.weighted_hessian(z, p, w, h);
-  }
-  { g.weighted_hessian(z, p, w, h); }
-  template <std::size_t W, std::size_t J>
-  void jacobian(const std::array<double, W>& z, double p, std::array<double, J>& d) const requires
-      requires(const G& f) {
-    f.jacobian(z, p, d);
-  }
-  { g.jacobian(z, p, d); }
 };
 
 }  // namespace collo::detail
